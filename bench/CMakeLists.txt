@@ -1,0 +1,1 @@
+# Benchmarks: one executable per target, added by the issues that set a speed goal.

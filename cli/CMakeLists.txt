@@ -1,0 +1,7 @@
+add_library(drillkit_cli_commands STATIC table.cc model_commands.cc)
+target_link_libraries(drillkit_cli_commands PUBLIC drillkit::model CLI11::CLI11)
+target_include_directories(drillkit_cli_commands PUBLIC ${PROJECT_SOURCE_DIR})
+
+add_executable(drillkit main.cc)
+target_link_libraries(drillkit PRIVATE drillkit_cli_commands)
+install(TARGETS drillkit RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

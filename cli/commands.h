@@ -1,0 +1,12 @@
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace drillkit::cli {
+
+// Each adds one group of subcommands to the `drillkit` application. A subcommand's callback
+// does the work; it throws drillkit::Error subclasses, which main() maps to exit codes.
+void AddModelCommands(CLI::App& app);
+void AddStrataCommands(CLI::App& app);
+
+}  // namespace drillkit::cli

@@ -1,0 +1,35 @@
+#include <CLI/CLI.hpp>
+#include <exception>
+#include <iostream>
+
+#include "cli/commands.h"
+#include "core/error.h"
+#include "core/version.h"
+
+// Exit codes (DESIGN.md): 0 success, 1 internal error, 2 bad usage or bad input, 3 ran but
+// produced no result.
+int main(int argc, char** argv) {
+  CLI::App app("drillkit: models of rotary blasthole drills from field data", "drillkit");
+  app.set_version_flag("--version", std::string("drillkit ") + drillkit::kVersion);
+  app.require_subcommand(1);
+  drillkit::cli::AddModelCommands(app);
+  drillkit::cli::AddStrataCommands(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& done) {
+    return app.exit(done);
+  } catch (const CLI::ParseError& usage) {
+    app.exit(usage);
+    return 2;
+  } catch (const drillkit::InputError& error) {
+    std::cerr << "drillkit: " << error.what() << '\n';
+    return 2;
+  } catch (const drillkit::NoResultError& error) {
+    std::cerr << "drillkit: " << error.what() << '\n';
+    return 3;
+  } catch (const std::exception& error) {
+    std::cerr << "drillkit: internal error: " << error.what() << '\n';
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,25 @@
+#pragma once
+
+#include <ostream>
+#include <string>
+#include <vector>
+
+namespace drillkit::cli {
+
+// A plain-text table with a header row, columns padded to their widest cell.
+class TextTable {
+ public:
+  explicit TextTable(std::vector<std::string> header);
+  void AddRow(std::vector<std::string> cells);
+  void Print(std::ostream& out) const;
+
+ private:
+  std::vector<std::vector<std::string>> rows_;
+};
+
+// `value` with `significant` significant digits, without trailing zeros ("0.001178").
+std::string Significant(double value, int significant = 6);
+// `value` with exactly `decimals` decimals ("0.950").
+std::string Fixed(double value, int decimals);
+
+}  // namespace drillkit::cli

@@ -1,0 +1,44 @@
+#include "model/drill_model.h"
+
+#include <cctype>
+#include <cmath>
+
+#include "core/error.h"
+
+namespace drillkit::model {
+
+double PenetrationRateLaw::RateFtPerHr(double feed_psi, double speed_rpm) const {
+  return K * std::pow(feed_psi, x) * std::pow(speed_rpm, y);  // eq. 5.2
+}
+
+double DisturbancePressureLaw::DistPsi(double feed_psi) const {
+  return a * std::pow(feed_psi, b);  // table 5.4
+}
+
+double WarrenTorqueLaw::DistPsi(double feed_psi, double rn_in_per_rev) const {
+  return (K1 + K2 * std::sqrt(rn_in_per_rev)) * feed_psi;  // eq. 5.7
+}
+
+const Rock& DrillModel::RockById(const std::string& rock_id) const {
+  const auto it = rocks.find(rock_id);
+  if (it == rocks.end()) throw Error("the model has no rock \"" + rock_id + "\"");
+  return it->second;
+}
+
+std::string DisplayName(const std::string& rock_id, const Rock& rock) {
+  if (!rock.display_name.empty()) return rock.display_name;
+  std::string name = rock_id;
+  bool word_start = true;
+  for (char& c : name) {
+    if (c == '_') {
+      c = ' ';
+      word_start = true;
+    } else {
+      if (word_start) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+      word_start = false;
+    }
+  }
+  return name;
+}
+
+}  // namespace drillkit::model

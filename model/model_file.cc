@@ -1,0 +1,216 @@
+#include "model/model_file.h"
+
+#include <limits>
+
+#include "core/atomic_file.h"
+#include "core/json_reader.h"
+#include "core/version.h"
+
+namespace drillkit::model {
+namespace {
+
+constexpr int kMajorVersion = 1;
+
+FitStats ReadFitStats(const JsonNode& node) {
+  FitStats fit;
+  if (const auto r2 = node.Find("r2")) {
+    const double value = r2->Number();
+    if (value > 1.0) r2->Fail("expected R^2 <= 1, got " + r2->raw().dump());
+    fit.r2 = value;
+  }
+  if (const auto n = node.Find("observations")) {
+    const auto count = n->Integer();
+    if (count < 0 || count > std::numeric_limits<int>::max()) {
+      n->Fail("expected a count >= 0, got " + n->raw().dump());
+    }
+    fit.observations = static_cast<int>(count);
+  }
+  if (const auto discarded = node.Find("discarded_fraction")) {
+    const double value = discarded->NonNegativeNumber();
+    if (value > 1.0)
+      discarded->Fail("expected a fraction in [0, 1], got " + discarded->raw().dump());
+    fit.discarded_fraction = value;
+  }
+  return fit;
+}
+
+void WriteFitStats(const FitStats& fit, nlohmann::json& out) {
+  if (fit.r2) out["r2"] = *fit.r2;
+  if (fit.observations) out["observations"] = *fit.observations;
+  if (fit.discarded_fraction) out["discarded_fraction"] = *fit.discarded_fraction;
+}
+
+bool IsRockId(const std::string& id) {
+  if (id.empty()) return false;
+  for (const char c : id) {
+    if (!((c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_')) return false;
+  }
+  return true;
+}
+
+Rock ReadRock(const JsonNode& node) {
+  node.ExpectOnlyKeys({"name", "penetration_rate", "disturbance_pressure", "warren"});
+  Rock rock;
+  rock.display_name = node.StringOr("name", "");
+
+  const JsonNode rate = node.At("penetration_rate");
+  rate.ExpectOnlyKeys({"K", "x", "y", "r2", "observations", "discarded_fraction"});
+  rock.penetration_rate.K = rate.At("K").PositiveNumber();
+  rock.penetration_rate.x = rate.At("x").Number();
+  rock.penetration_rate.y = rate.At("y").Number();
+  rock.penetration_rate.fit = ReadFitStats(rate);
+
+  const JsonNode dist = node.At("disturbance_pressure");
+  dist.ExpectOnlyKeys({"a", "b", "r2", "observations", "discarded_fraction"});
+  rock.disturbance_pressure.a = dist.At("a").PositiveNumber();
+  rock.disturbance_pressure.b = dist.At("b").Number();
+  rock.disturbance_pressure.fit = ReadFitStats(dist);
+
+  if (const auto warren = node.Find("warren")) {
+    warren->ExpectOnlyKeys({"K1", "K2", "r2", "observations", "discarded_fraction"});
+    WarrenTorqueLaw law;
+    law.K1 = warren->At("K1").Number();
+    law.K2 = warren->At("K2").Number();
+    law.fit = ReadFitStats(*warren);
+    rock.warren = law;
+  }
+  return rock;
+}
+
+Provenance ReadProvenance(const JsonNode& node) {
+  node.ExpectOnlyKeys({"source", "created", "drillkit_version", "inputs", "notes"});
+  Provenance provenance;
+  provenance.source = node.StringOr("source", "");
+  provenance.created = node.StringOr("created", "");
+  provenance.drillkit_version = node.StringOr("drillkit_version", "");
+  provenance.notes = node.StringOr("notes", "");
+  if (const auto inputs = node.Find("inputs")) {
+    inputs->ForEachElement(
+        [&](const JsonNode& input) { provenance.inputs.push_back(input.String()); });
+  }
+  return provenance;
+}
+
+}  // namespace
+
+DrillModel ModelFromJson(const nlohmann::json& document, const std::string& file) {
+  const JsonNode root(document, file);
+  root.CheckSchema("model", kMajorVersion);
+  root.ExpectOnlyKeys(
+      {"schema", "rocks", "rotation_friction", "rotary_droop", "actuators", "rig", "provenance"});
+  DrillModel model;
+
+  const JsonNode rocks = root.At("rocks");
+  rocks.ForEachMember([&](const std::string& id, const JsonNode& rock) {
+    if (!IsRockId(id)) {
+      rock.Fail("expected a rock id of lower-case letters, digits and underscores");
+    }
+    model.rocks.emplace(id, ReadRock(rock));
+  });
+  if (model.rocks.empty()) rocks.Fail("expected at least one rock");
+
+  const JsonNode friction = root.At("rotation_friction");
+  friction.ExpectOnlyKeys(
+      {"offset_psi", "per_rpm_psi", "r2", "observations", "discarded_fraction"});
+  model.rotation_friction.offset_psi = friction.At("offset_psi").Number();
+  model.rotation_friction.per_rpm_psi = friction.At("per_rpm_psi").Number();
+  model.rotation_friction.fit = ReadFitStats(friction);
+
+  const JsonNode droop = root.At("rotary_droop");
+  droop.ExpectOnlyKeys({"rpm_per_psi"});
+  model.rotary_droop.rpm_per_psi = droop.At("rpm_per_psi").NonNegativeNumber();
+
+  const JsonNode actuators = root.At("actuators");
+  actuators.ExpectOnlyKeys({"rotary", "feed"});
+  const JsonNode rotary = actuators.At("rotary");
+  rotary.ExpectOnlyKeys({"wn_rad_per_s", "zeta", "delay_s", "gain"});
+  model.rotary_actuator.wn_rad_per_s = rotary.At("wn_rad_per_s").PositiveNumber();
+  model.rotary_actuator.zeta = rotary.At("zeta").NumberInHalfOpen(0.0, 5.0);
+  model.rotary_actuator.delay_s = rotary.At("delay_s").NonNegativeNumber();
+  model.rotary_actuator.gain = rotary.At("gain").PositiveNumber();
+  const JsonNode feed = actuators.At("feed");
+  feed.ExpectOnlyKeys({"tau_s", "delay_s", "gain"});
+  model.feed_actuator.tau_s = feed.At("tau_s").PositiveNumber();
+  model.feed_actuator.delay_s = feed.At("delay_s").NonNegativeNumber();
+  model.feed_actuator.gain = feed.At("gain").PositiveNumber();
+
+  const JsonNode rig = root.At("rig");
+  rig.ExpectOnlyKeys({"bit_diameter_in", "longest_insert_in", "rod_length_ft",
+                      "rotary_speed_limit_rpm", "max_feed_psi", "relief_valve_psi"});
+  model.rig.bit_diameter_in = rig.At("bit_diameter_in").PositiveNumber();
+  model.rig.longest_insert_in = rig.At("longest_insert_in").PositiveNumber();
+  model.rig.rod_length_ft = rig.At("rod_length_ft").PositiveNumber();
+  model.rig.rotary_speed_limit_rpm = rig.At("rotary_speed_limit_rpm").PositiveNumber();
+  model.rig.max_feed_psi = rig.At("max_feed_psi").PositiveNumber();
+  model.rig.relief_valve_psi = rig.At("relief_valve_psi").PositiveNumber();
+
+  if (const auto provenance = root.Find("provenance")) {
+    model.provenance = ReadProvenance(*provenance);
+  }
+  return model;
+}
+
+DrillModel ReadModelFile(const std::string& path) {
+  return ModelFromJson(ReadJsonFile(path), path);
+}
+
+nlohmann::json ModelToJson(const DrillModel& model) {
+  nlohmann::json out;
+  out["schema"] = "drillkit.model/" + std::to_string(kMajorVersion);
+  nlohmann::json rocks = nlohmann::json::object();
+  for (const auto& [id, rock] : model.rocks) {
+    nlohmann::json entry;
+    if (!rock.display_name.empty()) entry["name"] = rock.display_name;
+    nlohmann::json rate = {{"K", rock.penetration_rate.K},
+                           {"x", rock.penetration_rate.x},
+                           {"y", rock.penetration_rate.y}};
+    WriteFitStats(rock.penetration_rate.fit, rate);
+    entry["penetration_rate"] = rate;
+    nlohmann::json dist = {{"a", rock.disturbance_pressure.a}, {"b", rock.disturbance_pressure.b}};
+    WriteFitStats(rock.disturbance_pressure.fit, dist);
+    entry["disturbance_pressure"] = dist;
+    if (rock.warren) {
+      nlohmann::json warren = {{"K1", rock.warren->K1}, {"K2", rock.warren->K2}};
+      WriteFitStats(rock.warren->fit, warren);
+      entry["warren"] = warren;
+    }
+    rocks[id] = entry;
+  }
+  out["rocks"] = rocks;
+  nlohmann::json friction = {{"offset_psi", model.rotation_friction.offset_psi},
+                             {"per_rpm_psi", model.rotation_friction.per_rpm_psi}};
+  WriteFitStats(model.rotation_friction.fit, friction);
+  out["rotation_friction"] = friction;
+  out["rotary_droop"] = {{"rpm_per_psi", model.rotary_droop.rpm_per_psi}};
+  out["actuators"] = {{"rotary",
+                       {{"wn_rad_per_s", model.rotary_actuator.wn_rad_per_s},
+                        {"zeta", model.rotary_actuator.zeta},
+                        {"delay_s", model.rotary_actuator.delay_s},
+                        {"gain", model.rotary_actuator.gain}}},
+                      {"feed",
+                       {{"tau_s", model.feed_actuator.tau_s},
+                        {"delay_s", model.feed_actuator.delay_s},
+                        {"gain", model.feed_actuator.gain}}}};
+  out["rig"] = {{"bit_diameter_in", model.rig.bit_diameter_in},
+                {"longest_insert_in", model.rig.longest_insert_in},
+                {"rod_length_ft", model.rig.rod_length_ft},
+                {"rotary_speed_limit_rpm", model.rig.rotary_speed_limit_rpm},
+                {"max_feed_psi", model.rig.max_feed_psi},
+                {"relief_valve_psi", model.rig.relief_valve_psi}};
+  const Provenance& p = model.provenance;
+  out["provenance"] = {
+      {"source", p.source},
+      {"created", p.created},
+      {"drillkit_version",
+       p.drillkit_version.empty() ? std::string(drillkit::kVersion) : p.drillkit_version},
+      {"inputs", p.inputs},
+      {"notes", p.notes}};
+  return out;
+}
+
+void WriteModelFile(const std::string& path, const DrillModel& model) {
+  const nlohmann::json document = ModelToJson(model);
+  WriteFileAtomically(path, [&](std::ostream& out) { out << document.dump(2) << '\n'; });
+}
+
+}  // namespace drillkit::model

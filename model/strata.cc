@@ -1,0 +1,109 @@
+#include "model/strata.h"
+
+#include <algorithm>
+#include <sstream>
+
+#include "core/error.h"
+#include "core/json_reader.h"
+
+namespace drillkit::model {
+namespace {
+
+constexpr int kMajorVersion = 1;
+
+std::string Feet(double depth_ft) {
+  std::ostringstream text;
+  text << depth_ft << " ft";
+  return text.str();
+}
+
+// The reason `layers` is not a valid column, or "" when it is. `index` gets the layer.
+std::string ColumnProblem(const std::vector<Layer>& layers, std::size_t& index) {
+  if (layers.empty()) {
+    index = 0;
+    return "expected at least one layer";
+  }
+  for (index = 0; index < layers.size(); ++index) {
+    const Layer& layer = layers[index];
+    if (layer.rock_id.empty()) return "expected a rock id";
+    if (!(layer.bottom_ft > layer.top_ft)) {
+      return "expected bottom_ft > top_ft, got top " + Feet(layer.top_ft) + " and bottom " +
+             Feet(layer.bottom_ft);
+    }
+    if (index == 0) continue;
+    const Layer& above = layers[index - 1];
+    if (layer.top_ft < above.bottom_ft) {
+      return layer.top_ft < above.top_ft
+                 ? "layers out of order: top " + Feet(layer.top_ft) +
+                       " lies above the previous layer's top " + Feet(above.top_ft)
+                 : "overlaps the previous layer: top " + Feet(layer.top_ft) +
+                       " is above its bottom " + Feet(above.bottom_ft);
+    }
+    if (layer.top_ft > above.bottom_ft) {
+      return "gap above this layer: the previous layer ends at " + Feet(above.bottom_ft) +
+             " and this one starts at " + Feet(layer.top_ft);
+    }
+  }
+  return "";
+}
+
+}  // namespace
+
+Strata::Strata(std::vector<Layer> layers, std::string description)
+    : layers_(std::move(layers)), description_(std::move(description)) {
+  std::size_t index = 0;
+  const std::string problem = ColumnProblem(layers_, index);
+  if (!problem.empty()) {
+    throw Error("strata layer " + std::to_string(index) + ": " + problem);
+  }
+}
+
+std::size_t Strata::LayerIndexAt(double depth_ft) const {
+  const auto below =
+      std::upper_bound(layers_.begin(), layers_.end(), depth_ft,
+                       [](double depth, const Layer& layer) { return depth < layer.bottom_ft; });
+  if (below == layers_.end()) return layers_.size() - 1;
+  return static_cast<std::size_t>(below - layers_.begin());
+}
+
+Strata StrataFromJson(const nlohmann::json& document, const std::string& file) {
+  const JsonNode root(document, file);
+  root.CheckSchema("strata", kMajorVersion);
+  root.ExpectOnlyKeys({"schema", "description", "layers"});
+  std::vector<Layer> layers;
+  const JsonNode list = root.At("layers");
+  list.ForEachElement([&](const JsonNode& node) {
+    node.ExpectOnlyKeys({"top_ft", "bottom_ft", "rock", "note"});
+    Layer layer;
+    layer.top_ft = node.At("top_ft").Number();
+    layer.bottom_ft = node.At("bottom_ft").Number();
+    layer.rock_id = node.At("rock").String();
+    if (layer.rock_id.empty()) node.At("rock").Fail("expected a rock id, got an empty string");
+    layers.push_back(layer);
+  });
+  std::size_t index = 0;
+  const std::string problem = ColumnProblem(layers, index);
+  if (!problem.empty()) {
+    throw InputError(file, layers.empty() ? "layers" : "layers[" + std::to_string(index) + "]",
+                     problem);
+  }
+  return Strata(std::move(layers), root.StringOr("description", ""));
+}
+
+Strata ReadStrataFile(const std::string& path) {
+  return StrataFromJson(ReadJsonFile(path), path);
+}
+
+nlohmann::json StrataToJson(const Strata& strata) {
+  nlohmann::json layers = nlohmann::json::array();
+  for (const Layer& layer : strata.layers()) {
+    layers.push_back(
+        {{"top_ft", layer.top_ft}, {"bottom_ft", layer.bottom_ft}, {"rock", layer.rock_id}});
+  }
+  nlohmann::json out = {{"schema", "drillkit.strata/" + std::to_string(kMajorVersion)}};
+  if (!strata.description().empty()) out["description"] = strata.description();
+  out["layers"] = layers;
+  return out;
+}
+
+}  // namespace drillkit::model

@@ -1,0 +1,44 @@
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace drillkit::model {
+
+// One rock layer, from top_ft (inclusive) down to bottom_ft (exclusive), depths below the
+// collar in ft.
+struct Layer {
+  double top_ft = 0.0;
+  double bottom_ft = 0.0;
+  std::string rock_id;
+};
+
+// A stratigraphic column: contiguous layers ordered by depth, no gaps, no overlaps.
+class Strata {
+ public:
+  // Throws drillkit::Error when the layers are empty, unordered, overlapping or gapped, or a
+  // layer is not thicker than zero.
+  explicit Strata(std::vector<Layer> layers, std::string description = "");
+
+  const std::vector<Layer>& layers() const { return layers_; }
+  const std::string& description() const { return description_; }
+  double top_ft() const { return layers_.front().top_ft; }
+  double bottom_ft() const { return layers_.back().bottom_ft; }
+
+  // Index of the layer holding `depth_ft`: the first layer above the top, the last below the
+  // bottom (the bit is outside the column only when a caller lets it be).
+  std::size_t LayerIndexAt(double depth_ft) const;
+  const Layer& LayerAt(double depth_ft) const { return layers_[LayerIndexAt(depth_ft)]; }
+
+ private:
+  std::vector<Layer> layers_;
+  std::string description_;
+};
+
+// `drillkit.strata/1` (docs/formats.md). Errors name `file` and the JSON path.
+Strata StrataFromJson(const nlohmann::json& document, const std::string& file);
+Strata ReadStrataFile(const std::string& path);
+nlohmann::json StrataToJson(const Strata& strata);
+
+}  // namespace drillkit::model

@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# Sets up (installs missing Debian packages, builds build/), runs every test with ctest, then
+# builds the tests again with AddressSanitizer and UndefinedBehaviorSanitizer in build-asan/
+# and runs them too.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+scripts/setup.sh
+jobs=$(nproc)
+
+echo "== tests (Release, build/)"
+ctest --test-dir build --output-on-failure -j "$jobs"
+
+echo "== tests (AddressSanitizer + UndefinedBehaviorSanitizer, build-asan/)"
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDRILLKIT_SANITIZE=ON \
+  -DDRILLKIT_BUILD_BENCH=OFF >/dev/null
+cmake --build build-asan -j "$jobs"
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  ctest --test-dir build-asan --output-on-failure -j "$jobs"

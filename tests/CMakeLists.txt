@@ -1,0 +1,30 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_library(drillkit_test_support STATIC test_support.cc)
+target_include_directories(drillkit_test_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(drillkit_test_support PUBLIC
+  DRILLKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  DRILLKIT_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+  DRILLKIT_BINARY="$<TARGET_FILE:drillkit>")
+
+# drillkit_add_test(NAME SOURCES ... DEPENDS ...): one gtest executable per module.
+function(drillkit_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPENDS} drillkit_test_support
+                                        GTest::gtest_main GTest::gmock)
+  add_dependencies(${name} drillkit)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+add_subdirectory(core)
+add_subdirectory(model)
+add_subdirectory(cli)
+
+# `cmake --install` gives a package another project can find_package() and link.
+if(NOT DRILLKIT_SANITIZE)
+  add_test(NAME install.FindPackageConsumer
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.sh ${PROJECT_BINARY_DIR}
+                   ${PROJECT_SOURCE_DIR})
+endif()

@@ -1,0 +1,3 @@
+drillkit_add_test(core_test
+  SOURCES json_reader_test.cc atomic_file_test.cc
+  DEPENDS drillkit::core)

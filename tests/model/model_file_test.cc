@@ -1,0 +1,270 @@
+#include "model/model_file.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/error.h"
+#include "core/json_reader.h"
+#include "tests/test_support.h"
+
+namespace drillkit::model {
+namespace {
+
+using ::testing::HasSubstr;
+
+const std::string kSampleModel = testing::SourcePath("samples/models/delta-mine-1990.json");
+
+// One row of tables 5.1, 5.3 and 5.4 as printed in the thesis.
+struct ThesisRock {
+  const char* id;
+  double K, x, y, rate_r2, rate_discarded_percent;  // table 5.1
+  double K1, K2, warren_r2;                         // table 5.3
+  double a, b, dist_r2, dist_discarded_percent;     // table 5.4
+};
+
+constexpr ThesisRock kThesisRocks[] = {
+    {"bankston_fork_limestone", 0.001178, 0.9, 1.085, 0.950, 27.12, 1.443, -0.6364, 0.26, 5.046,
+     0.791, 0.93, 0.0},
+    {"anvil_rock_sandstone", 0.029, 0.614, 1.028, 0.894, 29.16, 2.3376, -1.1594, 0.44, 11.756,
+     0.707, 0.95, 6.25},
+    {"lawson_shale", 0.335, 0.5053, 0.6796, 0.933, 13.15, 3.3326, -2.5254, 0.54, 16.418, 0.645,
+     0.96, 7.14},
+    {"sandy_shale", 0.49012, 0.4889, 0.6191, 0.864, 36.67, 2.8638, -1.6986, 0.47, 14.525, 0.664,
+     0.97, 1.67},
+    {"brereton_limestone", 0.0004696, 1.08, 0.982, 0.969, 20.73, 0.9837, 0.4108, 0.21, 6.098, 0.779,
+     0.81, 8.53},
+};
+
+// The sample is a transcription: every value must equal the printed one exactly (to the
+// double nearest the decimal), so the comparison is EXPECT_DOUBLE_EQ (4 ulps).
+TEST(DeltaMineModel, EveryCoefficientMatchesTheThesisTables) {
+  const DrillModel model = ReadModelFile(kSampleModel);
+  ASSERT_EQ(model.rocks.size(), 5u);
+  for (const ThesisRock& t : kThesisRocks) {
+    SCOPED_TRACE(t.id);
+    const Rock& rock = model.RockById(t.id);
+    EXPECT_DOUBLE_EQ(rock.penetration_rate.K, t.K);
+    EXPECT_DOUBLE_EQ(rock.penetration_rate.x, t.x);
+    EXPECT_DOUBLE_EQ(rock.penetration_rate.y, t.y);
+    EXPECT_DOUBLE_EQ(*rock.penetration_rate.fit.r2, t.rate_r2);
+    EXPECT_DOUBLE_EQ(*rock.penetration_rate.fit.discarded_fraction,
+                     t.rate_discarded_percent / 100.0);
+    ASSERT_TRUE(rock.warren.has_value());
+    EXPECT_DOUBLE_EQ(rock.warren->K1, t.K1);
+    EXPECT_DOUBLE_EQ(rock.warren->K2, t.K2);
+    EXPECT_DOUBLE_EQ(*rock.warren->fit.r2, t.warren_r2);
+    EXPECT_DOUBLE_EQ(rock.disturbance_pressure.a, t.a);
+    EXPECT_DOUBLE_EQ(rock.disturbance_pressure.b, t.b);
+    EXPECT_DOUBLE_EQ(*rock.disturbance_pressure.fit.r2, t.dist_r2);
+    EXPECT_DOUBLE_EQ(*rock.disturbance_pressure.fit.discarded_fraction,
+                     t.dist_discarded_percent / 100.0);
+  }
+}
+
+TEST(DeltaMineModel, MachineConstantsMatchEquations59To64) {
+  const DrillModel model = ReadModelFile(kSampleModel);
+  EXPECT_DOUBLE_EQ(model.rotation_friction.offset_psi, 325.0);    // eq 5.9
+  EXPECT_DOUBLE_EQ(model.rotation_friction.per_rpm_psi, 1.8443);  // eq 5.9
+  EXPECT_DOUBLE_EQ(model.rotary_droop.rpm_per_psi, 0.005);        // eq 6.3
+  EXPECT_DOUBLE_EQ(model.rotary_actuator.wn_rad_per_s, 4.7);      // eq 6.2
+  EXPECT_DOUBLE_EQ(model.rotary_actuator.zeta, 0.65);             // eq 6.2
+  EXPECT_DOUBLE_EQ(model.rotary_actuator.delay_s, 0.2);           // eq 6.2
+  EXPECT_DOUBLE_EQ(model.rotary_actuator.gain, 1.0);              // eq 6.2
+  EXPECT_DOUBLE_EQ(model.feed_actuator.tau_s, 0.3);               // eq 6.4
+  EXPECT_DOUBLE_EQ(model.feed_actuator.delay_s, 0.2);             // eq 6.4
+  EXPECT_DOUBLE_EQ(model.feed_actuator.gain, 1.0);                // eq 6.4
+  EXPECT_DOUBLE_EQ(model.rig.bit_diameter_in, 12.25);             // section 4.5
+  EXPECT_DOUBLE_EQ(model.rig.longest_insert_in, 0.5);             // section 5.4
+  EXPECT_DOUBLE_EQ(model.rig.rod_length_ft, 35.0);                // section 4.5
+  EXPECT_DOUBLE_EQ(model.rig.rotary_speed_limit_rpm, 125.0);      // section 4.5
+  EXPECT_DOUBLE_EQ(model.rig.relief_valve_psi, 3500.0);           // section 5.1
+  // eq 6.2 prints the denominator as s^2 + 6.11 s + 22.09: 2 zeta wn and wn^2.
+  EXPECT_NEAR(2.0 * model.rotary_actuator.zeta * model.rotary_actuator.wn_rad_per_s, 6.11, 1e-9);
+  EXPECT_NEAR(std::pow(model.rotary_actuator.wn_rad_per_s, 2), 22.09, 1e-9);
+}
+
+// Table 5.2 is table 5.1 divided by 5 N: its printed coefficients must follow from ours to
+// the 2-4 significant digits the thesis printed them with.
+TEST(DeltaMineModel, PenetrationPerRevolutionReproducesTable52) {
+  const DrillModel model = ReadModelFile(kSampleModel);
+  struct Row {
+    const char* id;
+    double coefficient;
+    double n_exponent;
+  };
+  const Row table52[] = {{"bankston_fork_limestone", 2.35e-4, 0.085},
+                         {"anvil_rock_sandstone", 0.0058, 0.028},
+                         {"lawson_shale", 0.067, -0.3204},
+                         {"sandy_shale", 0.098, -0.3809},
+                         {"brereton_limestone", 9.392e-5, -0.018}};
+  for (const Row& row : table52) {
+    SCOPED_TRACE(row.id);
+    const auto& law = model.RockById(row.id).penetration_rate;
+    EXPECT_NEAR(law.K / 5.0, row.coefficient, 0.005 * row.coefficient);
+    EXPECT_NEAR(law.y - 1.0, row.n_exponent, 1e-12);
+  }
+}
+
+TEST(DrillModelLaws, EvaluateTheirEquations) {
+  const DrillModel model = ReadModelFile(kSampleModel);
+  const Rock& sandy = model.RockById("sandy_shale");
+  // R = 0.49012 * 1000^0.4889 * 60^0.6191, computed independently.
+  EXPECT_NEAR(sandy.penetration_rate.RateFtPerHr(1000.0, 60.0),
+              0.49012 * std::exp(0.4889 * std::log(1000.0) + 0.6191 * std::log(60.0)), 1e-12);
+  EXPECT_NEAR(sandy.disturbance_pressure.DistPsi(1000.0), 14.525 * std::pow(1000.0, 0.664), 1e-9);
+  EXPECT_NEAR(sandy.warren->DistPsi(1000.0, 0.25), (2.8638 - 1.6986 * 0.5) * 1000.0, 1e-9);
+  EXPECT_NEAR(model.rotation_friction.RotPsi(100.0), 325.0 + 184.43, 1e-12);
+  EXPECT_EQ(DisplayName("sandy_shale", Rock{}), "Sandy Shale");
+  EXPECT_EQ(DisplayName("sandy_shale", sandy), "Sandy Shale");
+  EXPECT_THROW(model.RockById("granite"), Error);
+}
+
+TEST(ModelFile, WriteThenReadGivesTheSameModel) {
+  const DrillModel original = ReadModelFile(kSampleModel);
+  const testing::TempDir dir;
+  const std::string path = (dir.path() / "copy.json").string();
+  WriteModelFile(path, original);
+  const DrillModel copy = ReadModelFile(path);
+  EXPECT_EQ(ModelToJson(copy), ModelToJson(original));
+  EXPECT_EQ(copy.provenance.source, original.provenance.source);
+  EXPECT_EQ(dir.Entries(), std::vector<std::string>{"copy.json"});
+}
+
+// Bad input: each case edits the sample and expects one InputError naming the file, the
+// JSON path and what was expected.
+class BadModel : public ::testing::Test {
+ protected:
+  nlohmann::json Sample() const { return ReadJsonFile(kSampleModel); }
+
+  std::string ErrorOf(const nlohmann::json& document) const {
+    const std::string path = dir_.Write("bad.json", document.dump(2));
+    try {
+      ReadModelFile(path);
+    } catch (const InputError& error) {
+      EXPECT_EQ(error.file(), path);
+      return std::string(error.what()).substr(path.size() + 2);
+    }
+    ADD_FAILURE() << "no InputError";
+    return "";
+  }
+
+  testing::TempDir dir_;
+};
+
+TEST_F(BadModel, NotJson) {
+  const std::string path = dir_.Write("bad.json", "{\"schema\": \"drillkit.model/1\",\n oops}");
+  try {
+    ReadModelFile(path);
+    FAIL();
+  } catch (const InputError& error) {
+    EXPECT_THAT(error.what(), HasSubstr(path + ": line 2, column"));
+  }
+}
+
+TEST_F(BadModel, MissingFile) {
+  EXPECT_THROW(ReadModelFile((dir_.path() / "absent.json").string()), InputError);
+}
+
+TEST_F(BadModel, UnknownSchema) {
+  auto doc = Sample();
+  doc["schema"] = "drillkit.scenario/1";
+  EXPECT_THAT(ErrorOf(doc), HasSubstr("schema: expected the schema \"drillkit.model/1\""));
+}
+
+TEST_F(BadModel, UnknownMajorVersion) {
+  auto doc = Sample();
+  doc["schema"] = "drillkit.model/2";
+  EXPECT_THAT(ErrorOf(doc), HasSubstr("schema: unsupported major version 2"));
+}
+
+TEST_F(BadModel, NewerMinorVersionIsRead) {
+  auto doc = Sample();
+  doc["schema"] = "drillkit.model/1.1";
+  const std::string path = dir_.Write("minor.json", doc.dump());
+  EXPECT_EQ(ReadModelFile(path).rocks.size(), 5u);
+}
+
+TEST_F(BadModel, MissingRequiredKey) {
+  auto doc = Sample();
+  doc["actuators"]["rotary"].erase("zeta");
+  EXPECT_EQ(ErrorOf(doc), "actuators.rotary.zeta: required key is missing");
+}
+
+TEST_F(BadModel, WrongType) {
+  auto doc = Sample();
+  doc["rocks"]["sandy_shale"]["penetration_rate"]["x"] = "0.4889";
+  EXPECT_EQ(ErrorOf(doc),
+            "rocks.sandy_shale.penetration_rate.x: expected a finite number, got the string "
+            "\"0.4889\"");
+}
+
+TEST_F(BadModel, NonFiniteNumber) {
+  const std::string text =
+      Sample().dump(2).replace(Sample().dump(2).find("\"b\": 0.664"), 10, "\"b\": 1e400");
+  const std::string path = dir_.Write("inf.json", text);
+  try {
+    ReadModelFile(path);
+    FAIL();
+  } catch (const InputError& error) {
+    EXPECT_THAT(error.what(), HasSubstr(path + ": line "));
+    EXPECT_THAT(error.what(), HasSubstr("expected a finite number, got 1e400"));
+  }
+}
+
+TEST_F(BadModel, NonPositiveK) {
+  auto doc = Sample();
+  doc["rocks"]["lawson_shale"]["penetration_rate"]["K"] = 0.0;
+  EXPECT_EQ(ErrorOf(doc),
+            "rocks.lawson_shale.penetration_rate.K: expected a positive number, got 0.0");
+}
+
+TEST_F(BadModel, NonPositiveA) {
+  auto doc = Sample();
+  doc["rocks"]["brereton_limestone"]["disturbance_pressure"]["a"] = -6.098;
+  EXPECT_EQ(ErrorOf(doc),
+            "rocks.brereton_limestone.disturbance_pressure.a: expected a positive number, got "
+            "-6.098");
+}
+
+TEST_F(BadModel, NegativeDelay) {
+  auto doc = Sample();
+  doc["actuators"]["feed"]["delay_s"] = -0.2;
+  EXPECT_EQ(ErrorOf(doc), "actuators.feed.delay_s: expected a number >= 0, got -0.2");
+}
+
+TEST_F(BadModel, NonPositiveTimeConstant) {
+  auto doc = Sample();
+  doc["actuators"]["feed"]["tau_s"] = -0.3;
+  EXPECT_EQ(ErrorOf(doc), "actuators.feed.tau_s: expected a positive number, got -0.3");
+}
+
+TEST_F(BadModel, ZetaOutsideRange) {
+  auto doc = Sample();
+  doc["actuators"]["rotary"]["zeta"] = 0.0;
+  EXPECT_EQ(ErrorOf(doc), "actuators.rotary.zeta: expected a number in (0, 5], got 0.0");
+  doc["actuators"]["rotary"]["zeta"] = 5.5;
+  EXPECT_EQ(ErrorOf(doc), "actuators.rotary.zeta: expected a number in (0, 5], got 5.5");
+}
+
+TEST_F(BadModel, MisspeltKey) {
+  auto doc = Sample();
+  doc["actuators"]["rotary"]["zeat"] = 0.65;
+  EXPECT_THAT(ErrorOf(doc), HasSubstr("actuators.rotary.zeat: unknown key"));
+}
+
+TEST_F(BadModel, BadRockId) {
+  auto doc = Sample();
+  doc["rocks"]["Sandy Shale"] = doc["rocks"]["sandy_shale"];
+  EXPECT_THAT(ErrorOf(doc), HasSubstr("rocks.Sandy Shale: expected a rock id"));
+}
+
+TEST_F(BadModel, DiscardedFractionAboveOne) {
+  auto doc = Sample();
+  doc["rocks"]["sandy_shale"]["penetration_rate"]["discarded_fraction"] = 36.67;
+  EXPECT_THAT(ErrorOf(doc), HasSubstr("discarded_fraction: expected a fraction in [0, 1]"));
+}
+
+}  // namespace
+}  // namespace drillkit::model
