@@ -54,7 +54,9 @@ function(drillkit_add_library name)
 endfunction()
 
 add_subdirectory(core)
+add_subdirectory(filters)
 add_subdirectory(model)
+add_subdirectory(sim)
 add_subdirectory(cli)
 
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/generated/core/version.h

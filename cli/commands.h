@@ -8,5 +8,6 @@ namespace drillkit::cli {
 // does the work; it throws drillkit::Error subclasses, which main() maps to exit codes.
 void AddModelCommands(CLI::App& app);
 void AddStrataCommands(CLI::App& app);
+void AddSimulateCommand(CLI::App& app);
 
 }  // namespace drillkit::cli

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   drillkit::cli::AddModelCommands(app);
   drillkit::cli::AddStrataCommands(app);
+  drillkit::cli::AddSimulateCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& done) {

@@ -1,0 +1,21 @@
+#pragma once
+
+#include <string>
+
+#include "sim/simulation.h"
+
+namespace drillkit::cli {
+
+// Throws drillkit::InputError unless `path` ends in .svg or .png, so a bad plot name fails
+// before any work is done.
+void CheckPlotPath(const std::string& path);
+
+// Draws the thesis-style figure of a run (figs. 8.3-8.6): feed pressure, rotation pressure,
+// R/N and mode against depth, the layers shaded and named (the model's display names), with
+// gnuplot; SVG or PNG by the extension. Written atomically.
+void PlotRun(const sim::SimulationResult& result,
+             const sim::Scenario& scenario,
+             const model::DrillModel& model,
+             const std::string& path);
+
+}  // namespace drillkit::cli

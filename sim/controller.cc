@@ -1,0 +1,166 @@
+#include "sim/controller.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "core/error.h"
+
+namespace drillkit::sim {
+namespace {
+
+void Require(bool ok, const std::string& field, const char* expected) {
+  if (!ok) throw Error("controller setting " + field + ": expected " + expected);
+}
+
+void ValidateLoop(const LoopSettings& loop, const std::string& name) {
+  const auto finite_non_negative = [](double v) { return std::isfinite(v) && v >= 0.0; };
+  Require(finite_non_negative(loop.kp), name + ".kp", "a finite gain >= 0");
+  Require(finite_non_negative(loop.ki), name + ".ki", "a finite gain >= 0");
+  Require(finite_non_negative(loop.kv), name + ".kv", "a finite gain >= 0");
+  Require(std::isfinite(loop.error_filter_hz) && loop.error_filter_hz > 0.0,
+          name + ".error_filter_hz", "a positive frequency");
+  Require(std::isfinite(loop.minor_filter_s) && loop.minor_filter_s > 0.0, name + ".minor_filter_s",
+          "a positive time constant");
+  Require(std::isfinite(loop.minor_limit_psi) && loop.minor_limit_psi > 0.0,
+          name + ".minor_limit_psi", "a positive limit");
+}
+
+double Keep(double cutoff_hz, double period_s) {
+  return std::exp(-2.0 * std::numbers::pi * cutoff_hz * period_s);
+}
+
+}  // namespace
+
+const char* ModeName(Mode mode) {
+  return mode == Mode::kPenetrationPerRev ? "rn" : "prot";
+}
+
+void ControllerSettings::Validate() const {
+  const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  Require(positive(period_s), "period_s", "a positive period");
+  Require(positive(rn_preset_in_per_rev), "rn_preset_in_per_rev", "a positive preset");
+  Require(std::isfinite(rn_hysteresis_in_per_rev) && rn_hysteresis_in_per_rev >= 0.0,
+          "rn_hysteresis_in_per_rev", "a value >= 0");
+  Require(positive(rot_max_psi), "rot_max_psi", "a positive pressure");
+  Require(positive(rot_preset_psi), "rot_preset_psi", "a positive pressure");
+  Require(std::isfinite(feed_min_psi) && feed_min_psi >= 0.0, "feed_min_psi", "a value >= 0");
+  Require(positive(feed_max_psi) && feed_max_psi > feed_min_psi, "feed_max_psi",
+          "a pressure above feed_min_psi");
+  Require(computation_delay_samples >= 0 && computation_delay_samples <= 10,
+          "computation_delay_samples", "0 to 10 samples");
+  ValidateLoop(rn_loop, "rn_loop");
+  ValidateLoop(rot_loop, "rot_loop");
+}
+
+Mode NextMode(Mode current, double rn_in_per_rev, double rot_psi, const ControllerSettings& s) {
+  if (current == Mode::kPenetrationPerRev && rn_in_per_rev < s.rn_preset_in_per_rev &&
+      rot_psi > s.rot_max_psi) {
+    return Mode::kRotationPressure;
+  }
+  if (current == Mode::kRotationPressure &&
+      rn_in_per_rev > s.rn_preset_in_per_rev + s.rn_hysteresis_in_per_rev) {
+    return Mode::kPenetrationPerRev;
+  }
+  return current;
+}
+
+Controller::Controller(const ControllerSettings& settings)
+    : settings_((settings.Validate(), settings)),
+      rn_error_keep_(Keep(settings.rn_loop.error_filter_hz, settings.period_s)),
+      rot_error_keep_(Keep(settings.rot_loop.error_filter_hz, settings.period_s)) {}
+
+ControllerState Controller::Initial(double demand_psi, const ControllerInputs& inputs) const {
+  ControllerState state;
+  state.mode = Mode::kPenetrationPerRev;
+  state.demand_psi = std::clamp(demand_psi, settings_.feed_min_psi, settings_.feed_max_psi);
+  state.rn.filtered_error = settings_.rn_preset_in_per_rev - inputs.rn_in_per_rev;
+  state.rn.previous_output = inputs.rn_in_per_rev;
+  state.rot.filtered_error = settings_.rot_preset_psi - inputs.rot_psi;
+  state.rot.previous_output = inputs.rot_psi;
+  if (settings_.minor_loop == MinorLoop::kLag) {
+    state.rn.minor_psi = settings_.rn_loop.kv * inputs.rn_in_per_rev;
+    state.rot.minor_psi = settings_.rot_loop.kv * inputs.rot_psi;
+  }
+  // Automatic control is switched on with the integral preloaded to the feed in force; the
+  // proportional and minor-loop terms act from the first sample.
+  state.rn.integral_psi = state.demand_psi;
+  state.rot.integral_psi = state.demand_psi;
+  state.pending_psi.assign(static_cast<std::size_t>(settings_.computation_delay_samples),
+                           state.demand_psi);
+  return state;
+}
+
+double Controller::IntegralStep(const LoopSettings& loop, double error) const {
+  return settings_.integral_gain == IntegralGain::kPerSecond ? loop.ki * settings_.period_s * error
+                                                             : loop.ki * error;
+}
+
+double Controller::MinorOutput(const LoopSettings& loop, LoopState& state, double y) const {
+  const double tn = loop.minor_filter_s;
+  const double t = settings_.period_s;
+  if (settings_.minor_loop == MinorLoop::kDerivative) {
+    // Kv s / (1 + Tn s) by the backward difference s = (1 - z^-1) / T:
+    // m[k] = (Tn m[k-1] + Kv (y[k] - y[k-1])) / (Tn + T), then limited.
+    state.minor_psi = (tn * state.minor_psi + loop.kv * (y - state.previous_output)) / (tn + t);
+    state.minor_psi = std::clamp(state.minor_psi, -loop.minor_limit_psi, loop.minor_limit_psi);
+  } else {
+    // Kv / (1 + Tn s), pole sampled exactly.
+    const double keep = std::exp(-t / tn);
+    state.minor_psi = keep * state.minor_psi + (1.0 - keep) * loop.kv * y;
+  }
+  state.previous_output = y;
+  return state.minor_psi;
+}
+
+double Controller::Update(ControllerState& state, const ControllerInputs& inputs) const {
+  const ControllerSettings& s = settings_;
+  // Error filters (fig. 7.3), both loops always.
+  state.rn.filtered_error =
+      rn_error_keep_ * state.rn.filtered_error +
+      (1.0 - rn_error_keep_) * (s.rn_preset_in_per_rev - inputs.rn_in_per_rev);
+  state.rot.filtered_error = rot_error_keep_ * state.rot.filtered_error +
+                             (1.0 - rot_error_keep_) * (s.rot_preset_psi - inputs.rot_psi);
+  const double rn_minor = MinorOutput(s.rn_loop, state.rn, inputs.rn_in_per_rev);
+  const double rot_minor = MinorOutput(s.rot_loop, state.rot, inputs.rot_psi);
+
+  // Section 8.2: the filtered error is what satisfies the switching condition.
+  const Mode next = NextMode(state.mode, s.rn_preset_in_per_rev - state.rn.filtered_error,
+                             s.rot_preset_psi - state.rot.filtered_error, s);
+  state.switched = next != state.mode;
+  state.mode = next;
+
+  const bool rn_active = state.mode == Mode::kPenetrationPerRev;
+  const LoopSettings& loop = rn_active ? s.rn_loop : s.rot_loop;
+  LoopState& active = rn_active ? state.rn : state.rot;
+  LoopState& idle = rn_active ? state.rot : state.rn;
+  const LoopSettings& idle_loop = rn_active ? s.rot_loop : s.rn_loop;
+  const double minor = rn_active ? rn_minor : rot_minor;
+  const double idle_minor = rn_active ? rot_minor : rn_minor;
+
+  const double proportional = loop.kp * active.filtered_error;
+  if (state.switched) {
+    // Integral preload: the new loop starts from the demand in force.
+    active.integral_psi = state.demand_psi - proportional + minor;
+  }
+  const double unsaturated = proportional + active.integral_psi - minor;
+  double demand = std::clamp(unsaturated, s.feed_min_psi, s.feed_max_psi);
+  const double step = IntegralStep(loop, active.filtered_error);
+  const bool winding_up = (unsaturated >= s.feed_max_psi && step > 0.0) ||
+                          (unsaturated <= s.feed_min_psi && step < 0.0);
+  if (!winding_up) {
+    active.integral_psi += step;
+    demand = std::clamp(proportional + active.integral_psi - minor, s.feed_min_psi, s.feed_max_psi);
+  }
+  // External reset: the idle loop would hand over this very demand.
+  idle.integral_psi = demand - idle_loop.kp * idle.filtered_error + idle_minor;
+  state.demand_psi = demand;
+
+  if (state.pending_psi.empty()) return demand;
+  const double applied = state.pending_psi.front();
+  state.pending_psi.erase(state.pending_psi.begin());
+  state.pending_psi.push_back(demand);
+  return applied;
+}
+
+}  // namespace drillkit::sim

@@ -1,0 +1,199 @@
+#include "sim/scenario_file.h"
+
+#include <filesystem>
+
+#include "core/error.h"
+#include "core/json_reader.h"
+
+namespace drillkit::sim {
+namespace {
+
+constexpr int kMajorVersion = 1;
+
+LoopSettings ReadLoop(const JsonNode& node, LoopSettings loop) {
+  node.ExpectOnlyKeys({"kp", "ki", "kv", "error_filter_hz", "minor_filter_s", "minor_limit_psi"});
+  loop.kp = node.At("kp").NonNegativeNumber();
+  loop.ki = node.At("ki").NonNegativeNumber();
+  loop.kv = node.At("kv").NonNegativeNumber();
+  if (const auto f = node.Find("error_filter_hz")) loop.error_filter_hz = f->PositiveNumber();
+  if (const auto f = node.Find("minor_filter_s")) loop.minor_filter_s = f->PositiveNumber();
+  if (const auto f = node.Find("minor_limit_psi")) loop.minor_limit_psi = f->PositiveNumber();
+  return loop;
+}
+
+ControllerSettings ReadController(const JsonNode& node) {
+  node.ExpectOnlyKeys({"period_s", "rn_preset_in_per_rev", "rn_hysteresis_in_per_rev",
+                       "rot_max_psi", "rot_preset_psi", "feed_max_psi", "feed_min_psi", "rn_loop",
+                       "rot_loop", "minor_loop", "integral_gain", "computation_delay_samples"});
+  ControllerSettings c;
+  c.period_s = node.NumberOr("period_s", c.period_s);
+  if (node.Has("period_s")) node.At("period_s").PositiveNumber();
+  c.rn_preset_in_per_rev = node.At("rn_preset_in_per_rev").PositiveNumber();
+  if (const auto v = node.Find("rn_hysteresis_in_per_rev")) {
+    c.rn_hysteresis_in_per_rev = v->NonNegativeNumber();
+  }
+  c.rot_max_psi = node.At("rot_max_psi").PositiveNumber();
+  c.rot_preset_psi = node.At("rot_preset_psi").PositiveNumber();
+  c.feed_max_psi = node.At("feed_max_psi").PositiveNumber();
+  if (const auto v = node.Find("feed_min_psi")) c.feed_min_psi = v->NonNegativeNumber();
+  if (c.feed_max_psi <= c.feed_min_psi) {
+    node.At("feed_max_psi").Fail("expected a pressure above feed_min_psi");
+  }
+  c.rn_loop = ReadLoop(node.At("rn_loop"), c.rn_loop);
+  c.rot_loop = ReadLoop(node.At("rot_loop"), c.rot_loop);
+  if (const auto v = node.Find("minor_loop")) {
+    const std::string text = v->String();
+    if (text == "derivative") {
+      c.minor_loop = MinorLoop::kDerivative;
+    } else if (text == "lag") {
+      c.minor_loop = MinorLoop::kLag;
+    } else {
+      v->Fail("expected \"derivative\" or \"lag\", got \"" + text + "\"");
+    }
+  }
+  if (const auto v = node.Find("integral_gain")) {
+    const std::string text = v->String();
+    if (text == "per_second") {
+      c.integral_gain = IntegralGain::kPerSecond;
+    } else if (text == "per_sample") {
+      c.integral_gain = IntegralGain::kPerSample;
+    } else {
+      v->Fail("expected \"per_second\" or \"per_sample\", got \"" + text + "\"");
+    }
+  }
+  if (const auto v = node.Find("computation_delay_samples")) {
+    const auto samples = v->Integer();
+    if (samples < 0 || samples > 10) v->Fail("expected 0 to 10 samples");
+    c.computation_delay_samples = static_cast<int>(samples);
+  }
+  return c;
+}
+
+PlantSettings ReadPlant(const JsonNode& node) {
+  node.ExpectOnlyKeys({"step_s", "delay", "min_feed_psi", "min_speed_rpm", "measurement_lag_s",
+                       "inertia_psi_per_rpm_per_s", "rate_noise_ft_per_hr", "dist_noise_psi",
+                       "noise_seed"});
+  PlantSettings p;
+  if (const auto v = node.Find("step_s")) p.step_s = v->PositiveNumber();
+  if (const auto v = node.Find("delay")) {
+    const std::string text = v->String();
+    if (text == "exact") {
+      p.delay = DelayMethod::kExact;
+    } else if (text == "pade4") {
+      p.delay = DelayMethod::kPade4;
+    } else {
+      v->Fail("expected \"exact\" or \"pade4\", got \"" + text + "\"");
+    }
+  }
+  if (const auto v = node.Find("min_feed_psi")) p.min_feed_psi = v->PositiveNumber();
+  if (const auto v = node.Find("min_speed_rpm")) p.min_speed_rpm = v->PositiveNumber();
+  if (const auto v = node.Find("measurement_lag_s")) p.measurement_lag_s = v->PositiveNumber();
+  if (const auto v = node.Find("inertia_psi_per_rpm_per_s")) {
+    p.inertia_psi_per_rpm_per_s = v->NonNegativeNumber();
+  }
+  if (const auto v = node.Find("rate_noise_ft_per_hr"))
+    p.rate_noise_ft_per_hr = v->NonNegativeNumber();
+  if (const auto v = node.Find("dist_noise_psi")) p.dist_noise_psi = v->NonNegativeNumber();
+  if (const auto v = node.Find("noise_seed")) {
+    const auto seed = v->Integer();
+    if (seed < 0) v->Fail("expected a seed >= 0");
+    p.noise_seed = static_cast<std::uint64_t>(seed);
+  }
+  return p;
+}
+
+OperatorSchedule ReadOperator(const JsonNode& node) {
+  node.ExpectOnlyKeys({"rpm_setpoint", "rpm_steps"});
+  const double initial = node.At("rpm_setpoint").NonNegativeNumber();
+  std::vector<RpmStep> steps;
+  if (const auto list = node.Find("rpm_steps")) {
+    list->ForEachElement([&](const JsonNode& item) {
+      item.ExpectOnlyKeys({"at_time_s", "at_depth_ft", "rpm"});
+      RpmStep step;
+      if (const auto t = item.Find("at_time_s")) step.at_time_s = t->NonNegativeNumber();
+      if (const auto d = item.Find("at_depth_ft")) step.at_depth_ft = d->Number();
+      if (step.at_time_s.has_value() == step.at_depth_ft.has_value()) {
+        item.Fail("expected exactly one of at_time_s and at_depth_ft");
+      }
+      step.rpm = item.At("rpm").NonNegativeNumber();
+      steps.push_back(step);
+    });
+  }
+  return OperatorSchedule(initial, std::move(steps));
+}
+
+}  // namespace
+
+Scenario ScenarioFromJson(const nlohmann::json& document, const std::string& file) {
+  const JsonNode root(document, file);
+  root.CheckSchema("scenario", kMajorVersion);
+  root.ExpectOnlyKeys({"schema", "name", "description", "strata", "operator", "controller", "plant",
+                       "start_depth_ft", "initial_feed_psi", "stop"});
+  Scenario scenario;
+  scenario.name = root.StringOr("name", std::filesystem::path(file).stem().string());
+  scenario.description = root.StringOr("description", "");
+
+  const JsonNode strata = root.At("strata");
+  if (strata.raw().is_string()) {
+    const std::filesystem::path relative = strata.String();
+    const std::filesystem::path path =
+        relative.is_absolute() ? relative : std::filesystem::path(file).parent_path() / relative;
+    scenario.strata = model::ReadStrataFile(path.string());
+  } else {
+    scenario.strata = model::StrataFromJson(strata.raw(), file + " (strata)");
+  }
+  scenario.schedule = ReadOperator(root.At("operator"));
+  scenario.controller = ReadController(root.At("controller"));
+  if (const auto plant = root.Find("plant")) scenario.plant = ReadPlant(*plant);
+  scenario.start_depth_ft = root.NumberOr("start_depth_ft", scenario.strata.top_ft());
+  if (const auto v = root.Find("initial_feed_psi"))
+    scenario.initial_feed_psi = v->NonNegativeNumber();
+
+  const JsonNode stop = root.At("stop");
+  stop.ExpectOnlyKeys({"depth_ft", "time_s"});
+  if (const auto depth = stop.Find("depth_ft")) {
+    scenario.stop_depth_ft = depth->Number();
+    if (!(*scenario.stop_depth_ft > scenario.start_depth_ft)) {
+      depth->Fail("expected a stop depth below the start depth (" +
+                  std::to_string(scenario.start_depth_ft) + " ft)");
+    }
+    if (*scenario.stop_depth_ft > scenario.strata.bottom_ft()) {
+      depth->Fail("expected a stop depth within the strata (bottom " +
+                  std::to_string(scenario.strata.bottom_ft()) + " ft)");
+    }
+  }
+  if (const auto time = stop.Find("time_s")) scenario.stop_time_s = time->PositiveNumber();
+  if (!stop.Has("depth_ft") && !stop.Has("time_s")) stop.Fail("expected depth_ft or time_s");
+
+  const auto check = [&](const std::string& place, auto&& validate) {
+    try {
+      validate();
+    } catch (const InputError&) {
+      throw;
+    } catch (const Error& error) {
+      throw InputError(file, place, error.what());
+    }
+  };
+  check("controller", [&] { scenario.controller.Validate(); });
+  check("plant", [&] { scenario.plant.Validate(); });
+  check("top level", [&] { scenario.Validate(); });
+  return scenario;
+}
+
+Scenario ReadScenarioFile(const std::string& path) {
+  return ScenarioFromJson(ReadJsonFile(path), path);
+}
+
+Scenario ReadScenarioForModel(const std::string& path, const model::DrillModel& model) {
+  Scenario scenario = ReadScenarioFile(path);
+  for (std::size_t i = 0; i < scenario.strata.layers().size(); ++i) {
+    const std::string& rock = scenario.strata.layers()[i].rock_id;
+    if (!model.rocks.contains(rock)) {
+      throw InputError(path, "strata layers[" + std::to_string(i) + "].rock",
+                       "unknown rock id \"" + rock + "\" (the model has no such rock)");
+    }
+  }
+  return scenario;
+}
+
+}  // namespace drillkit::sim

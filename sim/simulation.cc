@@ -1,0 +1,94 @@
+#include "sim/simulation.h"
+
+#include <cmath>
+
+#include "core/error.h"
+
+namespace drillkit::sim {
+
+void Scenario::Validate() const {
+  plant.Validate();
+  controller.Validate();
+  const double ratio = controller.period_s / plant.step_s;
+  if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio || std::round(ratio) < 1.0) {
+    throw Error("the plant step " + std::to_string(plant.step_s) +
+                " s does not divide the controller period " + std::to_string(controller.period_s) +
+                " s");
+  }
+  if (!std::isfinite(start_depth_ft)) throw Error("start_depth_ft must be finite");
+  if (stop_depth_ft) {
+    if (!(*stop_depth_ft > start_depth_ft)) {
+      throw Error("the stop depth must lie below the start depth");
+    }
+    if (*stop_depth_ft > strata.bottom_ft()) {
+      throw Error("the stop depth lies below the bottom of the strata");
+    }
+  }
+  if (start_depth_ft < strata.top_ft() || start_depth_ft >= strata.bottom_ft()) {
+    throw Error("the start depth lies outside the strata");
+  }
+  if (!(stop_time_s > 0.0) || !std::isfinite(stop_time_s)) {
+    throw Error("the stop time must be positive");
+  }
+  if (!(initial_feed_psi >= 0.0) || !std::isfinite(initial_feed_psi)) {
+    throw Error("initial_feed_psi must be >= 0");
+  }
+}
+
+SimulationResult Simulate(const model::DrillModel& model, const Scenario& scenario, bool record) {
+  scenario.Validate();
+  const Plant plant(model, scenario.strata, scenario.plant);
+  const Controller controller(scenario.controller);
+  const long steps_per_period = std::lround(scenario.controller.period_s / scenario.plant.step_s);
+  const long max_periods =
+      static_cast<long>(std::ceil(scenario.stop_time_s / scenario.controller.period_s));
+
+  double rpm_setpoint = scenario.schedule.RpmAt(0.0, scenario.start_depth_ft);
+  PlantState state =
+      plant.Initial(scenario.start_depth_ft, rpm_setpoint, scenario.initial_feed_psi);
+  const Measurement first = plant.Measure(state);
+  ControllerState control =
+      controller.Initial(scenario.initial_feed_psi, {first.rn_in_per_rev, first.rot_psi});
+  double deepest_ft = state.depth_ft;
+
+  SimulationResult result;
+  if (record) result.samples.reserve(static_cast<std::size_t>(max_periods) + 1);
+  for (long period = 0; period <= max_periods; ++period) {
+    // Sample instant: read, decide, and hold the output for the period.
+    const double time_s = static_cast<double>(period) * scenario.controller.period_s;
+    rpm_setpoint = scenario.schedule.RpmAt(time_s, deepest_ft);
+    const Measurement m = plant.Measure(state);
+    const double demand = controller.Update(control, {m.rn_in_per_rev, m.rot_psi});
+    if (control.switched) result.switches.push_back({time_s, state.depth_ft, control.mode});
+    if (record) {
+      Sample sample;
+      sample.time_s = time_s;
+      sample.depth_ft = state.depth_ft;
+      sample.layer = state.layer;
+      sample.rpm_setpoint = rpm_setpoint;
+      sample.rpm = state.speed_rpm;
+      sample.feed_demand_psi = control.demand_psi;
+      sample.feed_psi = state.feed_psi;
+      sample.rot_psi = state.rot_psi;
+      sample.dist_psi = state.dist_psi;
+      sample.rate_ft_per_hr = state.rate_ft_per_hr;
+      sample.rn_in_per_rev =
+          state.rate_ft_per_hr / (5.0 * std::max(state.speed_rpm, scenario.plant.min_speed_rpm));
+      sample.mode = control.mode;
+      result.samples.push_back(sample);
+    }
+    const bool done = (scenario.stop_depth_ft && state.depth_ft >= *scenario.stop_depth_ft) ||
+                      period == max_periods;
+    if (done) break;
+    const PlantInputs inputs{rpm_setpoint, demand};
+    for (long k = 0; k < steps_per_period; ++k) plant.Advance(state, inputs);
+    deepest_ft = std::max(deepest_ft, state.depth_ft);
+  }
+  result.reached_stop_depth =
+      scenario.stop_depth_ft.has_value() && state.depth_ft >= *scenario.stop_depth_ft;
+  result.end_time_s = state.time_s;
+  result.end_depth_ft = state.depth_ft;
+  return result;
+}
+
+}  // namespace drillkit::sim
