@@ -72,8 +72,9 @@ nlohmann::json ReadJsonFile(const std::string& path) {
 JsonNode::JsonNode(const nlohmann::json& value, const std::string& file, std::string path)
     : value_(&value), file_(file), path_(std::move(path)) {}
 
-void JsonNode::Fail(const std::string& expected) const {
-  throw InputError(file_, path_.empty() ? "top level" : path_, expected);
+void JsonNode::Fail(const std::string& expected, const std::string& suffix) const {
+  const std::string place = path_ + suffix;
+  throw InputError(file_, place.empty() ? "top level" : place, expected);
 }
 
 std::string JsonNode::Describe() const {

@@ -60,8 +60,9 @@ class JsonNode {
   // major version is an error. Returns the minor version (0 when absent).
   int CheckSchema(std::string_view kind, int major) const;
 
-  // Throws an InputError at this node with `expected`.
-  [[noreturn]] void Fail(const std::string& expected) const;
+  // Throws an InputError at this node with `expected`; `suffix` extends the path, e.g.
+  // "[3]" for an element that has no node of its own yet.
+  [[noreturn]] void Fail(const std::string& expected, const std::string& suffix = "") const;
 
  private:
   const nlohmann::json& RequireObject() const;

@@ -67,7 +67,10 @@ std::size_t Strata::LayerIndexAt(double depth_ft) const {
 }
 
 Strata StrataFromJson(const nlohmann::json& document, const std::string& file) {
-  const JsonNode root(document, file);
+  return StrataFromJson(JsonNode(document, file));
+}
+
+Strata StrataFromJson(const JsonNode& root) {
   root.CheckSchema("strata", kMajorVersion);
   root.ExpectOnlyKeys({"schema", "description", "layers"});
   std::vector<Layer> layers;
@@ -84,8 +87,7 @@ Strata StrataFromJson(const nlohmann::json& document, const std::string& file) {
   std::size_t index = 0;
   const std::string problem = ColumnProblem(layers, index);
   if (!problem.empty()) {
-    throw InputError(file, layers.empty() ? "layers" : "layers[" + std::to_string(index) + "]",
-                     problem);
+    list.Fail(problem, layers.empty() ? "" : "[" + std::to_string(index) + "]");
   }
   return Strata(std::move(layers), root.StringOr("description", ""));
 }

@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "core/json_reader.h"
+
 namespace drillkit::model {
 
 // One rock layer, from top_ft (inclusive) down to bottom_ft (exclusive), depths below the
@@ -38,6 +40,8 @@ class Strata {
 
 // `drillkit.strata/1` (docs/formats.md). Errors name `file` and the JSON path.
 Strata StrataFromJson(const nlohmann::json& document, const std::string& file);
+// The same for a strata object inside another document (a scenario's inline strata).
+Strata StrataFromJson(const JsonNode& node);
 Strata ReadStrataFile(const std::string& path);
 nlohmann::json StrataToJson(const Strata& strata);
 

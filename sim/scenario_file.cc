@@ -140,7 +140,7 @@ Scenario ScenarioFromJson(const nlohmann::json& document, const std::string& fil
         relative.is_absolute() ? relative : std::filesystem::path(file).parent_path() / relative;
     scenario.strata = model::ReadStrataFile(path.string());
   } else {
-    scenario.strata = model::StrataFromJson(strata.raw(), file + " (strata)");
+    scenario.strata = model::StrataFromJson(strata);
   }
   scenario.schedule = ReadOperator(root.At("operator"));
   scenario.controller = ReadController(root.At("controller"));

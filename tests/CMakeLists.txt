@@ -19,7 +19,9 @@ function(drillkit_add_test name)
 endfunction()
 
 add_subdirectory(core)
+add_subdirectory(filters)
 add_subdirectory(model)
+add_subdirectory(sim)
 add_subdirectory(cli)
 
 # `cmake --install` gives a package another project can find_package() and link.

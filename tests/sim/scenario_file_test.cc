@@ -1,0 +1,156 @@
+#include "sim/scenario_file.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "core/json_reader.h"
+#include "model/model_file.h"
+#include "tests/test_support.h"
+
+namespace drillkit::sim {
+namespace {
+
+using ::testing::HasSubstr;
+
+const std::string kFig83 = testing::SourcePath("samples/scenarios/fig8-3.json");
+
+TEST(ScenarioFile, Fig83HoldsTheSection82Settings) {
+  const Scenario s = ReadScenarioFile(kFig83);
+  EXPECT_EQ(s.name, "fig8-3");
+  EXPECT_EQ(s.strata.layers().size(), 5u);
+  EXPECT_DOUBLE_EQ(s.schedule.RpmAt(0.0, 0.0), 130.0);
+  EXPECT_DOUBLE_EQ(s.controller.rn_preset_in_per_rev, 0.5);
+  EXPECT_DOUBLE_EQ(s.controller.rn_hysteresis_in_per_rev, 0.1);
+  EXPECT_DOUBLE_EQ(s.controller.rot_max_psi, 3200.0);
+  EXPECT_DOUBLE_EQ(s.controller.rot_preset_psi, 2800.0);
+  EXPECT_DOUBLE_EQ(s.controller.feed_max_psi, 3000.0);
+  EXPECT_DOUBLE_EQ(s.controller.rn_loop.kp, 4000.0);
+  EXPECT_DOUBLE_EQ(s.controller.rn_loop.ki, 500.0);
+  EXPECT_DOUBLE_EQ(s.controller.rn_loop.kv, 50.0);
+  EXPECT_DOUBLE_EQ(s.controller.rot_loop.kp, 0.05);
+  EXPECT_DOUBLE_EQ(s.controller.rot_loop.ki, 0.1);
+  EXPECT_DOUBLE_EQ(s.controller.rot_loop.kv, 0.0);
+  EXPECT_DOUBLE_EQ(*s.stop_depth_ft, 5.0);
+}
+
+TEST(ScenarioFile, SpeedStepsByDepthAndTime) {
+  const Scenario s = ReadScenarioFile(testing::SourcePath("samples/scenarios/fig8-5.json"));
+  EXPECT_DOUBLE_EQ(s.schedule.RpmAt(10.0, 1.0), 130.0);
+  EXPECT_DOUBLE_EQ(s.schedule.RpmAt(10.0, 1.5), 30.0);
+  EXPECT_DOUBLE_EQ(s.schedule.RpmAt(10.0, 2.5), 130.0);
+  EXPECT_DOUBLE_EQ(s.schedule.RpmAt(10.0, 3.5), 45.0);
+  EXPECT_DOUBLE_EQ(s.schedule.RpmAt(10.0, 4.5), 130.0);
+  const OperatorSchedule timed(100.0, {{5.0, std::nullopt, 60.0}});
+  EXPECT_DOUBLE_EQ(timed.RpmAt(4.9, 0.0), 100.0);
+  EXPECT_DOUBLE_EQ(timed.RpmAt(5.0, 0.0), 60.0);
+}
+
+class BadScenario : public ::testing::Test {
+ protected:
+  nlohmann::json Fig83() const {
+    auto doc = ReadJsonFile(kFig83);
+    doc["strata"] = testing::SourcePath("samples/strata/chapter8-five-layers.json");
+    return doc;
+  }
+  std::string ErrorOf(const nlohmann::json& doc) const {
+    const std::string path = dir_.Write("s.json", doc.dump());
+    const model::DrillModel model =
+        model::ReadModelFile(testing::SourcePath("samples/models/delta-mine-1990.json"));
+    try {
+      ReadScenarioForModel(path, model);
+    } catch (const InputError& error) {
+      EXPECT_EQ(std::string(error.what()).find('\n'), std::string::npos);
+      return std::string(error.what()).substr(path.size() + 2);
+    }
+    ADD_FAILURE() << "no InputError";
+    return "";
+  }
+  testing::TempDir dir_;
+};
+
+TEST_F(BadScenario, UnknownRock) {
+  auto doc = Fig83();
+  doc["strata"] = {{"schema", "drillkit.strata/1"},
+                   {"layers", {{{"top_ft", 0}, {"bottom_ft", 5}, {"rock", "granite"}}}}};
+  EXPECT_EQ(ErrorOf(doc),
+            "strata layers[0].rock: unknown rock id \"granite\" (the model has no such rock)");
+}
+
+TEST_F(BadScenario, GapInInlineStrata) {
+  auto doc = Fig83();
+  doc["strata"] = {{"schema", "drillkit.strata/1"},
+                   {"layers",
+                    {{{"top_ft", 0}, {"bottom_ft", 1}, {"rock", "sandy_shale"}},
+                     {{"top_ft", 2}, {"bottom_ft", 5}, {"rock", "lawson_shale"}}}}};
+  const std::string path = dir_.Write("gap.json", doc.dump());
+  try {
+    ReadScenarioFile(path);
+    FAIL();
+  } catch (const InputError& error) {
+    EXPECT_THAT(error.what(), HasSubstr("layers[1]: gap above this layer"));
+  }
+}
+
+TEST_F(BadScenario, StopDepthAboveStart) {
+  auto doc = Fig83();
+  doc["start_depth_ft"] = 2.0;
+  doc["stop"]["depth_ft"] = 1.5;
+  EXPECT_THAT(ErrorOf(doc),
+              HasSubstr("stop.depth_ft: expected a stop depth below the start depth"));
+}
+
+TEST_F(BadScenario, StopDepthBelowStrata) {
+  auto doc = Fig83();
+  doc["stop"]["depth_ft"] = 9.0;
+  EXPECT_THAT(ErrorOf(doc), HasSubstr("stop.depth_ft: expected a stop depth within the strata"));
+}
+
+TEST_F(BadScenario, NegativeGain) {
+  auto doc = Fig83();
+  doc["controller"]["rn_loop"]["ki"] = -500;
+  EXPECT_EQ(ErrorOf(doc), "controller.rn_loop.ki: expected a number >= 0, got -500");
+}
+
+TEST_F(BadScenario, NonFiniteGain) {
+  auto doc = Fig83();
+  doc["controller"]["rot_loop"]["kp"] = "inf";
+  EXPECT_THAT(ErrorOf(doc), HasSubstr("controller.rot_loop.kp: expected a finite number"));
+}
+
+TEST_F(BadScenario, StepThatDoesNotDivideThePeriod) {
+  auto doc = Fig83();
+  doc["plant"]["step_s"] = 0.003;
+  EXPECT_THAT(ErrorOf(doc), HasSubstr("does not divide the controller period"));
+}
+
+TEST_F(BadScenario, UnknownEnumValues) {
+  auto doc = Fig83();
+  doc["plant"]["delay"] = "pade7";
+  EXPECT_EQ(ErrorOf(doc), "plant.delay: expected \"exact\" or \"pade4\", got \"pade7\"");
+  doc = Fig83();
+  doc["controller"]["integral_gain"] = "per_minute";
+  EXPECT_THAT(ErrorOf(doc), HasSubstr("controller.integral_gain: expected \"per_second\""));
+}
+
+TEST_F(BadScenario, SpeedStepNeedsOneTrigger) {
+  auto doc = Fig83();
+  doc["operator"]["rpm_steps"] = {{{"rpm", 30}}};
+  EXPECT_EQ(ErrorOf(doc),
+            "operator.rpm_steps[0]: expected exactly one of at_time_s and at_depth_ft");
+}
+
+TEST_F(BadScenario, MissingStrataFile) {
+  auto doc = Fig83();
+  doc["strata"] = "no-such-strata.json";
+  const std::string path = dir_.Write("missing.json", doc.dump());
+  try {
+    ReadScenarioFile(path);
+    FAIL();
+  } catch (const InputError& error) {
+    EXPECT_THAT(error.what(), HasSubstr("no-such-strata.json: cannot open the file"));
+  }
+}
+
+}  // namespace
+}  // namespace drillkit::sim
