@@ -1,1 +1,4 @@
-# Benchmarks: one executable per target, added by the issues that set a speed goal.
+# Benchmarks: separate executables, never run by the tests. Each prints its figures.
+add_executable(sim_bench sim_bench.cc)
+target_link_libraries(sim_bench PRIVATE drillkit::sim Threads::Threads)
+target_compile_definitions(sim_bench PRIVATE DRILLKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

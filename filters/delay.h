@@ -42,9 +42,12 @@ class DelayLine {
   }
 
  private:
+  // steps_back < history size, so one conditional wrap replaces a modulo.
   double At(const State& state, std::size_t steps_back) const {
     const std::size_t size = state.history.size();
-    return state.history[(state.newest + size - steps_back) % size];
+    const std::size_t index =
+        state.newest >= steps_back ? state.newest - steps_back : state.newest + size - steps_back;
+    return state.history[index];
   }
 
   std::size_t whole_steps_;

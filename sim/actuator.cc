@@ -24,21 +24,24 @@ Actuator::Actuator(const filters::ContinuousStateSpace& lag,
   if (system.A.rows() > kMaxStates) throw Error("an actuator has more than 6 states");
   if (system.D != 0.0) throw Error("an actuator must have no direct feed-through");
   const filters::DiscreteStateSpace discrete = filters::DiscretizeZeroOrderHold(system, step_s);
-  phi_ = discrete.Phi;
-  gamma_ = discrete.Gamma;
-  c_ = discrete.C;
+  states_ = static_cast<int>(system.A.rows());
+  const Eigen::RowVectorXd ca = system.C * system.A;
+  for (int i = 0; i < states_; ++i) {
+    for (int j = 0; j < states_; ++j) phi_[i * kMaxStates + j] = discrete.Phi(i, j);
+    gamma_[i] = discrete.Gamma[i];
+    c_[i] = discrete.C[i];
+    ca_[i] = ca[i];
+  }
+  cb_ = system.C.dot(system.B);
   a_ = system.A;
   b_ = system.B;
-  ca_ = system.C * system.A;
-  cb_ = system.C.dot(system.B);
 }
 
 Actuator::State Actuator::SteadyState(double input) const {
   State state;
   // At rest A x + B u = 0.
-  const Eigen::MatrixXd a = a_;
-  const Eigen::VectorXd b = b_;
-  state.x = a.fullPivLu().solve(-b * input);
+  const Eigen::VectorXd x = a_.fullPivLu().solve(-b_ * input);
+  for (int i = 0; i < states_; ++i) state.x[i] = x[i];
   state.delay = delay_.MakeState(input);
   return state;
 }

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <array>
 
 #include "filters/delay.h"
 #include "filters/state_space.h"
@@ -19,12 +20,9 @@ enum class DelayMethod {
 class Actuator {
  public:
   static constexpr int kMaxStates = 6;
-  using Vector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxStates, 1>;
-  using Matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxStates, kMaxStates>;
-  using Row = Eigen::Matrix<double, 1, Eigen::Dynamic, Eigen::RowMajor, 1, kMaxStates>;
 
   struct State {
-    Vector x;
+    std::array<double, kMaxStates> x{};
     filters::DelayLine::State delay;
   };
 
@@ -36,28 +34,63 @@ class Actuator {
 
   // The state at rest with input and output steady at `input` times the DC gain.
   State SteadyState(double input) const;
-  // Advances one step with `input` held over it.
+  // Advances one step with `input` held over it: x <- Phi x + Gamma u. Written out over
+  // plain arrays: a fixed-capacity Eigen product costs several times more at 1-6 states.
   void Advance(State& state, double input) const {
-    const double delayed =
-        method_ == DelayMethod::kExact ? delay_.Process(state.delay, input) : input;
-    state.x = phi_ * state.x + gamma_ * delayed;
+    const double u = method_ == DelayMethod::kExact ? delay_.Process(state.delay, input) : input;
+    // The sizes of the thesis's actuators get unrolled products.
+    switch (states_) {
+      case 1:
+        Step<1>(state.x, u);
+        break;
+      case 2:
+        Step<2>(state.x, u);
+        break;
+      case 5:
+        Step<5>(state.x, u);
+        break;
+      default:
+        Step<kMaxStates>(state.x, u);
+        break;
+    }
   }
-  double Output(const State& state) const { return c_.dot(state.x); }
+  double Output(const State& state) const { return Dot(c_, state.x); }
   // d(output)/dt at the start of the next step with `input` held: C (A x + B u).
   double OutputRate(const State& state, double input) const {
-    return ca_.dot(state.x) + cb_ * input;
+    return Dot(ca_, state.x) + cb_ * input;
   }
+  int states() const { return states_; }
 
  private:
+  // x <- Phi x + Gamma u over the first N states (the rest of Phi and Gamma are zero).
+  template <int N>
+  void Step(std::array<double, kMaxStates>& x, double u) const {
+    std::array<double, N> next;
+    for (int i = 0; i < N; ++i) {
+      double sum = gamma_[i] * u;
+      for (int j = 0; j < N; ++j) sum += phi_[i * kMaxStates + j] * x[j];
+      next[i] = sum;
+    }
+    for (int i = 0; i < N; ++i) x[i] = next[i];
+  }
+
+  double Dot(const std::array<double, kMaxStates>& row,
+             const std::array<double, kMaxStates>& x) const {
+    double sum = 0.0;
+    for (int i = 0; i < states_; ++i) sum += row[i] * x[i];
+    return sum;
+  }
+
   DelayMethod method_;
   filters::DelayLine delay_;
-  Matrix phi_;
-  Vector gamma_;
-  Row c_;
-  Row ca_;
-  double cb_;
-  Matrix a_;
-  Vector b_;
+  int states_ = 0;
+  std::array<double, kMaxStates * kMaxStates> phi_{};  // row-major
+  std::array<double, kMaxStates> gamma_{};
+  std::array<double, kMaxStates> c_{};
+  std::array<double, kMaxStates> ca_{};
+  double cb_ = 0.0;
+  Eigen::MatrixXd a_;
+  Eigen::VectorXd b_;
 };
 
 }  // namespace drillkit::sim

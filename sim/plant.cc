@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/error.h"
 
@@ -46,7 +47,8 @@ Plant::Plant(const model::DrillModel& model,
             model.feed_actuator.delay_s,
             settings.delay,
             settings.step_s),
-      measurement_blend_(1.0 - std::exp(-settings.step_s / settings.measurement_lag_s)) {
+      measurement_blend_(1.0 - std::exp(-settings.step_s / settings.measurement_lag_s)),
+      depth_per_rate_sum_(0.5 * settings.step_s / kSecondsPerHour) {
   for (const model::Layer& layer : strata_.layers()) {
     const auto it = model_.rocks.find(layer.rock_id);
     if (it == model_.rocks.end()) {
@@ -57,14 +59,14 @@ Plant::Plant(const model::DrillModel& model,
     layer_laws_.push_back({std::log(rock.penetration_rate.K), rock.penetration_rate.x,
                            rock.penetration_rate.y, std::log(rock.disturbance_pressure.a),
                            rock.disturbance_pressure.b});
+    layer_bottoms_ft_.push_back(layer.bottom_ft);
   }
+  // The last layer extends without end: below the column the bit stays in its rock.
+  layer_bottoms_ft_.back() = std::numeric_limits<double>::infinity();
 }
 
 void Plant::UpdateLayer(PlantState& state) const {
-  const auto& layers = strata_.layers();
-  while (state.layer + 1 < layers.size() && state.depth_ft >= layers[state.layer].bottom_ft) {
-    ++state.layer;
-  }
+  while (state.depth_ft >= layer_bottoms_ft_[state.layer]) ++state.layer;
 }
 
 void Plant::UpdateAlgebraic(PlantState& state, double rpm_input) const {
@@ -77,7 +79,9 @@ void Plant::UpdateAlgebraic(PlantState& state, double rpm_input) const {
   const double ln_w = std::log(std::max(state.feed_psi, settings_.min_feed_psi));
   state.dist_psi = std::exp(law.ln_a + law.b * ln_w);  // table 5.4
   const double inertia_psi =
-      settings_.inertia_psi_per_rpm_per_s * rotary_.OutputRate(state.rotary, rpm_input);
+      settings_.inertia_psi_per_rpm_per_s == 0.0
+          ? 0.0
+          : settings_.inertia_psi_per_rpm_per_s * rotary_.OutputRate(state.rotary, rpm_input);
   // eqs. 4.15 and 6.3 solved together.
   const double load_psi = friction.offset_psi + state.dist_psi + inertia_psi;
   state.speed_rpm = (no_load_rpm - droop * load_psi) / (1.0 + droop * friction.per_rpm_psi);
@@ -116,7 +120,7 @@ void Plant::Advance(PlantState& state, const PlantInputs& inputs) const {
   feed_.Advance(state.feed, feed_input);
   state.time_s += h;
   UpdateAlgebraic(state, rpm_input);
-  state.depth_ft += 0.5 * (rate_before + state.rate_ft_per_hr) * h / kSecondsPerHour;
+  state.depth_ft += (rate_before + state.rate_ft_per_hr) * depth_per_rate_sum_;
   const std::size_t layer_before = state.layer;
   UpdateLayer(state);
   if (state.layer != layer_before) UpdateAlgebraic(state, rpm_input);

@@ -115,7 +115,9 @@ class Plant {
   Actuator rotary_;
   Actuator feed_;
   std::vector<RockLaw> layer_laws_;
-  double measurement_blend_;  // 1 - e^(-h / lag)
+  std::vector<double> layer_bottoms_ft_;  // the last is +infinity
+  double measurement_blend_;              // 1 - e^(-h / lag)
+  double depth_per_rate_sum_;             // h / 2 / 3600: trapezoid of R in ft/hr to ft
 };
 
 }  // namespace drillkit::sim
