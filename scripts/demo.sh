@@ -1,11 +1,14 @@
 #!/usr/bin/env bash
-# The main job on the shipped samples, as it stands: set up, then check and print the
-# Delta Mine model (tables 5.1-5.4 of the thesis) and the strata columns.
+# The main job on the shipped samples, as it stands: set up; check and print the Delta Mine
+# model (tables 5.1-5.4 of the thesis) and the strata; simulate thesis figure 8.3 with the
+# two-mode feed controller and draw its figure. Outputs go to out/ (or $1).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 scripts/setup.sh >/dev/null
 drillkit=build/cli/drillkit
+out=${1:-out}
+mkdir -p "$out"
 
 echo "== The drill model fitted at the AMAX Delta Mine, 1990"
 "$drillkit" model check samples/models/delta-mine-1990.json
@@ -13,5 +16,8 @@ echo
 echo "== The five one-foot layers of section 8.2"
 "$drillkit" strata check samples/strata/chapter8-five-layers.json
 echo
-echo "== An approximate 140 ft test hole"
-"$drillkit" strata check samples/strata/delta-mine-test-hole-140ft.json
+echo "== Thesis figure 8.3: the controller through the five layers at 130 rev/min"
+"$drillkit" simulate --model samples/models/delta-mine-1990.json \
+  --scenario samples/scenarios/fig8-3.json -o "$out/fig8-3.csv" --plot "$out/fig8-3.svg"
+echo
+echo "Wrote $out/fig8-3.csv (10 Hz time series) and $out/fig8-3.svg (figure)."
