@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 
 namespace drillkit {
 
@@ -51,6 +52,19 @@ class JsonNode {
   std::size_t ArraySize() const;
   void ForEachElement(const std::function<void(const JsonNode&)>& visit) const;
   void ForEachMember(const std::function<void(const std::string&, const JsonNode&)>& visit) const;
+
+  // A string naming one of `choices`, mapped to its value; anything else is an error
+  // listing the names.
+  template <typename T>
+  T Choice(std::initializer_list<std::pair<std::string_view, T>> choices) const {
+    const std::string text = String();
+    std::string names;
+    for (const auto& [name, value] : choices) {
+      if (text == name) return value;
+      names += (names.empty() ? "\"" : " or \"") + std::string(name) + "\"";
+    }
+    Fail("expected " + names + ", got \"" + text + "\"");
+  }
 
   // Rejects any member of this object not named in `allowed`, so a misspelt key is an error
   // instead of a silently used default.

@@ -26,8 +26,7 @@ ControllerSettings ReadController(const JsonNode& node) {
                        "rot_max_psi", "rot_preset_psi", "feed_max_psi", "feed_min_psi", "rn_loop",
                        "rot_loop", "minor_loop", "integral_gain", "computation_delay_samples"});
   ControllerSettings c;
-  c.period_s = node.NumberOr("period_s", c.period_s);
-  if (node.Has("period_s")) node.At("period_s").PositiveNumber();
+  if (const auto v = node.Find("period_s")) c.period_s = v->PositiveNumber();
   c.rn_preset_in_per_rev = node.At("rn_preset_in_per_rev").PositiveNumber();
   if (const auto v = node.Find("rn_hysteresis_in_per_rev")) {
     c.rn_hysteresis_in_per_rev = v->NonNegativeNumber();
@@ -42,24 +41,12 @@ ControllerSettings ReadController(const JsonNode& node) {
   c.rn_loop = ReadLoop(node.At("rn_loop"), c.rn_loop);
   c.rot_loop = ReadLoop(node.At("rot_loop"), c.rot_loop);
   if (const auto v = node.Find("minor_loop")) {
-    const std::string text = v->String();
-    if (text == "derivative") {
-      c.minor_loop = MinorLoop::kDerivative;
-    } else if (text == "lag") {
-      c.minor_loop = MinorLoop::kLag;
-    } else {
-      v->Fail("expected \"derivative\" or \"lag\", got \"" + text + "\"");
-    }
+    c.minor_loop =
+        v->Choice<MinorLoop>({{"derivative", MinorLoop::kDerivative}, {"lag", MinorLoop::kLag}});
   }
   if (const auto v = node.Find("integral_gain")) {
-    const std::string text = v->String();
-    if (text == "per_second") {
-      c.integral_gain = IntegralGain::kPerSecond;
-    } else if (text == "per_sample") {
-      c.integral_gain = IntegralGain::kPerSample;
-    } else {
-      v->Fail("expected \"per_second\" or \"per_sample\", got \"" + text + "\"");
-    }
+    c.integral_gain = v->Choice<IntegralGain>(
+        {{"per_second", IntegralGain::kPerSecond}, {"per_sample", IntegralGain::kPerSample}});
   }
   if (const auto v = node.Find("computation_delay_samples")) {
     const auto samples = v->Integer();
@@ -76,14 +63,8 @@ PlantSettings ReadPlant(const JsonNode& node) {
   PlantSettings p;
   if (const auto v = node.Find("step_s")) p.step_s = v->PositiveNumber();
   if (const auto v = node.Find("delay")) {
-    const std::string text = v->String();
-    if (text == "exact") {
-      p.delay = DelayMethod::kExact;
-    } else if (text == "pade4") {
-      p.delay = DelayMethod::kPade4;
-    } else {
-      v->Fail("expected \"exact\" or \"pade4\", got \"" + text + "\"");
-    }
+    p.delay =
+        v->Choice<DelayMethod>({{"exact", DelayMethod::kExact}, {"pade4", DelayMethod::kPade4}});
   }
   if (const auto v = node.Find("min_feed_psi")) p.min_feed_psi = v->PositiveNumber();
   if (const auto v = node.Find("min_speed_rpm")) p.min_speed_rpm = v->PositiveNumber();
