@@ -43,6 +43,7 @@ Actuator::State Actuator::SteadyState(double input) const {
   const Eigen::VectorXd x = a_.fullPivLu().solve(-b_ * input);
   for (int i = 0; i < states_; ++i) state.x[i] = x[i];
   state.delay = delay_.MakeState(input);
+  state.applied_input = input;
   return state;
 }
 

@@ -24,6 +24,7 @@ class Actuator {
   struct State {
     std::array<double, kMaxStates> x{};
     filters::DelayLine::State delay;
+    double applied_input = 0.0;  // the input after the delay line, held over the last step
   };
 
   // `lag` is the delay-free dynamics (D = 0, unit DC gain times its own gain).
@@ -38,6 +39,7 @@ class Actuator {
   // plain arrays: a fixed-capacity Eigen product costs several times more at 1-6 states.
   void Advance(State& state, double input) const {
     const double u = method_ == DelayMethod::kExact ? delay_.Process(state.delay, input) : input;
+    state.applied_input = u;
     // The sizes of the thesis's actuators get unrolled products.
     switch (states_) {
       case 1:
@@ -55,9 +57,9 @@ class Actuator {
     }
   }
   double Output(const State& state) const { return Dot(c_, state.x); }
-  // d(output)/dt at the start of the next step with `input` held: C (A x + B u).
-  double OutputRate(const State& state, double input) const {
-    return Dot(ca_, state.x) + cb_ * input;
+  // d(output)/dt with the last applied input held: C (A x + B u).
+  double OutputRate(const State& state) const {
+    return Dot(ca_, state.x) + cb_ * state.applied_input;
   }
   int states() const { return states_; }
 

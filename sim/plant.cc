@@ -69,7 +69,7 @@ void Plant::UpdateLayer(PlantState& state) const {
   while (state.depth_ft >= layer_bottoms_ft_[state.layer]) ++state.layer;
 }
 
-void Plant::UpdateAlgebraic(PlantState& state, double rpm_input) const {
+void Plant::UpdateAlgebraic(PlantState& state) const {
   const RockLaw& law = layer_laws_[state.layer];
   const model::RotationFriction& friction = model_.rotation_friction;
   const double droop = model_.rotary_droop.rpm_per_psi;
@@ -81,7 +81,7 @@ void Plant::UpdateAlgebraic(PlantState& state, double rpm_input) const {
   const double inertia_psi =
       settings_.inertia_psi_per_rpm_per_s == 0.0
           ? 0.0
-          : settings_.inertia_psi_per_rpm_per_s * rotary_.OutputRate(state.rotary, rpm_input);
+          : settings_.inertia_psi_per_rpm_per_s * rotary_.OutputRate(state.rotary);
   // eqs. 4.15 and 6.3 solved together.
   const double load_psi = friction.offset_psi + state.dist_psi + inertia_psi;
   state.speed_rpm = (no_load_rpm - droop * load_psi) / (1.0 + droop * friction.per_rpm_psi);
@@ -104,7 +104,7 @@ PlantState Plant::Initial(double depth_ft, double rpm_ref, double feed_psi) cons
   state.rotary = rotary_.SteadyState(rpm_input);
   state.feed = feed_.SteadyState(std::clamp(feed_psi, 0.0, model_.rig.max_feed_psi));
   state.noise.seed(settings_.noise_seed);
-  UpdateAlgebraic(state, rpm_input);
+  UpdateAlgebraic(state);
   state.measured_rate_ft_per_hr = state.rate_ft_per_hr;
   state.measured_dist_psi = state.dist_psi;
   return state;
@@ -119,11 +119,11 @@ void Plant::Advance(PlantState& state, const PlantInputs& inputs) const {
   rotary_.Advance(state.rotary, rpm_input);
   feed_.Advance(state.feed, feed_input);
   state.time_s += h;
-  UpdateAlgebraic(state, rpm_input);
+  UpdateAlgebraic(state);
   state.depth_ft += (rate_before + state.rate_ft_per_hr) * depth_per_rate_sum_;
   const std::size_t layer_before = state.layer;
   UpdateLayer(state);
-  if (state.layer != layer_before) UpdateAlgebraic(state, rpm_input);
+  if (state.layer != layer_before) UpdateAlgebraic(state);
 
   double rate_seen = state.rate_ft_per_hr;
   double dist_seen = state.dist_psi;

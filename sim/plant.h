@@ -106,7 +106,7 @@ class Plant {
     double b;
   };
 
-  void UpdateAlgebraic(PlantState& state, double rpm_input) const;
+  void UpdateAlgebraic(PlantState& state) const;
   void UpdateLayer(PlantState& state) const;
 
   model::DrillModel model_;

@@ -89,7 +89,13 @@ TEST(Actuator, SteadyStateAndOutputRate) {
   const Actuator rotary = Rotary(DelayMethod::kExact);
   const Actuator::State state = rotary.SteadyState(80.0);
   EXPECT_NEAR(rotary.Output(state), 80.0, 1e-9);
-  EXPECT_NEAR(rotary.OutputRate(state, 80.0), 0.0, 1e-9);
+  EXPECT_NEAR(rotary.OutputRate(state), 0.0, 1e-9);
+  // Inside the 0.2 s delay after a step the actuator has not seen it: no acceleration yet.
+  Actuator::State stepped = state;
+  for (int k = 0; k < 150; ++k) rotary.Advance(stepped, 100.0);
+  EXPECT_NEAR(rotary.OutputRate(stepped), 0.0, 1e-9);
+  for (int k = 0; k < 100; ++k) rotary.Advance(stepped, 100.0);
+  EXPECT_GT(rotary.OutputRate(stepped), 1.0);
   const Actuator pade = Rotary(DelayMethod::kPade4);
   EXPECT_NEAR(pade.Output(pade.SteadyState(80.0)), 80.0, 1e-9);
 }

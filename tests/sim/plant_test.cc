@@ -107,6 +107,37 @@ TEST(Plant, MinimumFeedAndSpeedKeepRateAboveZero) {
   EXPECT_NEAR(state.rate_ft_per_hr, 0.029 * std::pow(5.0, 0.614) * std::pow(2.0, 1.028), 1e-12);
 }
 
+// Eq. 4.15's inertia term J/K_p dN/dt: while the rotary accelerates, P_rot carries
+// J/K_p times the no-load acceleration on top of the static value; at rest it adds nothing.
+TEST(Plant, InertiaTermAddsDuringAcceleration) {
+  PlantSettings with_inertia;
+  with_inertia.inertia_psi_per_rpm_per_s = 2.0;
+  const Plant plain(Model(), OneRock("sandy_shale"), PlantSettings{});
+  const Plant inertial(Model(), OneRock("sandy_shale"), with_inertia);
+  PlantState a = plain.Initial(1.0, 60.0, 1000.0);
+  PlantState b = inertial.Initial(1.0, 60.0, 1000.0);
+  EXPECT_NEAR(a.rot_psi, b.rot_psi, 1e-9);
+  // Step the speed set-point by 20 rev/min; 0.5 s later (0.3 s after the delay) the rotary
+  // is accelerating hard.
+  for (int k = 0; k < 500; ++k) {
+    plain.Advance(a, {80.0, 1000.0});
+    inertial.Advance(b, {80.0, 1000.0});
+  }
+  // Solving eqs. 4.15 and 6.3 with the inertia pressure I = J/K_p dN_no_load/dt shifts
+  // P_rot by I / (1 + k c1) and N by -k times that. The rotary's second state is
+  // dN_no_load/dt (C = [1 0]).
+  const double k_droop = 0.005, c1 = 1.8443;
+  const double inertia_psi = 2.0 * b.rotary.x[1];
+  EXPECT_GT(inertia_psi, 20.0);
+  EXPECT_NEAR(b.rot_psi - a.rot_psi, inertia_psi / (1.0 + k_droop * c1), 1e-9);
+  EXPECT_NEAR(b.speed_rpm - a.speed_rpm, -k_droop * (b.rot_psi - a.rot_psi), 1e-9);
+  for (int k = 0; k < 10000; ++k) {
+    plain.Advance(a, {80.0, 1000.0});
+    inertial.Advance(b, {80.0, 1000.0});
+  }
+  EXPECT_NEAR(a.rot_psi, b.rot_psi, 1e-6);
+}
+
 TEST(Plant, LayerFollowsDepth) {
   const Plant plant(Model(),
                     model::Strata({{0.0, 0.01, "sandy_shale"}, {0.01, 5.0, "lawson_shale"}}),
