@@ -9,5 +9,7 @@ namespace drillkit::cli {
 void AddModelCommands(CLI::App& app);
 void AddStrataCommands(CLI::App& app);
 void AddSimulateCommand(CLI::App& app);
+void AddSynthCommand(CLI::App& app);
+void AddInspectCommand(CLI::App& app);
 
 }  // namespace drillkit::cli

@@ -15,6 +15,8 @@ int main(int argc, char** argv) {
   drillkit::cli::AddModelCommands(app);
   drillkit::cli::AddStrataCommands(app);
   drillkit::cli::AddSimulateCommand(app);
+  drillkit::cli::AddSynthCommand(app);
+  drillkit::cli::AddInspectCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& done) {

@@ -69,7 +69,7 @@ void Plant::UpdateLayer(PlantState& state) const {
   while (state.depth_ft >= layer_bottoms_ft_[state.layer]) ++state.layer;
 }
 
-void Plant::UpdateAlgebraic(PlantState& state) const {
+void Plant::UpdateAlgebraic(PlantState& state, bool bit_on_rock) const {
   const RockLaw& law = layer_laws_[state.layer];
   const model::RotationFriction& friction = model_.rotation_friction;
   const double droop = model_.rotary_droop.rpm_per_psi;
@@ -77,7 +77,8 @@ void Plant::UpdateAlgebraic(PlantState& state) const {
   state.feed_psi = feed_.Output(state.feed);
 
   const double ln_w = std::log(std::max(state.feed_psi, settings_.min_feed_psi));
-  state.dist_psi = std::exp(law.ln_a + law.b * ln_w);  // table 5.4
+  state.bit_on_rock = bit_on_rock;
+  state.dist_psi = bit_on_rock ? std::exp(law.ln_a + law.b * ln_w) : 0.0;  // table 5.4
   const double inertia_psi =
       settings_.inertia_psi_per_rpm_per_s == 0.0
           ? 0.0
@@ -92,7 +93,7 @@ void Plant::UpdateAlgebraic(PlantState& state) const {
   }
   state.speed_rpm = std::max(state.speed_rpm, 0.0);
   const double ln_n = std::log(std::max(state.speed_rpm, settings_.min_speed_rpm));
-  state.rate_ft_per_hr = std::exp(law.ln_k + law.x * ln_w + law.y * ln_n);  // eq. 5.2
+  state.rate_ft_per_hr = bit_on_rock ? std::exp(law.ln_k + law.x * ln_w + law.y * ln_n) : 0.0;  // eq. 5.2
 }
 
 PlantState Plant::Initial(double depth_ft, double rpm_ref, double feed_psi) const {
@@ -104,7 +105,7 @@ PlantState Plant::Initial(double depth_ft, double rpm_ref, double feed_psi) cons
   state.rotary = rotary_.SteadyState(rpm_input);
   state.feed = feed_.SteadyState(std::clamp(feed_psi, 0.0, model_.rig.max_feed_psi));
   state.noise.seed(settings_.noise_seed);
-  UpdateAlgebraic(state);
+  UpdateAlgebraic(state, true);
   state.measured_rate_ft_per_hr = state.rate_ft_per_hr;
   state.measured_dist_psi = state.dist_psi;
   return state;
@@ -119,11 +120,11 @@ void Plant::Advance(PlantState& state, const PlantInputs& inputs) const {
   rotary_.Advance(state.rotary, rpm_input);
   feed_.Advance(state.feed, feed_input);
   state.time_s += h;
-  UpdateAlgebraic(state);
+  UpdateAlgebraic(state, inputs.bit_on_rock);
   state.depth_ft += (rate_before + state.rate_ft_per_hr) * depth_per_rate_sum_;
   const std::size_t layer_before = state.layer;
   UpdateLayer(state);
-  if (state.layer != layer_before) UpdateAlgebraic(state);
+  if (state.layer != layer_before) UpdateAlgebraic(state, inputs.bit_on_rock);
 
   double rate_seen = state.rate_ft_per_hr;
   double dist_seen = state.dist_psi;

@@ -36,6 +36,9 @@ struct PlantSettings {
 struct PlantInputs {
   double rpm_ref = 0.0;       // rotary speed set-point N_ref, rev/min
   double feed_ref_psi = 0.0;  // feed pressure demand W_ref, psi
+  // False with the bit off bottom (turning in air, or a rod change): no P_dist, no
+  // penetration, and the feed actuator works against no rock.
+  bool bit_on_rock = true;
 };
 
 // The plant's complete state between two steps. Copyable; a Plant never changes.
@@ -54,6 +57,7 @@ struct PlantState {
   // The 0.1 s filtered measurements the controller sees (section 7.6).
   double measured_rate_ft_per_hr = 0.0;
   double measured_dist_psi = 0.0;
+  bool bit_on_rock = true;
   std::mt19937_64 noise;
 };
 
@@ -106,7 +110,7 @@ class Plant {
     double b;
   };
 
-  void UpdateAlgebraic(PlantState& state) const;
+  void UpdateAlgebraic(PlantState& state, bool bit_on_rock) const;
   void UpdateLayer(PlantState& state) const;
 
   model::DrillModel model_;

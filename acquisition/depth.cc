@@ -1,0 +1,62 @@
+#include "acquisition/depth.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace drillkit::acquisition {
+
+DepthTracker::DepthTracker(const RigFacts& rig, DepthSettings settings)
+    : rig_(rig),
+      settings_(settings),
+      offset_ft_((rig.initial_rods - 1) * rig.rod_length_ft - rig.deck_height_ft),
+      rods_(rig.initial_rods) {}
+
+DepthSample DepthTracker::Add(double travel_ft, double index) {
+  DepthSample out;
+  if (!std::isfinite(travel_ft)) {
+    // No head position: hold what is known.
+    out.bit_depth_ft = changing_rod_ ? rest_depth_ft_ : deepest_travel_ft_ + offset_ft_;
+    out.hole_depth_ft = hole_depth_ft_;
+    out.rods = rods_;
+    return out;
+  }
+  if (!started_) {
+    started_ = true;
+    deepest_travel_ft_ = travel_ft;
+    deepest_index_ = index;
+    hole_depth_ft_ = std::max(0.0, travel_ft + offset_ft_);
+  }
+  const double rod_change_rise_ft = settings_.rod_change_fraction * rig_.rod_length_ft;
+  if (changing_rod_) {
+    highest_travel_ft_ = std::min(highest_travel_ft_, travel_ft);
+    if (travel_ft - highest_travel_ft_ > settings_.pickup_ft) {
+      // Picked up the string with the new rod at its highest point.
+      changing_rod_ = false;
+      ++rods_;
+      offset_ft_ = rest_depth_ft_ - highest_travel_ft_;
+      deepest_travel_ft_ = travel_ft;
+      deepest_index_ = index;
+      rod_changes_.back().end_s = index;
+      rod_changes_.back().rods_after = rods_;
+    }
+  } else {
+    if (travel_ft >= deepest_travel_ft_) {
+      deepest_travel_ft_ = travel_ft;
+      deepest_index_ = index;
+    } else if (deepest_travel_ft_ - travel_ft > rod_change_rise_ft) {
+      changing_rod_ = true;
+      highest_travel_ft_ = travel_ft;
+      rest_depth_ft_ = std::max(hole_depth_ft_, deepest_travel_ft_ + offset_ft_);
+      rod_changes_.push_back({deepest_index_, index, rest_depth_ft_, rods_ + 1});
+    }
+  }
+  out.bit_depth_ft = changing_rod_ ? rest_depth_ft_ : travel_ft + offset_ft_;
+  hole_depth_ft_ = std::max(hole_depth_ft_, out.bit_depth_ft);
+  out.hole_depth_ft = hole_depth_ft_;
+  out.on_bottom = !changing_rod_ && out.bit_depth_ft >= 0.0 &&
+                  out.bit_depth_ft >= hole_depth_ft_ - settings_.on_bottom_tolerance_ft;
+  out.rods = rods_;
+  return out;
+}
+
+}  // namespace drillkit::acquisition

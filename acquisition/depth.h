@@ -1,0 +1,64 @@
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "acquisition/channel_map.h"
+
+namespace drillkit::acquisition {
+
+// A rod added to the string: the head travelled back up the mast while the bit rested.
+struct RodChange {
+  double start_s = 0.0;      // the head left the bottom of its travel
+  double end_s = 0.0;        // the head picked up the string again
+  double hole_depth_ft = 0.0;
+  int rods_after = 0;
+};
+
+struct DepthSample {
+  double bit_depth_ft = 0.0;   // below the collar; negative above ground
+  double hole_depth_ft = 0.0;  // deepest the bit has been: never decreases
+  bool on_bottom = false;      // the bit at the hole bottom (within the tolerance)
+  int rods = 1;
+};
+
+struct DepthSettings {
+  // A rise of the head by more than this fraction of a rod is a rod change, not a pull-back.
+  double rod_change_fraction = 0.6;
+  // The head must come down this far from its highest point to pick up the string again.
+  double pickup_ft = 0.05;
+  // The bit is on bottom within this of the hole depth (the head position's ripple, section
+  // 5.1, is a few hundredths of a foot).
+  double on_bottom_tolerance_ft = 0.05;
+};
+
+// Hole depth from the head position (section 4.2, Depth): the string potentiometer gives the
+// head's travel down the mast; bit depth = travel + offset, where the offset starts at
+// (initial rods - 1) rod length - deck height and is re-anchored at every rod change, so bit
+// depth is continuous through them. While the head rises by less than a rod fraction the
+// bit rises with it (a pull-back); once the rise passes it, the rise is a rod change: the
+// bit rests at the hole bottom until the head comes down again with a new rod. Streaming,
+// one sample at a time.
+class DepthTracker {
+ public:
+  DepthTracker(const RigFacts& rig, DepthSettings settings = {});
+
+  DepthSample Add(double head_travel_ft, double index);
+  const std::vector<RodChange>& rod_changes() const { return rod_changes_; }
+
+ private:
+  RigFacts rig_;
+  DepthSettings settings_;
+  double offset_ft_;
+  int rods_;
+  bool started_ = false;
+  bool changing_rod_ = false;
+  double deepest_travel_ft_ = 0.0;   // head travel at the deepest point since the last change
+  double deepest_index_ = 0.0;
+  double highest_travel_ft_ = 0.0;   // during a rod change
+  double hole_depth_ft_ = 0.0;
+  double rest_depth_ft_ = 0.0;       // where the bit rests during a rod change
+  std::vector<RodChange> rod_changes_;
+};
+
+}  // namespace drillkit::acquisition

@@ -1,0 +1,71 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace drillkit::acquisition {
+
+// What is wrong with a span of one channel.
+enum class Problem {
+  kNonFinite,  // NaN or infinite samples (or a text export's missing cells)
+  kGap,        // no data: text rows too far apart
+  kClipped,    // at the recorder's full scale
+  kFlat,       // not changing at all: a dead transducer (section 4.2's bailing air)
+  kSpike,      // a single sample far off both neighbours
+};
+const char* ProblemName(Problem problem);
+
+struct InvalidSpan {
+  Problem problem;
+  std::int64_t first_sample = 0;  // inclusive
+  std::int64_t last_sample = 0;   // inclusive
+  double start_s = 0.0;           // index (time or depth) of the first and last sample
+  double end_s = 0.0;
+};
+
+struct HealthSettings {
+  double flat_min_s = 5.0;        // unchanged this long (in index units) is a dead channel
+  double clip_fraction = 0.999;   // |normalised sample| at or above this is clipped
+  double spike_factor = 12.0;     // a jump this many times the typical jump, out and back
+  double spike_memory_samples = 200.0;  // the typical jump is an average over about this many
+};
+
+// Watches one channel sample by sample and collects its invalid spans. Each sample is
+// judged on its value, its raw normalised sample (for clipping; pass 0 when unknown) and its
+// index. A spike is decided one sample late (it needs the next one), so the last sample of a
+// recording is never called a spike.
+class ChannelHealth {
+ public:
+  // `detect_flat` false for channels that are constant by design (set-points).
+  explicit ChannelHealth(HealthSettings settings = {}, bool detect_flat = true);
+
+  void Add(double value, double normalised, double index);
+  // Marks [first, last] as `problem` directly (gaps the source reported).
+  void Mark(Problem problem, std::int64_t first, std::int64_t last, double start, double end);
+
+  const std::vector<InvalidSpan>& spans() const { return spans_; }
+  // Whether sample k is inside an invalid span found so far.
+  bool IsInvalid(std::int64_t sample) const;
+
+ private:
+  void Record(Problem problem, std::int64_t sample, double index);
+
+  HealthSettings settings_;
+  bool detect_flat_;
+  std::vector<InvalidSpan> spans_;
+  std::int64_t count_ = 0;
+  // Flat detection.
+  double flat_value_ = 0.0;
+  std::int64_t flat_first_ = 0;
+  double flat_start_ = 0.0;
+  bool flat_reported_ = false;
+  // Spike detection: the previous two samples and the typical absolute jump.
+  double previous_ = 0.0;
+  double before_previous_ = 0.0;
+  double previous_index_ = 0.0;
+  double typical_jump_ = 0.0;
+  std::int64_t finite_run_ = 0;
+};
+
+}  // namespace drillkit::acquisition

@@ -1,0 +1,156 @@
+#include "acquisition/recording.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.h"
+
+namespace drillkit::acquisition {
+
+RecordingReader::RecordingReader(const std::string& recording_path,
+                                 const ChannelMap& map,
+                                 const std::string& map_path,
+                                 const std::vector<Quantity>& require,
+                                 const std::string& task,
+                                 HealthSettings health,
+                                 DepthSettings depth)
+    : map_(map), source_(OpenRecording(recording_path, map)), depth_(map.rig, depth) {
+  for (const Quantity quantity : require) map_.Require(quantity, task, map_path);
+  const SourceInfo& info = source_->info();
+  const bool text = IsTextExport(recording_path);
+  if (!text && map_.channel_count && *map_.channel_count != info.channels) {
+    throw InputError(map_path, "channel_count",
+                     "expected " + std::to_string(info.channels) + " channels as " +
+                         recording_path + " has, got " + std::to_string(*map_.channel_count));
+  }
+  if (!text && map_.sample_rate_hz &&
+      std::abs(*map_.sample_rate_hz - info.sample_rate_hz) > 1e-9 * info.sample_rate_hz) {
+    throw InputError(map_path, "sample_rate_hz",
+                     "expected " + std::to_string(info.sample_rate_hz) + " Hz as " +
+                         recording_path + " has, got " + std::to_string(*map_.sample_rate_hz));
+  }
+  const auto make_input = [&](const ChannelSpec& spec, std::size_t position) {
+    Input input;
+    input.spec = &spec;
+    if (text) {
+      if (!spec.column) {
+        throw InputError(map_path, "channels[" + std::to_string(position) + "]",
+                         "expected a column name for a text export, got an index");
+      }
+      const auto& names = info.column_names;
+      const auto it = std::find(names.begin(), names.end(), *spec.column);
+      if (it == names.end()) {
+        throw InputError(map_path, "channels[" + std::to_string(position) + "].column",
+                         "expected a column of " + recording_path + ", got \"" + *spec.column +
+                             "\"");
+      }
+      input.source_column = static_cast<int>(it - names.begin());
+    } else {
+      if (!spec.index) {
+        throw InputError(map_path, "channels[" + std::to_string(position) + "]",
+                         "expected a channel index for a sound file, got a column name");
+      }
+      if (*spec.index >= info.channels) {
+        throw InputError(map_path, "channels[" + std::to_string(position) + "].index",
+                         "expected an index below the recording's " +
+                             std::to_string(info.channels) + " channels, got " +
+                             std::to_string(*spec.index));
+      }
+      input.source_column = *spec.index;
+      if (!map_.samples_are_counts) {
+        input.volts_per_raw = spec.full_scale_volts.value_or(map_.full_scale_volts);
+        input.normalised_per_raw = 1.0;
+      }
+    }
+    input.to_internal = *ConversionToInternal(spec.quantity, spec.unit);
+    if (spec.minus_retention) input.minus_psi = map_.rig.retention_pressure_psi;
+    return input;
+  };
+  const ChannelSpec* outlet = map_.Find(Quantity::kRotationPressureOutlet);
+  for (std::size_t i = 0; i < map_.channels.size(); ++i) {
+    const ChannelSpec& spec = map_.channels[i];
+    if (spec.quantity == Quantity::kUnused || spec.quantity == Quantity::kVoice ||
+        spec.quantity == Quantity::kRotationPressureOutlet) {
+      continue;
+    }
+    Input input = make_input(spec, i);
+    OutputChannel out{spec.name, spec.quantity, std::string(InternalUnit(spec.quantity))};
+    std::optional<Input> minus;
+    if (spec.quantity == Quantity::kRotationPressureInlet) {
+      out.quantity = Quantity::kRotationPressure;
+      out.name = "rotation_pressure";
+      const auto position = static_cast<std::size_t>(outlet - map_.channels.data());
+      minus = make_input(*outlet, position);
+    }
+    if (spec.quantity == Quantity::kHeadPosition) head_ = static_cast<int>(outputs_.size());
+    outputs_.push_back(out);
+    inputs_.push_back(input);
+    minus_inputs_.push_back(minus);
+    const bool setpoint = spec.quantity == Quantity::kRotarySpeedSetpoint ||
+                          spec.quantity == Quantity::kFeedSetpoint;
+    health_.emplace_back(health, !setpoint);
+  }
+}
+
+std::optional<std::size_t> RecordingReader::ChannelOf(Quantity quantity) const {
+  for (std::size_t i = 0; i < outputs_.size(); ++i) {
+    if (outputs_[i].quantity == quantity) return i;
+  }
+  return std::nullopt;
+}
+
+double RecordingReader::Calibrate(const Input& input, double raw) const {
+  const double unit_value = input.spec->calibration.Apply(raw * input.volts_per_raw);
+  return input.to_internal.factor * unit_value + input.to_internal.offset - input.minus_psi;
+}
+
+bool RecordingReader::Next(Block& block, std::size_t frames) {
+  const std::size_t got = source_->Read(frames, raw_, raw_index_);
+  if (got == 0) return false;
+  const std::size_t width = static_cast<std::size_t>(source_->info().channels);
+  block.first_sample = samples_read_;
+  block.index = raw_index_;
+  block.channels.resize(outputs_.size());
+  for (std::size_t c = 0; c < outputs_.size(); ++c) {
+    std::vector<double>& out = block.channels[c];
+    out.resize(got);
+    const Input& input = inputs_[c];
+    const std::optional<Input>& minus = minus_inputs_[c];
+    ChannelHealth& health = health_[c];
+    for (std::size_t k = 0; k < got; ++k) {
+      const double raw = raw_[k * width + static_cast<std::size_t>(input.source_column)];
+      double value = Calibrate(input, raw);
+      double normalised = raw * input.normalised_per_raw;
+      if (minus) {
+        const double raw_out = raw_[k * width + static_cast<std::size_t>(minus->source_column)];
+        value -= Calibrate(*minus, raw_out);
+        normalised = std::max(std::abs(normalised), std::abs(raw_out * minus->normalised_per_raw));
+      }
+      out[k] = value;
+      health.Add(value, normalised, block.index[k]);
+    }
+  }
+  // Gaps the source found so far: marked on every channel once.
+  const auto& gaps = source_->gaps();
+  for (; gaps_marked_ < gaps.size(); ++gaps_marked_) {
+    for (ChannelHealth& health : health_) {
+      health.Mark(Problem::kGap, -1, -1, gaps[gaps_marked_].first, gaps[gaps_marked_].second);
+    }
+  }
+  if (head_ >= 0) {
+    block.bit_depth_ft.resize(got);
+    block.hole_depth_ft.resize(got);
+    block.on_bottom.resize(got);
+    const std::vector<double>& head = block.channels[static_cast<std::size_t>(head_)];
+    for (std::size_t k = 0; k < got; ++k) {
+      const DepthSample d = depth_.Add(head[k], block.index[k]);
+      block.bit_depth_ft[k] = d.bit_depth_ft;
+      block.hole_depth_ft[k] = d.hole_depth_ft;
+      block.on_bottom[k] = d.on_bottom;
+    }
+  }
+  samples_read_ += static_cast<std::int64_t>(got);
+  return true;
+}
+
+}  // namespace drillkit::acquisition

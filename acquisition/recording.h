@@ -1,0 +1,92 @@
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "acquisition/channel_map.h"
+#include "acquisition/depth.h"
+#include "acquisition/health.h"
+#include "acquisition/sources.h"
+
+namespace drillkit::acquisition {
+
+// A physical channel the reader produces, in drillkit's internal unit.
+struct OutputChannel {
+  std::string name;
+  Quantity quantity = Quantity::kUnused;
+  std::string unit;
+};
+
+// A block of calibrated samples: index[k] is the time (s from the start) or the depth (ft)
+// of sample k; channels[c][k] the value of output channel c. When the map has a head
+// position, bit_depth_ft, hole_depth_ft and on_bottom carry the rebuilt depth.
+struct Block {
+  std::int64_t first_sample = 0;
+  std::vector<double> index;
+  std::vector<std::vector<double>> channels;
+  std::vector<double> bit_depth_ft;
+  std::vector<double> hole_depth_ft;
+  std::vector<bool> on_bottom;
+};
+
+// A recording read through its channel map: raw frames to volts (normalised sample times
+// full scale; counts and text values as they are), through each channel's calibration, to
+// the quantity's internal unit (eq. 4.5's retention subtracted where the map says), the
+// inlet and outlet pressures subtracted into P_rot; the hole depth rebuilt from the head
+// position; every channel's health watched. Streams in blocks: memory is bounded by the
+// block size whatever the recording's length.
+class RecordingReader {
+ public:
+  // Throws drillkit::InputError when the map disagrees with the recording (channel count,
+  // sample rate, an index beyond the channels, a column not in the header) naming the map
+  // file, or when `require` lists a quantity the map lacks (for `task`).
+  RecordingReader(const std::string& recording_path,
+                  const ChannelMap& map,
+                  const std::string& map_path,
+                  const std::vector<Quantity>& require = {},
+                  const std::string& task = "this command",
+                  HealthSettings health = {},
+                  DepthSettings depth = {});
+
+  const SourceInfo& info() const { return source_->info(); }
+  const ChannelMap& map() const { return map_; }
+  const std::vector<OutputChannel>& channels() const { return outputs_; }
+  std::optional<std::size_t> ChannelOf(Quantity quantity) const;
+  bool has_depth() const { return head_ >= 0; }
+
+  // The next block of up to `frames` samples; false at the end.
+  bool Next(Block& block, std::size_t frames = 16384);
+
+  // After reading: the health of each output channel and the rod changes.
+  const std::vector<ChannelHealth>& health() const { return health_; }
+  const std::vector<RodChange>& rod_changes() const { return depth_.rod_changes(); }
+  std::int64_t samples_read() const { return samples_read_; }
+
+ private:
+  struct Input {
+    int source_column = 0;
+    double volts_per_raw = 1.0;  // full scale for normalised samples, 1 otherwise
+    double normalised_per_raw = 0.0;  // to judge clipping; 0 when it cannot be judged
+    const ChannelSpec* spec = nullptr;
+    UnitConversion to_internal;
+    double minus_psi = 0.0;
+  };
+  double Calibrate(const Input& input, double raw) const;
+
+  ChannelMap map_;
+  std::unique_ptr<SampleSource> source_;
+  std::vector<OutputChannel> outputs_;
+  std::vector<Input> inputs_;           // one per output; rotation inlet for P_rot pairs
+  std::vector<std::optional<Input>> minus_inputs_;  // the outlet subtracted, per output
+  std::vector<ChannelHealth> health_;
+  int head_ = -1;  // output index of the head position
+  DepthTracker depth_;
+  std::int64_t samples_read_ = 0;
+  std::size_t gaps_marked_ = 0;
+  std::vector<double> raw_;
+  std::vector<double> raw_index_;
+};
+
+}  // namespace drillkit::acquisition

@@ -1,0 +1,86 @@
+#include <sndfile.h>
+
+#include <algorithm>
+#include <filesystem>
+
+#include "acquisition/sources.h"
+#include "core/error.h"
+
+namespace drillkit::acquisition {
+namespace {
+
+std::string FormatName(int format) {
+  SF_FORMAT_INFO major{};
+  major.format = format & SF_FORMAT_TYPEMASK;
+  sf_command(nullptr, SFC_GET_FORMAT_INFO, &major, sizeof(major));
+  SF_FORMAT_INFO sub{};
+  sub.format = format & SF_FORMAT_SUBMASK;
+  sf_command(nullptr, SFC_GET_FORMAT_INFO, &sub, sizeof(sub));
+  return std::string(major.name ? major.name : "unknown") + ", " +
+         (sub.name ? sub.name : "unknown encoding");
+}
+
+class SoundFileSource final : public SampleSource {
+ public:
+  SoundFileSource(const std::string& path, bool counts) {
+    info_.path = path;
+    SF_INFO sf_info{};
+    file_ = sf_open(path.c_str(), SFM_READ, &sf_info);
+    if (file_ == nullptr) {
+      const std::string reason = sf_strerror(nullptr);
+      throw InputError(path, "", std::filesystem::exists(path)
+                                     ? "expected a recording libsndfile reads (" + reason + ")"
+                                     : "cannot open the file for reading");
+    }
+    if (sf_info.channels < 1 || sf_info.channels > 64) {
+      sf_close(file_);
+      throw InputError(path, "header", "expected 1 to 64 channels, got " +
+                                           std::to_string(sf_info.channels));
+    }
+    if (counts) sf_command(file_, SFC_SET_NORM_DOUBLE, nullptr, SF_FALSE);
+    info_.format = FormatName(sf_info.format);
+    info_.sample_rate_hz = sf_info.samplerate;
+    info_.frames = sf_info.frames;
+    info_.channels = sf_info.channels;
+  }
+  ~SoundFileSource() override { sf_close(file_); }
+  SoundFileSource(const SoundFileSource&) = delete;
+  SoundFileSource& operator=(const SoundFileSource&) = delete;
+
+  const SourceInfo& info() const override { return info_; }
+
+  std::size_t Read(std::size_t frames, std::vector<double>& values,
+                   std::vector<double>& index) override {
+    const std::int64_t wanted =
+        std::min<std::int64_t>(static_cast<std::int64_t>(frames), info_.frames - position_);
+    values.resize(static_cast<std::size_t>(std::max<std::int64_t>(wanted, 0)) *
+                  static_cast<std::size_t>(info_.channels));
+    index.clear();
+    if (wanted <= 0) return 0;
+    const sf_count_t got = sf_readf_double(file_, values.data(), wanted);
+    if (got != wanted || sf_error(file_) != SF_ERR_NO_ERROR) {
+      throw InputError(info_.path, "sample " + std::to_string(position_ + std::max<sf_count_t>(got, 0)),
+                       "the recording is truncated or corrupt: expected " +
+                           std::to_string(info_.frames) + " frames (" + sf_strerror(file_) + ")");
+    }
+    index.resize(static_cast<std::size_t>(got));
+    for (sf_count_t k = 0; k < got; ++k) {
+      index[static_cast<std::size_t>(k)] = static_cast<double>(position_ + k) / info_.sample_rate_hz;
+    }
+    position_ += got;
+    return static_cast<std::size_t>(got);
+  }
+
+ private:
+  SNDFILE* file_ = nullptr;
+  SourceInfo info_;
+  std::int64_t position_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<SampleSource> OpenSoundFile(const std::string& path, bool counts) {
+  return std::make_unique<SoundFileSource>(path, counts);
+}
+
+}  // namespace drillkit::acquisition

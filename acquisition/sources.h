@@ -1,0 +1,60 @@
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "acquisition/channel_map.h"
+
+namespace drillkit::acquisition {
+
+struct SourceInfo {
+  std::string path;
+  std::string format;          // e.g. "FLAC, PCM 16 bit" or "CSV, ';' separated"
+  double sample_rate_hz = 0.0;  // 0 for a depth-indexed log
+  std::int64_t frames = -1;    // -1 while unknown (text files are read as they stream)
+  int channels = 0;
+  bool depth_indexed = false;
+  std::vector<std::string> column_names;  // text files: the data columns, in order
+  std::vector<std::string> column_units;  // from a units row, or empty
+};
+
+// A recording as raw frames: volts (normalised samples times nothing yet) or counts from
+// a sound file, or the numeric columns of a text export. Read in blocks, so memory does not
+// depend on the recording's length.
+class SampleSource {
+ public:
+  virtual ~SampleSource() = default;
+  virtual const SourceInfo& info() const = 0;
+  // Reads up to `frames` frames: `values` gets frames x channels interleaved, `index` the
+  // time (s from the start) or depth (ft) of each frame. Returns the frames read, 0 at the
+  // end. Throws drillkit::InputError on corrupt or truncated data, naming the place.
+  virtual std::size_t Read(std::size_t frames, std::vector<double>& values,
+                           std::vector<double>& index) = 0;
+  // Index spans with no data (text rows further apart than twice the nominal interval);
+  // frames inside them hold NaN.
+  const std::vector<std::pair<double, double>>& gaps() const { return gaps_; }
+
+ protected:
+  std::vector<std::pair<double, double>> gaps_;
+};
+
+// Any file libsndfile opens (WAV, W64, RF64, FLAC, CAF, AIFF, ...), up to 64 channels.
+// Samples are normalised to [-1, 1) unless `counts` (integer counts of the file's format).
+std::unique_ptr<SampleSource> OpenSoundFile(const std::string& path, bool counts);
+
+// A delimited text export laid out as `layout` says. Time-indexed rows at uneven times are
+// resampled linearly onto a uniform grid at `rate_hz` (or, when absent, the median interval
+// of the first 200 rows); rows more than two intervals apart leave a gap of NaN frames.
+// Depth-indexed rows are returned as they are.
+std::unique_ptr<SampleSource> OpenTextExport(const std::string& path,
+                                             const CsvLayout& layout,
+                                             std::optional<double> rate_hz);
+
+// By extension: .csv, .txt, .tsv and .guh are text exports, anything else a sound file.
+std::unique_ptr<SampleSource> OpenRecording(const std::string& path, const ChannelMap& map);
+bool IsTextExport(const std::string& path);
+
+}  // namespace drillkit::acquisition

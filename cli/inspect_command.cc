@@ -1,0 +1,130 @@
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <limits>
+#include <memory>
+#include <string>
+
+#include "acquisition/recording.h"
+#include "cli/commands.h"
+#include "cli/table.h"
+#include "core/error.h"
+
+namespace drillkit::cli {
+namespace {
+
+struct InspectOptions {
+  std::string recording_path;
+  std::string map_path;
+};
+
+struct Range {
+  double low = std::numeric_limits<double>::infinity();
+  double high = -std::numeric_limits<double>::infinity();
+  double sum = 0.0;
+  std::int64_t finite = 0;
+  void Add(double v) {
+    if (!std::isfinite(v)) return;
+    low = std::min(low, v);
+    high = std::max(high, v);
+    sum += v;
+    ++finite;
+  }
+};
+
+std::string SpanText(const acquisition::InvalidSpan& span, bool depth_indexed) {
+  const std::string unit = depth_indexed ? " ft" : " s";
+  return std::string(acquisition::ProblemName(span.problem)) + " " + Fixed(span.start_s, 2) +
+         "-" + Fixed(span.end_s, 2) + unit;
+}
+
+void RunInspect(const InspectOptions& o) {
+  std::string map_path = o.map_path.empty() ? acquisition::SidecarMapPath(o.recording_path) : o.map_path;
+  if (o.map_path.empty() && !std::filesystem::exists(map_path)) {
+    throw InputError(o.recording_path, "",
+                     "expected a channel map: pass --channels MAP or put " + map_path +
+                         " beside the recording");
+  }
+  const acquisition::ChannelMap map = acquisition::ReadChannelMap(map_path);
+  acquisition::RecordingReader reader(o.recording_path, map, map_path);
+  const acquisition::SourceInfo& info = reader.info();
+  std::vector<Range> ranges(reader.channels().size());
+  Range bit_depth, hole_depth;
+  std::int64_t on_bottom = 0;
+  double first_index = std::numeric_limits<double>::quiet_NaN();
+  double last_index = first_index;
+  acquisition::Block block;
+  while (reader.Next(block)) {
+    if (std::isnan(first_index) && !block.index.empty()) first_index = block.index.front();
+    if (!block.index.empty()) last_index = block.index.back();
+    for (std::size_t c = 0; c < ranges.size(); ++c) {
+      for (const double v : block.channels[c]) ranges[c].Add(v);
+    }
+    for (std::size_t k = 0; k < block.bit_depth_ft.size(); ++k) {
+      bit_depth.Add(block.bit_depth_ft[k]);
+      hole_depth.Add(block.hole_depth_ft[k]);
+      on_bottom += block.on_bottom[k] ? 1 : 0;
+    }
+  }
+  std::cout << o.recording_path << "\n"
+            << "  format:   " << info.format << "\n"
+            << "  channels: " << info.channels << " in the file, " << reader.channels().size()
+            << " mapped (" << map_path << ")\n";
+  if (info.depth_indexed) {
+    std::cout << "  index:    depth, " << reader.samples_read() << " rows, " << Fixed(first_index, 2)
+              << " to " << Fixed(last_index, 2) << " ft\n";
+  } else {
+    std::cout << "  rate:     " << Significant(info.sample_rate_hz) << " Hz\n"
+              << "  duration: " << Fixed(reader.samples_read() / info.sample_rate_hz, 2) << " s ("
+              << reader.samples_read() << " samples)\n";
+  }
+  std::cout << "\n";
+  TextTable table({"channel", "quantity", "unit", "min", "mean", "max", "invalid"});
+  for (std::size_t c = 0; c < ranges.size(); ++c) {
+    const auto& channel = reader.channels()[c];
+    const Range& r = ranges[c];
+    const auto& spans = reader.health()[c].spans();
+    std::string invalid = spans.empty() ? "-" : std::to_string(spans.size()) + " spans";
+    if (!spans.empty()) invalid += ", first " + SpanText(spans.front(), info.depth_indexed);
+    table.AddRow({channel.name, std::string(acquisition::QuantityName(channel.quantity)), channel.unit,
+                  r.finite ? Significant(r.low, 5) : "-",
+                  r.finite ? Significant(r.sum / static_cast<double>(r.finite), 5) : "-",
+                  r.finite ? Significant(r.high, 5) : "-", invalid});
+  }
+  table.Print(std::cout);
+  if (reader.has_depth()) {
+    std::cout << "\nDepth (from head position, rod " << Significant(map.rig.rod_length_ft)
+              << " ft, deck " << Significant(map.rig.deck_height_ft) << " ft, "
+              << map.rig.initial_rods << " rod(s) at the start)\n"
+              << "  bit depth " << Fixed(bit_depth.low, 2) << " to " << Fixed(bit_depth.high, 2)
+              << " ft; hole depth " << Fixed(hole_depth.low, 2) << " to " << Fixed(hole_depth.high, 2)
+              << " ft; on bottom "
+              << Fixed(100.0 * static_cast<double>(on_bottom) / std::max<std::int64_t>(1, reader.samples_read()), 1)
+              << "% of samples\n";
+    TextTable rods({"rod change", "from (s)", "to (s)", "hole depth (ft)", "rods after"});
+    int n = 1;
+    for (const auto& change : reader.rod_changes()) {
+      rods.AddRow({std::to_string(n++), Fixed(change.start_s, 1), Fixed(change.end_s, 1),
+                   Fixed(change.hole_depth_ft, 2), std::to_string(change.rods_after)});
+    }
+    if (!reader.rod_changes().empty()) {
+      std::cout << "\n";
+      rods.Print(std::cout);
+    }
+  }
+}
+
+}  // namespace
+
+void AddInspectCommand(CLI::App& app) {
+  auto o = std::make_shared<InspectOptions>();
+  CLI::App* inspect = app.add_subcommand(
+      "inspect", "Describe a recording: format, rate, channels and ranges, health, rod changes, depth");
+  inspect->add_option("FILE", o->recording_path, "Recording (sound file or text export)")->required();
+  inspect->add_option("--channels", o->map_path,
+                      "Channel map (drillkit.channels/1); default: NAME.channels.json beside FILE");
+  inspect->callback([o] { RunInspect(*o); });
+}
+
+}  // namespace drillkit::cli
