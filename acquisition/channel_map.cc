@@ -29,7 +29,8 @@ Calibration ReadCalibration(const JsonNode& node) {
     const JsonNode table = node.At("table");
     table.ExpectOnlyKeys({"volts", "values"});
     c.kind = Calibration::Kind::kTable;
-    table.At("volts").ForEachElement([&](const JsonNode& v) { c.table_volts.push_back(v.Number()); });
+    table.At("volts").ForEachElement(
+        [&](const JsonNode& v) { c.table_volts.push_back(v.Number()); });
     table.At("values").ForEachElement(
         [&](const JsonNode& v) { c.table_values.push_back(v.Number()); });
     if (c.table_volts.size() < 2) table.At("volts").Fail("expected at least two points");
@@ -108,7 +109,8 @@ const ChannelSpec* ChannelMap::Find(Quantity quantity) const {
   return nullptr;
 }
 
-const ChannelSpec& ChannelMap::Require(Quantity quantity, const std::string& task,
+const ChannelSpec& ChannelMap::Require(Quantity quantity,
+                                       const std::string& task,
                                        const std::string& map_file) const {
   const ChannelSpec* channel = Find(quantity);
   if (channel == nullptr) {
@@ -152,16 +154,16 @@ ChannelMap ChannelMapFromJson(const nlohmann::json& document, const std::string&
                                                   {"timestamp", CsvLayout::Index::kTimestamp},
                                                   {"depth", CsvLayout::Index::kDepth}});
     }
-    layout.index_unit = csv->StringOr(
-        "index_unit", layout.index == CsvLayout::Index::kDepth ? "ft" : "s");
+    layout.index_unit =
+        csv->StringOr("index_unit", layout.index == CsvLayout::Index::kDepth ? "ft" : "s");
     if (layout.index == CsvLayout::Index::kDepth &&
         !ConversionToInternal(Quantity::kHoleDepth, layout.index_unit)) {
       csv->At("index_unit").Fail("expected a length unit (ft, m, in, cm, mm)");
     }
   }
   if (const auto rig = root.Find("rig")) {
-    rig->ExpectOnlyKeys({"rod_length_ft", "deck_height_ft", "bit_diameter_in",
-                         "longest_insert_in", "retention_pressure_psi", "initial_rods"});
+    rig->ExpectOnlyKeys({"rod_length_ft", "deck_height_ft", "bit_diameter_in", "longest_insert_in",
+                         "retention_pressure_psi", "initial_rods"});
     if (const auto v = rig->Find("rod_length_ft")) map.rig.rod_length_ft = v->PositiveNumber();
     if (const auto v = rig->Find("deck_height_ft")) map.rig.deck_height_ft = v->Number();
     if (const auto v = rig->Find("bit_diameter_in")) map.rig.bit_diameter_in = v->PositiveNumber();
@@ -200,8 +202,8 @@ ChannelMap ChannelMapFromJson(const nlohmann::json& document, const std::string&
     const JsonNode quantity = node.At("quantity");
     const auto parsed = QuantityFromName(quantity.String());
     if (!parsed) {
-      quantity.Fail("unknown quantity \"" + quantity.String() + "\" (expected one of: " +
-                    QuantityNames() + ")");
+      quantity.Fail("unknown quantity \"" + quantity.String() +
+                    "\" (expected one of: " + QuantityNames() + ")");
     }
     channel.quantity = *parsed;
     if (channel.quantity != Quantity::kUnused && channel.quantity != Quantity::kVoice &&
@@ -212,8 +214,8 @@ ChannelMap ChannelMapFromJson(const nlohmann::json& document, const std::string&
     channel.unit = node.StringOr("unit", std::string(InternalUnit(channel.quantity)));
     if (!ConversionToInternal(channel.quantity, channel.unit)) {
       node.At("unit").Fail("expected a unit convertible to " +
-                           std::string(InternalUnit(channel.quantity)) + ", got \"" +
-                           channel.unit + "\"");
+                           std::string(InternalUnit(channel.quantity)) + ", got \"" + channel.unit +
+                           "\"");
     }
     if (const auto c = node.Find("calibration")) channel.calibration = ReadCalibration(*c);
     if (channel.calibration.kind == Calibration::Kind::kPulse &&
@@ -221,7 +223,8 @@ ChannelMap ChannelMapFromJson(const nlohmann::json& document, const std::string&
         channel.quantity != Quantity::kRotarySpeedSetpoint) {
       node.At("calibration").Fail("expected a pulse calibration only on a rotary speed");
     }
-    if (const auto v = node.Find("full_scale_volts")) channel.full_scale_volts = v->PositiveNumber();
+    if (const auto v = node.Find("full_scale_volts"))
+      channel.full_scale_volts = v->PositiveNumber();
     if (const auto v = node.Find("minus_retention")) {
       channel.minus_retention = v->Boolean();
       if (channel.minus_retention && channel.quantity != Quantity::kFeedPressure &&
@@ -234,12 +237,11 @@ ChannelMap ChannelMapFromJson(const nlohmann::json& document, const std::string&
   const bool inlet = map.Find(Quantity::kRotationPressureInlet) != nullptr;
   const bool outlet = map.Find(Quantity::kRotationPressureOutlet) != nullptr;
   if (inlet != outlet) {
-    root.At("channels").Fail(
-        "expected both rotation_pressure_inlet and rotation_pressure_outlet, or neither");
+    root.At("channels")
+        .Fail("expected both rotation_pressure_inlet and rotation_pressure_outlet, or neither");
   }
   if (inlet && map.Find(Quantity::kRotationPressure) != nullptr) {
-    root.At("channels").Fail(
-        "expected rotation_pressure or the inlet/outlet pair, not both");
+    root.At("channels").Fail("expected rotation_pressure or the inlet/outlet pair, not both");
   }
   return map;
 }

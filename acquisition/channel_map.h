@@ -1,10 +1,9 @@
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "acquisition/quantity.h"
 
@@ -34,14 +33,14 @@ struct Calibration {
 
 // One recorded channel.
 struct ChannelSpec {
-  std::optional<int> index;     // channel index in a sound file, from 0
+  std::optional<int> index;           // channel index in a sound file, from 0
   std::optional<std::string> column;  // column name in a CSV export
   Quantity quantity = Quantity::kUnused;
-  std::string name;             // as shown to users; defaults to the quantity's name
-  std::string unit;             // the calibration's output unit
+  std::string name;  // as shown to users; defaults to the quantity's name
+  std::string unit;  // the calibration's output unit
   Calibration calibration;
   std::optional<double> full_scale_volts;  // overrides the map's
-  bool minus_retention = false;  // feed: W = P_a - retention pressure (eq. 4.5)
+  bool minus_retention = false;            // feed: W = P_a - retention pressure (eq. 4.5)
 };
 
 // Facts of the rig that turn channels into drilling quantities (sections 4.2, 4.5).
@@ -86,7 +85,8 @@ struct ChannelMap {
   // The channel of a quantity, or nullptr.
   const ChannelSpec* Find(Quantity quantity) const;
   // Throws drillkit::InputError naming `map_file` when `quantity` is missing, for `task`.
-  const ChannelSpec& Require(Quantity quantity, const std::string& task,
+  const ChannelSpec& Require(Quantity quantity,
+                             const std::string& task,
                              const std::string& map_file) const;
 };
 

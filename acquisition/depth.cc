@@ -5,14 +5,31 @@
 
 namespace drillkit::acquisition {
 
-DepthTracker::DepthTracker(const RigFacts& rig, DepthSettings settings)
+DepthTracker::DepthTracker(const RigFacts& rig, double sample_rate_hz, DepthSettings settings)
     : rig_(rig),
       settings_(settings),
+      window_(std::max<std::size_t>(
+          1, static_cast<std::size_t>(std::lround(settings.smoothing_s * sample_rate_hz)))),
       offset_ft_((rig.initial_rods - 1) * rig.rod_length_ft - rig.deck_height_ft),
       rods_(rig.initial_rods) {}
 
-DepthSample DepthTracker::Add(double travel_ft, double index) {
+DepthSample DepthTracker::Add(double raw_travel_ft, double index) {
   DepthSample out;
+  double travel_ft = raw_travel_ft;
+  if (std::isfinite(raw_travel_ft) && window_.size() > 1) {
+    // Boxcar average; the sum is recomputed whenever the window wraps so rounding does not
+    // accumulate over hours.
+    if (window_filled_ == window_.size()) window_sum_ -= window_[window_next_];
+    window_[window_next_] = raw_travel_ft;
+    window_sum_ += raw_travel_ft;
+    window_filled_ = std::min(window_filled_ + 1, window_.size());
+    window_next_ = (window_next_ + 1) % window_.size();
+    if (window_next_ == 0) {
+      window_sum_ = 0.0;
+      for (const double v : window_) window_sum_ += v;
+    }
+    travel_ft = window_sum_ / static_cast<double>(window_filled_);
+  }
   if (!std::isfinite(travel_ft)) {
     // No head position: hold what is known.
     out.bit_depth_ft = changing_rod_ ? rest_depth_ft_ : deepest_travel_ft_ + offset_ft_;

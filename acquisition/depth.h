@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -9,8 +10,8 @@ namespace drillkit::acquisition {
 
 // A rod added to the string: the head travelled back up the mast while the bit rested.
 struct RodChange {
-  double start_s = 0.0;      // the head left the bottom of its travel
-  double end_s = 0.0;        // the head picked up the string again
+  double start_s = 0.0;  // the head left the bottom of its travel
+  double end_s = 0.0;    // the head picked up the string again
   double hole_depth_ft = 0.0;
   int rods_after = 0;
 };
@@ -30,6 +31,11 @@ struct DepthSettings {
   // The bit is on bottom within this of the hole depth (the head position's ripple, section
   // 5.1, is a few hundredths of a foot).
   double on_bottom_tolerance_ft = 0.05;
+  // The head position is averaged over this long before use: the ripple of bit bounce
+  // (three cones, a few Hz) and transducer noise would otherwise bias the running maximum
+  // that is the hole depth. It delays the depth by half of it (0.25 s x R, 0.007 ft at
+  // 100 ft/hr) and passes under a sixth of a 4 Hz ripple. 0 turns it off.
+  double smoothing_s = 0.5;
 };
 
 // Hole depth from the head position (section 4.2, Depth): the string potentiometer gives the
@@ -41,7 +47,8 @@ struct DepthSettings {
 // one sample at a time.
 class DepthTracker {
  public:
-  DepthTracker(const RigFacts& rig, DepthSettings settings = {});
+  // `sample_rate_hz` sizes the smoothing window (0: a depth-indexed log, no smoothing).
+  DepthTracker(const RigFacts& rig, double sample_rate_hz, DepthSettings settings = {});
 
   DepthSample Add(double head_travel_ft, double index);
   const std::vector<RodChange>& rod_changes() const { return rod_changes_; }
@@ -49,15 +56,19 @@ class DepthTracker {
  private:
   RigFacts rig_;
   DepthSettings settings_;
+  std::vector<double> window_;  // ring buffer of the last head positions
+  std::size_t window_next_ = 0;
+  std::size_t window_filled_ = 0;
+  double window_sum_ = 0.0;
   double offset_ft_;
   int rods_;
   bool started_ = false;
   bool changing_rod_ = false;
-  double deepest_travel_ft_ = 0.0;   // head travel at the deepest point since the last change
+  double deepest_travel_ft_ = 0.0;  // head travel at the deepest point since the last change
   double deepest_index_ = 0.0;
-  double highest_travel_ft_ = 0.0;   // during a rod change
+  double highest_travel_ft_ = 0.0;  // during a rod change
   double hole_depth_ft_ = 0.0;
-  double rest_depth_ft_ = 0.0;       // where the bit rests during a rod change
+  double rest_depth_ft_ = 0.0;  // where the bit rests during a rod change
   std::vector<RodChange> rod_changes_;
 };
 

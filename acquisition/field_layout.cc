@@ -3,8 +3,8 @@
 namespace drillkit::acquisition {
 namespace {
 
-ChannelSpec Linear(int index, Quantity quantity, const std::string& unit, double gain,
-                   double offset = 0.0) {
+ChannelSpec Linear(
+    int index, Quantity quantity, const std::string& unit, double gain, double offset = 0.0) {
   ChannelSpec c;
   c.index = index;
   c.quantity = quantity;
@@ -18,7 +18,9 @@ ChannelSpec Linear(int index, Quantity quantity, const std::string& unit, double
 
 }  // namespace
 
-int ChannelCount(FieldLayout layout) { return layout == FieldLayout::kField ? 8 : 16; }
+int ChannelCount(FieldLayout layout) {
+  return layout == FieldLayout::kField ? 8 : 16;
+}
 
 ChannelMap FieldTestChannelMap(FieldLayout layout, double sample_rate_hz, const RigFacts& rig) {
   ChannelMap map;

@@ -35,8 +35,8 @@ void ChannelHealth::Record(Problem problem, std::int64_t sample, double index) {
   spans_.push_back({problem, sample, sample, index, index});
 }
 
-void ChannelHealth::Mark(Problem problem, std::int64_t first, std::int64_t last, double start,
-                         double end) {
+void ChannelHealth::Mark(
+    Problem problem, std::int64_t first, std::int64_t last, double start, double end) {
   spans_.push_back({problem, first, last, start, end});
 }
 

@@ -25,9 +25,9 @@ struct InvalidSpan {
 };
 
 struct HealthSettings {
-  double flat_min_s = 5.0;        // unchanged this long (in index units) is a dead channel
-  double clip_fraction = 0.999;   // |normalised sample| at or above this is clipped
-  double spike_factor = 12.0;     // a jump this many times the typical jump, out and back
+  double flat_min_s = 5.0;              // unchanged this long (in index units) is a dead channel
+  double clip_fraction = 0.999;         // |normalised sample| at or above this is clipped
+  double spike_factor = 12.0;           // a jump this many times the typical jump, out and back
   double spike_memory_samples = 200.0;  // the typical jump is an average over about this many
 };
 

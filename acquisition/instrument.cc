@@ -34,7 +34,8 @@ Instrument::Instrument(const ChannelMap& map, int channels, InstrumentSettings s
   }
 }
 
-void Instrument::Record(std::span<const double> physical, std::span<const bool> frozen,
+void Instrument::Record(std::span<const double> physical,
+                        std::span<const bool> frozen,
                         std::span<double> frame) {
   std::normal_distribution<double> unit(0.0, 1.0);
   std::fill(frame.begin(), frame.end(), 0.0);
@@ -42,11 +43,12 @@ void Instrument::Record(std::span<const double> physical, std::span<const bool> 
     Channel& c = channels_[i];
     if (!frozen[i]) {
       const double value = physical[i] + (c.noise > 0.0 ? c.noise * unit(random_) : 0.0);
-      const double in_unit = (value + c.retention_psi - c.to_internal.offset) / c.to_internal.factor;
+      const double in_unit =
+          (value + c.retention_psi - c.to_internal.offset) / c.to_internal.factor;
       const double volts = c.calibration->Invert(in_unit);
       // Quantise to the A/D's levels over +- full scale.
-      const double code = std::clamp(std::round(volts / c.full_scale_volts * levels_), -levels_,
-                                     levels_ - 1.0);
+      const double code =
+          std::clamp(std::round(volts / c.full_scale_volts * levels_), -levels_, levels_ - 1.0);
       c.last = code / levels_;
     }
     frame[static_cast<std::size_t>(c.index)] = c.last;

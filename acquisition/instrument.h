@@ -30,7 +30,8 @@ class Instrument {
 
   // physical[i] is the value of map.channels[i] in the quantity's internal unit; frozen[i]
   // makes channel i repeat its last sample (a dead transducer). Fills one interleaved frame.
-  void Record(std::span<const double> physical, std::span<const bool> frozen,
+  void Record(std::span<const double> physical,
+              std::span<const bool> frozen,
               std::span<double> frame);
 
  private:

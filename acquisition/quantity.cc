@@ -42,7 +42,9 @@ const Entry& Find(Quantity quantity) {
 
 }  // namespace
 
-std::string_view QuantityName(Quantity quantity) { return Find(quantity).name; }
+std::string_view QuantityName(Quantity quantity) {
+  return Find(quantity).name;
+}
 
 std::optional<Quantity> QuantityFromName(std::string_view name) {
   for (const Entry& entry : kQuantities) {
@@ -60,7 +62,9 @@ std::string QuantityNames() {
   return names;
 }
 
-std::string_view InternalUnit(Quantity quantity) { return Find(quantity).unit; }
+std::string_view InternalUnit(Quantity quantity) {
+  return Find(quantity).unit;
+}
 
 std::optional<UnitConversion> ConversionToInternal(Quantity quantity, std::string_view unit) {
   const std::string_view internal = InternalUnit(quantity);
@@ -73,21 +77,26 @@ std::optional<UnitConversion> ConversionToInternal(Quantity quantity, std::strin
     return std::nullopt;
   };
   if (internal == "psi") {
-    return lookup({{"kPa", 0.1450377377}, {"MPa", 145.0377377}, {"bar", 14.50377377},
+    return lookup({{"kPa", 0.1450377377},
+                   {"MPa", 145.0377377},
+                   {"bar", 14.50377377},
                    {"Pa", 1.450377377e-4}});
   }
   if (internal == "rpm") return lookup({{"rev/min", 1.0}, {"Hz", 60.0}, {"rev/s", 60.0}});
   if (internal == "ft") {
-    return lookup({{"in", 1.0 / 12.0}, {"m", 1.0 / 0.3048}, {"cm", 1.0 / 30.48},
-                   {"mm", 1.0 / 304.8}});
+    return lookup(
+        {{"in", 1.0 / 12.0}, {"m", 1.0 / 0.3048}, {"cm", 1.0 / 30.48}, {"mm", 1.0 / 304.8}});
   }
   if (internal == "g") return lookup({{"m/s2", 1.0 / 9.80665}, {"m/s^2", 1.0 / 9.80665}});
   if (internal == "klbf") {
-    return lookup({{"lbf", 1e-3}, {"kN", 0.2248089431}, {"kkgf", 2.2046226218}, {"t", 2.2046226218}});
+    return lookup(
+        {{"lbf", 1e-3}, {"kN", 0.2248089431}, {"kkgf", 2.2046226218}, {"t", 2.2046226218}});
   }
   if (internal == "ft_lbf") return lookup({{"kN.m", 737.5621493}, {"N.m", 0.7375621493}});
   if (internal == "ft/hr") {
-    return lookup({{"m/h", 1.0 / 0.3048}, {"ft/min", 60.0}, {"cm/min", 60.0 / 30.48},
+    return lookup({{"m/h", 1.0 / 0.3048},
+                   {"ft/min", 60.0},
+                   {"cm/min", 60.0 / 30.48},
                    {"m/min", 60.0 / 0.3048}});
   }
   if (internal.empty()) return UnitConversion{};

@@ -10,24 +10,24 @@ namespace drillkit::acquisition {
 // differential channel or an inlet and an outlet channel that the reader subtracts
 // (P_rot = P_in - P_out, eq. 4.11).
 enum class Quantity {
-  kFeedPressure,             // W, psi (eq. 4.5: the chamber pressure less the retention)
-  kRotationPressure,         // P_rot, psi
-  kRotationPressureInlet,    // P_in, psi
-  kRotationPressureOutlet,   // P_out, psi
-  kRotarySpeed,              // N, rev/min
-  kHeadPosition,             // motor head travel down the mast, ft
-  kRotarySpeedSetpoint,      // N_ref, rev/min
-  kFeedSetpoint,             // W_ref, psi
-  kVibrationAxial,           // g
-  kVibrationTransverse,      // g
-  kVibrationLongitudinal,    // g
-  kBailingAirPressure,       // psi
+  kFeedPressure,            // W, psi (eq. 4.5: the chamber pressure less the retention)
+  kRotationPressure,        // P_rot, psi
+  kRotationPressureInlet,   // P_in, psi
+  kRotationPressureOutlet,  // P_out, psi
+  kRotarySpeed,             // N, rev/min
+  kHeadPosition,            // motor head travel down the mast, ft
+  kRotarySpeedSetpoint,     // N_ref, rev/min
+  kFeedSetpoint,            // W_ref, psi
+  kVibrationAxial,          // g
+  kVibrationTransverse,     // g
+  kVibrationLongitudinal,   // g
+  kBailingAirPressure,      // psi
   // Quantities of other rigs' loggers (MWD, well logs):
-  kWeightOnBit,              // klbf
-  kTorque,                   // ft lbf
-  kPenetrationRate,          // ft/hr, when the logger derives it
-  kHoleDepth,                // ft, when the logger derives it
-  kVoice,                    // the operator's spoken comments (section 4.3.1)
+  kWeightOnBit,      // klbf
+  kTorque,           // ft lbf
+  kPenetrationRate,  // ft/hr, when the logger derives it
+  kHoleDepth,        // ft, when the logger derives it
+  kVoice,            // the operator's spoken comments (section 4.3.1)
   kUnused,
 };
 

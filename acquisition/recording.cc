@@ -14,7 +14,9 @@ RecordingReader::RecordingReader(const std::string& recording_path,
                                  const std::string& task,
                                  HealthSettings health,
                                  DepthSettings depth)
-    : map_(map), source_(OpenRecording(recording_path, map)), depth_(map.rig, depth) {
+    : map_(map),
+      source_(OpenRecording(recording_path, map)),
+      depth_(map.rig, source_->info().sample_rate_hz, depth) {
   for (const Quantity quantity : require) map_.Require(quantity, task, map_path);
   const SourceInfo& info = source_->info();
   const bool text = IsTextExport(recording_path);
@@ -40,9 +42,9 @@ RecordingReader::RecordingReader(const std::string& recording_path,
       const auto& names = info.column_names;
       const auto it = std::find(names.begin(), names.end(), *spec.column);
       if (it == names.end()) {
-        throw InputError(map_path, "channels[" + std::to_string(position) + "].column",
-                         "expected a column of " + recording_path + ", got \"" + *spec.column +
-                             "\"");
+        throw InputError(
+            map_path, "channels[" + std::to_string(position) + "].column",
+            "expected a column of " + recording_path + ", got \"" + *spec.column + "\"");
       }
       input.source_column = static_cast<int>(it - names.begin());
     } else {
@@ -86,8 +88,8 @@ RecordingReader::RecordingReader(const std::string& recording_path,
     outputs_.push_back(out);
     inputs_.push_back(input);
     minus_inputs_.push_back(minus);
-    const bool setpoint = spec.quantity == Quantity::kRotarySpeedSetpoint ||
-                          spec.quantity == Quantity::kFeedSetpoint;
+    const bool setpoint =
+        spec.quantity == Quantity::kRotarySpeedSetpoint || spec.quantity == Quantity::kFeedSetpoint;
     health_.emplace_back(health, !setpoint);
   }
 }

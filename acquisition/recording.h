@@ -67,7 +67,7 @@ class RecordingReader {
  private:
   struct Input {
     int source_column = 0;
-    double volts_per_raw = 1.0;  // full scale for normalised samples, 1 otherwise
+    double volts_per_raw = 1.0;       // full scale for normalised samples, 1 otherwise
     double normalised_per_raw = 0.0;  // to judge clipping; 0 when it cannot be judged
     const ChannelSpec* spec = nullptr;
     UnitConversion to_internal;
@@ -78,7 +78,7 @@ class RecordingReader {
   ChannelMap map_;
   std::unique_ptr<SampleSource> source_;
   std::vector<OutputChannel> outputs_;
-  std::vector<Input> inputs_;           // one per output; rotation inlet for P_rot pairs
+  std::vector<Input> inputs_;  // one per output; rotation inlet for P_rot pairs
   std::vector<std::optional<Input>> minus_inputs_;  // the outlet subtracted, per output
   std::vector<ChannelHealth> health_;
   int head_ = -1;  // output index of the head position

@@ -26,7 +26,8 @@ int FormatFor(const std::string& path, int channels) {
   if (extension == ".w64") return SF_FORMAT_W64 | SF_FORMAT_PCM_16;
   if (extension == ".rf64") return SF_FORMAT_RF64 | SF_FORMAT_PCM_16;
   if (extension == ".caf") return SF_FORMAT_CAF | SF_FORMAT_PCM_16;
-  throw InputError(path, "file name", "expected a recording ending in .flac, .wav, .w64, .rf64 or .caf");
+  throw InputError(path, "file name",
+                   "expected a recording ending in .flac, .wav, .w64, .rf64 or .caf");
 }
 
 }  // namespace
@@ -49,7 +50,8 @@ RecordingWriter::RecordingWriter(const std::string& path, int channels, double s
   temporary_ = (folder / name).string();
   file_ = sf_open(temporary_.c_str(), SFM_WRITE, &info);
   if (file_ == nullptr) {
-    throw InputError(path, "", std::string("cannot create the recording (") + sf_strerror(nullptr) + ")");
+    throw InputError(path, "",
+                     std::string("cannot create the recording (") + sf_strerror(nullptr) + ")");
   }
   sf_command(file_, SFC_SET_CLIPPING, nullptr, SF_TRUE);
 }

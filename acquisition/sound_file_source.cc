@@ -28,14 +28,33 @@ class SoundFileSource final : public SampleSource {
     file_ = sf_open(path.c_str(), SFM_READ, &sf_info);
     if (file_ == nullptr) {
       const std::string reason = sf_strerror(nullptr);
-      throw InputError(path, "", std::filesystem::exists(path)
-                                     ? "expected a recording libsndfile reads (" + reason + ")"
-                                     : "cannot open the file for reading");
+      throw InputError(path, "",
+                       std::filesystem::exists(path)
+                           ? "expected a recording libsndfile reads (" + reason + ")"
+                           : "cannot open the file for reading");
     }
     if (sf_info.channels < 1 || sf_info.channels > 64) {
       sf_close(file_);
-      throw InputError(path, "header", "expected 1 to 64 channels, got " +
-                                           std::to_string(sf_info.channels));
+      throw InputError(path, "header",
+                       "expected 1 to 64 channels, got " + std::to_string(sf_info.channels));
+    }
+    // A container whose chunk sizes exceed the file was cut short: libsndfile reads what
+    // is there and notes "data : N (should be M)" in its log.
+    char log[8192] = {};
+    sf_command(file_, SFC_GET_LOG_INFO, log, sizeof log);
+    const std::string text(log);
+    const auto should = text.find("(should be");
+    if (should != std::string::npos) {
+      const auto line_start = text.rfind('\n', should);
+      const auto line_end = text.find('\n', should);
+      const std::string line =
+          text.substr(line_start == std::string::npos ? 0 : line_start + 1,
+                      line_end - (line_start == std::string::npos ? 0 : line_start + 1));
+      sf_close(file_);
+      throw InputError(path, "header",
+                       "the recording is truncated or corrupt: its header and "
+                       "length disagree (libsndfile: " +
+                           line + ")");
     }
     if (counts) sf_command(file_, SFC_SET_NORM_DOUBLE, nullptr, SF_FALSE);
     info_.format = FormatName(sf_info.format);
@@ -49,7 +68,8 @@ class SoundFileSource final : public SampleSource {
 
   const SourceInfo& info() const override { return info_; }
 
-  std::size_t Read(std::size_t frames, std::vector<double>& values,
+  std::size_t Read(std::size_t frames,
+                   std::vector<double>& values,
                    std::vector<double>& index) override {
     const std::int64_t wanted =
         std::min<std::int64_t>(static_cast<std::int64_t>(frames), info_.frames - position_);
@@ -59,13 +79,15 @@ class SoundFileSource final : public SampleSource {
     if (wanted <= 0) return 0;
     const sf_count_t got = sf_readf_double(file_, values.data(), wanted);
     if (got != wanted || sf_error(file_) != SF_ERR_NO_ERROR) {
-      throw InputError(info_.path, "sample " + std::to_string(position_ + std::max<sf_count_t>(got, 0)),
+      throw InputError(info_.path,
+                       "sample " + std::to_string(position_ + std::max<sf_count_t>(got, 0)),
                        "the recording is truncated or corrupt: expected " +
                            std::to_string(info_.frames) + " frames (" + sf_strerror(file_) + ")");
     }
     index.resize(static_cast<std::size_t>(got));
     for (sf_count_t k = 0; k < got; ++k) {
-      index[static_cast<std::size_t>(k)] = static_cast<double>(position_ + k) / info_.sample_rate_hz;
+      index[static_cast<std::size_t>(k)] =
+          static_cast<double>(position_ + k) / info_.sample_rate_hz;
     }
     position_ += got;
     return static_cast<std::size_t>(got);

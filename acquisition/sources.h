@@ -12,9 +12,9 @@ namespace drillkit::acquisition {
 
 struct SourceInfo {
   std::string path;
-  std::string format;          // e.g. "FLAC, PCM 16 bit" or "CSV, ';' separated"
+  std::string format;           // e.g. "FLAC, PCM 16 bit" or "CSV, ';' separated"
   double sample_rate_hz = 0.0;  // 0 for a depth-indexed log
-  std::int64_t frames = -1;    // -1 while unknown (text files are read as they stream)
+  std::int64_t frames = -1;     // -1 while unknown (text files are read as they stream)
   int channels = 0;
   bool depth_indexed = false;
   std::vector<std::string> column_names;  // text files: the data columns, in order
@@ -31,7 +31,8 @@ class SampleSource {
   // Reads up to `frames` frames: `values` gets frames x channels interleaved, `index` the
   // time (s from the start) or depth (ft) of each frame. Returns the frames read, 0 at the
   // end. Throws drillkit::InputError on corrupt or truncated data, naming the place.
-  virtual std::size_t Read(std::size_t frames, std::vector<double>& values,
+  virtual std::size_t Read(std::size_t frames,
+                           std::vector<double>& values,
                            std::vector<double>& index) = 0;
   // Index spans with no data (text rows further apart than twice the nominal interval);
   // frames inside them hold NaN.

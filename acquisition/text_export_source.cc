@@ -59,7 +59,8 @@ char DetectDelimiter(std::string_view header) {
 // delimiter is not a comma.
 std::optional<double> ParseNumber(std::string cell, char delimiter) {
   if (cell.empty() || cell == "nan" || cell == "NaN" || cell == "NA" || cell == "-nan") return kNaN;
-  if (delimiter != ',' && cell.find(',') != std::string::npos && cell.find('.') == std::string::npos) {
+  if (delimiter != ',' && cell.find(',') != std::string::npos &&
+      cell.find('.') == std::string::npos) {
     std::replace(cell.begin(), cell.end(), ',', '.');
   }
   double value = 0.0;
@@ -78,14 +79,16 @@ class TextExportSource final : public SampleSource {
     if (!in_) throw InputError(path, "", "cannot open the file for reading");
     std::string line;
     if (!layout_.header_after.empty()) SkipPast(layout_.header_after, "the header marker");
-    if (!NextLine(line)) throw InputError(path, "line 1", "expected a header row, got an empty file");
+    if (!NextLine(line))
+      throw InputError(path, "line 1", "expected a header row, got an empty file");
     const std::size_t header_line = line_number_;
     delimiter_ = layout_.delimiter != '\0' ? layout_.delimiter : DetectDelimiter(line);
     const std::vector<std::string> header = SplitRow(line, delimiter_);
     width_ = header.size();
     std::vector<std::string> units;
     if (layout_.units_row) {
-      if (!NextLine(line)) throw InputError(path, "line " + std::to_string(line_number_ + 1), "expected a units row");
+      if (!NextLine(line))
+        throw InputError(path, "line " + std::to_string(line_number_ + 1), "expected a units row");
       units = SplitRow(line, delimiter_);
     }
     const auto index_it = std::find(header.begin(), header.end(), layout_.index_column);
@@ -102,8 +105,8 @@ class TextExportSource final : public SampleSource {
     if (!layout_.data_after.empty()) SkipPast(layout_.data_after, "the data marker");
     info_.channels = static_cast<int>(info_.column_names.size());
     info_.depth_indexed = layout_.index == CsvLayout::Index::kDepth;
-    info_.format = std::string("delimited text, '") + (delimiter_ == '\t' ? "\\t" : std::string(1, delimiter_)) +
-                   "' separated, " +
+    info_.format = std::string("delimited text, '") +
+                   (delimiter_ == '\t' ? "\\t" : std::string(1, delimiter_)) + "' separated, " +
                    (info_.depth_indexed ? "depth-indexed" : "time-indexed");
     if (info_.depth_indexed) {
       depth_factor_ = ConversionToInternal(Quantity::kHoleDepth, layout_.index_unit)->factor;
@@ -129,7 +132,8 @@ class TextExportSource final : public SampleSource {
         throw InputError(path, "line " + std::to_string(line_number_),
                          "expected at least two rows to find the sample interval");
       }
-      std::nth_element(intervals.begin(), intervals.begin() + intervals.size() / 2, intervals.end());
+      std::nth_element(intervals.begin(), intervals.begin() + intervals.size() / 2,
+                       intervals.end());
       step_s_ = intervals[intervals.size() / 2];
     }
     info_.sample_rate_hz = 1.0 / step_s_;
@@ -138,7 +142,8 @@ class TextExportSource final : public SampleSource {
 
   const SourceInfo& info() const override { return info_; }
 
-  std::size_t Read(std::size_t frames, std::vector<double>& values,
+  std::size_t Read(std::size_t frames,
+                   std::vector<double>& values,
                    std::vector<double>& index) override {
     values.clear();
     index.clear();
@@ -229,16 +234,16 @@ class TextExportSource final : public SampleSource {
     row.values.clear();
     for (std::size_t c = 0; c < cells.size(); ++c) {
       if (c == index_column_) {
-        const std::optional<double> index =
-            layout_.index == CsvLayout::Index::kTimestamp ? ParseTimestamp(cells[c])
-                                                          : ParseNumber(cells[c], delimiter_);
+        const std::optional<double> index = layout_.index == CsvLayout::Index::kTimestamp
+                                                ? ParseTimestamp(cells[c])
+                                                : ParseNumber(cells[c], delimiter_);
         if (!index || !std::isfinite(*index)) {
-          throw InputError(info_.path, place + ", column " + std::to_string(c + 1) + " (" +
-                                           layout_.index_column + ")",
-                           std::string("expected ") +
-                               (layout_.index == CsvLayout::Index::kTimestamp ? "a timestamp"
-                                                                              : "a number") +
-                               ", got \"" + cells[c] + "\"");
+          throw InputError(
+              info_.path,
+              place + ", column " + std::to_string(c + 1) + " (" + layout_.index_column + ")",
+              std::string("expected ") +
+                  (layout_.index == CsvLayout::Index::kTimestamp ? "a timestamp" : "a number") +
+                  ", got \"" + cells[c] + "\"");
         }
         row.index = *index;
         continue;
@@ -246,9 +251,10 @@ class TextExportSource final : public SampleSource {
       const std::optional<double> value = ParseNumber(cells[c], delimiter_);
       if (!value) {
         const std::size_t column = c < index_column_ ? c : c - 1;
-        throw InputError(info_.path, place + ", column " + std::to_string(c + 1) + " (" +
-                                         info_.column_names[column] + ")",
-                         "expected a number, got \"" + cells[c] + "\"");
+        throw InputError(
+            info_.path,
+            place + ", column " + std::to_string(c + 1) + " (" + info_.column_names[column] + ")",
+            "expected a number, got \"" + cells[c] + "\"");
       }
       row.values.push_back(*value);
     }
@@ -280,7 +286,8 @@ class TextExportSource final : public SampleSource {
 
 }  // namespace
 
-std::unique_ptr<SampleSource> OpenTextExport(const std::string& path, const CsvLayout& layout,
+std::unique_ptr<SampleSource> OpenTextExport(const std::string& path,
+                                             const CsvLayout& layout,
                                              std::optional<double> rate_hz) {
   return std::make_unique<TextExportSource>(path, layout, rate_hz);
 }

@@ -57,8 +57,10 @@ class Cursor {
 };
 
 std::string_view Trim(std::string_view text) {
-  while (!text.empty() && std::isspace(static_cast<unsigned char>(text.front()))) text.remove_prefix(1);
-  while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back()))) text.remove_suffix(1);
+  while (!text.empty() && std::isspace(static_cast<unsigned char>(text.front())))
+    text.remove_prefix(1);
+  while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back())))
+    text.remove_suffix(1);
   if (text.size() >= 2 && text.front() == '"' && text.back() == '"') {
     text = text.substr(1, text.size() - 2);
   }
@@ -113,8 +115,10 @@ std::optional<double> ParseTimestamp(std::string_view raw) {
     zone_s = sign * static_cast<double>(*zh * 3600 + zm * 60);
   }
   if (!c.AtEnd()) return std::nullopt;
-  const std::int64_t days = DaysFromCivil(year, static_cast<unsigned>(month), static_cast<unsigned>(day));
-  return static_cast<double>(days * 86400 + *hour * 3600 + *minute * 60 + second) + fraction - zone_s;
+  const std::int64_t days =
+      DaysFromCivil(year, static_cast<unsigned>(month), static_cast<unsigned>(day));
+  return static_cast<double>(days * 86400 + *hour * 3600 + *minute * 60 + second) + fraction -
+         zone_s;
 }
 
 }  // namespace drillkit::acquisition

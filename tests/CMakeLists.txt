@@ -20,6 +20,7 @@ endfunction()
 
 add_subdirectory(core)
 add_subdirectory(filters)
+add_subdirectory(acquisition)
 add_subdirectory(model)
 add_subdirectory(sim)
 add_subdirectory(cli)

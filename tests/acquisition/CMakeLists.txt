@@ -1,0 +1,4 @@
+drillkit_add_test(acquisition_test
+  SOURCES channel_map_test.cc timestamp_test.cc recording_test.cc text_export_test.cc
+          depth_health_test.cc synth_test.cc
+  DEPENDS drillkit::acquisition)

@@ -1,0 +1,95 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "acquisition/depth.h"
+#include "acquisition/health.h"
+
+namespace drillkit::acquisition {
+namespace {
+
+// A head trajectory at 10 Hz with a known hole: drill 34.5 ft of travel, pull back 2 ft and
+// return, finish the rod, change the rod (head up 35 ft, pause, down), drill 5 ft more.
+TEST(DepthTracker, RodChangeAndPullBack) {
+  RigFacts rig;
+  rig.rod_length_ft = 35.0;
+  rig.deck_height_ft = 3.0;
+  rig.initial_rods = 1;
+  DepthTracker tracker(rig, 0.0);  // no smoothing: the trajectory is exact
+  double t = 0.0;
+  double last_hole = -1e9;
+  double last_bit = 0.0;
+  const auto feed = [&](double travel) {
+    const DepthSample s = tracker.Add(travel, t);
+    t += 0.1;
+    EXPECT_GE(s.hole_depth_ft, last_hole - 1e-12);  // never decreases
+    last_hole = s.hole_depth_ft;
+    last_bit = s.bit_depth_ft;
+    return s;
+  };
+  for (double travel = 0.0; travel < 20.0; travel += 0.01) feed(travel);
+  EXPECT_NEAR(last_bit, 20.0 - 3.0, 0.02);
+  for (double travel = 19.9; travel > 18.0; travel -= 0.05) EXPECT_FALSE(feed(travel).on_bottom);
+  EXPECT_NEAR(last_bit, 18.0 - 3.0, 0.06);  // a pull-back: the bit came up with the head
+  for (double travel = 18.0; travel < 35.0; travel += 0.01) feed(travel);
+  const double bottom = last_hole;
+  EXPECT_NEAR(bottom, 32.0, 0.02);
+  EXPECT_TRUE(tracker.rod_changes().empty());
+  for (double travel = 34.9; travel > 0.0; travel -= 0.1) feed(travel);
+  for (int k = 0; k < 100; ++k) feed(0.0);
+  EXPECT_NEAR(last_bit, bottom, 1e-9);  // the bit rested at the bottom
+  ASSERT_EQ(tracker.rod_changes().size(), 1u);
+  for (double travel = 0.0; travel < 5.0; travel += 0.01) feed(travel);
+  EXPECT_NEAR(last_bit, bottom + 5.0, 0.03);
+  EXPECT_EQ(tracker.rod_changes()[0].rods_after, 2);
+  EXPECT_NEAR(tracker.rod_changes()[0].hole_depth_ft, bottom, 1e-9);
+}
+
+TEST(DepthTracker, InitialRodsAndDeckSetTheOffset) {
+  RigFacts rig;
+  rig.rod_length_ft = 35.0;
+  rig.deck_height_ft = 3.0;
+  rig.initial_rods = 3;
+  DepthTracker tracker(rig, 0.0);
+  EXPECT_NEAR(tracker.Add(0.5, 0.0).bit_depth_ft, 0.5 + 70.0 - 3.0, 1e-12);
+  EXPECT_EQ(tracker.Add(std::numeric_limits<double>::quiet_NaN(), 0.1).rods, 3);
+}
+
+TEST(ChannelHealth, FlatNonFiniteClippedAndSpikes) {
+  ChannelHealth health;
+  double t = 0.0;
+  int k = 0;
+  const auto add = [&](double v, double normalised = 0.1) {
+    health.Add(v, normalised, t);
+    t += 0.1;
+    ++k;
+  };
+  for (int i = 0; i < 100; ++i) add(std::sin(0.3 * i));  // 0-9.9 s: fine
+  add(std::sin(0.3 * 100) + 50.0);                       // a spike at 10 s
+  for (int i = 101; i < 200; ++i) add(std::sin(0.3 * i));
+  add(std::numeric_limits<double>::quiet_NaN());  // non-finite at 20 s
+  for (int i = 0; i < 100; ++i) add(0.25);        // 20.1-30 s: flat
+  for (int i = 0; i < 5; ++i) add(0.9, 1.0);      // clipped
+  std::vector<Problem> found;
+  for (const auto& span : health.spans()) found.push_back(span.problem);
+  ASSERT_EQ(found.size(), 4u);
+  EXPECT_EQ(found[0], Problem::kSpike);
+  EXPECT_NEAR(health.spans()[0].start_s, 10.0, 1e-9);
+  EXPECT_EQ(found[1], Problem::kNonFinite);
+  EXPECT_EQ(found[2], Problem::kFlat);
+  EXPECT_NEAR(health.spans()[2].start_s, 20.1, 1e-9);
+  EXPECT_NEAR(health.spans()[2].end_s, 30.0, 1e-9);
+  EXPECT_EQ(found[3], Problem::kClipped);
+  EXPECT_TRUE(health.IsInvalid(100));
+  EXPECT_FALSE(health.IsInvalid(50));
+}
+
+TEST(ChannelHealth, SetPointsAreNotFlat) {
+  ChannelHealth health(HealthSettings{}, false);
+  for (int i = 0; i < 1000; ++i) health.Add(60.0, 0.1, 0.1 * i);
+  EXPECT_TRUE(health.spans().empty());
+}
+
+}  // namespace
+}  // namespace drillkit::acquisition
