@@ -39,14 +39,16 @@ RecordingReader::RecordingReader(const std::string& recording_path,
         throw InputError(map_path, "channels[" + std::to_string(position) + "]",
                          "expected a column name for a text export, got an index");
       }
-      const auto& names = info.column_names;
-      const auto it = std::find(names.begin(), names.end(), *spec.column);
-      if (it == names.end()) {
-        throw InputError(
-            map_path, "channels[" + std::to_string(position) + "].column",
-            "expected a column of " + recording_path + ", got \"" + *spec.column + "\"");
+      // The source reads the mapped columns in map order, unused and voice left out.
+      int read_before = 0;
+      for (std::size_t j = 0; j < position; ++j) {
+        const ChannelSpec& other = map_.channels[j];
+        if (other.column && other.quantity != Quantity::kUnused &&
+            other.quantity != Quantity::kVoice) {
+          ++read_before;
+        }
       }
-      input.source_column = static_cast<int>(it - names.begin());
+      input.source_column = read_before;
     } else {
       if (!spec.index) {
         throw InputError(map_path, "channels[" + std::to_string(position) + "]",

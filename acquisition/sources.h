@@ -17,8 +17,10 @@ struct SourceInfo {
   std::int64_t frames = -1;     // -1 while unknown (text files are read as they stream)
   int channels = 0;
   bool depth_indexed = false;
-  std::vector<std::string> column_names;  // text files: the data columns, in order
-  std::vector<std::string> column_units;  // from a units row, or empty
+  // Text files: every column of the header but the index, in order, and their units from
+  // a units row (or empty). `channels` counts only the columns read.
+  std::vector<std::string> column_names;
+  std::vector<std::string> column_units;
 };
 
 // A recording as raw frames: volts (normalised samples times nothing yet) or counts from
@@ -49,12 +51,15 @@ std::unique_ptr<SampleSource> OpenSoundFile(const std::string& path, bool counts
 // A delimited text export laid out as `layout` says. Time-indexed rows at uneven times are
 // resampled linearly onto a uniform grid at `rate_hz` (or, when absent, the median interval
 // of the first 200 rows); rows more than two intervals apart leave a gap of NaN frames.
-// Depth-indexed rows are returned as they are.
+// Depth-indexed rows are returned as they are. Only `columns` are parsed, in that order (the
+// others may hold text); each must be in the header.
 std::unique_ptr<SampleSource> OpenTextExport(const std::string& path,
                                              const CsvLayout& layout,
-                                             std::optional<double> rate_hz);
+                                             std::optional<double> rate_hz,
+                                             const std::vector<std::string>& columns);
 
 // By extension: .csv, .txt, .tsv and .guh are text exports, anything else a sound file.
+// A text export reads the columns `map` gives to quantities other than unused and voice.
 std::unique_ptr<SampleSource> OpenRecording(const std::string& path, const ChannelMap& map);
 bool IsTextExport(const std::string& path);
 

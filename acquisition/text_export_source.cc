@@ -73,7 +73,10 @@ std::optional<double> ParseNumber(std::string cell, char delimiter) {
 
 class TextExportSource final : public SampleSource {
  public:
-  TextExportSource(const std::string& path, const CsvLayout& layout, std::optional<double> rate_hz)
+  TextExportSource(const std::string& path,
+                   const CsvLayout& layout,
+                   std::optional<double> rate_hz,
+                   const std::vector<std::string>& wanted)
       : layout_(layout), in_(path, std::ios::binary) {
     info_.path = path;
     if (!in_) throw InputError(path, "", "cannot open the file for reading");
@@ -102,8 +105,17 @@ class TextExportSource final : public SampleSource {
       info_.column_names.push_back(header[i]);
       info_.column_units.push_back(i < units.size() ? units[i] : "");
     }
+    // Only the wanted columns are parsed; the others may hold anything.
+    for (const std::string& name : wanted) {
+      const auto it = std::find(header.begin(), header.end(), name);
+      if (it == header.end() || it == index_it) {
+        throw InputError(path, "line " + std::to_string(header_line),
+                         "expected a column \"" + name + "\" in the header");
+      }
+      wanted_columns_.push_back(static_cast<std::size_t>(it - header.begin()));
+    }
     if (!layout_.data_after.empty()) SkipPast(layout_.data_after, "the data marker");
-    info_.channels = static_cast<int>(info_.column_names.size());
+    info_.channels = static_cast<int>(wanted_columns_.size());
     info_.depth_indexed = layout_.index == CsvLayout::Index::kDepth;
     info_.format = std::string("delimited text, '") +
                    (delimiter_ == '\t' ? "\\t" : std::string(1, delimiter_)) + "' separated, " +
@@ -201,13 +213,14 @@ class TextExportSource final : public SampleSource {
   }
 
   bool NextLine(std::string& line) {
-    while (std::getline(in_, line)) {
+    while (!ended_ && std::getline(in_, line)) {
       ++line_number_;
       const std::string_view trimmed = Trim(line);
       if (trimmed.empty()) continue;
-      if (!layout_.data_until.empty() && trimmed == layout_.data_until) return false;
+      if (!layout_.data_until.empty() && trimmed == layout_.data_until) break;
       return true;
     }
+    ended_ = true;
     return false;
   }
 
@@ -232,22 +245,22 @@ class TextExportSource final : public SampleSource {
                            std::to_string(cells.size()));
     }
     row.values.clear();
-    for (std::size_t c = 0; c < cells.size(); ++c) {
-      if (c == index_column_) {
-        const std::optional<double> index = layout_.index == CsvLayout::Index::kTimestamp
-                                                ? ParseTimestamp(cells[c])
-                                                : ParseNumber(cells[c], delimiter_);
-        if (!index || !std::isfinite(*index)) {
-          throw InputError(
-              info_.path,
-              place + ", column " + std::to_string(c + 1) + " (" + layout_.index_column + ")",
-              std::string("expected ") +
-                  (layout_.index == CsvLayout::Index::kTimestamp ? "a timestamp" : "a number") +
-                  ", got \"" + cells[c] + "\"");
-        }
-        row.index = *index;
-        continue;
+    {
+      const std::size_t c = index_column_;
+      const std::optional<double> index = layout_.index == CsvLayout::Index::kTimestamp
+                                              ? ParseTimestamp(cells[c])
+                                              : ParseNumber(cells[c], delimiter_);
+      if (!index || !std::isfinite(*index)) {
+        throw InputError(
+            info_.path,
+            place + ", column " + std::to_string(c + 1) + " (" + layout_.index_column + ")",
+            std::string("expected ") +
+                (layout_.index == CsvLayout::Index::kTimestamp ? "a timestamp" : "a number") +
+                ", got \"" + cells[c] + "\"");
       }
+      row.index = *index;
+    }
+    for (const std::size_t c : wanted_columns_) {
       const std::optional<double> value = ParseNumber(cells[c], delimiter_);
       if (!value) {
         const std::size_t column = c < index_column_ ? c : c - 1;
@@ -274,12 +287,14 @@ class TextExportSource final : public SampleSource {
   char delimiter_ = ',';
   std::size_t width_ = 0;
   std::size_t index_column_ = 0;
+  std::vector<std::size_t> wanted_columns_;  // file columns parsed, in the caller's order
   std::size_t line_number_ = 0;
   double depth_factor_ = 1.0;
   double step_s_ = 0.0;
   double origin_ = 0.0;
   std::int64_t grid_ = 0;
   std::deque<Row> pending_;
+  bool ended_ = false;  // the end marker or the end of the file was reached
   bool have_previous_ = false;
   double previous_index_ = 0.0;
 };
@@ -288,8 +303,9 @@ class TextExportSource final : public SampleSource {
 
 std::unique_ptr<SampleSource> OpenTextExport(const std::string& path,
                                              const CsvLayout& layout,
-                                             std::optional<double> rate_hz) {
-  return std::make_unique<TextExportSource>(path, layout, rate_hz);
+                                             std::optional<double> rate_hz,
+                                             const std::vector<std::string>& columns) {
+  return std::make_unique<TextExportSource>(path, layout, rate_hz, columns);
 }
 
 bool IsTextExport(const std::string& path) {
@@ -300,7 +316,16 @@ bool IsTextExport(const std::string& path) {
 }
 
 std::unique_ptr<SampleSource> OpenRecording(const std::string& path, const ChannelMap& map) {
-  if (IsTextExport(path)) return OpenTextExport(path, map.csv, map.sample_rate_hz);
+  if (IsTextExport(path)) {
+    std::vector<std::string> columns;
+    for (const ChannelSpec& channel : map.channels) {
+      if (channel.column && channel.quantity != Quantity::kUnused &&
+          channel.quantity != Quantity::kVoice) {
+        columns.push_back(*channel.column);
+      }
+    }
+    return OpenTextExport(path, map.csv, map.sample_rate_hz, columns);
+  }
   return OpenSoundFile(path, map.samples_are_counts);
 }
 

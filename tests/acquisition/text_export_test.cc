@@ -170,7 +170,7 @@ TEST(BadTextExport, MissingIndexColumnAndUnknownColumn) {
   const std::string path = dir.Write("ok.csv", "time_s,W,N\n0,1,2\n1,1,2\n");
   EXPECT_THAT([&] { RecordingReader(path, map, "m.json"); },
               ::testing::ThrowsMessage<InputError>(
-                  HasSubstr("m.json: channels[1].column: expected a column of")));
+                  HasSubstr(path + ": line 1: expected a column \"RPM\" in the header")));
 }
 
 TEST(BadTextExport, BadTimestamp) {
