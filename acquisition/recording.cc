@@ -19,7 +19,7 @@ RecordingReader::RecordingReader(const std::string& recording_path,
       depth_(map.rig, source_->info().sample_rate_hz, depth) {
   for (const Quantity quantity : require) map_.Require(quantity, task, map_path);
   const SourceInfo& info = source_->info();
-  const bool text = IsTextExport(recording_path);
+  const bool text = IsTextExport(recording_path) || IsLas(recording_path);
   if (!text && map_.channel_count && *map_.channel_count != info.channels) {
     throw InputError(map_path, "channel_count",
                      "expected " + std::to_string(info.channels) + " channels as " +

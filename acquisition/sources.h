@@ -58,9 +58,18 @@ std::unique_ptr<SampleSource> OpenTextExport(const std::string& path,
                                              std::optional<double> rate_hz,
                                              const std::vector<std::string>& columns);
 
-// By extension: .csv, .txt, .tsv and .guh are text exports, anything else a sound file.
+// A LAS 1.2 or 2.0 well log: wrapped or not, whitespace delimited, the ~W NULL value (and
+// "-", "ERR") read as NaN, the first curve the index (depth in a length unit, kept in ft, or
+// time in s). Only `curves` (mnemonics, duplicates named "GR:1", "GR:2") are parsed. LAS 3.0
+// is refused. Depth steps are returned as they are.
+std::unique_ptr<SampleSource> OpenLas(const std::string& path,
+                                      const std::vector<std::string>& curves);
+
+// By extension: .las is a LAS log; .csv, .txt, .tsv and .guh are text exports; anything else
+// a sound file.
 // A text export reads the columns `map` gives to quantities other than unused and voice.
 std::unique_ptr<SampleSource> OpenRecording(const std::string& path, const ChannelMap& map);
 bool IsTextExport(const std::string& path);
+bool IsLas(const std::string& path);
 
 }  // namespace drillkit::acquisition

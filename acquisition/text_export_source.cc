@@ -308,15 +308,26 @@ std::unique_ptr<SampleSource> OpenTextExport(const std::string& path,
   return std::make_unique<TextExportSource>(path, layout, rate_hz, columns);
 }
 
-bool IsTextExport(const std::string& path) {
+namespace {
+std::string LowerExtension(const std::string& path) {
   std::string extension = std::filesystem::path(path).extension().string();
   std::transform(extension.begin(), extension.end(), extension.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return extension;
+}
+}  // namespace
+
+bool IsTextExport(const std::string& path) {
+  const std::string extension = LowerExtension(path);
   return extension == ".csv" || extension == ".txt" || extension == ".tsv" || extension == ".guh";
 }
 
+bool IsLas(const std::string& path) {
+  return LowerExtension(path) == ".las";
+}
+
 std::unique_ptr<SampleSource> OpenRecording(const std::string& path, const ChannelMap& map) {
-  if (IsTextExport(path)) {
+  if (IsTextExport(path) || IsLas(path)) {
     std::vector<std::string> columns;
     for (const ChannelSpec& channel : map.channels) {
       if (channel.column && channel.quantity != Quantity::kUnused &&
@@ -324,6 +335,7 @@ std::unique_ptr<SampleSource> OpenRecording(const std::string& path, const Chann
         columns.push_back(*channel.column);
       }
     }
+    if (IsLas(path)) return OpenLas(path, columns);
     return OpenTextExport(path, map.csv, map.sample_rate_hz, columns);
   }
   return OpenSoundFile(path, map.samples_are_counts);

@@ -1,0 +1,305 @@
+// LAS 1.2 and 2.0 well logs (the CWLS Log ASCII Standard), read as a SampleSource.
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include "acquisition/quantity.h"
+#include "acquisition/sources.h"
+#include "core/error.h"
+
+namespace drillkit::acquisition {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::string Trim(std::string_view text) {
+  while (!text.empty() && std::isspace(static_cast<unsigned char>(text.front())))
+    text.remove_prefix(1);
+  while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back())))
+    text.remove_suffix(1);
+  return std::string(text);
+}
+
+std::string Upper(std::string text) {
+  std::transform(text.begin(), text.end(), text.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::toupper(c)); });
+  return text;
+}
+
+// UTF-16LE (seen in the wild, with or without a byte-order mark) to 8-bit text: a LAS
+// header starts with '~' or '#', so a zero second byte gives the encoding away; characters
+// outside ASCII become '?'.
+std::string Decode(std::string raw) {
+  const bool bom = raw.size() >= 2 && static_cast<unsigned char>(raw[0]) == 0xFF &&
+                   static_cast<unsigned char>(raw[1]) == 0xFE;
+  const bool zero_high = raw.size() >= 2 && raw[0] != 0 && raw[1] == 0;
+  if (bom || zero_high) {
+    std::string text;
+    for (std::size_t i = bom ? 2 : 0; i + 1 < raw.size(); i += 2) {
+      if (raw[i + 1] == 0)
+        text += raw[i];
+      else
+        text += '?';
+    }
+    return text;
+  }
+  if (raw.size() >= 3 && raw.compare(0, 3, "\xEF\xBB\xBF") == 0) raw.erase(0, 3);
+  return raw;
+}
+
+// One header line "MNEM.UNIT  VALUE : DESCRIPTION".
+struct HeaderLine {
+  std::string mnemonic;
+  std::string unit;
+  std::string value;
+};
+
+std::optional<HeaderLine> ParseHeaderLine(const std::string& line) {
+  const auto dot = line.find('.');
+  if (dot == std::string::npos) return std::nullopt;
+  HeaderLine h;
+  h.mnemonic = Trim(std::string_view(line).substr(0, dot));
+  std::size_t pos = dot + 1;
+  if (pos < line.size() && line[pos] == '[') {
+    const auto close = line.find(']', pos);
+    if (close == std::string::npos) return std::nullopt;
+    h.unit = line.substr(pos + 1, close - pos - 1);
+    pos = close + 1;
+  } else {
+    const auto end = line.find_first_of(" \t", pos);
+    const auto colon = line.find(':', pos);
+    const auto stop = std::min(end, colon);
+    h.unit = line.substr(pos, stop == std::string::npos ? std::string::npos : stop - pos);
+    pos = stop == std::string::npos ? line.size() : stop;
+  }
+  const auto colon = line.rfind(':');
+  h.value = Trim(colon == std::string::npos || colon < pos
+                     ? std::string_view(line).substr(pos)
+                     : std::string_view(line).substr(pos, colon - pos));
+  return h;
+}
+
+std::optional<double> ParseValue(std::string token, double null_value, bool has_null) {
+  if (token == "-" || token.find_first_not_of('-') == std::string::npos || token == "ERR" ||
+      token == "NaN" || token == "nan" || token == "NAN") {
+    return kNaN;
+  }
+  if (token.find(',') != std::string::npos && token.find('.') == std::string::npos) {
+    std::replace(token.begin(), token.end(), ',', '.');
+  }
+  double value = 0.0;
+  const char* begin = token.data();
+  if (*begin == '+') ++begin;
+  const auto [end, error] = std::from_chars(begin, token.data() + token.size(), value);
+  if (error != std::errc() || end != token.data() + token.size()) return std::nullopt;
+  if (has_null && std::abs(value - null_value) <= 1e-9 * std::max(1.0, std::abs(null_value))) {
+    return kNaN;
+  }
+  return value;
+}
+
+class LasSource final : public SampleSource {
+ public:
+  LasSource(const std::string& path, const std::vector<std::string>& wanted) {
+    info_.path = path;
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw InputError(path, "", "cannot open the file for reading");
+    std::ostringstream raw;
+    raw << in.rdbuf();
+    std::istringstream text(Decode(raw.str()));
+    std::string line;
+    char section = '\0';
+    bool saw_version = false;
+    std::vector<std::string> curves;
+    std::vector<std::string> units;
+    while (std::getline(text, line)) {
+      ++line_number_;
+      const std::string trimmed = Trim(line);
+      if (trimmed.empty() || trimmed[0] == '#') continue;
+      if (trimmed[0] == '~') {
+        section = trimmed.size() > 1
+                      ? static_cast<char>(std::toupper(static_cast<unsigned char>(trimmed[1])))
+                      : '?';
+        if (section == 'A') break;
+        continue;
+      }
+      if (section == '\0') {
+        throw InputError(path, Place(),
+                         "expected a LAS file: the first section must be ~V (version)");
+      }
+      const auto header = ParseHeaderLine(trimmed);
+      if (!header) continue;  // free text in ~O and non-standard sections
+      const std::string mnemonic = Upper(header->mnemonic);
+      if (section == 'V') {
+        if (mnemonic == "VERS") {
+          saw_version = true;
+          const double version = std::atof(header->value.c_str());
+          if (version >= 3.0) {
+            throw InputError(
+                path, Place(),
+                "LAS " + header->value + " is not supported (drillkit reads LAS 1.2 and 2.0)");
+          }
+          if (version != 1.2 && version != 2.0) {
+            throw InputError(path, Place(),
+                             "expected LAS version 1.2 or 2.0, got \"" + header->value + "\"");
+          }
+          info_.format = "LAS " + header->value;
+        } else if (mnemonic == "WRAP") {
+          wrapped_ = Upper(header->value) == "YES";
+        }
+      } else if (section == 'W' && mnemonic == "NULL") {
+        const auto value = ParseValue(header->value, 0.0, false);
+        if (value && std::isfinite(*value)) {
+          null_ = *value;
+          has_null_ = true;
+        }
+      } else if (section == 'W' && mnemonic == "STEP") {
+        const auto value = ParseValue(header->value, 0.0, false);
+        if (value && std::isfinite(*value)) step_ = *value;
+      } else if (section == 'C') {
+        std::string name = header->mnemonic;
+        // Duplicate mnemonics get ":2", ":3" as lasio names them.
+        int copies = 1;
+        for (const std::string& seen : curves) {
+          if (seen == name || seen.rfind(name + ":", 0) == 0) ++copies;
+        }
+        if (copies > 1) {
+          for (std::string& seen : curves) {
+            if (seen == name) seen = name + ":1";
+          }
+          name += ":" + std::to_string(copies);
+        }
+        curves.push_back(name);
+        units.push_back(header->unit);
+      }
+    }
+    if (!saw_version) throw InputError(path, "", "expected a LAS file with a ~V section and VERS");
+    // No ~A section at all is a header-only log: no data rows.
+    if (curves.empty()) throw InputError(path, "~C", "expected at least one curve");
+    width_ = curves.size();
+    const std::string index_unit = Upper(units[0]);
+    info_.depth_indexed = index_unit != "S" && index_unit != "SEC" && index_unit != "MS";
+    if (info_.depth_indexed) {
+      const std::string lower = index_unit == "F" || index_unit == "FT" || index_unit == "FEET"
+                                    ? "ft"
+                                : index_unit == "M"  ? "m"
+                                : index_unit == "CM" ? "cm"
+                                : index_unit == "MM" ? "mm"
+                                : index_unit == "IN" ? "in"
+                                                     : "";
+      if (lower.empty()) {
+        throw InputError(
+            path, "~C " + curves[0],
+            "expected the index curve in a length or time unit, got \"" + units[0] + "\"");
+      }
+      index_factor_ = ConversionToInternal(Quantity::kHoleDepth, lower)->factor;
+    } else {
+      index_factor_ = index_unit == "MS" ? 1e-3 : 1.0;
+      if (step_ != 0.0) info_.sample_rate_hz = 1.0 / std::abs(step_ * index_factor_);
+    }
+    info_.format += wrapped_ ? ", wrapped" : ", unwrapped";
+    info_.format += info_.depth_indexed ? ", depth-indexed" : ", time-indexed";
+    for (std::size_t i = 1; i < curves.size(); ++i) {
+      info_.column_names.push_back(curves[i]);
+      info_.column_units.push_back(units[i]);
+    }
+    for (const std::string& name : wanted) {
+      const auto it = std::find(curves.begin() + 1, curves.end(), name);
+      if (it == curves.end()) {
+        throw InputError(path, "~C", "expected a curve \"" + name + "\"");
+      }
+      wanted_.push_back(static_cast<std::size_t>(it - curves.begin()));
+    }
+    info_.channels = static_cast<int>(wanted_.size());
+    data_ = std::move(text);
+  }
+
+  const SourceInfo& info() const override { return info_; }
+
+  std::size_t Read(std::size_t frames,
+                   std::vector<double>& values,
+                   std::vector<double>& index) override {
+    values.clear();
+    index.clear();
+    std::vector<std::string> tokens;
+    while (index.size() < frames && NextRow(tokens)) {
+      const auto idx = ParseValue(tokens[0], null_, has_null_);
+      if (!idx)
+        throw InputError(info_.path, Place(),
+                         "expected a number for the index, got \"" + tokens[0] + "\"");
+      if (std::isnan(*idx)) continue;  // a step without an index carries no position
+      index.push_back(*idx * index_factor_);
+      for (const std::size_t c : wanted_) {
+        const auto value = ParseValue(tokens[c], null_, has_null_);
+        if (!value) {
+          throw InputError(info_.path, Place() + ", value " + std::to_string(c + 1),
+                           "expected a number, got \"" + tokens[c] + "\"");
+        }
+        values.push_back(*value);
+      }
+    }
+    return index.size();
+  }
+
+ private:
+  std::string Place() const { return "line " + std::to_string(line_number_); }
+
+  // The tokens of the next depth step: one line, or as many lines as it takes when wrapped.
+  bool NextRow(std::vector<std::string>& tokens) {
+    tokens.clear();
+    std::string line;
+    while (tokens.size() < width_) {
+      if (!std::getline(data_, line)) {
+        if (tokens.empty()) return false;
+        throw InputError(info_.path, Place(),
+                         "the data end inside a depth step: expected " + std::to_string(width_) +
+                             " values, got " + std::to_string(tokens.size()));
+      }
+      ++line_number_;
+      const std::string trimmed = Trim(line);
+      if (trimmed.empty() || trimmed[0] == '#') continue;
+      if (trimmed[0] == '~') return false;
+      std::istringstream words(trimmed);
+      std::string word;
+      std::size_t count = 0;
+      while (words >> word) {
+        tokens.push_back(word);
+        ++count;
+      }
+      if (!wrapped_ && tokens.size() != width_) {
+        throw InputError(info_.path, Place(),
+                         "expected " + std::to_string(width_) +
+                             " values, one per curve of ~C, got " + std::to_string(count));
+      }
+      if (wrapped_ && tokens.size() > width_) {
+        throw InputError(info_.path, Place(),
+                         "a wrapped depth step has more values than the " + std::to_string(width_) +
+                             " curves of ~C");
+      }
+    }
+    return true;
+  }
+
+  SourceInfo info_;
+  std::istringstream data_;
+  std::size_t line_number_ = 0;
+  std::size_t width_ = 0;
+  std::vector<std::size_t> wanted_;
+  bool wrapped_ = false;
+  bool has_null_ = false;
+  double null_ = 0.0;
+  double step_ = 0.0;
+  double index_factor_ = 1.0;
+};
+
+}  // namespace
+
+std::unique_ptr<SampleSource> OpenLas(const std::string& path,
+                                      const std::vector<std::string>& curves) {
+  return std::make_unique<LasSource>(path, curves);
+}
+
+}  // namespace drillkit::acquisition
