@@ -12,6 +12,7 @@ endif()
 option(DRILLKIT_BUILD_TESTS "Build the unit tests" ON)
 option(DRILLKIT_BUILD_BENCH "Build the benchmarks in bench/" ON)
 option(DRILLKIT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(DRILLKIT_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Werror)
 # GCC 12's -Wrestrict misfires inside libstdc++'s std::string operator+ at -O2 (GCC bug
@@ -22,6 +23,13 @@ endif()
 if(DRILLKIT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
                       -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(DRILLKIT_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "DRILLKIT_FUZZ needs clang (libFuzzer)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -75,7 +83,9 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/drillkitConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/drillkitConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/drillkit)
 
-if(DRILLKIT_BUILD_TESTS)
+if(DRILLKIT_FUZZ)
+  add_subdirectory(tests/fuzz)
+elseif(DRILLKIT_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()

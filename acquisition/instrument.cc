@@ -8,7 +8,7 @@
 namespace drillkit::acquisition {
 
 Instrument::Instrument(const ChannelMap& map, int channels, InstrumentSettings settings)
-    : width_(channels), levels_(std::ldexp(1.0, settings.adc_bits - 1)), random_(settings.seed) {
+    : levels_(std::ldexp(1.0, settings.adc_bits - 1)), random_(settings.seed) {
   for (const ChannelSpec& spec : map.channels) {
     if (!spec.index || *spec.index >= channels) throw Error("instrument channel without an index");
     double noise = 0.0;

@@ -45,7 +45,6 @@ class Instrument {
     double last = 0.0;
   };
   std::vector<Channel> channels_;
-  int width_;
   double levels_;  // quantisation levels per full scale
   std::mt19937_64 random_;
 };

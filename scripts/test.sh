@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Sets up (installs missing Debian packages, builds build/), runs every test with ctest, then
 # builds the tests again with AddressSanitizer and UndefinedBehaviorSanitizer in build-asan/
-# and runs them too.
+# and runs them too; then fuzzes the readers of user files for a bounded time.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -17,3 +17,6 @@ cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDRILLKIT_SANITIZE=O
 cmake --build build-asan -j "$jobs"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-asan --output-on-failure -j "$jobs"
+
+echo "== fuzzing the file readers (libFuzzer, build-fuzz/)"
+scripts/fuzz.sh
