@@ -23,7 +23,7 @@ DepthSample DepthTracker::Add(double raw_travel_ft, double index) {
     window_[window_next_] = raw_travel_ft;
     window_sum_ += raw_travel_ft;
     window_filled_ = std::min(window_filled_ + 1, window_.size());
-    window_next_ = (window_next_ + 1) % window_.size();
+    if (++window_next_ == window_.size()) window_next_ = 0;
     if (window_next_ == 0) {
       window_sum_ = 0.0;
       for (const double v : window_) window_sum_ += v;

@@ -21,7 +21,9 @@ const char* ProblemName(Problem problem) {
 }
 
 ChannelHealth::ChannelHealth(HealthSettings settings, bool detect_flat)
-    : settings_(settings), detect_flat_(detect_flat) {}
+    : settings_(settings),
+      detect_flat_(detect_flat),
+      steady_weight_(1.0 / settings.spike_memory_samples) {}
 
 void ChannelHealth::Record(Problem problem, std::int64_t sample, double index) {
   if (!spans_.empty()) {
@@ -42,14 +44,16 @@ void ChannelHealth::Mark(
 
 void ChannelHealth::Add(double value, double normalised, double index) {
   const std::int64_t k = count_++;
-  if (!std::isfinite(value)) {
+  if (!std::isfinite(value)) [[unlikely]] {
     Record(Problem::kNonFinite, k, index);
     finite_run_ = 0;
     flat_first_ = k + 1;
     flat_reported_ = false;
     return;
   }
-  if (std::abs(normalised) >= settings_.clip_fraction) Record(Problem::kClipped, k, index);
+  if (std::abs(normalised) >= settings_.clip_fraction) [[unlikely]] {
+    Record(Problem::kClipped, k, index);
+  }
 
   // Flat: the same value since flat_first_.
   if (finite_run_ == 0 || value != flat_value_) {
@@ -67,33 +71,98 @@ void ChannelHealth::Add(double value, double normalised, double index) {
     }
   }
 
-  // Spike at the previous sample: out from before_previous_ and back at this one, both
-  // jumps large against the typical jump and of opposite sign.
-  if (finite_run_ >= 2 && typical_jump_ > 0.0) {
-    const double out = previous_ - before_previous_;
-    const double back = value - previous_;
-    const double limit = settings_.spike_factor * typical_jump_;
-    if (std::abs(out) > limit && std::abs(back) > limit && out * back < 0.0 &&
-        std::abs(value - before_previous_) < 0.5 * std::abs(out)) {
+  // Spike at the previous sample: out from the one before and back at this one, both jumps
+  // large against the typical jump and of opposite sign, landing near where it left.
+  const double jump = value - previous_;
+  if (jump != 0.0 && finite_run_ >= 1) quantum_ = std::min(quantum_, std::abs(jump));
+  if (finite_run_ >= 2) {
+    const double limit = settings_.spike_factor * std::max(typical_jump_, quantum_);
+    if (std::abs(previous_jump_) > limit && std::abs(jump) > limit && previous_jump_ * jump < 0.0 &&
+        std::abs(value - before_previous_) < 0.5 * std::abs(previous_jump_)) [[unlikely]] {
       Record(Problem::kSpike, k - 1, previous_index_);
+      last_spike_ = k - 1;
     }
   }
-  if (finite_run_ >= 1) {
-    const double jump = std::abs(value - previous_);
-    const double memory = settings_.spike_memory_samples;
-    // Average of recent jumps, the first ones weighted equally; a spike's own jumps are
-    // left out so that it does not hide the next one.
-    const bool in_spike = !spans_.empty() && spans_.back().problem == Problem::kSpike &&
-                          spans_.back().last_sample >= k - 1;
-    if (!in_spike) {
-      const double n = std::min(static_cast<double>(finite_run_), memory);
-      typical_jump_ += (jump - typical_jump_) / n;
-    }
+  if (finite_run_ >= 1 && last_spike_ < k - 1) {
+    // The typical jump: a running mean over the first jumps, then an exponential average
+    // with a memory of spike_memory_samples; a spike's own jumps are left out.
+    const double weight = finite_run_ < settings_.spike_memory_samples
+                              ? 1.0 / static_cast<double>(finite_run_)
+                              : steady_weight_;
+    typical_jump_ += (std::abs(jump) - typical_jump_) * weight;
   }
   before_previous_ = previous_;
   previous_ = value;
+  previous_jump_ = jump;
   previous_index_ = index;
   ++finite_run_;
+}
+
+void ChannelHealth::AddBlock(std::span<const double> values,
+                             std::span<const double> normalised,
+                             std::span<const double> index) {
+  // The common case, a finite sample within full scale that changes, neither flat nor a
+  // spike, runs on locals; anything else goes through Add with the state written back.
+  double previous = previous_;
+  double before_previous = before_previous_;
+  double previous_jump = previous_jump_;
+  double typical = typical_jump_;
+  std::int64_t run = finite_run_;
+  std::int64_t k = count_;
+  const double clip = settings_.clip_fraction;
+  const double factor = settings_.spike_factor;
+  const double memory = settings_.spike_memory_samples;
+  const auto store = [&] {
+    previous_ = previous;
+    before_previous_ = before_previous;
+    previous_jump_ = previous_jump;
+    typical_jump_ = typical;
+    finite_run_ = run;
+    count_ = k;
+  };
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    const double value = values[i];
+    const double jump = value - previous;
+    const double limit = factor * std::max(typical, quantum_);
+    const bool same = value == flat_value_;
+    // A flat run that has just reached flat_min_s needs Add to open its span.
+    const bool flat_opens =
+        same && detect_flat_ && !flat_reported_ && index[i] - flat_start_ >= settings_.flat_min_s;
+    const bool ordinary = std::isfinite(value) && std::abs(normalised[i]) < clip && run >= 2 &&
+                          (jump == 0.0 || std::abs(jump) >= quantum_) && run >= memory &&
+                          !flat_opens && last_spike_ < k - 1 &&
+                          !(std::abs(previous_jump) > limit && std::abs(jump) > limit);
+    if (!ordinary) [[unlikely]] {
+      store();
+      Add(value, normalised[i], index[i]);
+      previous = previous_;
+      before_previous = before_previous_;
+      previous_jump = previous_jump_;
+      typical = typical_jump_;
+      run = finite_run_;
+      k = count_;
+      continue;
+    }
+    // As Add, for this case: a new value restarts the flat run, a reported flat run grows;
+    // the typical jump moves.
+    if (!same) {
+      flat_value_ = value;
+      flat_first_ = k;
+      flat_start_ = index[i];
+      flat_reported_ = false;
+    } else if (flat_reported_) {
+      spans_.back().last_sample = k;
+      spans_.back().end_s = index[i];
+    }
+    typical += (std::abs(jump) - typical) * steady_weight_;
+    before_previous = previous;
+    previous = value;
+    previous_jump = jump;
+    previous_index_ = index[i];
+    ++run;
+    ++k;
+  }
+  store();
 }
 
 bool ChannelHealth::IsInvalid(std::int64_t sample) const {

@@ -1,6 +1,8 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -41,6 +43,11 @@ class ChannelHealth {
   explicit ChannelHealth(HealthSettings settings = {}, bool detect_flat = true);
 
   void Add(double value, double normalised, double index);
+  // The same for a block: values[k], normalised[k], index[k]. Keeps the state in locals
+  // over the block, which is several times faster than sample by sample.
+  void AddBlock(std::span<const double> values,
+                std::span<const double> normalised,
+                std::span<const double> index);
   // Marks [first, last] as `problem` directly (gaps the source reported).
   void Mark(Problem problem, std::int64_t first, std::int64_t last, double start, double end);
 
@@ -53,6 +60,7 @@ class ChannelHealth {
 
   HealthSettings settings_;
   bool detect_flat_;
+  double steady_weight_;  // 1 / spike_memory_samples
   std::vector<InvalidSpan> spans_;
   std::int64_t count_ = 0;
   // Flat detection.
@@ -64,7 +72,12 @@ class ChannelHealth {
   double previous_ = 0.0;
   double before_previous_ = 0.0;
   double previous_index_ = 0.0;
+  double previous_jump_ = 0.0;
   double typical_jump_ = 0.0;
+  // The smallest non-zero jump seen: the channel's resolution (an A/D step), under which no
+  // jump counts as a spike however quiet the channel is.
+  double quantum_ = std::numeric_limits<double>::infinity();
+  std::int64_t last_spike_ = -2;
   std::int64_t finite_run_ = 0;
 };
 

@@ -20,6 +20,7 @@ RecordingReader::RecordingReader(const std::string& recording_path,
   for (const Quantity quantity : require) map_.Require(quantity, task, map_path);
   const SourceInfo& info = source_->info();
   const bool text = IsTextExport(recording_path) || IsLas(recording_path);
+  prefetch_ = !text;
   if (!text && map_.channel_count && *map_.channel_count != info.channels) {
     throw InputError(map_path, "channel_count",
                      "expected " + std::to_string(info.channels) + " channels as " +
@@ -68,6 +69,16 @@ RecordingReader::RecordingReader(const std::string& recording_path,
     }
     input.to_internal = *ConversionToInternal(spec.quantity, spec.unit);
     if (spec.minus_retention) input.minus_psi = map_.rig.retention_pressure_psi;
+    const Calibration& c = spec.calibration;
+    const double f = input.to_internal.factor;
+    input.affine = c.kind != Calibration::Kind::kTable;
+    if (c.kind == Calibration::Kind::kLinear) {
+      input.scale = f * c.gain * input.volts_per_raw;
+      input.shift = f * c.offset + input.to_internal.offset - input.minus_psi;
+    } else if (c.kind == Calibration::Kind::kPulse) {
+      input.scale = f * 60.0 * c.hz_per_volt / c.pulses_per_rev * input.volts_per_raw;
+      input.shift = input.to_internal.offset - input.minus_psi;
+    }
     return input;
   };
   const ChannelSpec* outlet = map_.Find(Quantity::kRotationPressureOutlet);
@@ -104,35 +115,63 @@ std::optional<std::size_t> RecordingReader::ChannelOf(Quantity quantity) const {
 }
 
 double RecordingReader::Calibrate(const Input& input, double raw) const {
+  if (input.affine) return input.scale * raw + input.shift;
   const double unit_value = input.spec->calibration.Apply(raw * input.volts_per_raw);
   return input.to_internal.factor * unit_value + input.to_internal.offset - input.minus_psi;
 }
 
 bool RecordingReader::Next(Block& block, std::size_t frames) {
-  const std::size_t got = source_->Read(frames, raw_, raw_index_);
+  std::size_t got = 0;
+  if (prefetch_) {
+    if (pending_.valid()) {
+      got = pending_.get();
+      std::swap(raw_, next_raw_);
+      std::swap(raw_index_, next_index_);
+    } else {
+      got = source_->Read(frames, raw_, raw_index_);
+    }
+    if (got > 0) {
+      pending_ = std::async(std::launch::async, [this, frames] {
+        return source_->Read(frames, next_raw_, next_index_);
+      });
+    }
+  } else {
+    got = source_->Read(frames, raw_, raw_index_);
+  }
   if (got == 0) return false;
   const std::size_t width = static_cast<std::size_t>(source_->info().channels);
   block.first_sample = samples_read_;
   block.index = raw_index_;
   block.channels.resize(outputs_.size());
+  normalised_.resize(got);
   for (std::size_t c = 0; c < outputs_.size(); ++c) {
     std::vector<double>& out = block.channels[c];
     out.resize(got);
     const Input& input = inputs_[c];
     const std::optional<Input>& minus = minus_inputs_[c];
-    ChannelHealth& health = health_[c];
-    for (std::size_t k = 0; k < got; ++k) {
-      const double raw = raw_[k * width + static_cast<std::size_t>(input.source_column)];
-      double value = Calibrate(input, raw);
-      double normalised = raw * input.normalised_per_raw;
-      if (minus) {
-        const double raw_out = raw_[k * width + static_cast<std::size_t>(minus->source_column)];
-        value -= Calibrate(*minus, raw_out);
-        normalised = std::max(std::abs(normalised), std::abs(raw_out * minus->normalised_per_raw));
+    const std::size_t column = static_cast<std::size_t>(input.source_column);
+    if (!minus && input.affine) {
+      for (std::size_t k = 0; k < got; ++k) {
+        const double raw = raw_[k * width + column];
+        out[k] = input.scale * raw + input.shift;
+        normalised_[k] = raw * input.normalised_per_raw;
       }
-      out[k] = value;
-      health.Add(value, normalised, block.index[k]);
+    } else {
+      for (std::size_t k = 0; k < got; ++k) {
+        const double raw = raw_[k * width + column];
+        double value = Calibrate(input, raw);
+        double normalised = raw * input.normalised_per_raw;
+        if (minus) {
+          const double raw_out = raw_[k * width + static_cast<std::size_t>(minus->source_column)];
+          value -= Calibrate(*minus, raw_out);
+          normalised =
+              std::max(std::abs(normalised), std::abs(raw_out * minus->normalised_per_raw));
+        }
+        out[k] = value;
+        normalised_[k] = normalised;
+      }
     }
+    health_[c].AddBlock(out, normalised_, block.index);
   }
   // Gaps the source found so far: marked on every channel once.
   const auto& gaps = source_->gaps();

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <future>
 #include <memory>
 #include <optional>
 #include <string>
@@ -67,6 +68,11 @@ class RecordingReader {
  private:
   struct Input {
     int source_column = 0;
+    // Linear and pulse calibrations, the unit conversion and the retention fold into
+    // value = scale raw + shift; a table needs the general path.
+    bool affine = true;
+    double scale = 1.0;
+    double shift = 0.0;
     double volts_per_raw = 1.0;       // full scale for normalised samples, 1 otherwise
     double normalised_per_raw = 0.0;  // to judge clipping; 0 when it cannot be judged
     const ChannelSpec* spec = nullptr;
@@ -87,6 +93,12 @@ class RecordingReader {
   std::size_t gaps_marked_ = 0;
   std::vector<double> raw_;
   std::vector<double> raw_index_;
+  std::vector<double> normalised_;
+  // Sound files decode the next block on another thread while this one is processed.
+  bool prefetch_ = false;
+  std::future<std::size_t> pending_;
+  std::vector<double> next_raw_;
+  std::vector<double> next_index_;
 };
 
 }  // namespace drillkit::acquisition

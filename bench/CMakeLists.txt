@@ -2,3 +2,7 @@
 add_executable(sim_bench sim_bench.cc)
 target_link_libraries(sim_bench PRIVATE drillkit::sim Threads::Threads)
 target_compile_definitions(sim_bench PRIVATE DRILLKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(ingest_bench ingest_bench.cc)
+target_link_libraries(ingest_bench PRIVATE drillkit_cli_commands Threads::Threads)
+target_compile_definitions(ingest_bench PRIVATE DRILLKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

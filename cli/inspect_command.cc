@@ -35,16 +35,17 @@ struct Range {
 
 std::string SpanText(const acquisition::InvalidSpan& span, bool depth_indexed) {
   const std::string unit = depth_indexed ? " ft" : " s";
-  return std::string(acquisition::ProblemName(span.problem)) + " " + Fixed(span.start_s, 2) +
-         "-" + Fixed(span.end_s, 2) + unit;
+  return std::string(acquisition::ProblemName(span.problem)) + " " + Fixed(span.start_s, 2) + "-" +
+         Fixed(span.end_s, 2) + unit;
 }
 
 void RunInspect(const InspectOptions& o) {
-  std::string map_path = o.map_path.empty() ? acquisition::SidecarMapPath(o.recording_path) : o.map_path;
+  std::string map_path =
+      o.map_path.empty() ? acquisition::SidecarMapPath(o.recording_path) : o.map_path;
   if (o.map_path.empty() && !std::filesystem::exists(map_path)) {
-    throw InputError(o.recording_path, "",
-                     "expected a channel map: pass --channels MAP or put " + map_path +
-                         " beside the recording");
+    throw InputError(
+        o.recording_path, "",
+        "expected a channel map: pass --channels MAP or put " + map_path + " beside the recording");
   }
   const acquisition::ChannelMap map = acquisition::ReadChannelMap(map_path);
   acquisition::RecordingReader reader(o.recording_path, map, map_path);
@@ -72,8 +73,8 @@ void RunInspect(const InspectOptions& o) {
             << "  channels: " << info.channels << " in the file, " << reader.channels().size()
             << " mapped (" << map_path << ")\n";
   if (info.depth_indexed) {
-    std::cout << "  index:    depth, " << reader.samples_read() << " rows, " << Fixed(first_index, 2)
-              << " to " << Fixed(last_index, 2) << " ft\n";
+    std::cout << "  index:    depth, " << reader.samples_read() << " rows, "
+              << Fixed(first_index, 2) << " to " << Fixed(last_index, 2) << " ft\n";
   } else {
     std::cout << "  rate:     " << Significant(info.sample_rate_hz) << " Hz\n"
               << "  duration: " << Fixed(reader.samples_read() / info.sample_rate_hz, 2) << " s ("
@@ -87,8 +88,8 @@ void RunInspect(const InspectOptions& o) {
     const auto& spans = reader.health()[c].spans();
     std::string invalid = spans.empty() ? "-" : std::to_string(spans.size()) + " spans";
     if (!spans.empty()) invalid += ", first " + SpanText(spans.front(), info.depth_indexed);
-    table.AddRow({channel.name, std::string(acquisition::QuantityName(channel.quantity)), channel.unit,
-                  r.finite ? Significant(r.low, 5) : "-",
+    table.AddRow({channel.name, std::string(acquisition::QuantityName(channel.quantity)),
+                  channel.unit, r.finite ? Significant(r.low, 5) : "-",
                   r.finite ? Significant(r.sum / static_cast<double>(r.finite), 5) : "-",
                   r.finite ? Significant(r.high, 5) : "-", invalid});
   }
@@ -98,9 +99,11 @@ void RunInspect(const InspectOptions& o) {
               << " ft, deck " << Significant(map.rig.deck_height_ft) << " ft, "
               << map.rig.initial_rods << " rod(s) at the start)\n"
               << "  bit depth " << Fixed(bit_depth.low, 2) << " to " << Fixed(bit_depth.high, 2)
-              << " ft; hole depth " << Fixed(hole_depth.low, 2) << " to " << Fixed(hole_depth.high, 2)
-              << " ft; on bottom "
-              << Fixed(100.0 * static_cast<double>(on_bottom) / std::max<std::int64_t>(1, reader.samples_read()), 1)
+              << " ft; hole depth " << Fixed(hole_depth.low, 2) << " to "
+              << Fixed(hole_depth.high, 2) << " ft; on bottom "
+              << Fixed(100.0 * static_cast<double>(on_bottom) /
+                           std::max<std::int64_t>(1, reader.samples_read()),
+                       1)
               << "% of samples\n";
     TextTable rods({"rod change", "from (s)", "to (s)", "hole depth (ft)", "rods after"});
     int n = 1;
@@ -120,8 +123,10 @@ void RunInspect(const InspectOptions& o) {
 void AddInspectCommand(CLI::App& app) {
   auto o = std::make_shared<InspectOptions>();
   CLI::App* inspect = app.add_subcommand(
-      "inspect", "Describe a recording: format, rate, channels and ranges, health, rod changes, depth");
-  inspect->add_option("FILE", o->recording_path, "Recording (sound file or text export)")->required();
+      "inspect",
+      "Describe a recording: format, rate, channels and ranges, health, rod changes, depth");
+  inspect->add_option("FILE", o->recording_path, "Recording (sound file or text export)")
+      ->required();
   inspect->add_option("--channels", o->map_path,
                       "Channel map (drillkit.channels/1); default: NAME.channels.json beside FILE");
   inspect->callback([o] { RunInspect(*o); });

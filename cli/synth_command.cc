@@ -3,10 +3,8 @@
 #include <memory>
 #include <string>
 
-#include "acquisition/field_layout.h"
-#include "acquisition/instrument.h"
-#include "acquisition/recording_writer.h"
 #include "cli/commands.h"
+#include "cli/synth_recording.h"
 #include "cli/table.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -28,36 +26,10 @@ struct SynthOptions {
   double deck_height_ft = 3.0;
 };
 
-double Physical(acquisition::Quantity quantity, const sim::FieldFrame& f) {
-  using acquisition::Quantity;
-  switch (quantity) {
-    case Quantity::kFeedPressure:
-      return f.feed_psi;
-    case Quantity::kRotationPressure:
-      return f.rot_psi;
-    case Quantity::kRotarySpeed:
-      return f.rpm;
-    case Quantity::kHeadPosition:
-      return f.head_travel_ft;
-    case Quantity::kRotarySpeedSetpoint:
-      return f.rpm_setpoint;
-    case Quantity::kFeedSetpoint:
-      return f.feed_setpoint_psi;
-    case Quantity::kVibrationAxial:
-      return f.vibration_axial_g;
-    case Quantity::kVibrationTransverse:
-      return f.vibration_transverse_g;
-    case Quantity::kVibrationLongitudinal:
-      return f.vibration_longitudinal_g;
-    case Quantity::kBailingAirPressure:
-      return f.bailing_air_psi;
-    default:
-      return 0.0;
-  }
-}
-
-nlohmann::json TruthJson(const SynthOptions& o, const sim::Protocol& protocol,
-                         const sim::SynthTruth& truth, const std::string& recording) {
+nlohmann::json TruthJson(const SynthOptions& o,
+                         const sim::Protocol& protocol,
+                         const sim::SynthTruth& truth,
+                         const std::string& recording) {
   nlohmann::json states = nlohmann::json::array();
   for (const sim::StateTruth& s : truth.states) {
     states.push_back({{"test", s.test},
@@ -93,31 +65,32 @@ nlohmann::json TruthJson(const SynthOptions& o, const sim::Protocol& protocol,
                     {"start_s", protocol.bailing_air_dies_at_s},
                     {"end_s", truth.duration_s}});
   }
-  return {{"schema", "drillkit.truth/1"},
-          {"recording", std::filesystem::path(recording).filename().string()},
-          {"model", o.model_path},
-          {"strata", o.strata_path},
-          {"protocol", o.protocol_path},
-          {"seed", o.seed},
-          {"layout", o.layout},
-          {"drillkit_version", kVersion},
-          {"sample_rate_hz", protocol.sample_rate_hz},
-          {"duration_s", truth.duration_s},
-          {"start_depth_ft", protocol.start_depth_ft},
-          {"end_depth_ft", truth.end_depth_ft},
-          {"initial_rods", truth.initial_rods},
-          {"deck_height_ft", truth.deck_height_ft},
-          {"states", states},
-          {"skipped", truth.skipped},
-          {"rod_changes", rods},
-          {"dead_spans", dead},
-          {"not_thesis_models",
-           {"vibration channels: Gaussian noise through a 4th-order 15 Hz high-pass, scaled with "
-            "W and N (the thesis left vibration open)",
-            "bailing air pressure: a level with noise, halved off bottom; its dying is section 4.2's",
-            "head position ripple: 0.02 ft at three times the rotary frequency (bit bounce, 5.1)",
-            "transducer noise levels, ranges and the rod-change and lift motions of the head",
-            "the set-point channels record the set-points exactly"}}};
+  return {
+      {"schema", "drillkit.truth/1"},
+      {"recording", std::filesystem::path(recording).filename().string()},
+      {"model", o.model_path},
+      {"strata", o.strata_path},
+      {"protocol", o.protocol_path},
+      {"seed", o.seed},
+      {"layout", o.layout},
+      {"drillkit_version", kVersion},
+      {"sample_rate_hz", protocol.sample_rate_hz},
+      {"duration_s", truth.duration_s},
+      {"start_depth_ft", protocol.start_depth_ft},
+      {"end_depth_ft", truth.end_depth_ft},
+      {"initial_rods", truth.initial_rods},
+      {"deck_height_ft", truth.deck_height_ft},
+      {"states", states},
+      {"skipped", truth.skipped},
+      {"rod_changes", rods},
+      {"dead_spans", dead},
+      {"not_thesis_models",
+       {"vibration channels: Gaussian noise through a 4th-order 15 Hz high-pass, scaled with "
+        "W and N (the thesis left vibration open)",
+        "bailing air pressure: a level with noise, halved off bottom; its dying is section 4.2's",
+        "head position ripple: 0.02 ft at three times the rotary frequency (bit bounce, 5.1)",
+        "transducer noise levels, ranges and the rod-change and lift motions of the head",
+        "the set-point channels record the set-points exactly"}}};
 }
 
 void RunSynth(const SynthOptions& o) {
@@ -126,58 +99,31 @@ void RunSynth(const SynthOptions& o) {
   const sim::Protocol protocol = sim::ReadProtocolFile(o.protocol_path);
   for (const model::Layer& layer : strata.layers()) {
     if (!model.rocks.contains(layer.rock_id)) {
-      throw InputError(o.strata_path, "layers", "unknown rock id \"" + layer.rock_id + "\" (the model has no such rock)");
+      throw InputError(o.strata_path, "layers",
+                       "unknown rock id \"" + layer.rock_id + "\" (the model has no such rock)");
     }
   }
-  const acquisition::FieldLayout layout =
+  SynthRecordingOptions options;
+  options.layout =
       o.layout == "full" ? acquisition::FieldLayout::kFull : acquisition::FieldLayout::kField;
-  acquisition::RigFacts rig;
-  rig.rod_length_ft = model.rig.rod_length_ft;
-  rig.bit_diameter_in = model.rig.bit_diameter_in;
-  rig.longest_insert_in = model.rig.longest_insert_in;
-  rig.deck_height_ft = o.deck_height_ft;
-  rig.initial_rods = static_cast<int>(
-                         std::floor((protocol.start_depth_ft + o.deck_height_ft) / rig.rod_length_ft)) +
-                     1;
-  const acquisition::ChannelMap map =
-      acquisition::FieldTestChannelMap(layout, protocol.sample_rate_hz, rig);
-  const int width = acquisition::ChannelCount(layout);
-  acquisition::RecordingWriter writer(o.output_path, width, protocol.sample_rate_hz);
-  acquisition::InstrumentSettings instrument_settings;
-  instrument_settings.seed = o.seed + 1;
-  acquisition::Instrument instrument(map, width, instrument_settings);
-  std::vector<double> physical(map.channels.size());
-  std::unique_ptr<bool[]> frozen(new bool[map.channels.size()]());
-  std::vector<double> buffer;
-  std::vector<double> frame(static_cast<std::size_t>(width));
-  const std::size_t flush_frames = 4096;
-  sim::SynthSettings settings;
-  settings.seed = o.seed;
-  settings.deck_height_ft = o.deck_height_ft;
-  const sim::SynthTruth truth = sim::Synthesize(model, strata, protocol, settings, [&](const sim::FieldFrame& f) {
-    for (std::size_t i = 0; i < map.channels.size(); ++i) {
-      physical[i] = Physical(map.channels[i].quantity, f);
-      frozen[i] = map.channels[i].quantity == acquisition::Quantity::kBailingAirPressure && f.bailing_air_dead;
-    }
-    instrument.Record(physical, std::span<const bool>(frozen.get(), map.channels.size()), frame);
-    buffer.insert(buffer.end(), frame.begin(), frame.end());
-    if (buffer.size() >= flush_frames * frame.size()) {
-      writer.Write(buffer);
-      buffer.clear();
-    }
-  });
-  writer.Write(buffer);
-  writer.Close();
-  acquisition::WriteChannelMap(acquisition::SidecarMapPath(o.output_path), map);
+  options.seed = o.seed;
+  options.deck_height_ft = o.deck_height_ft;
+  const SynthRecording recording =
+      WriteSyntheticRecording(model, strata, protocol, options, o.output_path);
+  const sim::SynthTruth& truth = recording.truth;
+  acquisition::WriteChannelMap(acquisition::SidecarMapPath(o.output_path), recording.map);
   std::filesystem::path truth_path(o.output_path);
   truth_path.replace_extension(".truth.json");
   const nlohmann::json document = TruthJson(o, protocol, truth, o.output_path);
-  WriteFileAtomically(truth_path.string(), [&](std::ostream& out) { out << document.dump(2) << '\n'; });
-  std::cout << "Wrote " << o.output_path << " (" << width << " channels, "
-            << Fixed(protocol.sample_rate_hz, 0) << " Hz, " << Fixed(truth.duration_s, 1) << " s, "
-            << truth.states.size() << " states, " << truth.rod_changes.size() << " rod changes, "
-            << Fixed(protocol.start_depth_ft, 1) << " -> " << Fixed(truth.end_depth_ft, 1) << " ft)\n"
-            << "Wrote " << acquisition::SidecarMapPath(o.output_path) << " and " << truth_path.string() << "\n";
+  WriteFileAtomically(truth_path.string(),
+                      [&](std::ostream& out) { out << document.dump(2) << '\n'; });
+  std::cout << "Wrote " << o.output_path << " (" << acquisition::ChannelCount(options.layout)
+            << " channels, " << Fixed(protocol.sample_rate_hz, 0) << " Hz, "
+            << Fixed(truth.duration_s, 1) << " s, " << truth.states.size() << " states, "
+            << truth.rod_changes.size() << " rod changes, " << Fixed(protocol.start_depth_ft, 1)
+            << " -> " << Fixed(truth.end_depth_ft, 1) << " ft)\n"
+            << "Wrote " << acquisition::SidecarMapPath(o.output_path) << " and "
+            << truth_path.string() << "\n";
   for (const std::string& skipped : truth.skipped) std::cout << "Skipped " << skipped << "\n";
 }
 
@@ -186,14 +132,19 @@ void RunSynth(const SynthOptions& o) {
 void AddSynthCommand(CLI::App& app) {
   auto o = std::make_shared<SynthOptions>();
   CLI::App* synth = app.add_subcommand(
-      "synth", "Write a synthetic field-test recording with known truth (plant driven by a protocol)");
+      "synth",
+      "Write a synthetic field-test recording with known truth (plant driven by a protocol)");
   synth->add_option("--model", o->model_path, "Model file (drillkit.model/1)")->required();
   synth->add_option("--strata", o->strata_path, "Strata file (drillkit.strata/1)")->required();
-  synth->add_option("--protocol", o->protocol_path, "Protocol file (drillkit.protocol/1)")->required();
-  synth->add_option("-o,--output", o->output_path,
-                    "Recording to write: .flac (field layout), .w64, .rf64, .caf or .wav")
+  synth->add_option("--protocol", o->protocol_path, "Protocol file (drillkit.protocol/1)")
       ->required();
-  synth->add_option("--layout", o->layout, "field (8 channels, as recorded at Delta Mine) or full (16)")
+  synth
+      ->add_option("-o,--output", o->output_path,
+                   "Recording to write: .flac (field layout), .w64, .rf64, .caf or .wav")
+      ->required();
+  synth
+      ->add_option("--layout", o->layout,
+                   "field (8 channels, as recorded at Delta Mine) or full (16)")
       ->check(CLI::IsMember({"field", "full"}));
   synth->add_option("--seed", o->seed, "Random seed of noise and vibration");
   synth->add_option("--deck-height-ft", o->deck_height_ft,

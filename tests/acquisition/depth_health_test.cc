@@ -85,6 +85,21 @@ TEST(ChannelHealth, FlatNonFiniteClippedAndSpikes) {
   EXPECT_FALSE(health.IsInvalid(50));
 }
 
+// A quiet channel toggling by one A/D step is not spiking, however small its typical jump.
+TEST(ChannelHealth, OneStepTogglesAreNotSpikes) {
+  ChannelHealth health;
+  const double step = 0.02;
+  for (int i = 0; i < 5000; ++i) {
+    const bool toggle = i % 97 == 0;  // out one step for one sample, now and then
+    health.Add(10.0 + (toggle ? step : 0.0), 0.1, 0.001 * i);
+  }
+  EXPECT_TRUE(health.spans().empty());
+  health.Add(10.0 + 40 * step, 0.1, 5.0);  // a real spike: 40 steps out and back
+  health.Add(10.0, 0.1, 5.001);
+  ASSERT_EQ(health.spans().size(), 1u);
+  EXPECT_EQ(health.spans()[0].problem, Problem::kSpike);
+}
+
 TEST(ChannelHealth, SetPointsAreNotFlat) {
   ChannelHealth health(HealthSettings{}, false);
   for (int i = 0; i < 1000; ++i) health.Add(60.0, 0.1, 0.1 * i);
