@@ -103,7 +103,13 @@ RecordingReader::RecordingReader(const std::string& recording_path,
     minus_inputs_.push_back(minus);
     const bool setpoint =
         spec.quantity == Quantity::kRotarySpeedSetpoint || spec.quantity == Quantity::kFeedSetpoint;
-    health_.emplace_back(health, !setpoint);
+    // The head rests at the top of the mast through a rod change: a flat head position
+    // is a dead transducer only when it lasts much longer.
+    HealthSettings settings = health;
+    if (spec.quantity == Quantity::kHeadPosition) {
+      settings.flat_min_s = std::max(settings.flat_min_s, 120.0);
+    }
+    health_.emplace_back(settings, !setpoint);
   }
 }
 

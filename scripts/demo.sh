@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main job on the shipped samples, as it stands: set up; check and print the Delta Mine
 # model (tables 5.1-5.4 of the thesis) and the strata; simulate thesis figure 8.3 with the
-# two-mode feed controller and draw its figure. Outputs go to out/ (or $1).
+# two-mode feed controller and draw its figure; write a synthetic field-test log with known
+# truth and inspect it. Outputs go to out/ (or $1).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -20,4 +21,13 @@ echo "== Thesis figure 8.3: the controller through the five layers at 130 rev/mi
 "$drillkit" simulate --model samples/models/delta-mine-1990.json \
   --scenario samples/scenarios/fig8-3.json -o "$out/fig8-3.csv" --plot "$out/fig8-3.svg"
 echo
-echo "Wrote $out/fig8-3.csv (10 Hz time series) and $out/fig8-3.svg (figure)."
+echo "== A synthetic field-test log: feed steps in the five rocks, with its truth"
+"$drillkit" synth --model samples/models/delta-mine-1990.json \
+  --strata samples/strata/synthetic-test-bench.json \
+  --protocol samples/protocols/feed-steps-five-rocks.json -o "$out/feed-steps.flac" --seed 1
+echo
+echo "== What the recording holds: channels, health, rod changes, depth"
+"$drillkit" inspect "$out/feed-steps.flac"
+echo
+echo "Wrote $out/fig8-3.csv (10 Hz time series), $out/fig8-3.svg (figure), and"
+echo "$out/feed-steps.flac with its channel map and truth file."

@@ -1,0 +1,62 @@
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "tests/test_support.h"
+
+namespace drillkit::cli {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::RunDrillkit;
+using testing::SourcePath;
+
+TEST(Inspect, SampleLogWithItsSidecarMap) {
+  const auto run = RunDrillkit({"inspect", SourcePath("samples/logs/feed-steps-five-rocks.flac")});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_THAT(run.out, HasSubstr("FLAC"));
+  EXPECT_THAT(run.out, HasSubstr("rate:     100 Hz"));
+  EXPECT_THAT(run.out, HasSubstr("feed_pressure"));
+  // The bailing air transducer dies at 1500 s (the truth file's dead span).
+  EXPECT_THAT(run.out, HasSubstr("first flat 1499.99-"));
+  // Three rod changes at 32, 67 and 102 ft: 35 ft rods, 3 ft deck.
+  EXPECT_THAT(run.out, HasSubstr("31.98"));
+  EXPECT_THAT(run.out, HasSubstr("101.97           4"));
+}
+
+TEST(Inspect, NoMapIsOneLineAndExitTwo) {
+  const testing::TempDir dir;
+  const std::string copy = (dir.path() / "lonely.flac").string();
+  std::filesystem::copy_file(SourcePath("samples/logs/actuator-steps.flac"), copy);
+  const auto run = RunDrillkit({"inspect", copy});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(testing::LineCount(run.err), 1);
+  EXPECT_THAT(run.err, HasSubstr(copy + ": expected a channel map: pass --channels MAP"));
+}
+
+TEST(Inspect, MapThatDisagreesIsOneLineAndExitTwo) {
+  const auto run =
+      RunDrillkit({"inspect", SourcePath("samples/logs/actuator-steps.flac"), "--channels",
+                   SourcePath("samples/logs/feed-steps-five-rocks.channels.json")});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(testing::LineCount(run.err), 1);
+  EXPECT_THAT(run.err, HasSubstr("sample_rate_hz: expected 1000"));
+}
+
+TEST(Inspect, ThirdPartyLasThroughAMap) {
+  const testing::TempDir dir;
+  const std::string map = dir.Write("las.channels.json", R"({
+    "schema": "drillkit.channels/1",
+    "channels": [{"column": "ILD", "quantity": "unused"}, {"column": "DT", "quantity": "torque", "unit": "ft_lbf"}]})");
+  const std::string las = std::string(DRILLKIT_SHARED_DIR) +
+                          "/data/public/lasio-las/standards_examples/2.0_sample_2.0.las";
+  const auto run = RunDrillkit({"inspect", las, "--channels", map});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_THAT(run.out, HasSubstr("LAS 2.0"));
+  EXPECT_THAT(run.out, HasSubstr("index:    depth, 3 rows"));
+  EXPECT_THAT(run.out, HasSubstr("123.45"));
+}
+
+}  // namespace
+}  // namespace drillkit::cli
