@@ -6,6 +6,7 @@
 #include <limits>
 #include <sstream>
 
+#include "acquisition/number_text.h"
 #include "acquisition/quantity.h"
 #include "acquisition/sources.h"
 #include "core/error.h"
@@ -82,20 +83,12 @@ std::optional<HeaderLine> ParseHeaderLine(const std::string& line) {
   return h;
 }
 
-std::optional<double> ParseValue(std::string token, double null_value, bool has_null) {
-  if (token == "-" || token.find_first_not_of('-') == std::string::npos || token == "ERR" ||
-      token == "NaN" || token == "nan" || token == "NAN") {
-    return kNaN;
-  }
-  if (token.find(',') != std::string::npos && token.find('.') == std::string::npos) {
-    std::replace(token.begin(), token.end(), ',', '.');
-  }
-  double value = 0.0;
-  const char* begin = token.data();
-  if (*begin == '+') ++begin;
-  const auto [end, error] = std::from_chars(begin, token.data() + token.size(), value);
-  if (error != std::errc() || end != token.data() + token.size()) return std::nullopt;
-  if (has_null && std::abs(value - null_value) <= 1e-9 * std::max(1.0, std::abs(null_value))) {
+// A LAS value: NaN for a missing one or the declared NULL.
+std::optional<double> ParseValue(const std::string& token, double null_value, bool has_null) {
+  if (IsMissingValue(token)) return kNaN;
+  const std::optional<double> value = ParseDecimal(token, true);
+  if (value && has_null &&
+      std::abs(*value - null_value) <= 1e-9 * std::max(1.0, std::abs(null_value))) {
     return kNaN;
   }
   return value;

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <limits>
 
+#include "acquisition/number_text.h"
 #include "acquisition/quantity.h"
 #include "acquisition/sources.h"
 #include "acquisition/timestamp.h"
@@ -54,21 +55,11 @@ char DetectDelimiter(std::string_view header) {
   return ',';
 }
 
-// A cell as a number: empty, NaN, NA and -999.25-style sentinels are the caller's business;
-// here empty and "nan"/"NaN"/"NA" read as NaN. Decimal commas are accepted where the
+// A cell as a number, NaN for a missing value. Decimal commas are accepted where the
 // delimiter is not a comma.
-std::optional<double> ParseNumber(std::string cell, char delimiter) {
-  if (cell.empty() || cell == "nan" || cell == "NaN" || cell == "NA" || cell == "-nan") return kNaN;
-  if (delimiter != ',' && cell.find(',') != std::string::npos &&
-      cell.find('.') == std::string::npos) {
-    std::replace(cell.begin(), cell.end(), ',', '.');
-  }
-  double value = 0.0;
-  const char* begin = cell.data();
-  if (*begin == '+') ++begin;
-  const auto [end, error] = std::from_chars(begin, cell.data() + cell.size(), value);
-  if (error != std::errc() || end != cell.data() + cell.size()) return std::nullopt;
-  return value;
+std::optional<double> ParseNumber(const std::string& cell, char delimiter) {
+  if (IsMissingValue(cell)) return kNaN;
+  return ParseDecimal(cell, delimiter != ',');
 }
 
 class TextExportSource final : public SampleSource {

@@ -43,7 +43,7 @@ Table ReadAll(const std::string& recording, const std::string& map_path) {
 
 TEST(ThirdParty, VolveUsropDepthLog) {
   const Table t =
-      ReadAll(Shared("volve-usrop/USROP_A1_F-7_depth.csv"), Map("volve-usrop.channels.json"));
+      ReadAll(Shared("volve-usrop/USROP_A1_F-7_depth.csv"), Map("usrop-depth-log.channels.json"));
   EXPECT_TRUE(t.info.depth_indexed);
   ASSERT_EQ(t.index.size(), 6389u);
   EXPECT_NEAR(t.index.front(), 301.231 / 0.3048, 1e-9);
@@ -59,7 +59,7 @@ TEST(ThirdParty, VolveUsropDepthLog) {
 
 TEST(ThirdParty, RawVolveWithQuotedHeadersAndSparseCells) {
   const Table t = ReadAll(Shared("volve-usrop/raw_Volve_F-9_depth_85cols.csv"),
-                          Map("volve-raw-f9.channels.json"));
+                          Map("witsml-raw-f9.channels.json"));
   EXPECT_EQ(t.info.column_names.size(), 86u);  // 87 columns less the depth index
   EXPECT_EQ(t.info.column_names[4], "Gas, C1 ppm");
   EXPECT_EQ(t.info.channels, 1);  // only the hookload is read; text columns are never parsed
