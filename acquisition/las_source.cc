@@ -1,6 +1,5 @@
 // LAS 1.2 and 2.0 well logs (the CWLS Log ASCII Standard), read as a SampleSource.
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <limits>
