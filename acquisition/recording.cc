@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "core/error.h"
 
@@ -12,11 +13,11 @@ RecordingReader::RecordingReader(const std::string& recording_path,
                                  const std::string& map_path,
                                  const std::vector<Quantity>& require,
                                  const std::string& task,
-                                 HealthSettings health,
-                                 DepthSettings depth)
+                                 const ReaderOptions& options)
     : map_(map),
       source_(OpenRecording(recording_path, map)),
-      depth_(map.rig, source_->info().sample_rate_hz, depth) {
+      watch_health_(options.watch_health),
+      depth_(map.rig, source_->info().sample_rate_hz, options.depth) {
   for (const Quantity quantity : require) map_.Require(quantity, task, map_path);
   const SourceInfo& info = source_->info();
   const bool text = IsTextExport(recording_path) || IsLas(recording_path);
@@ -105,11 +106,48 @@ RecordingReader::RecordingReader(const std::string& recording_path,
         spec.quantity == Quantity::kRotarySpeedSetpoint || spec.quantity == Quantity::kFeedSetpoint;
     // The head rests at the top of the mast through a rod change: a flat head position
     // is a dead transducer only when it lasts much longer.
-    HealthSettings settings = health;
+    HealthSettings settings = options.health;
     if (spec.quantity == Quantity::kHeadPosition) {
       settings.flat_min_s = std::max(settings.flat_min_s, 120.0);
     }
     health_.emplace_back(settings, !setpoint);
+  }
+}
+
+RecordingReader::~RecordingReader() {
+  if (decoder_.joinable()) {
+    {
+      const std::lock_guard lock(mutex_);
+      stopping_ = true;
+    }
+    wake_.notify_all();
+    decoder_.join();
+  }
+}
+
+void RecordingReader::StartDecoder() {
+  decoder_ = std::thread([this] { DecoderLoop(); });
+}
+
+void RecordingReader::DecoderLoop() {
+  std::unique_lock lock(mutex_);
+  while (true) {
+    wake_.wait(lock, [this] { return stopping_ || (requested_ && !decoded_); });
+    if (stopping_) return;
+    const std::size_t frames = request_frames_;
+    lock.unlock();
+    std::size_t got = 0;
+    std::exception_ptr error;
+    try {
+      got = source_->Read(frames, next_raw_, next_index_);
+    } catch (...) {
+      error = std::current_exception();
+    }
+    lock.lock();
+    decoded_frames_ = got;
+    decode_error_ = error;
+    decoded_ = true;
+    wake_.notify_all();
   }
 }
 
@@ -129,17 +167,24 @@ double RecordingReader::Calibrate(const Input& input, double raw) const {
 bool RecordingReader::Next(Block& block, std::size_t frames) {
   std::size_t got = 0;
   if (prefetch_) {
-    if (pending_.valid()) {
-      got = pending_.get();
+    std::unique_lock lock(mutex_);
+    if (requested_) {
+      wake_.wait(lock, [this] { return decoded_; });
+      requested_ = decoded_ = false;
+      if (decode_error_) std::rethrow_exception(std::exchange(decode_error_, nullptr));
+      got = decoded_frames_;
       std::swap(raw_, next_raw_);
       std::swap(raw_index_, next_index_);
     } else {
+      lock.unlock();
       got = source_->Read(frames, raw_, raw_index_);
+      lock.lock();
     }
     if (got > 0) {
-      pending_ = std::async(std::launch::async, [this, frames] {
-        return source_->Read(frames, next_raw_, next_index_);
-      });
+      if (!decoder_.joinable()) StartDecoder();
+      request_frames_ = frames;
+      requested_ = true;
+      wake_.notify_all();
     }
   } else {
     got = source_->Read(frames, raw_, raw_index_);
@@ -149,20 +194,31 @@ bool RecordingReader::Next(Block& block, std::size_t frames) {
   block.first_sample = samples_read_;
   block.index = raw_index_;
   block.channels.resize(outputs_.size());
-  normalised_.resize(got);
+  normalised_.resize(outputs_.size());
   for (std::size_t c = 0; c < outputs_.size(); ++c) {
-    std::vector<double>& out = block.channels[c];
-    out.resize(got);
+    block.channels[c].resize(got);
+    if (watch_health_) normalised_[c].resize(got);
+  }
+  // The affine single-channel inputs in one pass over the interleaved frames (reading the
+  // block once, not once per channel), the others channel by channel.
+  affine_.clear();
+  for (std::size_t c = 0; c < outputs_.size(); ++c) {
+    if (!minus_inputs_[c] && inputs_[c].affine) affine_.push_back(c);
+  }
+  for (std::size_t k = 0; k < got; ++k) {
+    const double* frame = &raw_[k * width];
+    for (const std::size_t c : affine_) {
+      const Input& input = inputs_[c];
+      const double raw = frame[input.source_column];
+      block.channels[c][k] = input.scale * raw + input.shift;
+      if (watch_health_) normalised_[c][k] = raw * input.normalised_per_raw;
+    }
+  }
+  for (std::size_t c = 0; c < outputs_.size(); ++c) {
     const Input& input = inputs_[c];
     const std::optional<Input>& minus = minus_inputs_[c];
-    const std::size_t column = static_cast<std::size_t>(input.source_column);
-    if (!minus && input.affine) {
-      for (std::size_t k = 0; k < got; ++k) {
-        const double raw = raw_[k * width + column];
-        out[k] = input.scale * raw + input.shift;
-        normalised_[k] = raw * input.normalised_per_raw;
-      }
-    } else {
+    if (minus || !input.affine) {
+      const std::size_t column = static_cast<std::size_t>(input.source_column);
       for (std::size_t k = 0; k < got; ++k) {
         const double raw = raw_[k * width + column];
         double value = Calibrate(input, raw);
@@ -173,11 +229,11 @@ bool RecordingReader::Next(Block& block, std::size_t frames) {
           normalised =
               std::max(std::abs(normalised), std::abs(raw_out * minus->normalised_per_raw));
         }
-        out[k] = value;
-        normalised_[k] = normalised;
+        block.channels[c][k] = value;
+        if (watch_health_) normalised_[c][k] = normalised;
       }
     }
-    health_[c].AddBlock(out, normalised_, block.index);
+    if (watch_health_) health_[c].AddBlock(block.channels[c], normalised_[c], block.index);
   }
   // Gaps the source found so far: marked on every channel once.
   const auto& gaps = source_->gaps();

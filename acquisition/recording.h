@@ -1,9 +1,12 @@
 #pragma once
 
-#include <future>
+#include <condition_variable>
+#include <exception>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "acquisition/channel_map.h"
@@ -32,6 +35,15 @@ struct Block {
   std::vector<bool> on_bottom;
 };
 
+// How a RecordingReader judges and rebuilds.
+struct ReaderOptions {
+  // Watch every channel's health (invalid spans). Off, the reader only calibrates and
+  // rebuilds depth: about four times less work per sample.
+  bool watch_health = true;
+  HealthSettings health;
+  DepthSettings depth;
+};
+
 // A recording read through its channel map: raw frames to volts (normalised sample times
 // full scale; counts and text values as they are), through each channel's calibration, to
 // the quantity's internal unit (eq. 4.5's retention subtracted where the map says), the
@@ -43,13 +55,16 @@ class RecordingReader {
   // Throws drillkit::InputError when the map disagrees with the recording (channel count,
   // sample rate, an index beyond the channels, a column not in the header) naming the map
   // file, or when `require` lists a quantity the map lacks (for `task`).
+  ~RecordingReader();
+  RecordingReader(const RecordingReader&) = delete;
+  RecordingReader& operator=(const RecordingReader&) = delete;
+
   RecordingReader(const std::string& recording_path,
                   const ChannelMap& map,
                   const std::string& map_path,
                   const std::vector<Quantity>& require = {},
                   const std::string& task = "this command",
-                  HealthSettings health = {},
-                  DepthSettings depth = {});
+                  const ReaderOptions& options = {});
 
   const SourceInfo& info() const { return source_->info(); }
   const ChannelMap& map() const { return map_; }
@@ -60,7 +75,8 @@ class RecordingReader {
   // The next block of up to `frames` samples; false at the end.
   bool Next(Block& block, std::size_t frames = 16384);
 
-  // After reading: the health of each output channel and the rod changes.
+  // After reading: the health of each output channel (no spans when not watched) and the
+  // rod changes.
   const std::vector<ChannelHealth>& health() const { return health_; }
   const std::vector<RodChange>& rod_changes() const { return depth_.rod_changes(); }
   std::int64_t samples_read() const { return samples_read_; }
@@ -87,16 +103,29 @@ class RecordingReader {
   std::vector<Input> inputs_;  // one per output; rotation inlet for P_rot pairs
   std::vector<std::optional<Input>> minus_inputs_;  // the outlet subtracted, per output
   std::vector<ChannelHealth> health_;
+  bool watch_health_ = true;
   int head_ = -1;  // output index of the head position
   DepthTracker depth_;
   std::int64_t samples_read_ = 0;
   std::size_t gaps_marked_ = 0;
   std::vector<double> raw_;
   std::vector<double> raw_index_;
-  std::vector<double> normalised_;
-  // Sound files decode the next block on another thread while this one is processed.
+  std::vector<std::vector<double>> normalised_;  // per output, for clipping
+  std::vector<std::size_t> affine_;              // outputs calibrated in the one-pass loop
+  // Sound files decode the next block on a second thread while this one is processed: one
+  // decoder thread for the reader's life (a thread per block costs its stack's page faults).
+  void StartDecoder();
+  void DecoderLoop();
   bool prefetch_ = false;
-  std::future<std::size_t> pending_;
+  std::thread decoder_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool requested_ = false;  // a block has been asked for and not yet taken
+  bool decoded_ = false;    // it is ready in next_raw_ / next_index_
+  bool stopping_ = false;
+  std::size_t request_frames_ = 0;
+  std::size_t decoded_frames_ = 0;
+  std::exception_ptr decode_error_;
   std::vector<double> next_raw_;
   std::vector<double> next_index_;
 };

@@ -1,7 +1,7 @@
-// Ingest of a long field recording: read, calibrate, watch health and rebuild hole depth
-// with drillkit's RecordingReader, against libsndfile decoding the same file alone (the
-// limit). Each measurement runs in its own child process so its peak memory is its own.
-// Usage: ingest_bench [hours=2] [workdir=/tmp]
+// Ingest of a long field recording: read, calibrate and rebuild hole depth with drillkit's
+// RecordingReader (and, in a third row, also watch every channel's health), against
+// libsndfile decoding the same file alone (the limit). Each measurement runs in its own child
+// process so its peak memory is its own. Usage: ingest_bench [hours=2] [workdir=/tmp]
 #include <sndfile.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -66,10 +66,12 @@ void PlainDecode(const std::string& path) {
   if (sum == 12345.678) std::puts("");
 }
 
-void DrillkitIngest(const std::string& path) {
+void DrillkitIngest(const std::string& path, bool watch_health) {
   const auto map_path = drillkit::acquisition::SidecarMapPath(path);
   const auto map = drillkit::acquisition::ReadChannelMap(map_path);
-  drillkit::acquisition::RecordingReader reader(path, map, map_path);
+  drillkit::acquisition::ReaderOptions options;
+  options.watch_health = watch_health;
+  drillkit::acquisition::RecordingReader reader(path, map, map_path, {}, "ingest", options);
   drillkit::acquisition::Block block;
   double deepest = 0.0;
   while (reader.Next(block)) deepest = std::max(deepest, block.hole_depth_ft.back());
@@ -128,12 +130,19 @@ int main(int argc, char** argv) {
     const double samples = frames * channels;
     const double size_mb = static_cast<double>(std::filesystem::file_size(path)) / 1e6;
     const Measurement plain = InChild([&] { PlainDecode(path); });
-    const Measurement ours = InChild([&] { DrillkitIngest(path); });
+    const Measurement ours = InChild([&] { DrillkitIngest(path, false); });
+    const Measurement watched = InChild([&] { DrillkitIngest(path, true); });
     std::printf("%-22s %8d %12.1f %10.3f %14.3g %10.1f   libsndfile decode alone\n", c.name.c_str(),
                 channels, size_mb, plain.wall_s, samples / plain.wall_s, plain.peak_mb);
-    std::printf("%-22s %8d %12.1f %10.3f %14.3g %10.1f   drillkit ingest, %.2fx the decode\n",
-                c.name.c_str(), channels, size_mb, ours.wall_s, samples / ours.wall_s, ours.peak_mb,
-                ours.wall_s / plain.wall_s);
+    std::printf(
+        "%-22s %8d %12.1f %10.3f %14.3g %10.1f   read, calibrate, rebuild depth: %.2fx the "
+        "decode\n",
+        c.name.c_str(), channels, size_mb, ours.wall_s, samples / ours.wall_s, ours.peak_mb,
+        ours.wall_s / plain.wall_s);
+    std::printf(
+        "%-22s %8d %12.1f %10.3f %14.3g %10.1f   ... and watch every channel's health: %.2fx\n",
+        c.name.c_str(), channels, size_mb, watched.wall_s, samples / watched.wall_s,
+        watched.peak_mb, watched.wall_s / plain.wall_s);
     std::filesystem::remove(path);
     std::filesystem::remove(drillkit::acquisition::SidecarMapPath(path));
   }

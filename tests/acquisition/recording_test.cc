@@ -112,6 +112,22 @@ TEST(RecordingReader, BlockSizeDoesNotChangeTheValues) {
   EXPECT_EQ(read_all(7).size(), 5000u);
 }
 
+TEST(RecordingReader, HealthOffGivesTheSameValuesAndNoSpans) {
+  const testing::TempDir dir;
+  const std::string path = (dir.path() / "rec.caf").string();
+  WriteSignal(path, 3000, 100.0);
+  ReaderOptions quiet;
+  quiet.watch_health = false;
+  RecordingReader watched(path, TwoChannelMap(100.0), "map.json");
+  RecordingReader unwatched(path, TwoChannelMap(100.0), "map.json", {}, "test", quiet);
+  Block a, b;
+  while (watched.Next(a)) {
+    ASSERT_TRUE(unwatched.Next(b));
+    EXPECT_EQ(a.channels, b.channels);
+  }
+  EXPECT_TRUE(unwatched.health()[0].spans().empty());
+}
+
 TEST(RecordingReader, MapThatDisagreesWithTheFile) {
   const testing::TempDir dir;
   const std::string path = (dir.path() / "rec.wav").string();
