@@ -11,5 +11,6 @@ void AddStrataCommands(CLI::App& app);
 void AddSimulateCommand(CLI::App& app);
 void AddSynthCommand(CLI::App& app);
 void AddInspectCommand(CLI::App& app);
+void AddFilterInfoCommand(CLI::App& app);
 
 }  // namespace drillkit::cli

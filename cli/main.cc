@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   drillkit::cli::AddSimulateCommand(app);
   drillkit::cli::AddSynthCommand(app);
   drillkit::cli::AddInspectCommand(app);
+  drillkit::cli::AddFilterInfoCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& done) {

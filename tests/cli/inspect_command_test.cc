@@ -60,3 +60,29 @@ TEST(Inspect, ThirdPartyLasThroughAMap) {
 
 }  // namespace
 }  // namespace drillkit::cli
+
+namespace drillkit::cli {
+namespace {
+
+// docs/filters.md: the depth filter's fir1(32, 0.1) reading at 10 Hz and the literal 0.1 Hz.
+TEST(FilterInfo, DepthFilterReadings) {
+  const auto preset = RunDrillkit({"filter-info", "--preset", "depth"});
+  ASSERT_EQ(preset.exit_code, 0) << preset.err;
+  EXPECT_THAT(preset.out, HasSubstr("-6 dB at     0.502"));
+  EXPECT_THAT(preset.out, HasSubstr("group delay  16.000 samples (1.6000 s)"));
+  const auto literal =
+      RunDrillkit({"filter-info", "--order", "32", "--cutoff-hz", "0.1", "--rate-hz", "10"});
+  ASSERT_EQ(literal.exit_code, 0);
+  EXPECT_THAT(literal.out, HasSubstr("-6 dB at     0.287"));
+}
+
+TEST(FilterInfo, CutoffAtNyquistIsOneLineAndExitTwo) {
+  const auto run = RunDrillkit({"filter-info", "--kind", "butterworth", "--order", "2",
+                                "--cutoff-hz", "5", "--rate-hz", "10"});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(testing::LineCount(run.err), 1);
+  EXPECT_THAT(run.err, HasSubstr("must lie between 0 and the Nyquist frequency"));
+}
+
+}  // namespace
+}  // namespace drillkit::cli
