@@ -73,3 +73,23 @@ for name, (order, cutoff, fs) in iirs.items():
     }
 out["test_signal"] = "0.3 sin(2 pi 0.2 t) + 0.1 sin(2 pi 0.37 fs t) + 0.05 t / t_end, plus 1 from n/4 on"
 write("butter_sos.json", out)
+
+# Zero-phase filtering with SciPy's default odd padding, and Matlab's padlen.
+out = {"what": "scipy.signal.sosfiltfilt / filtfilt of the test signal (odd padding)", "cases": {}}
+x10 = test_signal(300, 10.0)
+sos = signal.butter(2, 3.6, fs=10.0, output="sos")
+out["cases"]["sosfiltfilt_butter2_3.6hz_default"] = {
+    "order": 2, "cutoff_hz": 3.6, "fs_hz": 10.0, "padlen": None,
+    "output": signal.sosfiltfilt(sos, x10).tolist()}
+sos5 = signal.butter(5, 0.8, fs=10.0, output="sos")
+out["cases"]["sosfiltfilt_butter5_0.8hz_default"] = {
+    "order": 5, "cutoff_hz": 0.8, "fs_hz": 10.0, "padlen": None,
+    "output": signal.sosfiltfilt(sos5, x10).tolist()}
+taps = signal.firwin(33, 0.5, fs=10.0)
+out["cases"]["filtfilt_fir32_0.5hz_default"] = {
+    "fir_order": 32, "cutoff_hz": 0.5, "fs_hz": 10.0, "padlen": None,
+    "output": signal.filtfilt(taps, [1.0], x10).tolist()}
+out["cases"]["filtfilt_fir32_0.5hz_matlab_padlen"] = {
+    "fir_order": 32, "cutoff_hz": 0.5, "fs_hz": 10.0, "padlen": 96,
+    "output": signal.filtfilt(taps, [1.0], x10, padlen=96).tolist()}
+write("filtfilt.json", out)

@@ -1,0 +1,86 @@
+#include "filters/zero_phase.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <complex>
+#include <numbers>
+
+#include "core/error.h"
+#include "core/json_reader.h"
+#include "filters/fir.h"
+#include "filters/response.h"
+#include "tests/test_support.h"
+
+namespace drillkit::filters {
+namespace {
+
+std::vector<double> TestSignal(int n, double fs) {
+  std::vector<double> x(static_cast<std::size_t>(n));
+  const double t_end = (n - 1) / fs;
+  for (int k = 0; k < n; ++k) {
+    const double t = k / fs;
+    x[static_cast<std::size_t>(k)] = 0.3 * std::sin(2 * std::numbers::pi * 0.2 * t) +
+                                     0.1 * std::sin(2 * std::numbers::pi * 0.37 * fs * t) +
+                                     0.05 * t / t_end + (k >= n / 4 ? 1.0 : 0.0);
+  }
+  return x;
+}
+
+void ExpectClose(const std::vector<double>& got, const nlohmann::json& want, double tolerance) {
+  const auto expected = want.get<std::vector<double>>();
+  ASSERT_EQ(got.size(), expected.size());
+  for (std::size_t i = 0; i < got.size(); ++i) ASSERT_NEAR(got[i], expected[i], tolerance) << i;
+}
+
+// Against scipy.signal.sosfiltfilt / filtfilt (tests/filters/golden/filtfilt.json), 1e-10.
+TEST(FiltFilt, MatchesScipy) {
+  const auto golden = ReadJsonFile(testing::SourcePath("tests/filters/golden/filtfilt.json"));
+  const auto x = TestSignal(300, 10.0);
+  const auto& cases = golden["cases"];
+  ExpectClose(FiltFilt(ButterworthLowPass(2, 3.6, 10.0), x),
+              cases["sosfiltfilt_butter2_3.6hz_default"]["output"], 1e-10);
+  ExpectClose(FiltFilt(ButterworthLowPass(5, 0.8, 10.0), x),
+              cases["sosfiltfilt_butter5_0.8hz_default"]["output"], 1e-10);
+  const auto taps = FirLowPass(32, 0.5, 10.0);
+  ExpectClose(FiltFilt(taps, x), cases["filtfilt_fir32_0.5hz_default"]["output"], 1e-10);
+  ASSERT_EQ(PadLength(taps, EdgePolicy::kMatlab), 96u);
+  ExpectClose(FiltFilt(taps, x, EdgePolicy::kMatlab),
+              cases["filtfilt_fir32_0.5hz_matlab_padlen"]["output"], 1e-10);
+}
+
+// Zero phase: a sine well inside the pass band comes out with no shift, scaled by |H|^2.
+TEST(FiltFilt, NoPhaseShift) {
+  const auto sos = ButterworthLowPass(4, 2.0, 100.0);
+  std::vector<double> x(2000);
+  for (std::size_t k = 0; k < x.size(); ++k)
+    x[k] = std::sin(2 * std::numbers::pi * 0.5 * k / 100.0);
+  const auto y = FiltFilt(sos, x);
+  const double gain = std::norm(Response(sos, 0.5, 100.0));
+  for (std::size_t k = 500; k < 1500; ++k) EXPECT_NEAR(y[k], gain * x[k], 1e-6) << k;
+}
+
+TEST(FiltFilt, RecordNotLongerThanThePaddingIsRefused) {
+  const auto taps = FirLowPass(32, 0.5, 10.0);
+  const std::vector<double> short_record(99, 1.0);
+  EXPECT_THAT([&] { FiltFilt(taps, short_record); },
+              ::testing::ThrowsMessage<Error>(::testing::HasSubstr(
+                  "the record (99 samples) must be longer than the padding (99 samples)")));
+  EXPECT_EQ(FiltFilt(taps, short_record, EdgePolicy::kNone).size(), 99u);
+}
+
+// Delay compensation: a ramp through a symmetric FIR (unit DC gain) comes out as the ramp
+// itself, exactly, where the filter sees only the ramp (away from the held ends).
+TEST(FilterDelayCompensated, RampComesOutAligned) {
+  const auto taps = FirLowPass(kDepthFilterOrder, kDepthFilterCutoffHz, 10.0);
+  std::vector<double> ramp(200);
+  for (std::size_t k = 0; k < ramp.size(); ++k) ramp[k] = 0.01 * static_cast<double>(k);
+  const auto y = FilterDelayCompensated(taps, ramp);
+  ASSERT_EQ(y.size(), ramp.size());
+  for (std::size_t k = 16; k + 16 < ramp.size(); ++k) EXPECT_NEAR(y[k], ramp[k], 1e-12) << k;
+  EXPECT_THROW(FilterDelayCompensated(std::vector<double>{0.5, 0.5}, ramp), Error);
+}
+
+}  // namespace
+}  // namespace drillkit::filters
