@@ -66,6 +66,7 @@ add_subdirectory(filters)
 add_subdirectory(acquisition)
 add_subdirectory(model)
 add_subdirectory(sim)
+add_subdirectory(regression)
 add_subdirectory(cli)
 
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/generated/core/version.h

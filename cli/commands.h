@@ -12,5 +12,6 @@ void AddSimulateCommand(CLI::App& app);
 void AddSynthCommand(CLI::App& app);
 void AddInspectCommand(CLI::App& app);
 void AddFilterInfoCommand(CLI::App& app);
+void AddDeriveCommand(CLI::App& app);
 
 }  // namespace drillkit::cli

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   drillkit::cli::AddSynthCommand(app);
   drillkit::cli::AddInspectCommand(app);
   drillkit::cli::AddFilterInfoCommand(app);
+  drillkit::cli::AddDeriveCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& done) {

@@ -23,6 +23,7 @@ add_subdirectory(filters)
 add_subdirectory(acquisition)
 add_subdirectory(model)
 add_subdirectory(sim)
+add_subdirectory(regression)
 add_subdirectory(cli)
 
 # `cmake --install` gives a package another project can find_package() and link.

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 
 #include "tests/test_support.h"
 
@@ -82,6 +83,42 @@ TEST(FilterInfo, CutoffAtNyquistIsOneLineAndExitTwo) {
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_EQ(testing::LineCount(run.err), 1);
   EXPECT_THAT(run.err, HasSubstr("must lie between 0 and the Nyquist frequency"));
+}
+
+}  // namespace
+}  // namespace drillkit::cli
+
+namespace drillkit::cli {
+namespace {
+
+TEST(Derive, WritesTheTenHertzSeries) {
+  const testing::TempDir dir;
+  const std::string csv = (dir.path() / "series.csv").string();
+  const auto run =
+      RunDrillkit({"derive", SourcePath("samples/logs/speed-steps-five-rocks.flac"), "--model",
+                   SourcePath("samples/models/delta-mine-1990.json"), "-o", csv});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_THAT(run.out, HasSubstr("rows at 10 Hz"));
+  std::ifstream in(csv);
+  std::string header;
+  std::getline(in, header);
+  EXPECT_THAT(
+      header,
+      ::testing::StartsWith(
+          "time_s,depth_ft,feed_psi,rpm,rot_psi,dist_psi,rate_ft_per_hr,rn_in_per_rev,on_bottom"));
+}
+
+TEST(Derive, MissingChannelIsOneLineExitTwoAndNothingWritten) {
+  const testing::TempDir dir;
+  const std::string map = dir.Write("m.json", R"({"schema": "drillkit.channels/1", "channels": [
+      {"index": 0, "quantity": "feed_pressure"}, {"index": 2, "quantity": "rotary_speed"}]})");
+  const std::string csv = (dir.path() / "series.csv").string();
+  const auto run = RunDrillkit(
+      {"derive", SourcePath("samples/logs/actuator-steps.flac"), "--channels", map, "-o", csv});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(testing::LineCount(run.err), 1);
+  EXPECT_THAT(run.err, HasSubstr("m.json: channels: expected a rotation_pressure channel"));
+  EXPECT_EQ(dir.Entries(), std::vector<std::string>{"m.json"});
 }
 
 }  // namespace

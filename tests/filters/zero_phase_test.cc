@@ -84,3 +84,40 @@ TEST(FilterDelayCompensated, RampComesOutAligned) {
 
 }  // namespace
 }  // namespace drillkit::filters
+
+#include "filters/decimator.h"
+
+namespace drillkit::filters {
+namespace {
+
+// Decimation keeps every factor-th filtered sample, the same in any block split.
+TEST(Decimator, EveryFactorthFilteredSampleAnyBlocks) {
+  const auto sos = ButterworthLowPass(2, 3.6, 100.0);
+  const auto x = TestSignal(1000, 100.0);
+  SosFilter reference(sos);
+  std::vector<double> filtered(x.size());
+  reference.ProcessBlock(x, filtered);
+  Decimator whole(10, sos, 100.0);
+  std::vector<double> a;
+  whole.ProcessBlock(x, a);
+  Decimator pieces(10, sos, 100.0);
+  std::vector<double> b;
+  for (std::size_t start = 0; start < x.size(); start += 37) {
+    pieces.ProcessBlock(std::span(x).subspan(start, std::min<std::size_t>(37, x.size() - start)),
+                        b);
+  }
+  ASSERT_EQ(a.size(), 100u);
+  EXPECT_EQ(a, b);
+  for (std::size_t k = 0; k < a.size(); ++k) EXPECT_DOUBLE_EQ(a[k], filtered[10 * k + 9]);
+}
+
+TEST(Decimator, RefusesAnAntiAliasFilterAboveTheNewNyquist) {
+  // 3.6 Hz at 100 Hz decimated by 20: the new Nyquist is 2.5 Hz.
+  EXPECT_THAT(
+      [] { Decimator(20, ButterworthLowPass(2, 3.6, 100.0), 100.0); },
+      ::testing::ThrowsMessage<Error>(::testing::HasSubstr("above the new Nyquist frequency 2.5")));
+  EXPECT_THROW(Decimator(0, ButterworthLowPass(2, 3.6, 100.0), 100.0), Error);
+}
+
+}  // namespace
+}  // namespace drillkit::filters

@@ -1,0 +1,88 @@
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "acquisition/recording.h"
+#include "cli/commands.h"
+#include "cli/table.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "model/model_file.h"
+#include "regression/analysis_series.h"
+
+namespace drillkit::cli {
+namespace {
+
+struct DeriveOptions {
+  std::string recording_path;
+  std::string map_path;
+  std::string model_path;
+  std::string output_path;
+};
+
+void WriteSeriesCsv(const regression::AnalysisSeries& series, std::ostream& out) {
+  out << "time_s,depth_ft,feed_psi,rpm,rot_psi,dist_psi,rate_ft_per_hr,rn_in_per_rev,on_bottom";
+  for (const std::string& name : series.other_names) out << ',' << name;
+  out << '\n' << std::setprecision(8);
+  const auto cell = [&](double v) -> std::ostream& {
+    if (std::isfinite(v)) {
+      out << v;
+    }
+    return out;
+  };
+  for (const regression::SeriesRow& r : series.rows) {
+    out << r.time_s << ',';
+    cell(r.depth_ft) << ',';
+    cell(r.feed_psi) << ',';
+    cell(r.rpm) << ',';
+    cell(r.rot_psi) << ',';
+    cell(r.dist_psi) << ',';
+    cell(r.rate_ft_per_hr) << ',';
+    cell(r.rn_in_per_rev) << ',' << (r.on_bottom ? 1 : 0);
+    for (const double v : r.others) {
+      out << ',';
+      cell(v);
+    }
+    out << '\n';
+  }
+}
+
+void RunDerive(const DeriveOptions& o) {
+  const std::string map_path =
+      o.map_path.empty() ? acquisition::SidecarMapPath(o.recording_path) : o.map_path;
+  const acquisition::ChannelMap map = acquisition::ReadChannelMap(map_path);
+  regression::SeriesSettings settings;
+  if (!o.model_path.empty())
+    settings.friction = model::ReadModelFile(o.model_path).rotation_friction;
+  acquisition::ReaderOptions reader_options;
+  reader_options.watch_health = false;
+  acquisition::RecordingReader reader(
+      o.recording_path, map, map_path,
+      {acquisition::Quantity::kFeedPressure, acquisition::Quantity::kRotarySpeed,
+       acquisition::Quantity::kRotationPressure, acquisition::Quantity::kHeadPosition},
+      "the analysis series", reader_options);
+  const regression::AnalysisSeries series = regression::DeriveSeries(reader, map_path, settings);
+  WriteFileAtomically(o.output_path, [&](std::ostream& out) { WriteSeriesCsv(series, out); });
+  std::cout << "Wrote " << o.output_path << ": " << series.rows.size() << " rows at "
+            << Significant(series.rate_hz) << " Hz"
+            << (settings.friction ? "" : " (no --model: dist_psi left empty)") << "\n";
+}
+
+}  // namespace
+
+void AddDeriveCommand(CLI::App& app) {
+  auto o = std::make_shared<DeriveOptions>();
+  CLI::App* derive = app.add_subcommand(
+      "derive",
+      "Write the 10 Hz analysis series: anti-aliased channels, depth, penetration rate, R/N");
+  derive->add_option("LOG", o->recording_path, "Recording")->required();
+  derive->add_option("--channels", o->map_path,
+                     "Channel map; default NAME.channels.json beside LOG");
+  derive->add_option("--model", o->model_path, "Model whose friction line gives P_dist (eq 5.9)");
+  derive->add_option("-o,--output", o->output_path, "CSV to write")->required();
+  derive->callback([o] { RunDerive(*o); });
+}
+
+}  // namespace drillkit::cli

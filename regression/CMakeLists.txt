@@ -1,0 +1,3 @@
+drillkit_add_library(regression
+  SOURCES analysis_series.cc
+  DEPENDS drillkit::acquisition drillkit::filters drillkit::model)

@@ -1,0 +1,133 @@
+#include "regression/analysis_series.h"
+
+#include <cmath>
+#include <limits>
+#include <memory>
+
+#include "core/error.h"
+#include "filters/decimator.h"
+#include "filters/fir.h"
+#include "filters/zero_phase.h"
+
+namespace drillkit::regression {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+}  // namespace
+
+AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
+                            const std::string& map_path,
+                            const SeriesSettings& settings) {
+  using acquisition::Quantity;
+  const auto& info = reader.info();
+  if (info.depth_indexed) {
+    throw InputError(info.path, "",
+                     "expected a time-indexed recording for the 10 Hz series (depth-indexed logs "
+                     "are observed by depth)");
+  }
+  const double ratio = info.sample_rate_hz / settings.analysis_rate_hz;
+  const int factor = static_cast<int>(std::lround(ratio));
+  if (factor < 1 || std::abs(ratio - factor) > 1e-9 * ratio) {
+    throw InputError(info.path, "sample rate",
+                     "expected a whole multiple of the " +
+                         std::to_string(settings.analysis_rate_hz) + " Hz analysis rate, got " +
+                         std::to_string(info.sample_rate_hz) + " Hz");
+  }
+  const auto require = [&](Quantity q) {
+    const auto channel = reader.ChannelOf(q);
+    if (!channel) {
+      throw InputError(map_path, "channels",
+                       "expected a " + std::string(acquisition::QuantityName(q)) +
+                           " channel, which the analysis series needs");
+    }
+    return *channel;
+  };
+  const std::size_t feed = require(Quantity::kFeedPressure);
+  const std::size_t speed = require(Quantity::kRotarySpeed);
+  const std::size_t rot = require(Quantity::kRotationPressure);
+  if (!reader.has_depth()) require(Quantity::kHeadPosition);
+
+  const std::size_t channels = reader.channels().size();
+  const auto anti_alias = filters::ButterworthLowPass(settings.anti_alias_order,
+                                                      settings.anti_alias_hz, info.sample_rate_hz);
+  std::vector<std::unique_ptr<filters::Decimator>> decimators;
+  for (std::size_t c = 0; c < channels; ++c) {
+    decimators.push_back(
+        std::make_unique<filters::Decimator>(factor, anti_alias, info.sample_rate_hz));
+  }
+  AnalysisSeries series;
+  series.rate_hz = settings.analysis_rate_hz;
+  for (std::size_t c = 0; c < channels; ++c) {
+    if (c != feed && c != speed && c != rot)
+      series.other_names.push_back(reader.channels()[c].name);
+  }
+  std::vector<std::vector<double>> decimated(channels);
+  std::vector<double> hole;     // hole depth at each analysis instant
+  std::vector<bool> on_bottom;  // all samples of the decimation window on bottom
+  bool started = false;
+  int phase = 0;
+  bool window_on_bottom = true;
+  acquisition::Block block;
+  while (reader.Next(block)) {
+    if (!started) {
+      for (std::size_t c = 0; c < channels; ++c) {
+        const double first = block.channels[c].front();
+        decimators[c]->SetSteadyState(std::isfinite(first) ? first : 0.0);
+      }
+      started = true;
+    }
+    for (std::size_t c = 0; c < channels; ++c)
+      decimators[c]->ProcessBlock(block.channels[c], decimated[c]);
+    for (std::size_t k = 0; k < block.index.size(); ++k) {
+      window_on_bottom = window_on_bottom && block.on_bottom[k];
+      if (++phase == factor) {
+        hole.push_back(block.hole_depth_ft[k]);
+        on_bottom.push_back(window_on_bottom);
+        phase = 0;
+        window_on_bottom = true;
+      }
+    }
+  }
+  const std::size_t n = hole.size();
+  if (n == 0) return series;
+  const auto taps = filters::FirLowPass(settings.depth_fir_order, settings.depth_fir_cutoff_hz,
+                                        settings.analysis_rate_hz);
+  const std::vector<double> depth = filters::FilterDelayCompensated(taps, hole);
+  // R is unknown where the depth FIR reaches an off-bottom sample.
+  const long reach = static_cast<long>(taps.size() / 2);
+  std::vector<int> off_prefix(n + 1, 0);
+  for (std::size_t m = 0; m < n; ++m) off_prefix[m + 1] = off_prefix[m] + (on_bottom[m] ? 0 : 1);
+  const auto off_between = [&](long from, long to) {  // inclusive, clamped
+    from = std::max(0L, from);
+    to = std::min(static_cast<long>(n) - 1, to);
+    return from > to ? 0
+                     : off_prefix[static_cast<std::size_t>(to) + 1] -
+                           off_prefix[static_cast<std::size_t>(from)];
+  };
+  const double per_hour = settings.analysis_rate_hz * 3600.0;
+  series.rows.reserve(n);
+  for (std::size_t m = 0; m < n; ++m) {
+    SeriesRow row;
+    row.time_s = (static_cast<double>(m) * factor + factor - 1) / info.sample_rate_hz;
+    row.depth_ft = depth[m];
+    row.feed_psi = decimated[feed][m];
+    row.rpm = decimated[speed][m];
+    row.rot_psi = decimated[rot][m];
+    row.dist_psi = settings.friction ? row.rot_psi - settings.friction->RotPsi(row.rpm) : kNaN;
+    row.on_bottom = on_bottom[m];
+    const long i = static_cast<long>(m);
+    const bool known = m > 0 && off_between(i - 1 - reach, i + reach) == 0;
+    row.rate_ft_per_hr = known ? (depth[m] - depth[m - 1]) * per_hour : kNaN;
+    row.rn_in_per_rev = std::isfinite(row.rate_ft_per_hr) && row.rpm >= settings.min_rpm_for_rn
+                            ? row.rate_ft_per_hr / (5.0 * row.rpm)
+                            : kNaN;
+    for (std::size_t c = 0; c < channels; ++c) {
+      if (c != feed && c != speed && c != rot) row.others.push_back(decimated[c][m]);
+    }
+    series.rows.push_back(std::move(row));
+  }
+  return series;
+}
+
+}  // namespace drillkit::regression

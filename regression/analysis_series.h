@@ -1,0 +1,55 @@
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "acquisition/recording.h"
+#include "model/drill_model.h"
+
+namespace drillkit::regression {
+
+// The signal chain of section 5.1 that turns a recording into the 10 Hz analysis series.
+struct SeriesSettings {
+  double analysis_rate_hz = 10.0;  // the recording's rate must be a whole multiple of it
+  int anti_alias_order = 2;        // the 2-pole filter at 3.6 Hz of section 5.1
+  double anti_alias_hz = 3.6;
+  int depth_fir_order = 32;  // the depth FIR, fir1(32, 0.1) reading (docs/filters.md)
+  double depth_fir_cutoff_hz = 0.5;
+  // P_dist = P_rot - (offset + per_rpm N) (eq. 5.9); without it dist_psi is NaN.
+  std::optional<model::RotationFriction> friction;
+  double min_rpm_for_rn = 1.0;  // R/N is NaN below this speed (section 7.2.3's guard)
+};
+
+// One 10 Hz row. NaN where a value is not known: R (and R/N) wherever the bit is off
+// bottom within the depth FIR's reach (16 samples each side) and across rod changes.
+struct SeriesRow {
+  double time_s = 0.0;
+  double depth_ft = 0.0;  // hole depth through the depth FIR, delay removed
+  double feed_psi = 0.0;
+  double rpm = 0.0;
+  double rot_psi = 0.0;
+  double dist_psi = 0.0;
+  double rate_ft_per_hr = 0.0;  // first-order difference of depth_ft, in ft/hr
+  double rn_in_per_rev = 0.0;   // R / (5 N)
+  bool on_bottom = false;
+  std::vector<double> others;  // the other mapped channels, anti-aliased and decimated
+};
+
+struct AnalysisSeries {
+  double rate_hz = 10.0;
+  std::vector<std::string> other_names;  // names of SeriesRow::others, in order
+  std::vector<SeriesRow> rows;
+};
+
+// Reads `reader` to the end: every channel through the anti-alias filter and decimated to
+// the analysis rate (filters started in steady state at the first sample); hole depth
+// through the delay-compensated depth FIR; R by first difference. Needs feed pressure,
+// rotary speed and rotation pressure channels, and head position for R; throws
+// drillkit::InputError naming the map when they are missing, drillkit::Error when the rate
+// is not a whole multiple of the analysis rate.
+AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
+                            const std::string& map_path,
+                            const SeriesSettings& settings = {});
+
+}  // namespace drillkit::regression
