@@ -2,7 +2,7 @@
 # The main job on the shipped samples, as it stands: set up; check and print the Delta Mine
 # model (tables 5.1-5.4 of the thesis) and the strata; simulate thesis figure 8.3 with the
 # two-mode feed controller and draw its figure; write a synthetic field-test log with known
-# truth and inspect it. Outputs go to out/ (or $1).
+# truth, inspect it and derive its 10 Hz analysis series. Outputs go to out/ (or $1).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -29,5 +29,10 @@ echo
 echo "== What the recording holds: channels, health, rod changes, depth"
 "$drillkit" inspect "$out/feed-steps.flac"
 echo
-echo "Wrote $out/fig8-3.csv (10 Hz time series), $out/fig8-3.svg (figure), and"
-echo "$out/feed-steps.flac with its channel map and truth file."
+echo "== The 10 Hz analysis series of section 5.1 from that log"
+"$drillkit" derive "$out/feed-steps.flac" --model samples/models/delta-mine-1990.json \
+  -o "$out/feed-steps.series.csv"
+echo
+echo "Wrote $out/fig8-3.csv (10 Hz time series), $out/fig8-3.svg (figure),"
+echo "$out/feed-steps.flac with its channel map and truth file, and its analysis series"
+echo "$out/feed-steps.series.csv."
