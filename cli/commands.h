@@ -13,5 +13,6 @@ void AddSynthCommand(CLI::App& app);
 void AddInspectCommand(CLI::App& app);
 void AddFilterInfoCommand(CLI::App& app);
 void AddDeriveCommand(CLI::App& app);
+void AddObserveCommand(CLI::App& app);
 
 }  // namespace drillkit::cli

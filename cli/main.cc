@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   drillkit::cli::AddInspectCommand(app);
   drillkit::cli::AddFilterInfoCommand(app);
   drillkit::cli::AddDeriveCommand(app);
+  drillkit::cli::AddObserveCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& done) {

@@ -33,6 +33,10 @@ echo "== The 10 Hz analysis series of section 5.1 from that log"
 "$drillkit" derive "$out/feed-steps.flac" --model samples/models/delta-mine-1990.json \
   -o "$out/feed-steps.series.csv"
 echo
+echo "== Its states, one observation each (section 5.1)"
+"$drillkit" observe "$out/feed-steps.flac" --strata samples/strata/synthetic-test-bench.json \
+  --model samples/models/delta-mine-1990.json -o "$out/feed-steps.observations.csv"
+echo
 echo "Wrote $out/fig8-3.csv (10 Hz time series), $out/fig8-3.svg (figure),"
 echo "$out/feed-steps.flac with its channel map and truth file, and its analysis series"
-echo "$out/feed-steps.series.csv."
+echo "$out/feed-steps.series.csv, and its observations $out/feed-steps.observations.csv."

@@ -123,3 +123,37 @@ TEST(Derive, MissingChannelIsOneLineExitTwoAndNothingWritten) {
 
 }  // namespace
 }  // namespace drillkit::cli
+
+namespace drillkit::cli {
+namespace {
+
+TEST(Observe, OneRowPerStateOfEveryLog) {
+  const testing::TempDir dir;
+  const std::string csv = (dir.path() / "obs.csv").string();
+  const auto run = RunDrillkit({"observe", SourcePath("samples/logs/feed-steps-five-rocks.flac"),
+                                SourcePath("samples/logs/speed-steps-five-rocks.flac"), "--strata",
+                                SourcePath("samples/strata/synthetic-test-bench.json"), "-o", csv});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_THAT(run.out, HasSubstr("feed-steps-five-rocks.flac: 45 states"));
+  EXPECT_THAT(run.out, HasSubstr("speed-steps-five-rocks.flac: 30 states"));
+  std::ifstream in(csv);
+  int lines = 0;
+  for (std::string line; std::getline(in, line);) ++lines;
+  EXPECT_EQ(lines, 1 + 45 + 30);
+}
+
+TEST(Observe, BadStrataIsOneLineExitTwoAndNothingWritten) {
+  const testing::TempDir dir;
+  const std::string strata =
+      dir.Write("s.json", R"({"schema": "drillkit.strata/2", "layers": []})");
+  const std::string csv = (dir.path() / "obs.csv").string();
+  const auto run = RunDrillkit({"observe", SourcePath("samples/logs/feed-steps-five-rocks.flac"),
+                                "--strata", strata, "-o", csv});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(testing::LineCount(run.err), 1);
+  EXPECT_THAT(run.err, HasSubstr("unsupported major version 2"));
+  EXPECT_EQ(dir.Entries(), std::vector<std::string>{"s.json"});
+}
+
+}  // namespace
+}  // namespace drillkit::cli

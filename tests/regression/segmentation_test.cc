@@ -1,0 +1,64 @@
+// States found in the sample logs against their truth files: none missing, none extra,
+// bounds within 1 s (4 s for a state that starts as the bit comes back on bottom after a rod
+// change: the depth tracker knows the head has picked up the string only after 0.05 ft),
+// and each observation's W, N and R within 1 % of the truth's steady values (R within 1 %
+// + 2 ft/hr: the depth is quantised to 0.02 ft).
+#include "regression/segmentation.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/json_reader.h"
+#include "tests/test_support.h"
+
+namespace drillkit::regression {
+namespace {
+
+void CheckLog(const std::string& name) {
+  SCOPED_TRACE(name);
+  const std::string log = testing::SourcePath("samples/logs/" + name + ".flac");
+  const std::string map_path = acquisition::SidecarMapPath(log);
+  acquisition::RecordingReader reader(log, acquisition::ReadChannelMap(map_path), map_path);
+  const AnalysisSeries series = DeriveSeries(reader, map_path);
+  const SegmentationReport report = FindStates(series);
+  const auto truth = ReadJsonFile(testing::SourcePath("samples/logs/" + name + ".truth.json"));
+  const auto& states = truth["states"];
+  ASSERT_EQ(report.states.size(), states.size());
+  const model::Strata strata =
+      model::ReadStrataFile(testing::SourcePath("samples/strata/synthetic-test-bench.json"));
+  const std::vector<Observation> observations = Observe(series, report.states, strata);
+  for (std::size_t i = 0; i < states.size(); ++i) {
+    SCOPED_TRACE(i);
+    const State& found = report.states[i];
+    const double start = states[i]["start_s"];
+    bool after_rod_change = false;
+    for (const auto& change : truth["rod_changes"]) {
+      after_rod_change = after_rod_change || std::abs(change["end_s"].get<double>() - start) < 5.0;
+    }
+    EXPECT_NEAR(found.start_s, start, after_rod_change ? 4.0 : 1.0);
+    EXPECT_NEAR(found.end_s, states[i]["end_s"].get<double>(), 1.0);
+    EXPECT_EQ(found.stepped, states[i]["stepped"].get<std::string>());
+    const auto& steady = states[i]["steady"];
+    const Observation& o = observations[i];
+    EXPECT_EQ(o.rock, states[i]["rock"].get<std::string>());
+    EXPECT_NEAR(o.feed_psi, steady["feed_psi"].get<double>(),
+                0.01 * steady["feed_psi"].get<double>());
+    EXPECT_NEAR(o.rpm, steady["rpm"].get<double>(), 0.01 * steady["rpm"].get<double>());
+    EXPECT_NEAR(o.rate_ft_per_hr, steady["rate_ft_per_hr"].get<double>(),
+                2.0 + 0.01 * steady["rate_ft_per_hr"].get<double>());
+    // 30 s less the 5 s transient and 2 s tail at 10 Hz: 230 samples; 190 after a late start.
+    EXPECT_GT(o.samples, after_rod_change ? 190 : 225);
+    EXPECT_GT(o.valid_fraction, 0.99);
+  }
+}
+
+TEST(FindStates, FeedStepsWithoutAFeedSetPoint) {
+  CheckLog("feed-steps-five-rocks");
+}
+TEST(FindStates, SpeedStepsWithTheSpeedSetPoint) {
+  CheckLog("speed-steps-five-rocks");
+}
+
+}  // namespace
+}  // namespace drillkit::regression
