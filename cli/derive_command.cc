@@ -4,7 +4,6 @@
 #include <memory>
 #include <string>
 
-#include "acquisition/recording.h"
 #include "cli/commands.h"
 #include "cli/table.h"
 #include "core/atomic_file.h"
@@ -50,20 +49,11 @@ void WriteSeriesCsv(const regression::AnalysisSeries& series, std::ostream& out)
 }
 
 void RunDerive(const DeriveOptions& o) {
-  const std::string map_path =
-      o.map_path.empty() ? acquisition::SidecarMapPath(o.recording_path) : o.map_path;
-  const acquisition::ChannelMap map = acquisition::ReadChannelMap(map_path);
   regression::SeriesSettings settings;
   if (!o.model_path.empty())
     settings.friction = model::ReadModelFile(o.model_path).rotation_friction;
-  acquisition::ReaderOptions reader_options;
-  reader_options.watch_health = false;
-  acquisition::RecordingReader reader(
-      o.recording_path, map, map_path,
-      {acquisition::Quantity::kFeedPressure, acquisition::Quantity::kRotarySpeed,
-       acquisition::Quantity::kRotationPressure, acquisition::Quantity::kHeadPosition},
-      "the analysis series", reader_options);
-  const regression::AnalysisSeries series = regression::DeriveSeries(reader, map_path, settings);
+  const regression::AnalysisSeries series =
+      regression::DeriveSeriesOfFile(o.recording_path, o.map_path, settings);
   WriteFileAtomically(o.output_path, [&](std::ostream& out) { WriteSeriesCsv(series, out); });
   std::cout << "Wrote " << o.output_path << ": " << series.rows.size() << " rows at "
             << Significant(series.rate_hz) << " Hz"

@@ -5,7 +5,6 @@
 #include <string>
 #include <vector>
 
-#include "acquisition/recording.h"
 #include "cli/commands.h"
 #include "cli/table.h"
 #include "core/atomic_file.h"
@@ -64,16 +63,8 @@ void RunObserve(const ObserveOptions& o) {
     settings.friction = model::ReadModelFile(o.model_path).rotation_friction;
   std::vector<LogObservations> all;
   for (const std::string& log : o.logs) {
-    const std::string map_path = o.map_path.empty() ? acquisition::SidecarMapPath(log) : o.map_path;
-    const acquisition::ChannelMap map = acquisition::ReadChannelMap(map_path);
-    acquisition::ReaderOptions reader_options;
-    reader_options.watch_health = false;
-    acquisition::RecordingReader reader(
-        log, map, map_path,
-        {acquisition::Quantity::kFeedPressure, acquisition::Quantity::kRotarySpeed,
-         acquisition::Quantity::kRotationPressure, acquisition::Quantity::kHeadPosition},
-        "observe", reader_options);
-    const regression::AnalysisSeries series = regression::DeriveSeries(reader, map_path, settings);
+    const regression::AnalysisSeries series =
+        regression::DeriveSeriesOfFile(log, o.map_path, settings);
     const regression::SegmentationReport report = regression::FindStates(series);
     all.push_back({log, regression::Observe(series, report.states, strata)});
     std::cout << log << ": " << report.states.size() << " states (from "

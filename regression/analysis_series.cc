@@ -130,4 +130,20 @@ AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
   return series;
 }
 
+AnalysisSeries DeriveSeriesOfFile(const std::string& recording_path,
+                                  const std::string& map_path,
+                                  const SeriesSettings& settings) {
+  using acquisition::Quantity;
+  const std::string map_file =
+      map_path.empty() ? acquisition::SidecarMapPath(recording_path) : map_path;
+  acquisition::ReaderOptions options;
+  options.watch_health = false;
+  acquisition::RecordingReader reader(recording_path, acquisition::ReadChannelMap(map_file),
+                                      map_file,
+                                      {Quantity::kFeedPressure, Quantity::kRotarySpeed,
+                                       Quantity::kRotationPressure, Quantity::kHeadPosition},
+                                      "the analysis series", options);
+  return DeriveSeries(reader, map_file, settings);
+}
+
 }  // namespace drillkit::regression

@@ -52,4 +52,10 @@ AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
                             const std::string& map_path,
                             const SeriesSettings& settings = {});
 
+// The same for a recording file: read through `map_path` (empty: the sidecar map beside it),
+// the channels the series needs required, health not watched.
+AnalysisSeries DeriveSeriesOfFile(const std::string& recording_path,
+                                  const std::string& map_path,
+                                  const SeriesSettings& settings = {});
+
 }  // namespace drillkit::regression

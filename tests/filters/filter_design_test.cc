@@ -10,6 +10,7 @@
 #include "filters/fir.h"
 #include "filters/iir.h"
 #include "filters/response.h"
+#include "tests/filters/test_signal.h"
 #include "tests/test_support.h"
 
 namespace drillkit::filters {
@@ -19,17 +20,8 @@ nlohmann::json Golden(const std::string& name) {
   return ReadJsonFile(testing::SourcePath("tests/filters/golden/" + name));
 }
 
-// The test signal of make_golden.py.
 std::vector<double> TestSignal(int n, double fs) {
-  std::vector<double> x(static_cast<std::size_t>(n));
-  const double t_end = (n - 1) / fs;
-  for (int k = 0; k < n; ++k) {
-    const double t = k / fs;
-    x[static_cast<std::size_t>(k)] = 0.3 * std::sin(2 * std::numbers::pi * 0.2 * t) +
-                                     0.1 * std::sin(2 * std::numbers::pi * 0.37 * fs * t) +
-                                     0.05 * t / t_end + (k >= n / 4 ? 1.0 : 0.0);
-  }
-  return x;
+  return testing::GoldenTestSignal(n, fs);
 }
 
 Window WindowNamed(const std::string& name) {
