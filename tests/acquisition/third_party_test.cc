@@ -43,7 +43,7 @@ Table ReadAll(const std::string& recording, const std::string& map_path) {
 
 TEST(ThirdParty, VolveUsropDepthLog) {
   const Table t =
-      ReadAll(Shared("volve-usrop/USROP_A1_F-7_depth.csv"), Map("usrop-depth-log.channels.json"));
+      ReadAll(Shared("volve-usrop/USROP_A1_F-7_depth.csv"), Map("equinor-depth-log.channels.json"));
   EXPECT_TRUE(t.info.depth_indexed);
   ASSERT_EQ(t.index.size(), 6389u);
   EXPECT_NEAR(t.index.front(), 301.231 / 0.3048, 1e-9);
