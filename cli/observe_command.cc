@@ -33,7 +33,8 @@ void WriteObservationsCsv(const std::vector<LogObservations>& all, std::ostream&
   out << "log,state,test,stepped,start_s,end_s,depth_ft,rock,feed_psi,feed_sd_psi,rpm,rpm_sd,rot_"
          "psi,"
          "rot_sd_psi,dist_psi,dist_sd_psi,rate_ft_per_hr,rate_sd_ft_per_hr,rn_in_per_rev,"
-         "rn_sd_in_per_rev,samples,valid_fraction\n"
+         "rn_sd_in_per_rev,vibration_axial_rms_g,vibration_transverse_rms_g,"
+         "vibration_longitudinal_rms_g,bailing_air_psi,samples,valid_fraction\n"
       << std::setprecision(8);
   const auto cell = [&](double v) -> std::ostream& {
     if (std::isfinite(v)) out << v;
@@ -46,9 +47,11 @@ void WriteObservationsCsv(const std::vector<LogObservations>& all, std::ostream&
           << o.state.test << ',' << o.state.stepped << ',' << o.state.start_s << ','
           << o.state.end_s << ',';
       cell(o.depth_ft) << ',' << o.rock << ',';
-      for (const double v : {o.feed_psi, o.feed_sd_psi, o.rpm, o.rpm_sd, o.rot_psi, o.rot_sd_psi,
-                             o.dist_psi, o.dist_sd_psi, o.rate_ft_per_hr, o.rate_sd_ft_per_hr,
-                             o.rn_in_per_rev, o.rn_sd_in_per_rev}) {
+      for (const double v :
+           {o.feed_psi, o.feed_sd_psi, o.rpm, o.rpm_sd, o.rot_psi, o.rot_sd_psi, o.dist_psi,
+            o.dist_sd_psi, o.rate_ft_per_hr, o.rate_sd_ft_per_hr, o.rn_in_per_rev,
+            o.rn_sd_in_per_rev, o.vibration_axial_rms_g, o.vibration_transverse_rms_g,
+            o.vibration_longitudinal_rms_g, o.bailing_air_psi}) {
         cell(v) << ',';
       }
       out << o.samples << ',' << o.valid_fraction << '\n';

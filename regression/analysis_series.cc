@@ -59,10 +59,24 @@ AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
   AnalysisSeries series;
   series.rate_hz = settings.analysis_rate_hz;
   for (std::size_t c = 0; c < channels; ++c) {
-    if (c != feed && c != speed && c != rot)
-      series.other_names.push_back(reader.channels()[c].name);
+    if (c == feed || c == speed || c == rot) continue;
+    const Quantity q = reader.channels()[c].quantity;
+    const bool rms = q == Quantity::kVibrationAxial || q == Quantity::kVibrationTransverse ||
+                     q == Quantity::kVibrationLongitudinal;
+    series.other_names.push_back(reader.channels()[c].name + (rms ? "_rms" : ""));
+    series.other_quantities.push_back(q);
   }
   std::vector<std::vector<double>> decimated(channels);
+  // The vibration channels carry nothing below 10 Hz (section 4.2): the anti-alias filter
+  // would remove them whole, so each analysis instant gets their RMS over its window
+  // instead.
+  std::vector<bool> vibration(channels, false);
+  std::vector<double> squares(channels, 0.0);
+  for (std::size_t c = 0; c < channels; ++c) {
+    const Quantity q = reader.channels()[c].quantity;
+    vibration[c] = q == Quantity::kVibrationAxial || q == Quantity::kVibrationTransverse ||
+                   q == Quantity::kVibrationLongitudinal;
+  }
   std::vector<double> hole;     // hole depth at each analysis instant
   std::vector<bool> on_bottom;  // all samples of the decimation window on bottom
   bool started = false;
@@ -77,13 +91,22 @@ AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
       }
       started = true;
     }
-    for (std::size_t c = 0; c < channels; ++c)
-      decimators[c]->ProcessBlock(block.channels[c], decimated[c]);
+    for (std::size_t c = 0; c < channels; ++c) {
+      if (!vibration[c]) decimators[c]->ProcessBlock(block.channels[c], decimated[c]);
+    }
     for (std::size_t k = 0; k < block.index.size(); ++k) {
       window_on_bottom = window_on_bottom && block.on_bottom[k];
+      for (std::size_t c = 0; c < channels; ++c) {
+        if (vibration[c]) squares[c] += block.channels[c][k] * block.channels[c][k];
+      }
       if (++phase == factor) {
         hole.push_back(block.hole_depth_ft[k]);
         on_bottom.push_back(window_on_bottom);
+        for (std::size_t c = 0; c < channels; ++c) {
+          if (!vibration[c]) continue;
+          decimated[c].push_back(std::sqrt(squares[c] / factor));
+          squares[c] = 0.0;
+        }
         phase = 0;
         window_on_bottom = true;
       }
@@ -127,6 +150,18 @@ AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
     }
     series.rows.push_back(std::move(row));
   }
+  // The other channels are unknown inside their invalid spans (a dead bailing-air
+  // transducer, say), when the reader watched their health.
+  std::size_t other = 0;
+  for (std::size_t c = 0; c < channels; ++c) {
+    if (c == feed || c == speed || c == rot) continue;
+    for (const acquisition::InvalidSpan& span : reader.health()[c].spans()) {
+      for (SeriesRow& row : series.rows) {
+        if (row.time_s >= span.start_s && row.time_s <= span.end_s) row.others[other] = kNaN;
+      }
+    }
+    ++other;
+  }
   return series;
 }
 
@@ -136,13 +171,11 @@ AnalysisSeries DeriveSeriesOfFile(const std::string& recording_path,
   using acquisition::Quantity;
   const std::string map_file =
       map_path.empty() ? acquisition::SidecarMapPath(recording_path) : map_path;
-  acquisition::ReaderOptions options;
-  options.watch_health = false;
   acquisition::RecordingReader reader(recording_path, acquisition::ReadChannelMap(map_file),
                                       map_file,
                                       {Quantity::kFeedPressure, Quantity::kRotarySpeed,
                                        Quantity::kRotationPressure, Quantity::kHeadPosition},
-                                      "the analysis series", options);
+                                      "the analysis series");
   return DeriveSeries(reader, map_file, settings);
 }
 

@@ -38,7 +38,9 @@ struct SeriesRow {
 
 struct AnalysisSeries {
   double rate_hz = 10.0;
-  std::vector<std::string> other_names;  // names of SeriesRow::others, in order
+  std::vector<std::string> other_names;                 // names of SeriesRow::others, in order
+  std::vector<acquisition::Quantity> other_quantities;  // and what each measures; the
+                                                        // vibration axes hold window RMS
   std::vector<SeriesRow> rows;
 };
 
@@ -53,7 +55,8 @@ AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
                             const SeriesSettings& settings = {});
 
 // The same for a recording file: read through `map_path` (empty: the sidecar map beside it),
-// the channels the series needs required, health not watched.
+// the channels the series needs required, every channel's health watched so that the other
+// channels are unknown (NaN) inside their invalid spans.
 AnalysisSeries DeriveSeriesOfFile(const std::string& recording_path,
                                   const std::string& map_path,
                                   const SeriesSettings& settings = {});

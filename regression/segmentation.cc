@@ -183,13 +183,36 @@ std::vector<Observation> Observe(const AnalysisSeries& series,
         return n > 1 ? std::sqrt(std::max(0.0, (sum2 - sum * sum / n) / (n - 1))) : 0.0;
       }
     } feed, rpm, rot, dist, rate, rn, depth;
+    // The other columns this observation summarises.
+    const auto column = [&](acquisition::Quantity q) {
+      for (std::size_t i = 0; i < series.other_quantities.size(); ++i) {
+        if (series.other_quantities[i] == q) return static_cast<int>(i);
+      }
+      return -1;
+    };
+    const int axes[3] = {column(acquisition::Quantity::kVibrationAxial),
+                         column(acquisition::Quantity::kVibrationTransverse),
+                         column(acquisition::Quantity::kVibrationLongitudinal)};
+    const int bailing = column(acquisition::Quantity::kBailingAirPressure);
+    Stat squares[3], air;
     int total = 0;
     for (const SeriesRow& r : series.rows) {
       if (r.time_s < state.steady_from_s || r.time_s > state.steady_to_s) continue;
       ++total;
       feed.Add(r.feed_psi), rpm.Add(r.rpm), rot.Add(r.rot_psi), dist.Add(r.dist_psi);
       rate.Add(r.rate_ft_per_hr), rn.Add(r.rn_in_per_rev), depth.Add(r.depth_ft);
+      for (int a = 0; a < 3; ++a) {
+        if (axes[a] >= 0) {
+          const double v = r.others[static_cast<std::size_t>(axes[a])];
+          squares[a].Add(v * v);
+        }
+      }
+      if (bailing >= 0) air.Add(r.others[static_cast<std::size_t>(bailing)]);
     }
+    o.vibration_axial_rms_g = std::sqrt(squares[0].Mean());
+    o.vibration_transverse_rms_g = std::sqrt(squares[1].Mean());
+    o.vibration_longitudinal_rms_g = std::sqrt(squares[2].Mean());
+    o.bailing_air_psi = air.Mean();
     o.samples = total;
     o.valid_fraction = total ? static_cast<double>(rate.n) / total : 0.0;
     o.feed_psi = feed.Mean(), o.feed_sd_psi = feed.Sd();

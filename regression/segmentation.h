@@ -58,6 +58,12 @@ struct Observation {
   double dist_psi = 0.0, dist_sd_psi = 0.0;
   double rate_ft_per_hr = 0.0, rate_sd_ft_per_hr = 0.0;
   double rn_in_per_rev = 0.0, rn_sd_in_per_rev = 0.0;
+  // RMS acceleration per axis over the window (NaN without the channel), and the bailing
+  // air pressure's mean (NaN without it).
+  double vibration_axial_rms_g = 0.0;
+  double vibration_transverse_rms_g = 0.0;
+  double vibration_longitudinal_rms_g = 0.0;
+  double bailing_air_psi = 0.0;
   int samples = 0;
   double valid_fraction = 0.0;  // of the window's samples with a known R
 };

@@ -62,3 +62,38 @@ TEST(FindStates, SpeedStepsWithTheSpeedSetPoint) {
 
 }  // namespace
 }  // namespace drillkit::regression
+
+namespace drillkit::regression {
+namespace {
+
+// The synth's vibration scales with W N (its truth file says so, not a thesis model), so
+// within a feed test the RMS grows state by state; the bailing air reads its 45 psi level
+// (noise 1.5 psi, over 230 samples) until its transducer dies at 1500 s, and is unknown
+// after.
+TEST(Observe, VibrationRmsAndBailingAirWhereValid) {
+  const std::string log = testing::SourcePath("samples/logs/feed-steps-five-rocks.flac");
+  const AnalysisSeries series = DeriveSeriesOfFile(log, "");
+  const SegmentationReport report = FindStates(series);
+  const model::Strata strata =
+      model::ReadStrataFile(testing::SourcePath("samples/strata/synthetic-test-bench.json"));
+  const std::vector<Observation> observations = Observe(series, report.states, strata);
+  ASSERT_EQ(observations.size(), 45u);
+  for (std::size_t i = 1; i < observations.size(); ++i) {
+    const Observation& a = observations[i - 1];
+    const Observation& b = observations[i];
+    if (a.state.test != b.state.test) continue;
+    EXPECT_GT(b.vibration_axial_rms_g, a.vibration_axial_rms_g) << i;
+    EXPECT_GT(b.vibration_transverse_rms_g, a.vibration_transverse_rms_g) << i;
+  }
+  for (const Observation& o : observations) {
+    EXPECT_TRUE(std::isnan(o.vibration_longitudinal_rms_g));  // not recorded in the field layout
+    if (o.state.steady_to_s < 1500.0) {
+      EXPECT_NEAR(o.bailing_air_psi, 45.0, 0.5) << o.state.start_s;
+    } else if (o.state.steady_from_s > 1500.0) {
+      EXPECT_TRUE(std::isnan(o.bailing_air_psi)) << o.state.start_s;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace drillkit::regression
