@@ -44,6 +44,17 @@ double WindowValue(Window window, int n, int taps, double beta) {
 
 }  // namespace
 
+std::vector<double> WindowValues(Window window,
+                                 std::size_t length,
+                                 bool periodic,
+                                 double kaiser_beta) {
+  const int points = static_cast<int>(length) + (periodic ? 1 : 0);
+  std::vector<double> w(length);
+  for (std::size_t n = 0; n < length; ++n)
+    w[n] = WindowValue(window, static_cast<int>(n), points, kaiser_beta);
+  return w;
+}
+
 std::vector<double> FirLowPass(
     int order, double cutoff_hz, double sample_rate_hz, Window window, double kaiser_beta) {
   if (order < 1) throw Error("the FIR order must be at least 1");
@@ -57,12 +68,14 @@ std::vector<double> FirLowPass(
   const int taps = order + 1;
   const double fc = cutoff_hz / sample_rate_hz;  // cycles per sample
   const double middle = 0.5 * order;
+  const std::vector<double> w =
+      WindowValues(window, static_cast<std::size_t>(taps), false, kaiser_beta);
   std::vector<double> h(static_cast<std::size_t>(taps));
   for (int n = 0; n < taps; ++n) {
     const double m = n - middle;
     const double ideal =
         m == 0.0 ? 2.0 * fc : std::sin(2.0 * std::numbers::pi * fc * m) / (std::numbers::pi * m);
-    h[static_cast<std::size_t>(n)] = ideal * WindowValue(window, n, taps, kaiser_beta);
+    h[static_cast<std::size_t>(n)] = ideal * w[static_cast<std::size_t>(n)];
   }
   const double dc = std::accumulate(h.begin(), h.end(), 0.0);
   for (double& v : h) v /= dc;

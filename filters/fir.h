@@ -15,6 +15,14 @@ enum class Window {
   kKaiser,    // I0(beta sqrt(1 - (2n / (N - 1) - 1)^2)) / I0(beta)
 };
 
+// The window's values over `length` points. Symmetric (periodic false) is the FIR design
+// window above; periodic is the symmetric window of length + 1 without its last point, the
+// "DFT-even" window spectral estimates use (SciPy's get_window default).
+std::vector<double> WindowValues(Window window,
+                                 std::size_t length,
+                                 bool periodic = false,
+                                 double kaiser_beta = 0.0);
+
 // Linear-phase low-pass FIR by the window method: taps = order + 1 (order >= 1),
 // h[n] = 2 fc / fs sinc(2 fc / fs (n - order / 2)) w[n], scaled to unit gain at DC (as
 // SciPy's firwin and Matlab's fir1 do). `cutoff_hz` is the frequency of the ideal filter's

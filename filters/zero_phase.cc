@@ -4,6 +4,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "filters/fft_convolution.h"
 #include "filters/fir.h"
 
 namespace drillkit::filters {
@@ -95,8 +96,14 @@ std::vector<double> FiltFilt(std::span<const double> taps,
                              EdgePolicy policy) {
   const std::size_t pad = PadLength(taps, policy);
   CheckLength(x.size(), pad);
-  FirFilter filter(std::vector<double>(taps.begin(), taps.end()));
-  return TwoPass(filter, x, pad, policy != EdgePolicy::kNone);
+  std::vector<double> h(taps.begin(), taps.end());
+  const bool steady = policy != EdgePolicy::kNone;
+  if (ChooseConvolutionMethod(taps.size(), x.size() + 2 * pad) == ConvolutionMethod::kFft) {
+    FftConvolver filter(std::move(h));
+    return TwoPass(filter, x, pad, steady);
+  }
+  FirFilter filter(std::move(h));
+  return TwoPass(filter, x, pad, steady);
 }
 
 std::vector<double> FilterDelayCompensated(std::span<const double> taps,

@@ -16,10 +16,6 @@
 namespace drillkit::filters {
 namespace {
 
-nlohmann::json Golden(const std::string& name) {
-  return ReadJsonFile(testing::SourcePath("tests/filters/golden/" + name));
-}
-
 std::vector<double> TestSignal(int n, double fs) {
   return testing::GoldenTestSignal(n, fs);
 }
@@ -33,7 +29,7 @@ Window WindowNamed(const std::string& name) {
 }
 
 TEST(FirLowPass, MatchesScipyFirwinTapsAndOutput) {
-  const auto golden = Golden("firwin.json");
+  const auto golden = testing::FilterGolden("firwin.json");
   for (const auto& [name, g] : golden["filters"].items()) {
     SCOPED_TRACE(name);
     const auto taps = FirLowPass(g["numtaps"].get<int>() - 1, g["cutoff_hz"], g["fs_hz"],
@@ -51,7 +47,7 @@ TEST(FirLowPass, MatchesScipyFirwinTapsAndOutput) {
 }
 
 TEST(ButterworthLowPass, MatchesScipyButterOutputAndResponse) {
-  const auto golden = Golden("butter_sos.json");
+  const auto golden = testing::FilterGolden("butter_sos.json");
   for (const auto& [name, g] : golden["filters"].items()) {
     SCOPED_TRACE(name);
     const double fs = g["fs_hz"];

@@ -2,7 +2,11 @@
 
 #include <cmath>
 #include <numbers>
+#include <string>
 #include <vector>
+
+#include "core/json_reader.h"
+#include "tests/test_support.h"
 
 namespace drillkit::testing {
 
@@ -18,6 +22,11 @@ inline std::vector<double> GoldenTestSignal(int n, double fs) {
                                      0.05 * t / t_end + (k >= n / 4 ? 1.0 : 0.0);
   }
   return x;
+}
+
+// One of the SciPy golden files of tests/filters/golden/.
+inline nlohmann::json FilterGolden(const std::string& name) {
+  return ReadJsonFile(SourcePath("tests/filters/golden/" + name));
 }
 
 }  // namespace drillkit::testing

@@ -29,7 +29,7 @@ void ExpectClose(const std::vector<double>& got, const nlohmann::json& want, dou
 
 // Against scipy.signal.sosfiltfilt / filtfilt (tests/filters/golden/filtfilt.json), 1e-10.
 TEST(FiltFilt, MatchesScipy) {
-  const auto golden = ReadJsonFile(testing::SourcePath("tests/filters/golden/filtfilt.json"));
+  const auto golden = testing::FilterGolden("filtfilt.json");
   const auto x = TestSignal(300, 10.0);
   const auto& cases = golden["cases"];
   ExpectClose(FiltFilt(ButterworthLowPass(2, 3.6, 10.0), x),

@@ -4,7 +4,8 @@
 Run with Debian's python3-scipy (not needed to run the tests):
     /usr/bin/python3 tests/filters/golden/make_golden.py
 Each file says what it holds: taps of scipy.signal.firwin, SOS of scipy.signal.butter and
-the output of scipy.signal.sosfilt on a fixed test signal, each with the call that made it.
+the output of scipy.signal.sosfilt on a fixed test signal, zero-phase and long-FIR outputs and
+Welch spectra, each with the call that made it.
 """
 import json
 import os
@@ -93,3 +94,27 @@ out["cases"]["filtfilt_fir32_0.5hz_matlab_padlen"] = {
     "fir_order": 32, "cutoff_hz": 0.5, "fs_hz": 10.0, "padlen": 96,
     "output": signal.filtfilt(taps, [1.0], x10, padlen=96).tolist()}
 write("filtfilt.json", out)
+
+# A long FIR (401 taps), which drillkit runs by FFT overlap-save: causal and zero-phase.
+out = {"what": "scipy.signal.lfilter / filtfilt with a 401-tap Kaiser FIR (FFT path)", "cases": {}}
+long_taps = signal.firwin(401, 20.0, window=("kaiser", 8.0), fs=1000.0)
+x1k = test_signal(3000, 1000.0)
+out["taps"] = long_taps.tolist()
+out["cases"]["lfilter"] = signal.lfilter(long_taps, [1.0], x1k).tolist()
+out["cases"]["filtfilt_default"] = signal.filtfilt(long_taps, [1.0], x1k).tolist()
+write("long_fir.json", out)
+
+# Welch PSD of the test signal plus seeded noise (the noise stored, so no RNG is matched).
+rng = np.random.default_rng(7)
+xw = test_signal(4096, 1000.0) + 0.2 * rng.standard_normal(4096)
+out = {"what": "scipy.signal.welch(x, fs, window, nperseg, noverlap) with scaling='density'",
+       "fs_hz": 1000.0, "x": xw.tolist(), "cases": {}}
+for name, (window, nperseg, noverlap) in {
+        "hann_256_default_overlap": ("hann", 256, None),
+        "hamming_500_overlap_100": ("hamming", 500, 100),
+        "blackman_255_no_overlap": ("blackman", 255, 0)}.items():
+    f, pxx = signal.welch(xw, fs=1000.0, window=window, nperseg=nperseg, noverlap=noverlap)
+    out["cases"][name] = {"window": window, "nperseg": nperseg,
+                          "noverlap": nperseg // 2 if noverlap is None else noverlap,
+                          "frequency_hz": f.tolist(), "density": pxx.tolist()}
+write("welch.json", out)
