@@ -160,10 +160,18 @@ class TextExportSource final : public SampleSource {
     }
     // Resample onto t_k = k step: interpolate between the rows around t_k.
     while (index.size() < frames) {
-      if (!EnsureBracket()) break;
+      const double t = origin_ + static_cast<double>(grid_) * step_s_;
+      if (!EnsureBracket()) {
+        // The last row itself is a grid point when it falls on one.
+        if (pending_.size() != 1 || std::abs(t - pending_[0].index) > 1e-6 * step_s_) break;
+        values.insert(values.end(), pending_[0].values.begin(), pending_[0].values.end());
+        index.push_back(t - origin_);
+        ++grid_;
+        pending_.clear();
+        continue;
+      }
       const Row& a = pending_[0];
       const Row& b = pending_[1];
-      const double t = origin_ + static_cast<double>(grid_) * step_s_;
       const bool gap = b.index - a.index > 2.0 * step_s_ * (1.0 + 1e-9);
       if (gap && (gaps_.empty() || gaps_.back().second != b.index - origin_)) {
         gaps_.emplace_back(a.index - origin_, b.index - origin_);
@@ -193,10 +201,7 @@ class TextExportSource final : public SampleSource {
         if (!ParseRow(row)) break;
         pending_.push_back(std::move(row));
       }
-      if (pending_.size() < 2) {
-        // The last row itself is a grid point when it falls on one.
-        return false;
-      }
+      if (pending_.size() < 2) return false;
       if (t < pending_[1].index) return t >= pending_[0].index;
       pending_.pop_front();
     }

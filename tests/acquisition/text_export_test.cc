@@ -61,7 +61,7 @@ TEST_P(Delimiters, ReadsRegularRows) {
   const testing::TempDir dir;
   const Read r = ReadAll(dir.Write("log.csv", text.str()), CsvMap());
   EXPECT_NEAR(r.rate_hz, 10.0, 1e-9);
-  ASSERT_EQ(r.w.size(), 49u);  // the grid ends at the last full interval
+  ASSERT_EQ(r.w.size(), 50u);  // every row: the last one falls on the grid too
   for (std::size_t k = 0; k < r.w.size(); ++k) {
     EXPECT_NEAR(r.w[k], 1000.0 + 10.0 * k, 1e-9);
     EXPECT_NEAR(r.index[k], 0.1 * k, 1e-12);
@@ -96,7 +96,7 @@ TEST(TextExport, GapsBecomeNaNAndAreReported) {
   for (int k = 30; k < 40; ++k) text << k << ",100,50\n";
   const testing::TempDir dir;
   const Read r = ReadAll(dir.Write("gap.csv", text.str()), CsvMap());
-  ASSERT_EQ(r.w.size(), 39u);
+  ASSERT_EQ(r.w.size(), 40u);
   EXPECT_TRUE(std::isnan(r.w[25]));
   EXPECT_EQ(r.w[15], 100.0);
   EXPECT_EQ(r.w[35], 100.0);
@@ -119,8 +119,9 @@ TEST(TextExport, Iso8601TimesAndDecimalCommas) {
   map.csv.index = CsvLayout::Index::kTimestamp;
   const testing::TempDir dir;
   const Read r = ReadAll(dir.Write("iso.csv", text), map);
-  ASSERT_EQ(r.w.size(), 3u);
-  EXPECT_DOUBLE_EQ(r.index[2], 2.0);
+  ASSERT_EQ(r.w.size(), 4u);
+  EXPECT_DOUBLE_EQ(r.index[3], 3.0);
+  EXPECT_DOUBLE_EQ(r.w[3], 1003.5);
   EXPECT_DOUBLE_EQ(r.w[1], 1001.5);
 }
 
