@@ -14,5 +14,9 @@ void AddInspectCommand(CLI::App& app);
 void AddFilterInfoCommand(CLI::App& app);
 void AddDeriveCommand(CLI::App& app);
 void AddObserveCommand(CLI::App& app);
+void AddSpectrumCommand(CLI::App& app);
+
+// An option check: a finite number above zero, its message one short line.
+CLI::Validator Positive();
 
 }  // namespace drillkit::cli

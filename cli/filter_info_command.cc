@@ -67,11 +67,7 @@ void RunFilterInfo(const FilterInfoOptions& o) {
             o.rate_hz, std::cout);
       return;
     }
-    const filters::Window window = o.window == "hann"          ? filters::Window::kHann
-                                   : o.window == "blackman"    ? filters::Window::kBlackman
-                                   : o.window == "kaiser"      ? filters::Window::kKaiser
-                                   : o.window == "rectangular" ? filters::Window::kRectangular
-                                                               : filters::Window::kHamming;
+    const filters::Window window = *filters::WindowFromName(o.window);
     const auto taps = filters::FirLowPass(o.order, o.cutoff_hz, o.rate_hz, window, o.kaiser_beta);
     Print("FIR low-pass by the window method (" + o.window + "), order " + std::to_string(o.order) +
               ", edge " + Significant(o.cutoff_hz) + " Hz",
@@ -98,7 +94,7 @@ void AddFilterInfoCommand(CLI::App& app) {
   info->add_option("--rate-hz", o->rate_hz, "Sample rate in Hz");
   info->add_option("--window", o->window,
                    "FIR window: hamming, hann, blackman, kaiser, rectangular")
-      ->check(CLI::IsMember({"hamming", "hann", "blackman", "kaiser", "rectangular"}));
+      ->check(CLI::IsMember(filters::WindowNames()));
   info->add_option("--kaiser-beta", o->kaiser_beta, "Kaiser window beta");
   info->callback([o] { RunFilterInfo(*o); });
 }

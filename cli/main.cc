@@ -20,12 +20,14 @@ int main(int argc, char** argv) {
   drillkit::cli::AddFilterInfoCommand(app);
   drillkit::cli::AddDeriveCommand(app);
   drillkit::cli::AddObserveCommand(app);
+  drillkit::cli::AddSpectrumCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& done) {
     return app.exit(done);
   } catch (const CLI::ParseError& usage) {
-    app.exit(usage);
+    // One line, as for every other bad input (DESIGN.md's error policy).
+    std::cerr << "drillkit: " << usage.what() << " (see --help)\n";
     return 2;
   } catch (const drillkit::InputError& error) {
     std::cerr << "drillkit: " << error.what() << '\n';

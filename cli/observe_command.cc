@@ -2,15 +2,19 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "acquisition/channel_map.h"
 #include "cli/commands.h"
 #include "cli/table.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "model/model_file.h"
 #include "model/strata.h"
+#include "regression/depth_intervals.h"
+#include "regression/friction.h"
 #include "regression/segmentation.h"
 
 namespace drillkit::cli {
@@ -22,6 +26,8 @@ struct ObserveOptions {
   std::string strata_path;
   std::string model_path;
   std::string output_path;
+  std::string by = "state";
+  double interval_ft = 1.0;
 };
 
 struct LogObservations {
@@ -29,12 +35,16 @@ struct LogObservations {
   std::vector<regression::Observation> observations;
 };
 
-void WriteObservationsCsv(const std::vector<LogObservations>& all, std::ostream& out) {
-  out << "log,state,test,stepped,start_s,end_s,depth_ft,rock,feed_psi,feed_sd_psi,rpm,rpm_sd,rot_"
-         "psi,"
-         "rot_sd_psi,dist_psi,dist_sd_psi,rate_ft_per_hr,rate_sd_ft_per_hr,rn_in_per_rev,"
-         "rn_sd_in_per_rev,vibration_axial_rms_g,vibration_transverse_rms_g,"
-         "vibration_longitudinal_rms_g,bailing_air_psi,samples,valid_fraction\n"
+void WriteObservationsCsv(const std::vector<LogObservations>& all,
+                          const regression::ObservedQuantities& quantities,
+                          std::ostream& out) {
+  const regression::ObservationColumns c = regression::ColumnsFor(quantities);
+  out << "log,state,test,stepped,start_s,end_s,depth_ft,depth_from_ft,depth_to_ft,rock," << c.w
+      << ',' << c.w_sd << ",rpm,rpm_sd," << c.rotation << ',' << c.rotation_sd << ',' << c.dist
+      << ',' << c.dist_sd
+      << ",rate_ft_per_hr,rate_sd_ft_per_hr,rn_in_per_rev,rn_sd_in_per_rev,"
+         "vibration_axial_rms_g,vibration_transverse_rms_g,vibration_longitudinal_rms_g,"
+         "bailing_air_psi,samples,valid_fraction\n"
       << std::setprecision(8);
   const auto cell = [&](double v) -> std::ostream& {
     if (std::isfinite(v)) out << v;
@@ -44,14 +54,17 @@ void WriteObservationsCsv(const std::vector<LogObservations>& all, std::ostream&
     int state = 0;
     for (const regression::Observation& o : log.observations) {
       out << std::filesystem::path(log.log).filename().string() << ',' << ++state << ','
-          << o.state.test << ',' << o.state.stepped << ',' << o.state.start_s << ','
-          << o.state.end_s << ',';
-      cell(o.depth_ft) << ',' << o.rock << ',';
+          << o.state.test << ',' << o.state.stepped << ',';
       for (const double v :
-           {o.feed_psi, o.feed_sd_psi, o.rpm, o.rpm_sd, o.rot_psi, o.rot_sd_psi, o.dist_psi,
-            o.dist_sd_psi, o.rate_ft_per_hr, o.rate_sd_ft_per_hr, o.rn_in_per_rev,
-            o.rn_sd_in_per_rev, o.vibration_axial_rms_g, o.vibration_transverse_rms_g,
-            o.vibration_longitudinal_rms_g, o.bailing_air_psi}) {
+           {o.state.start_s, o.state.end_s, o.depth_ft, o.depth_from_ft, o.depth_to_ft}) {
+        cell(v) << ',';
+      }
+      out << o.rock << ',';
+      for (const double v :
+           {o.w, o.w_sd, o.rpm, o.rpm_sd, o.rotation, o.rotation_sd, o.dist, o.dist_sd,
+            o.rate_ft_per_hr, o.rate_sd_ft_per_hr, o.rn_in_per_rev, o.rn_sd_in_per_rev,
+            o.vibration_axial_rms_g, o.vibration_transverse_rms_g, o.vibration_longitudinal_rms_g,
+            o.bailing_air_psi}) {
         cell(v) << ',';
       }
       out << o.samples << ',' << o.valid_fraction << '\n';
@@ -59,39 +72,145 @@ void WriteObservationsCsv(const std::vector<LogObservations>& all, std::ostream&
   }
 }
 
+std::string MapOf(const std::string& log, const std::string& map_path) {
+  return map_path.empty() ? acquisition::SidecarMapPath(log) : map_path;
+}
+
+bool IsDepthIndexed(const std::string& log, const std::string& map_path) {
+  const std::string map = MapOf(log, map_path);
+  return acquisition::ReadChannelMap(map).csv.index == acquisition::CsvLayout::Index::kDepth;
+}
+
+// The friction line of eq 5.9: the model's, or fitted from the in-air states of every
+// time-indexed log; none (dist left empty) when neither is to be had.
+std::optional<model::RotationFriction> FrictionLine(
+    const std::string& model_path,
+    const std::vector<regression::AnalysisSeries>& series,
+    const model::Strata& strata) {
+  if (!model_path.empty()) {
+    const model::RotationFriction line = model::ReadModelFile(model_path).rotation_friction;
+    std::cout << "Friction line from " << model_path
+              << ": P_rot = " << Significant(line.offset_psi, 5) << " + "
+              << Significant(line.per_rpm_psi, 5) << " N psi\n";
+    return line;
+  }
+  std::vector<regression::Observation> in_air;
+  for (const regression::AnalysisSeries& s : series) {
+    const regression::SegmentationReport report = regression::FindAirStates(s);
+    for (const auto& o : regression::Observe(s, report.states, strata)) in_air.push_back(o);
+  }
+  try {
+    const regression::FrictionFit fit = regression::FitFrictionLine(in_air);
+    std::cout << "Friction line fitted to " << in_air.size()
+              << " states with the bit turning in air: P_rot = "
+              << Significant(fit.line.offset_psi, 5) << " (+- " << Significant(fit.offset_se_psi, 2)
+              << ") + " << Significant(fit.line.per_rpm_psi, 5) << " (+- "
+              << Significant(fit.per_rpm_se_psi, 2) << ") N psi, R^2 " << Fixed(*fit.line.fit.r2, 4)
+              << "\n";
+    return fit.line;
+  } catch (const NoResultError& e) {
+    std::cout << "No friction line (" << e.what()
+              << "; give --model for one): dist_psi left empty\n";
+    return std::nullopt;
+  }
+}
+
 void RunObserve(const ObserveOptions& o) {
   const model::Strata strata = model::ReadStrataFile(o.strata_path);
-  regression::SeriesSettings settings;
-  if (!o.model_path.empty())
-    settings.friction = model::ReadModelFile(o.model_path).rotation_friction;
-  std::vector<LogObservations> all;
+  const regression::DepthIntervalSettings intervals{o.interval_ft, 1};
+  // Time-indexed logs through the signal chain first: the friction line may come from all
+  // of them.
+  std::vector<regression::AnalysisSeries> series;
+  std::vector<bool> depth_indexed;
   for (const std::string& log : o.logs) {
-    const regression::AnalysisSeries series =
-        regression::DeriveSeriesOfFile(log, o.map_path, settings);
-    const regression::SegmentationReport report = regression::FindStates(series);
-    all.push_back({log, regression::Observe(series, report.states, strata)});
-    std::cout << log << ": " << report.states.size() << " states (from "
-              << (report.used_speed_setpoint ? "the speed set-point" : "the measured speed")
-              << " and " << (report.used_feed_setpoint ? "the feed set-point" : "the measured feed")
-              << ")\n";
+    depth_indexed.push_back(IsDepthIndexed(log, o.map_path));
+    if (!depth_indexed.back()) {
+      series.push_back(regression::DeriveSeriesOfFile(log, o.map_path));
+    }
   }
-  WriteFileAtomically(o.output_path, [&](std::ostream& out) { WriteObservationsCsv(all, out); });
+  const std::optional<model::RotationFriction> friction =
+      series.empty() && o.model_path.empty() ? std::nullopt
+                                             : FrictionLine(o.model_path, series, strata);
+  std::vector<LogObservations> all;
+  std::optional<regression::ObservedQuantities> quantities;
+  std::size_t next_series = 0;
+  for (std::size_t i = 0; i < o.logs.size(); ++i) {
+    const std::string& log = o.logs[i];
+    regression::ObservedQuantities these;
+    if (depth_indexed[i]) {
+      regression::DepthLogObservations d = regression::ObserveDepthIndexedLog(
+          log, MapOf(log, o.map_path), strata, intervals, friction);
+      these = d.quantities;
+      all.push_back({log, std::move(d.observations)});
+      std::cout << log << ": " << all.back().observations.size() << " depth intervals of "
+                << Significant(o.interval_ft) << " ft (a depth-indexed log)\n";
+    } else {
+      regression::AnalysisSeries& s = series[next_series++];
+      if (friction) regression::ApplyFriction(s, *friction);
+      if (o.by == "depth") {
+        all.push_back({log, regression::ObserveByDepth(s, strata, intervals)});
+        std::cout << log << ": " << all.back().observations.size() << " depth intervals of "
+                  << Significant(o.interval_ft) << " ft (on-bottom samples)\n";
+      } else {
+        const regression::SegmentationReport report = regression::FindStates(s);
+        all.push_back({log, regression::Observe(s, report.states, strata)});
+        std::cout << log << ": " << report.states.size() << " states (from "
+                  << (report.used_speed_setpoint ? "the speed set-point" : "the measured speed")
+                  << " and "
+                  << (report.used_feed_setpoint ? "the feed set-point" : "the measured feed")
+                  << ")\n";
+      }
+    }
+    if (quantities && !(*quantities == these)) {
+      throw InputError(log, "channels",
+                       "expected the same W and rotation quantities as the logs before it "
+                       "(one table holds one kind of W)");
+    }
+    quantities = these;
+  }
+  WriteFileAtomically(o.output_path,
+                      [&](std::ostream& out) { WriteObservationsCsv(all, *quantities, out); });
   std::cout << "Wrote " << o.output_path << "\n";
 }
 
 }  // namespace
 
+CLI::Validator Positive() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        try {
+          std::size_t used = 0;
+          const double v = std::stod(text, &used);
+          if (used == text.size() && std::isfinite(v) && v > 0.0) return "";
+        } catch (const std::exception&) {
+        }
+        return "expected a positive number, not " + text;
+      },
+      "POSITIVE");
+}
+
 void AddObserveCommand(CLI::App& app) {
   auto o = std::make_shared<ObserveOptions>();
   CLI::App* observe = app.add_subcommand(
       "observe",
-      "Find the 30 s states of test logs and average each into one observation (section 5.1)");
-  observe->add_option("LOG", o->logs, "Recordings")->required();
+      "Average logs into observations: 30 s test states (section 5.1) or depth intervals");
+  observe->add_option("LOG", o->logs, "Recordings, exports or depth-indexed logs")->required();
   observe->add_option("--channels", o->map_path,
                       "Channel map for every LOG; default each one's sidecar");
   observe->add_option("--strata", o->strata_path, "Strata file giving the rock by depth")
       ->required();
-  observe->add_option("--model", o->model_path, "Model whose friction line gives P_dist (eq 5.9)");
+  observe->add_option("--model", o->model_path,
+                      "Model whose friction line gives P_dist (eq 5.9); default: fitted from the "
+                      "logs' states with the bit turning in air");
+  observe
+      ->add_option("--by", o->by,
+                   "state: the states of test logs; depth: depth intervals of on-bottom "
+                   "samples, for production logs (depth-indexed logs always)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"state", "depth"}));
+  observe->add_option("--interval-ft", o->interval_ft, "Depth interval for --by depth")
+      ->capture_default_str()
+      ->check(Positive());
   observe->add_option("-o,--output", o->output_path, "Observations CSV to write")->required();
   observe->callback([o] { RunObserve(*o); });
 }

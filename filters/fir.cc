@@ -3,6 +3,7 @@
 #include <cmath>
 #include <numbers>
 #include <numeric>
+#include <utility>
 
 #include "core/error.h"
 
@@ -42,7 +43,27 @@ double WindowValue(Window window, int n, int taps, double beta) {
   return 1.0;
 }
 
+constexpr std::pair<std::string_view, Window> kWindowNames[] = {
+    {"hamming", Window::kHamming},
+    {"hann", Window::kHann},
+    {"blackman", Window::kBlackman},
+    {"kaiser", Window::kKaiser},
+    {"rectangular", Window::kRectangular}};
+
 }  // namespace
+
+std::optional<Window> WindowFromName(std::string_view name) {
+  for (const auto& [text, window] : kWindowNames) {
+    if (text == name) return window;
+  }
+  return std::nullopt;
+}
+
+std::vector<std::string> WindowNames() {
+  std::vector<std::string> names;
+  for (const auto& entry : kWindowNames) names.emplace_back(entry.first);
+  return names;
+}
 
 std::vector<double> WindowValues(Window window,
                                  std::size_t length,

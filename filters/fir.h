@@ -1,6 +1,8 @@
 #pragma once
 
+#include <optional>
 #include <span>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -14,6 +16,11 @@ enum class Window {
   kBlackman,  // 0.42 - 0.5 cos(2 pi n / (N - 1)) + 0.08 cos(4 pi n / (N - 1))
   kKaiser,    // I0(beta sqrt(1 - (2n / (N - 1) - 1)^2)) / I0(beta)
 };
+
+// Windows by their lower-case names (hamming, hann, blackman, kaiser, rectangular), as the
+// CLI and the files take them; nullopt for another name.
+std::optional<Window> WindowFromName(std::string_view name);
+std::vector<std::string> WindowNames();
 
 // The window's values over `length` points. Symmetric (periodic false) is the FIR design
 // window above; periodic is the symmetric window of length + 1 without its last point, the

@@ -1,3 +1,4 @@
 drillkit_add_library(regression
-  SOURCES analysis_series.cc segmentation.cc
+  SOURCES observation.cc analysis_series.cc segmentation.cc least_squares.cc friction.cc
+    depth_intervals.cc
   DEPENDS drillkit::acquisition drillkit::filters drillkit::model)

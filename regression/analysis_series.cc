@@ -137,7 +137,7 @@ AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
     row.feed_psi = decimated[feed][m];
     row.rpm = decimated[speed][m];
     row.rot_psi = decimated[rot][m];
-    row.dist_psi = settings.friction ? row.rot_psi - settings.friction->RotPsi(row.rpm) : kNaN;
+    row.dist_psi = kNaN;
     row.on_bottom = on_bottom[m];
     const long i = static_cast<long>(m);
     const bool known = m > 0 && off_between(i - 1 - reach, i + reach) == 0;
@@ -162,7 +162,35 @@ AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
     }
     ++other;
   }
+  if (settings.friction) ApplyFriction(series, *settings.friction);
   return series;
+}
+
+SeriesSampler::SeriesSampler(const AnalysisSeries& series) {
+  const auto column = [&](acquisition::Quantity q) {
+    for (std::size_t i = 0; i < series.other_quantities.size(); ++i) {
+      if (series.other_quantities[i] == q) return static_cast<int>(i);
+    }
+    return -1;
+  };
+  axes_[0] = column(acquisition::Quantity::kVibrationAxial);
+  axes_[1] = column(acquisition::Quantity::kVibrationTransverse);
+  axes_[2] = column(acquisition::Quantity::kVibrationLongitudinal);
+  bailing_ = column(acquisition::Quantity::kBailingAirPressure);
+}
+
+ObservationSample SeriesSampler::Sample(const SeriesRow& r) const {
+  const auto other = [&](int c) { return c >= 0 ? r.others[static_cast<std::size_t>(c)] : kNaN; };
+  return {r.depth_ft,      r.feed_psi,
+          r.rpm,           r.rot_psi,
+          r.dist_psi,      r.rate_ft_per_hr,
+          r.rn_in_per_rev, {other(axes_[0]), other(axes_[1]), other(axes_[2])},
+          other(bailing_)};
+}
+
+void ApplyFriction(AnalysisSeries& series, const model::RotationFriction& friction) {
+  for (SeriesRow& row : series.rows)
+    row.dist_psi = row.rot_psi - friction.RotPsi(row.rpm);  // eq 5.9
 }
 
 AnalysisSeries DeriveSeriesOfFile(const std::string& recording_path,

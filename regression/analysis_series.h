@@ -6,6 +6,7 @@
 
 #include "acquisition/recording.h"
 #include "model/drill_model.h"
+#include "regression/observation.h"
 
 namespace drillkit::regression {
 
@@ -44,6 +45,18 @@ struct AnalysisSeries {
   std::vector<SeriesRow> rows;
 };
 
+// A series row as an observation sample: the vibration axes' window RMS and the bailing
+// air from the other channels where the series has them.
+class SeriesSampler {
+ public:
+  explicit SeriesSampler(const AnalysisSeries& series);
+  ObservationSample Sample(const SeriesRow& row) const;
+
+ private:
+  int axes_[3];
+  int bailing_;
+};
+
 // Reads `reader` to the end: every channel through the anti-alias filter and decimated to
 // the analysis rate (filters started in steady state at the first sample); hole depth
 // through the delay-compensated depth FIR; R by first difference. Needs feed pressure,
@@ -53,6 +66,10 @@ struct AnalysisSeries {
 AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
                             const std::string& map_path,
                             const SeriesSettings& settings = {});
+
+// P_dist = P_rot - (offset + per_rpm N) in every row (eq. 5.9), for a friction line known
+// only once the series exist (fitted from their in-air states).
+void ApplyFriction(AnalysisSeries& series, const model::RotationFriction& friction);
 
 // The same for a recording file: read through `map_path` (empty: the sidecar map beside it),
 // the channels the series needs required, every channel's health watched so that the other

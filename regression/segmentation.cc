@@ -22,10 +22,20 @@ std::string Seconds(double t) {
   return text.str();
 }
 
-}  // namespace
+// A stretch of steady levels: the set-points (or the measured W and N's 1 s means) held,
+// the bit on bottom (or, for the friction line, off it) throughout.
+struct Plateau {
+  double start_s, end_s, feed, speed;
+  std::string why;
+};
 
-SegmentationReport FindStates(const AnalysisSeries& series, const SegmentationSettings& s) {
-  SegmentationReport report;
+// Walks the series; a plateau ends at a step of either level or when the bit crosses the
+// bottom. A plateau's level is the mean of its levels from 2 s after its start (the actuators
+// have settled by then), so a level caught part way through a response cannot mislead it.
+std::vector<Plateau> FindPlateaus(const AnalysisSeries& series,
+                                  const SegmentationSettings& s,
+                                  bool on_bottom,
+                                  SegmentationReport& report) {
   const auto& rows = series.rows;
   const int feed_sp = Column(series, "feed_setpoint");
   const int speed_sp = Column(series, "rotary_speed_setpoint");
@@ -41,18 +51,11 @@ SegmentationReport FindStates(const AnalysisSeries& series, const SegmentationSe
     for (std::size_t j = from; j <= k; ++j) sum += feed ? rows[j].feed_psi : rows[j].rpm;
     return sum / static_cast<double>(k + 1 - from);
   };
-  // Walk the series; a plateau ends at a step of either level or when the bit leaves bottom.
-  // A plateau's level is the mean of its levels from 2 s after its start (the actuators have
-  // settled by then), so a level caught part way through a response cannot mislead it.
+  const char* leaving = on_bottom ? "the bit leaving the bottom" : "the bit reaching the bottom";
   const double settle_s = 2.0;
   std::size_t start = 0;
   double feed_sum = 0.0, speed_sum = 0.0;
   std::size_t level_count = 0;
-  // Every plateau is a candidate; which are states is decided once all are known.
-  struct Plateau {
-    double start_s, end_s, feed, speed;
-    std::string why;
-  };
   std::vector<Plateau> plateaus;
   const auto close = [&](std::size_t end, const std::string& why) {
     if (end <= start) return;
@@ -65,12 +68,12 @@ SegmentationReport FindStates(const AnalysisSeries& series, const SegmentationSe
     level_count = 0;
   };
   for (std::size_t k = 1; k < rows.size(); ++k) {
-    if (!rows[k].on_bottom) {
-      if (rows[k - 1].on_bottom) close(k - 1, "the bit leaving the bottom");
+    if (rows[k].on_bottom != on_bottom) {
+      if (rows[k - 1].on_bottom == on_bottom) close(k - 1, leaving);
       begin_plateau(k);
       continue;
     }
-    if (!rows[k - 1].on_bottom) {
+    if (rows[k - 1].on_bottom != on_bottom) {
       begin_plateau(k);
       continue;
     }
@@ -84,15 +87,24 @@ SegmentationReport FindStates(const AnalysisSeries& series, const SegmentationSe
       const bool speed_step = std::abs(speed - speed_level) > s.speed_step_rpm;
       if (feed_step || speed_step) {
         // A measured level crosses the threshold part way through its response (and its
-        // 1 s mean lags): the step began where the value left the plateau, at the last
-        // sample within a tenth of the threshold.
+        // 1 s mean lags): the step began where the value left the level it held just
+        // before (the second ending 2 s before the detection: a long plateau's mean may
+        // have drifted from it, with the droop of eq 6.3 in a new rock), at the last sample
+        // within a tenth of the threshold.
         std::size_t step_at = k;
         const bool measured = feed_step ? feed_sp < 0 : speed_sp < 0;
-        const double old_level = feed_step ? feed_level : speed_level;
+        const auto value = [&](std::size_t j) {
+          return feed_step ? rows[j].feed_psi : rows[j].rpm;
+        };
+        double old_level = feed_step ? feed_level : speed_level;
+        if (k >= start + 3 * window) {
+          old_level = 0.0;
+          for (std::size_t j = k - 3 * window; j < k - 2 * window; ++j) old_level += value(j);
+          old_level /= static_cast<double>(window);
+        }
         const double threshold = 0.1 * (feed_step ? s.feed_step_psi : s.speed_step_rpm);
         while (measured && step_at > start + 1) {
-          const double v = feed_step ? rows[step_at - 1].feed_psi : rows[step_at - 1].rpm;
-          if (std::abs(v - old_level) <= threshold) break;
+          if (std::abs(value(step_at - 1) - old_level) <= threshold) break;
           --step_at;
         }
         close(step_at - 1, feed_step ? "a feed step" : "a speed step");
@@ -104,7 +116,16 @@ SegmentationReport FindStates(const AnalysisSeries& series, const SegmentationSe
     speed_sum += speed;
     ++level_count;
   }
-  if (!rows.empty() && rows.back().on_bottom) close(rows.size() - 1, "the end of the record");
+  if (!rows.empty() && rows.back().on_bottom == on_bottom)
+    close(rows.size() - 1, "the end of the record");
+  return plateaus;
+}
+
+}  // namespace
+
+SegmentationReport FindStates(const AnalysisSeries& series, const SegmentationSettings& s) {
+  SegmentationReport report;
+  const std::vector<Plateau> plateaus = FindPlateaus(series, s, true, report);
 
   // A state of a test changes one variable from the state before it. A plateau that
   // changes both (or follows no plateau) starts a test only if the next plateau holds one
@@ -167,65 +188,38 @@ SegmentationReport FindStates(const AnalysisSeries& series, const SegmentationSe
 std::vector<Observation> Observe(const AnalysisSeries& series,
                                  const std::vector<State>& states,
                                  const model::Strata& strata) {
+  const SeriesSampler sampler(series);
   std::vector<Observation> out;
   for (const State& state : states) {
-    Observation o;
-    o.state = state;
-    struct Stat {
-      double sum = 0, sum2 = 0;
-      int n = 0;
-      void Add(double v) {
-        if (!std::isfinite(v)) return;
-        sum += v, sum2 += v * v, ++n;
-      }
-      double Mean() const { return n ? sum / n : std::nan(""); }
-      double Sd() const {
-        return n > 1 ? std::sqrt(std::max(0.0, (sum2 - sum * sum / n) / (n - 1))) : 0.0;
-      }
-    } feed, rpm, rot, dist, rate, rn, depth;
-    // The other columns this observation summarises.
-    const auto column = [&](acquisition::Quantity q) {
-      for (std::size_t i = 0; i < series.other_quantities.size(); ++i) {
-        if (series.other_quantities[i] == q) return static_cast<int>(i);
-      }
-      return -1;
-    };
-    const int axes[3] = {column(acquisition::Quantity::kVibrationAxial),
-                         column(acquisition::Quantity::kVibrationTransverse),
-                         column(acquisition::Quantity::kVibrationLongitudinal)};
-    const int bailing = column(acquisition::Quantity::kBailingAirPressure);
-    Stat squares[3], air;
-    int total = 0;
-    for (const SeriesRow& r : series.rows) {
-      if (r.time_s < state.steady_from_s || r.time_s > state.steady_to_s) continue;
-      ++total;
-      feed.Add(r.feed_psi), rpm.Add(r.rpm), rot.Add(r.rot_psi), dist.Add(r.dist_psi);
-      rate.Add(r.rate_ft_per_hr), rn.Add(r.rn_in_per_rev), depth.Add(r.depth_ft);
-      for (int a = 0; a < 3; ++a) {
-        if (axes[a] >= 0) {
-          const double v = r.others[static_cast<std::size_t>(axes[a])];
-          squares[a].Add(v * v);
-        }
-      }
-      if (bailing >= 0) air.Add(r.others[static_cast<std::size_t>(bailing)]);
+    ObservationAccumulator window;
+    for (const SeriesRow& row : series.rows) {
+      if (row.time_s >= state.steady_from_s && row.time_s <= state.steady_to_s)
+        window.Add(sampler.Sample(row));
     }
-    o.vibration_axial_rms_g = std::sqrt(squares[0].Mean());
-    o.vibration_transverse_rms_g = std::sqrt(squares[1].Mean());
-    o.vibration_longitudinal_rms_g = std::sqrt(squares[2].Mean());
-    o.bailing_air_psi = air.Mean();
-    o.samples = total;
-    o.valid_fraction = total ? static_cast<double>(rate.n) / total : 0.0;
-    o.feed_psi = feed.Mean(), o.feed_sd_psi = feed.Sd();
-    o.rpm = rpm.Mean(), o.rpm_sd = rpm.Sd();
-    o.rot_psi = rot.Mean(), o.rot_sd_psi = rot.Sd();
-    o.dist_psi = dist.Mean(), o.dist_sd_psi = dist.Sd();
-    o.rate_ft_per_hr = rate.Mean(), o.rate_sd_ft_per_hr = rate.Sd();
-    o.rn_in_per_rev = rn.Mean(), o.rn_sd_in_per_rev = rn.Sd();
-    o.depth_ft = depth.Mean();
-    o.rock = std::isfinite(o.depth_ft) ? strata.LayerAt(o.depth_ft).rock_id : "";
-    out.push_back(o);
+    out.push_back(window.Finish(state, strata));
   }
   return out;
+}
+
+SegmentationReport FindAirStates(const AnalysisSeries& series, const SegmentationSettings& s) {
+  SegmentationReport report;
+  for (const Plateau& p : FindPlateaus(series, s, false, report)) {
+    const std::string span = Seconds(p.start_s) + " to " + Seconds(p.end_s);
+    if (p.end_s - p.start_s < s.air_min_state_s) {
+      report.decisions.push_back("not an in-air state: " + span + " (shorter than " +
+                                 Seconds(s.air_min_state_s) + "), ended by " + p.why);
+      continue;
+    }
+    if (p.speed < s.air_min_rpm) {
+      report.decisions.push_back("not an in-air state: " + span + " (the bit not turning)");
+      continue;
+    }
+    report.states.push_back(
+        {0, "speed", p.start_s, p.end_s, p.start_s + s.air_transient_s, p.end_s - s.air_tail_s});
+    report.decisions.push_back("in-air state " + std::to_string(report.states.size()) + ": " +
+                               span + ", ended by " + p.why);
+  }
+  return report;
 }
 
 }  // namespace drillkit::regression

@@ -5,6 +5,7 @@
 
 #include "model/strata.h"
 #include "regression/analysis_series.h"
+#include "regression/observation.h"
 
 namespace drillkit::regression {
 
@@ -20,17 +21,15 @@ struct SegmentationSettings {
   // from the current plateau's level.
   double feed_step_psi = 100.0;
   double speed_step_rpm = 5.0;
-};
-
-// A state: set-points held, bit on bottom. start_s / end_s bound the plateau; the steady
-// window is [start_s + transient_s, end_s - tail_s].
-struct State {
-  int test = 0;         // states of one test share the held variable
-  std::string stepped;  // "feed" or "speed": which variable changed into this state
-  double start_s = 0.0;
-  double end_s = 0.0;
-  double steady_from_s = 0.0;
-  double steady_to_s = 0.0;
+  // States with the bit turning in air, for the friction line (eqs 4.18, 5.9): the rotary
+  // set-point held at least this long, at this speed or more; the first seconds (the rotary
+  // actuator's response: eq 6.2's wn 4.7 rad/s, zeta 0.65 settle to 2 % in 4 / (zeta wn) =
+  // 1.3 s after the 0.2 s delay) and the last (a measured step is found a little late) left
+  // out.
+  double air_min_state_s = 5.0;
+  double air_min_rpm = 5.0;
+  double air_transient_s = 2.0;
+  double air_tail_s = 0.5;
 };
 
 // What the detector decided and why, for the user to check (one line each).
@@ -47,27 +46,13 @@ struct SegmentationReport {
 SegmentationReport FindStates(const AnalysisSeries& series,
                               const SegmentationSettings& settings = {});
 
-// One observation: a state's steady window averaged (tables 5.1-5.4 fit these).
-struct Observation {
-  State state;
-  double depth_ft = 0.0;
-  std::string rock;
-  double feed_psi = 0.0, feed_sd_psi = 0.0;
-  double rpm = 0.0, rpm_sd = 0.0;
-  double rot_psi = 0.0, rot_sd_psi = 0.0;
-  double dist_psi = 0.0, dist_sd_psi = 0.0;
-  double rate_ft_per_hr = 0.0, rate_sd_ft_per_hr = 0.0;
-  double rn_in_per_rev = 0.0, rn_sd_in_per_rev = 0.0;
-  // RMS acceleration per axis over the window (NaN without the channel), and the bailing
-  // air pressure's mean (NaN without it).
-  double vibration_axial_rms_g = 0.0;
-  double vibration_transverse_rms_g = 0.0;
-  double vibration_longitudinal_rms_g = 0.0;
-  double bailing_air_psi = 0.0;
-  int samples = 0;
-  double valid_fraction = 0.0;  // of the window's samples with a known R
-};
+// Finds the states with the bit off bottom and turning, whose rotation pressure is friction
+// alone (eq 4.18): plateaus of the speed level between steps. Their observations (Observe)
+// give the friction line (regression/friction.h).
+SegmentationReport FindAirStates(const AnalysisSeries& series,
+                                 const SegmentationSettings& settings = {});
 
+// Each state's steady window of `series` averaged into one observation.
 std::vector<Observation> Observe(const AnalysisSeries& series,
                                  const std::vector<State>& states,
                                  const model::Strata& strata);

@@ -37,6 +37,20 @@ echo "== Its states, one observation each (section 5.1)"
 "$drillkit" observe "$out/feed-steps.flac" --strata samples/strata/synthetic-test-bench.json \
   --model samples/models/delta-mine-1990.json -o "$out/feed-steps.observations.csv"
 echo
+echo "== The friction line fitted from the actuator log's rotary steps in air, then P_dist"
+"$drillkit" observe samples/logs/actuator-steps.flac "$out/feed-steps.flac" \
+  --strata samples/strata/synthetic-test-bench.json -o "$out/fitted-friction.observations.csv"
+echo
+echo "== The same log observed as a production log: 1 ft depth intervals"
+"$drillkit" observe "$out/feed-steps.flac" --by depth --interval-ft 1 \
+  --strata samples/strata/synthetic-test-bench.json -o "$out/feed-steps.by-depth.csv"
+echo
+echo "== Vibration spectra of the 1 kHz actuator log (Welch), RMS per band"
+"$drillkit" spectrum samples/logs/actuator-steps.flac --band 10:50 --band 50:200 \
+  --band 200:500 -o "$out/actuator-steps.psd.csv"
+echo
 echo "Wrote $out/fig8-3.csv (10 Hz time series), $out/fig8-3.svg (figure),"
 echo "$out/feed-steps.flac with its channel map and truth file, and its analysis series"
-echo "$out/feed-steps.series.csv, and its observations $out/feed-steps.observations.csv."
+echo "$out/feed-steps.series.csv, and its observations $out/feed-steps.observations.csv"
+echo "(by state, with the fitted friction line, and by depth), and the actuator log's"
+echo "spectra $out/actuator-steps.psd.csv."

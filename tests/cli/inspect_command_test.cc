@@ -142,6 +142,73 @@ TEST(Observe, OneRowPerStateOfEveryLog) {
   EXPECT_EQ(lines, 1 + 45 + 30);
 }
 
+// Without --model the friction line comes from the actuator log's 7 rotary steps in air
+// (the model's is 325 + 1.8443 N psi), and P_dist fills the feed log's observations.
+TEST(Observe, FrictionLineFittedFromStatesInAir) {
+  const testing::TempDir dir;
+  const std::string csv = (dir.path() / "obs.csv").string();
+  const auto run = RunDrillkit({"observe", SourcePath("samples/logs/actuator-steps.flac"),
+                                SourcePath("samples/logs/feed-steps-five-rocks.flac"), "--strata",
+                                SourcePath("samples/strata/synthetic-test-bench.json"), "-o", csv});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_THAT(run.out, HasSubstr("Friction line fitted to 7 states with the bit turning in air"));
+  std::ifstream in(csv);
+  std::string header, first;
+  std::getline(in, header);
+  std::getline(in, first);
+  EXPECT_THAT(header, HasSubstr(",feed_psi,feed_sd_psi,rpm,rpm_sd,rot_psi,rot_sd_psi,dist_psi,"));
+  EXPECT_THAT(first, Not(HasSubstr(",,,")));  // dist_psi and its sd are filled
+}
+
+// Depth intervals of a time log and of a depth-indexed log; a table cannot mix a feed
+// pressure log with a weight-on-bit log.
+TEST(Observe, ByDepthAndDepthIndexedLogs) {
+  const testing::TempDir dir;
+  const std::string csv = (dir.path() / "obs.csv").string();
+  const std::string strata = SourcePath("samples/strata/synthetic-test-bench.json");
+  auto run = RunDrillkit({"observe", SourcePath("samples/logs/feed-steps-five-rocks.flac"), "--by",
+                          "depth", "--interval-ft", "5", "--strata", strata, "-o", csv});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  // 1.0 to 105.2 ft drilled: intervals of 5 ft from 0 to 105 ft.
+  EXPECT_THAT(run.out, HasSubstr("22 depth intervals of 5 ft (on-bottom samples)"));
+  std::ifstream rows(csv);
+  const std::string text{std::istreambuf_iterator<char>(rows), {}};
+  EXPECT_EQ(testing::LineCount(text), 1 + 22);
+
+  const std::string volve =
+      std::string(DRILLKIT_SHARED_DIR) + "/data/public/volve-usrop/USROP_A1_F-7_depth.csv";
+  const std::string map = SourcePath("tests/acquisition/maps/equinor-depth-log.channels.json");
+  run = RunDrillkit(
+      {"observe", volve, "--channels", map, "--interval-ft", "50", "--strata", strata, "-o", csv});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_THAT(run.out, HasSubstr("depth intervals of 50 ft (a depth-indexed log)"));
+  std::ifstream in(csv);
+  std::string header;
+  std::getline(in, header);
+  EXPECT_THAT(header, HasSubstr(",wob_klbf,wob_sd_klbf,rpm,rpm_sd,torque_ft_lbf,"));
+
+  const std::string mixed = (dir.path() / "mixed.csv").string();
+  run = RunDrillkit({"observe", SourcePath("samples/logs/feed-steps-five-rocks.flac"), volve,
+                     "--by", "depth", "--strata", strata, "-o", mixed});
+  EXPECT_EQ(run.exit_code, 2);
+}
+
+TEST(Observe, BadOptionsExitTwoAndNothingWritten) {
+  const testing::TempDir dir;
+  const std::string csv = (dir.path() / "obs.csv").string();
+  const std::string log = SourcePath("samples/logs/feed-steps-five-rocks.flac");
+  const std::string strata = SourcePath("samples/strata/synthetic-test-bench.json");
+  for (const auto& bad : std::vector<std::vector<std::string>>{
+           {"--by", "hole"}, {"--by", "depth", "--interval-ft", "0"}}) {
+    std::vector<std::string> args = {"observe", log, "--strata", strata, "-o", csv};
+    args.insert(args.end(), bad.begin(), bad.end());
+    const auto run = RunDrillkit(args);
+    EXPECT_EQ(run.exit_code, 2) << bad[1];
+    EXPECT_EQ(testing::LineCount(run.err), 1) << run.err;
+  }
+  EXPECT_TRUE(dir.Entries().empty());
+}
+
 TEST(Observe, BadStrataIsOneLineExitTwoAndNothingWritten) {
   const testing::TempDir dir;
   const std::string strata =

@@ -10,18 +10,34 @@
 #include <cmath>
 
 #include "core/json_reader.h"
+#include "regression/friction.h"
 #include "tests/test_support.h"
 
 namespace drillkit::regression {
 namespace {
 
-void CheckLog(const std::string& name) {
-  SCOPED_TRACE(name);
-  const std::string log = testing::SourcePath("samples/logs/" + name + ".flac");
-  const std::string map_path = acquisition::SidecarMapPath(log);
-  acquisition::RecordingReader reader(log, acquisition::ReadChannelMap(map_path), map_path);
-  const AnalysisSeries series = DeriveSeries(reader, map_path);
+// The series as a log without set-point channels would give it.
+AnalysisSeries WithoutSetPoints(AnalysisSeries series) {
+  for (std::size_t c = series.other_names.size(); c-- > 0;) {
+    if (series.other_names[c].find("setpoint") == std::string::npos) continue;
+    const auto at = static_cast<long>(c);
+    series.other_names.erase(series.other_names.begin() + at);
+    series.other_quantities.erase(series.other_quantities.begin() + at);
+    for (SeriesRow& row : series.rows) row.others.erase(row.others.begin() + at);
+  }
+  return series;
+}
+
+AnalysisSeries SampleSeries(const std::string& name) {
+  return DeriveSeriesOfFile(testing::SourcePath("samples/logs/" + name + ".flac"), "");
+}
+
+void CheckLog(const std::string& name, bool set_points) {
+  SCOPED_TRACE(name + (set_points ? " with set-points" : " without set-points"));
+  const AnalysisSeries series =
+      set_points ? SampleSeries(name) : WithoutSetPoints(SampleSeries(name));
   const SegmentationReport report = FindStates(series);
+  ASSERT_EQ(report.used_speed_setpoint, set_points);
   const auto truth = ReadJsonFile(testing::SourcePath("samples/logs/" + name + ".truth.json"));
   const auto& states = truth["states"];
   ASSERT_EQ(report.states.size(), states.size());
@@ -42,8 +58,7 @@ void CheckLog(const std::string& name) {
     const auto& steady = states[i]["steady"];
     const Observation& o = observations[i];
     EXPECT_EQ(o.rock, states[i]["rock"].get<std::string>());
-    EXPECT_NEAR(o.feed_psi, steady["feed_psi"].get<double>(),
-                0.01 * steady["feed_psi"].get<double>());
+    EXPECT_NEAR(o.w, steady["feed_psi"].get<double>(), 0.01 * steady["feed_psi"].get<double>());
     EXPECT_NEAR(o.rpm, steady["rpm"].get<double>(), 0.01 * steady["rpm"].get<double>());
     EXPECT_NEAR(o.rate_ft_per_hr, steady["rate_ft_per_hr"].get<double>(),
                 2.0 + 0.01 * steady["rate_ft_per_hr"].get<double>());
@@ -53,11 +68,49 @@ void CheckLog(const std::string& name) {
   }
 }
 
-TEST(FindStates, FeedStepsWithoutAFeedSetPoint) {
-  CheckLog("feed-steps-five-rocks");
+// The field layout records the speed set-point but not the feed's (section 4.2); without
+// any set-point channel the states come from the measured W and N alone.
+TEST(FindStates, FeedStepsWithTheSpeedSetPoint) {
+  CheckLog("feed-steps-five-rocks", true);
+}
+TEST(FindStates, FeedStepsWithoutSetPoints) {
+  CheckLog("feed-steps-five-rocks", false);
 }
 TEST(FindStates, SpeedStepsWithTheSpeedSetPoint) {
-  CheckLog("speed-steps-five-rocks");
+  CheckLog("speed-steps-five-rocks", true);
+}
+TEST(FindStates, SpeedStepsWithoutSetPoints) {
+  CheckLog("speed-steps-five-rocks", false);
+}
+
+// The rotary steps in air of the actuator log (bit off bottom, 8 s each) are found as
+// in-air states, within 1 s of the truth's bounds, and their friction line is the model's
+// (325 psi + 1.8443 psi per rev/min) within the 10 psi and 5 %, with the set-point
+// and without it.
+TEST(FindAirStates, RotaryStepsInAirGiveTheFrictionLine) {
+  const auto truth =
+      ReadJsonFile(testing::SourcePath("samples/logs/actuator-steps.truth.json"))["states"];
+  const model::Strata strata =
+      model::ReadStrataFile(testing::SourcePath("samples/strata/synthetic-test-bench.json"));
+  for (const bool set_points : {true, false}) {
+    SCOPED_TRACE(set_points ? "with set-points" : "without set-points");
+    const AnalysisSeries series = set_points ? SampleSeries("actuator-steps")
+                                             : WithoutSetPoints(SampleSeries("actuator-steps"));
+    const SegmentationReport report = FindAirStates(series);
+    std::vector<const nlohmann::json*> in_air;
+    for (const auto& state : truth) {
+      if (!state["bit_on_rock"].get<bool>()) in_air.push_back(&state);
+    }
+    ASSERT_EQ(report.states.size(), in_air.size());
+    for (std::size_t i = 0; i < in_air.size(); ++i) {
+      EXPECT_NEAR(report.states[i].start_s, (*in_air[i])["start_s"].get<double>(), 1.0) << i;
+      EXPECT_NEAR(report.states[i].end_s, (*in_air[i])["end_s"].get<double>(), 1.0) << i;
+    }
+    const FrictionFit fit = FitFrictionLine(Observe(series, report.states, strata));
+    EXPECT_NEAR(fit.line.offset_psi, 325.0, 10.0);
+    EXPECT_NEAR(fit.line.per_rpm_psi, 1.8443, 0.05 * 1.8443);
+    EXPECT_EQ(fit.line.fit.observations, 7);
+  }
 }
 
 }  // namespace

@@ -1,0 +1,132 @@
+#include "regression/depth_intervals.h"
+
+#include <cmath>
+#include <limits>
+#include <map>
+
+#include "acquisition/recording.h"
+#include "core/error.h"
+
+namespace drillkit::regression {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Accumulators keyed by interval number, with the interval's first and last time.
+struct Interval {
+  ObservationAccumulator accumulator;
+  double first_s = kNaN, last_s = kNaN;
+};
+
+void CheckInterval(const DepthIntervalSettings& settings) {
+  if (!(settings.interval_ft > 0.0) || !std::isfinite(settings.interval_ft)) {
+    throw Error("the depth interval must be positive, not " + std::to_string(settings.interval_ft) +
+                " ft");
+  }
+}
+
+long IntervalOf(double depth_ft, const DepthIntervalSettings& settings) {
+  return static_cast<long>(std::floor(depth_ft / settings.interval_ft));
+}
+
+std::vector<Observation> Finish(const std::map<long, Interval>& intervals,
+                                const model::Strata& strata,
+                                const DepthIntervalSettings& settings) {
+  std::vector<Observation> out;
+  for (const auto& [k, interval] : intervals) {
+    if (interval.accumulator.samples() < settings.min_samples) continue;
+    const State state{
+        0, "depth", interval.first_s, interval.last_s, interval.first_s, interval.last_s};
+    const double from_ft = static_cast<double>(k) * settings.interval_ft;
+    out.push_back(
+        interval.accumulator.Finish(state, strata, from_ft, from_ft + settings.interval_ft));
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<Observation> ObserveByDepth(const AnalysisSeries& series,
+                                        const model::Strata& strata,
+                                        const DepthIntervalSettings& settings) {
+  CheckInterval(settings);
+  const SeriesSampler sampler(series);
+  std::map<long, Interval> intervals;
+  for (const SeriesRow& row : series.rows) {
+    if (!row.on_bottom || !std::isfinite(row.depth_ft)) continue;
+    Interval& interval = intervals[IntervalOf(row.depth_ft, settings)];
+    if (std::isnan(interval.first_s)) interval.first_s = row.time_s;
+    interval.last_s = row.time_s;
+    interval.accumulator.Add(sampler.Sample(row));
+  }
+  return Finish(intervals, strata, settings);
+}
+
+DepthLogObservations ObserveDepthIndexedLog(
+    const std::string& log_path,
+    const std::string& map_path,
+    const model::Strata& strata,
+    const DepthIntervalSettings& settings,
+    const std::optional<model::RotationFriction>& friction) {
+  using acquisition::Quantity;
+  CheckInterval(settings);
+  acquisition::RecordingReader reader(log_path, acquisition::ReadChannelMap(map_path), map_path,
+                                      {Quantity::kRotarySpeed, Quantity::kPenetrationRate},
+                                      "observations by depth");
+  if (!reader.info().depth_indexed) {
+    throw InputError(map_path, "csv.index",
+                     "expected a depth index (\"index\": \"depth\") for a depth-indexed log");
+  }
+  DepthLogObservations result;
+  const auto feed = reader.ChannelOf(Quantity::kFeedPressure);
+  const auto wob = reader.ChannelOf(Quantity::kWeightOnBit);
+  if (!feed && !wob) {
+    throw InputError(map_path, "channels",
+                     "expected a feed_pressure or weight_on_bit channel for W");
+  }
+  const std::size_t w = feed ? *feed : *wob;
+  result.quantities.w = feed ? Quantity::kFeedPressure : Quantity::kWeightOnBit;
+  const auto pressure = reader.ChannelOf(Quantity::kRotationPressure);
+  const auto torque = reader.ChannelOf(Quantity::kTorque);
+  const std::optional<std::size_t> rotation = pressure ? pressure : torque;
+  result.quantities.rotation =
+      pressure || !torque ? Quantity::kRotationPressure : Quantity::kTorque;
+  const std::size_t speed = *reader.ChannelOf(Quantity::kRotarySpeed);
+  const std::size_t rate = *reader.ChannelOf(Quantity::kPenetrationRate);
+  const auto optional_channel = [&](Quantity q) { return reader.ChannelOf(q); };
+  const std::optional<std::size_t> axes[3] = {optional_channel(Quantity::kVibrationAxial),
+                                              optional_channel(Quantity::kVibrationTransverse),
+                                              optional_channel(Quantity::kVibrationLongitudinal)};
+  const auto bailing = optional_channel(Quantity::kBailingAirPressure);
+
+  std::map<long, Interval> intervals;
+  acquisition::Block block;
+  while (reader.Next(block)) {
+    for (std::size_t k = 0; k < block.index.size(); ++k) {
+      const double depth_ft = block.index[k];
+      if (!std::isfinite(depth_ft)) continue;
+      const auto value = [&](std::optional<std::size_t> c) {
+        return c ? block.channels[*c][k] : kNaN;
+      };
+      const double rpm = block.channels[speed][k];
+      const double load = value(rotation);
+      const double r = block.channels[rate][k];
+      const double dist = friction && pressure ? load - friction->RotPsi(rpm) : kNaN;  // eq 5.9
+      const double rn = rpm >= 1.0 ? r / (5.0 * rpm) : kNaN;  // as SeriesSettings::min_rpm_for_rn
+      intervals[IntervalOf(depth_ft, settings)].accumulator.Add(
+          {depth_ft,
+           block.channels[w][k],
+           rpm,
+           load,
+           dist,
+           r,
+           rn,
+           {value(axes[0]), value(axes[1]), value(axes[2])},
+           value(bailing)});
+    }
+  }
+  result.observations = Finish(intervals, strata, settings);
+  return result;
+}
+
+}  // namespace drillkit::regression

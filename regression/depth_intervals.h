@@ -1,0 +1,47 @@
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "model/drill_model.h"
+#include "model/strata.h"
+#include "regression/analysis_series.h"
+#include "regression/observation.h"
+
+namespace drillkit::regression {
+
+// Production logs have no test protocol: the operator drills and W and N wander. Their
+// on-bottom samples are averaged per depth interval [k interval, (k + 1) interval) instead
+// of per state, so a fleet's normal holes feed the same fits.
+struct DepthIntervalSettings {
+  double interval_ft = 1.0;
+  int min_samples = 1;  // an interval with fewer samples is left out
+};
+
+// From a time-indexed analysis series: its on-bottom rows with a known depth. Each
+// observation's state has stepped "depth", start_s / end_s the first and last time in the
+// interval. Throws drillkit::Error for an interval not positive.
+std::vector<Observation> ObserveByDepth(const AnalysisSeries& series,
+                                        const model::Strata& strata,
+                                        const DepthIntervalSettings& settings = {});
+
+struct DepthLogObservations {
+  ObservedQuantities quantities;
+  std::vector<Observation> observations;
+};
+
+// From a depth-indexed log (LAS, a depth CSV): its rows averaged per interval of the index
+// depth, start_s / end_s NaN (no time). Needs rotary speed, penetration rate, and W as feed
+// pressure or weight on bit; the rotation load is rotation pressure or torque where mapped.
+// `friction` (psi) gives dist where the log has rotation pressure. Throws
+// drillkit::InputError naming the map when a needed channel is missing, and when the log
+// is time-indexed.
+DepthLogObservations ObserveDepthIndexedLog(
+    const std::string& log_path,
+    const std::string& map_path,
+    const model::Strata& strata,
+    const DepthIntervalSettings& settings = {},
+    const std::optional<model::RotationFriction>& friction = {});
+
+}  // namespace drillkit::regression
