@@ -11,6 +11,14 @@ namespace drillkit::filters {
 // the filter, every factor-th filtered sample comes out (the first at input sample
 // factor - 1, so output k is the filtered input at k factor + factor - 1). Streaming: blocks
 // of any size in, the outputs they complete out; the filter state carries over.
+//
+// The cascade runs in block state-space form: with s the DF2T states of every section,
+// s[t+1] = A s[t] + B x[t] and y[t] = C s[t] + D x[t], a block of M = factor inputs gives
+// s[t+M] = A^M s[t] + sum_j A^(M-1-j) B x[t+j] and the one output wanted as a dot product
+// likewise. That is the same filter (outputs agree with SosFilter's to rounding, about
+// 1e-15 relative) with no sample-to-sample dependency chain: the inputs' share of a block is
+// n + 1 independent dot products, and only the n-state recurrence from block to block is
+// sequential, so it runs about twice as fast as filtering every sample and keeping one in M.
 class Decimator {
  public:
   // Throws drillkit::Error for a factor below 1, or when the anti-alias filter's -3 dB
@@ -26,9 +34,22 @@ class Decimator {
   int factor() const { return factor_; }
 
  private:
+  // `blocks` consecutive blocks of factor inputs from x: their outputs appended to out,
+  // the state carried past them.
+  void Advance(const double* x, std::size_t blocks, std::vector<double>& out);
+
   int factor_;
-  SosFilter filter_;
-  int phase_ = 0;
+  std::size_t states_;          // n = 2 x sections
+  std::vector<double> step_a_;  // A, n x n row-major, and B, n: the single step
+  std::vector<double> step_b_;
+  std::vector<double> advance_;  // A^M, n x n row-major
+  // (n + 1) x M row-major: row 0 the output's input weights (C A^(M-2-j) B for j < M-1,
+  // D for j = M-1), row 1 + r state r's (row r of A^(M-1-j) B).
+  std::vector<double> input_weights_;
+  std::vector<double> out_state_;  // C A^(M-1), n
+  std::vector<double> state_;
+  std::vector<double> next_state_;
+  std::vector<double> pending_;  // inputs since the last output, fewer than factor
 };
 
 }  // namespace drillkit::filters

@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "core/error.h"
+#include "filters/dot.h"
 
 namespace drillkit::filters {
 namespace {
@@ -104,7 +105,7 @@ std::vector<double> FirLowPass(
 }
 
 FirFilter::FirFilter(std::vector<double> taps)
-    : taps_(std::move(taps)), history_(taps_.size(), 0.0) {
+    : taps_(std::move(taps)), reversed_(taps_.rbegin(), taps_.rend()), history_(taps_.size(), 0.0) {
   if (taps_.empty()) throw Error("a FIR filter needs at least one tap");
 }
 
@@ -131,7 +132,19 @@ double FirFilter::Process(double x) {
 
 void FirFilter::ProcessBlock(std::span<const double> in, std::span<double> out) {
   if (out.size() < in.size()) throw Error("the output block is shorter than the input");
-  for (std::size_t k = 0; k < in.size(); ++k) out[k] = Process(in[k]);
+  if (in.empty()) return;
+  // On a straight line, [the taps - 1 newest inputs, oldest first, then the block], each
+  // output is one contiguous dot product with the reversed taps, which the compiler
+  // vectorises; the circular history Process uses is rebuilt from the line's end.
+  const std::size_t m = taps_.size();
+  line_.resize(m - 1 + in.size());
+  for (std::size_t k = 0; k + 1 < m; ++k) line_[k] = history_[(position_ + m - 2 - k) % m];
+  std::copy(in.begin(), in.end(), line_.begin() + static_cast<long>(m - 1));
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    out[i] = Dot(reversed_.data(), line_.data() + i, m);
+  }
+  for (std::size_t j = 0; j < m; ++j) history_[j] = line_[line_.size() - 1 - j];
+  position_ = 0;
 }
 
 }  // namespace drillkit::filters

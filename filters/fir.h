@@ -63,7 +63,9 @@ class FirFilter {
 
  private:
   std::vector<double> taps_;
-  std::vector<double> history_;  // circular, newest at position_
+  std::vector<double> reversed_;  // the taps last to first, for ProcessBlock's dot products
+  std::vector<double> history_;   // circular, newest at position_
+  std::vector<double> line_;      // ProcessBlock's straight copy of history and block
   std::size_t position_ = 0;
 };
 

@@ -59,6 +59,27 @@ TEST(FftConvolver, MatchesTheDirectFormForAnyBlocks) {
   }
 }
 
+// FirFilter's per-sample and block paths share one history: any mix of them gives the
+// per-sample output (to rounding: the block path sums in another order).
+TEST(FirFilter, SampleAndBlockCallsShareTheHistory) {
+  const auto x = Noise(700, 5);
+  const auto h = FirLowPass(32, 0.5, 10.0);
+  FirFilter per_sample(h), mixed(h);
+  std::vector<double> want(x.size()), got(x.size());
+  for (std::size_t k = 0; k < x.size(); ++k) want[k] = per_sample.Process(x[k]);
+  std::size_t at = 0;
+  for (const std::size_t run : {5u, 100u, 1u, 1u, 250u, 3u, 340u}) {
+    if (run % 2 == 1) {
+      for (std::size_t k = at; k < at + run; ++k) got[k] = mixed.Process(x[k]);
+    } else {
+      mixed.ProcessBlock(std::span(x).subspan(at, run), std::span(got).subspan(at, run));
+    }
+    at += run;
+  }
+  ASSERT_EQ(at, x.size());
+  ExpectRelativelyClose(got, want, 1e-14);
+}
+
 // In steady state at a level the output is the level times the DC gain from the first
 // sample on, as for FirFilter::SetSteadyState.
 TEST(FftConvolver, SteadyStateHistory) {

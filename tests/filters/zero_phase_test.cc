@@ -101,7 +101,49 @@ TEST(Decimator, EveryFactorthFilteredSampleAnyBlocks) {
   }
   ASSERT_EQ(a.size(), 100u);
   EXPECT_EQ(a, b);
-  for (std::size_t k = 0; k < a.size(); ++k) EXPECT_DOUBLE_EQ(a[k], filtered[10 * k + 9]);
+  // The block state-space form sums in another order than the per-sample cascade: the two
+  // agree to rounding (a few 1e-16 relative per step, 1e-13 allowed).
+  for (std::size_t k = 0; k < a.size(); ++k) EXPECT_NEAR(a[k], filtered[10 * k + 9], 1e-13) << k;
+}
+
+// The 4th-order dynamics filter at 1 kHz decimated by 5 (section 6.2), and a steady start:
+// a constant input comes out constant from the first output.
+TEST(Decimator, DynamicsPresetAndSteadyState) {
+  const auto sos = DynamicsPreset();
+  const auto x = TestSignal(5000, 1000.0);
+  SosFilter reference(sos);
+  reference.SetSteadyState(x[0]);
+  std::vector<double> filtered(x.size());
+  reference.ProcessBlock(x, filtered);
+  Decimator decimator(5, sos, 1000.0);
+  decimator.SetSteadyState(x[0]);
+  std::vector<double> y;
+  decimator.ProcessBlock(x, y);
+  ASSERT_EQ(y.size(), 1000u);
+  for (std::size_t k = 0; k < y.size(); ++k) EXPECT_NEAR(y[k], filtered[5 * k + 4], 1e-12) << k;
+
+  // An order and factor without a compiled-in kernel: 5 poles (a first-order section),
+  // factor 7.
+  const auto odd = ButterworthLowPass(5, 20.0, 1000.0);
+  SosFilter odd_reference(odd);
+  odd_reference.ProcessBlock(x, filtered);
+  Decimator odd_decimator(7, odd, 1000.0);
+  std::vector<double> z;
+  odd_decimator.ProcessBlock(x, z);
+  ASSERT_EQ(z.size(), x.size() / 7);
+  for (std::size_t k = 0; k < z.size(); ++k) EXPECT_NEAR(z[k], filtered[7 * k + 6], 1e-12) << k;
+
+  Decimator steady(100, AntiAliasPreset(1000.0), 1000.0);
+  steady.SetSteadyState(-2.5);
+  std::vector<double> out;
+  steady.ProcessBlock(std::vector<double>(1000, -2.5), out);
+  for (const double v : out) EXPECT_NEAR(v, -2.5, 1e-12);
+  steady.Reset();
+  out.clear();
+  steady.ProcessBlock(std::vector<double>(99, 1.0), out);
+  EXPECT_TRUE(out.empty());  // the first output is at input 99
+  steady.ProcessBlock(std::vector<double>(1, 1.0), out);
+  EXPECT_EQ(out.size(), 1u);
 }
 
 TEST(Decimator, RefusesAnAntiAliasFilterAboveTheNewNyquist) {
