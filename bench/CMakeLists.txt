@@ -6,3 +6,7 @@ target_compile_definitions(sim_bench PRIVATE DRILLKIT_SOURCE_DIR="${PROJECT_SOUR
 add_executable(ingest_bench ingest_bench.cc)
 target_link_libraries(ingest_bench PRIVATE drillkit_cli_commands Threads::Threads)
 target_compile_definitions(ingest_bench PRIVATE DRILLKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(filters_bench filters_bench.cc)
+target_link_libraries(filters_bench PRIVATE drillkit_cli_commands Threads::Threads)
+target_compile_definitions(filters_bench PRIVATE DRILLKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

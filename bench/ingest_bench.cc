@@ -3,11 +3,7 @@
 // libsndfile decoding the same file alone (the limit). Each measurement runs in its own child
 // process so its peak memory is its own. Usage: ingest_bench [hours=2] [workdir=/tmp]
 #include <sndfile.h>
-#include <sys/resource.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -16,44 +12,15 @@
 #include <vector>
 
 #include "acquisition/recording.h"
+#include "bench/bench_support.h"
+#include "bench/long_log.h"
 #include "cli/synth_recording.h"
 #include "model/model_file.h"
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-struct Measurement {
-  double wall_s = 0.0;
-  double peak_mb = 0.0;
-};
-
-// Runs `work` in a child; the child writes its wall time to a pipe, the parent reads the
-// child's peak resident set from wait4.
-template <typename F>
-Measurement InChild(F&& work) {
-  int fds[2];
-  if (pipe(fds) != 0) std::abort();
-  const pid_t pid = fork();
-  if (pid == 0) {
-    close(fds[0]);
-    const auto start = Clock::now();
-    work();
-    const double wall = std::chrono::duration<double>(Clock::now() - start).count();
-    if (write(fds[1], &wall, sizeof wall) != sizeof wall) _exit(2);
-    _exit(0);
-  }
-  close(fds[1]);
-  Measurement m;
-  if (read(fds[0], &m.wall_s, sizeof m.wall_s) != sizeof m.wall_s) std::abort();
-  close(fds[0]);
-  int status = 0;
-  rusage usage{};
-  wait4(pid, &status, 0, &usage);
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) std::abort();
-  m.peak_mb = static_cast<double>(usage.ru_maxrss) / 1024.0;
-  return m;
-}
+using drillkit::bench::InChild;
+using drillkit::bench::Measurement;
 
 void PlainDecode(const std::string& path) {
   SF_INFO info{};
@@ -78,25 +45,6 @@ void DrillkitIngest(const std::string& path, bool watch_health) {
   if (deepest < 1.0) std::abort();
 }
 
-// A protocol of back-to-back feed-step tests lasting `hours`, recorded at 1 kHz.
-drillkit::sim::Protocol LongProtocol(double hours) {
-  drillkit::sim::Protocol p;
-  p.sample_rate_hz = 1000.0;
-  p.start_depth_ft = 1.0;
-  p.drilling_feed_psi = 800.0;
-  p.drilling_rpm = 60.0;
-  p.bailing_air_dies_at_s = 0.4 * hours * 3600.0;
-  const int tests = static_cast<int>(hours * 3600.0 / 180.0);
-  for (int t = 0; t < tests; ++t) {
-    drillkit::sim::ProtocolTest test;
-    test.kind = drillkit::sim::ProtocolTest::Kind::kFeedSteps;
-    test.rpm = 50.0 + 10.0 * (t % 4);
-    test.steps = {250, 500, 750, 1000, 750, 500};
-    p.tests.push_back(test);
-  }
-  return p;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -104,10 +52,7 @@ int main(int argc, char** argv) {
   const std::string workdir = argc > 2 ? argv[2] : "/tmp";
   const auto model = drillkit::model::ReadModelFile(std::string(DRILLKIT_SOURCE_DIR) +
                                                     "/samples/models/delta-mine-1990.json");
-  std::vector<drillkit::model::Layer> layers;
-  const char* rocks[] = {"sandy_shale", "lawson_shale", "anvil_rock_sandstone"};
-  for (int i = 0; i < 40; ++i) layers.push_back({25.0 * i, 25.0 * (i + 1), rocks[i % 3]});
-  const drillkit::model::Strata strata(layers);
+  const drillkit::model::Strata strata = drillkit::bench::LongHoleStrata();
   std::printf("ingest_bench: %.2f h of a 1 kHz field recording (synth), %d hardware threads\n",
               hours, static_cast<int>(std::thread::hardware_concurrency()));
   std::printf("%-22s %8s %12s %10s %14s %10s\n", "recording", "channels", "size (MB)", "wall (s)",
@@ -121,8 +66,8 @@ int main(int argc, char** argv) {
     const std::string path = (std::filesystem::path(workdir) / c.name).string();
     drillkit::cli::SynthRecordingOptions options;
     options.layout = c.layout;
-    const auto recording =
-        drillkit::cli::WriteSyntheticRecording(model, strata, LongProtocol(hours), options, path);
+    const auto recording = drillkit::cli::WriteSyntheticRecording(
+        model, strata, drillkit::bench::LongProtocol(hours), options, path);
     drillkit::acquisition::WriteChannelMap(drillkit::acquisition::SidecarMapPath(path),
                                            recording.map);
     const double frames = recording.truth.duration_s * 1000.0;

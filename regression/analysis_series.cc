@@ -1,5 +1,6 @@
 #include "regression/analysis_series.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -114,6 +115,19 @@ AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
   }
   const std::size_t n = hole.size();
   if (n == 0) return series;
+  // R needs a depth: a head position that is unknown, or invalid, from end to end gives none.
+  const auto head = reader.ChannelOf(Quantity::kHeadPosition);
+  std::int64_t invalid = 0;
+  if (head) {
+    for (const acquisition::InvalidSpan& span : reader.health()[*head].spans())
+      invalid += span.last_sample - span.first_sample + 1;
+  }
+  const bool dead = invalid >= reader.samples_read();
+  if (dead || std::none_of(hole.begin(), hole.end(), [](double d) { return std::isfinite(d); })) {
+    throw InputError(info.path, "head position",
+                     "expected a head position that gives a valid hole depth; the whole log has "
+                     "none (a dead or missing transducer)");
+  }
   const auto taps = filters::FirLowPass(settings.depth_fir_order, settings.depth_fir_cutoff_hz,
                                         settings.analysis_rate_hz);
   const std::vector<double> depth = filters::FilterDelayCompensated(taps, hole);

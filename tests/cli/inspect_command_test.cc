@@ -121,6 +121,34 @@ TEST(Derive, MissingChannelIsOneLineExitTwoAndNothingWritten) {
   EXPECT_EQ(dir.Entries(), std::vector<std::string>{"m.json"});
 }
 
+// A log whose head position gives no depth anywhere (no readings at all: NaN, or empty
+// cells) has no penetration rate to derive: one line, exit 2. (A head standing still the
+// whole log is a valid depth: a stalled bit.)
+TEST(Derive, NoValidDepthIsOneLineExitTwoAndNothingWritten) {
+  for (const std::string head : {"NaN", ""}) {
+    SCOPED_TRACE(head);
+    const testing::TempDir dir;
+    std::string text = "time_s,feed,rpm,rot,head\n";
+    for (int k = 0; k < 600; ++k) {
+      text += std::to_string(0.1 * k) + "," + std::to_string(1000 + k % 7) + "," +
+              std::to_string(60 + k % 3) + "," + std::to_string(1500 + k % 5) + "," + head + "\n";
+    }
+    const std::string log = dir.Write("log.csv", text);
+    dir.Write("log.channels.json", R"({"schema": "drillkit.channels/1", "sample_rate_hz": 10,
+        "csv": {"index_column": "time_s", "index": "seconds"},
+        "channels": [{"column": "feed", "quantity": "feed_pressure", "unit": "psi"},
+                     {"column": "rpm", "quantity": "rotary_speed", "unit": "rpm"},
+                     {"column": "rot", "quantity": "rotation_pressure", "unit": "psi"},
+                     {"column": "head", "quantity": "head_position", "unit": "ft"}]})");
+    const std::string csv = (dir.path() / "series.csv").string();
+    const auto run = RunDrillkit({"derive", log, "-o", csv});
+    EXPECT_EQ(run.exit_code, 2);
+    EXPECT_EQ(testing::LineCount(run.err), 1) << run.err;
+    EXPECT_THAT(run.err, HasSubstr("log.csv: head position: expected a head position that gives"));
+    EXPECT_EQ(dir.Entries(), (std::vector<std::string>{"log.channels.json", "log.csv"}));
+  }
+}
+
 }  // namespace
 }  // namespace drillkit::cli
 
