@@ -15,6 +15,7 @@
 #include "model/strata.h"
 #include "regression/depth_intervals.h"
 #include "regression/friction.h"
+#include "regression/observation_table.h"
 #include "regression/segmentation.h"
 
 namespace drillkit::cli {
@@ -29,48 +30,6 @@ struct ObserveOptions {
   std::string by = "state";
   double interval_ft = 1.0;
 };
-
-struct LogObservations {
-  std::string log;
-  std::vector<regression::Observation> observations;
-};
-
-void WriteObservationsCsv(const std::vector<LogObservations>& all,
-                          const regression::ObservedQuantities& quantities,
-                          std::ostream& out) {
-  const regression::ObservationColumns c = regression::ColumnsFor(quantities);
-  out << "log,state,test,stepped,start_s,end_s,depth_ft,depth_from_ft,depth_to_ft,rock," << c.w
-      << ',' << c.w_sd << ",rpm,rpm_sd," << c.rotation << ',' << c.rotation_sd << ',' << c.dist
-      << ',' << c.dist_sd
-      << ",rate_ft_per_hr,rate_sd_ft_per_hr,rn_in_per_rev,rn_sd_in_per_rev,"
-         "vibration_axial_rms_g,vibration_transverse_rms_g,vibration_longitudinal_rms_g,"
-         "bailing_air_psi,samples,valid_fraction\n"
-      << std::setprecision(8);
-  const auto cell = [&](double v) -> std::ostream& {
-    if (std::isfinite(v)) out << v;
-    return out;
-  };
-  for (const LogObservations& log : all) {
-    int state = 0;
-    for (const regression::Observation& o : log.observations) {
-      out << std::filesystem::path(log.log).filename().string() << ',' << ++state << ','
-          << o.state.test << ',' << o.state.stepped << ',';
-      for (const double v :
-           {o.state.start_s, o.state.end_s, o.depth_ft, o.depth_from_ft, o.depth_to_ft}) {
-        cell(v) << ',';
-      }
-      out << o.rock << ',';
-      for (const double v :
-           {o.w, o.w_sd, o.rpm, o.rpm_sd, o.rotation, o.rotation_sd, o.dist, o.dist_sd,
-            o.rate_ft_per_hr, o.rate_sd_ft_per_hr, o.rn_in_per_rev, o.rn_sd_in_per_rev,
-            o.vibration_axial_rms_g, o.vibration_transverse_rms_g, o.vibration_longitudinal_rms_g,
-            o.bailing_air_psi}) {
-        cell(v) << ',';
-      }
-      out << o.samples << ',' << o.valid_fraction << '\n';
-    }
-  }
-}
 
 std::string MapOf(const std::string& log, const std::string& map_path) {
   return map_path.empty() ? acquisition::SidecarMapPath(log) : map_path;
@@ -131,8 +90,15 @@ void RunObserve(const ObserveOptions& o) {
   const std::optional<model::RotationFriction> friction =
       series.empty() && o.model_path.empty() ? std::nullopt
                                              : FrictionLine(o.model_path, series, strata);
-  std::vector<LogObservations> all;
+  regression::ObservationTable table;
   std::optional<regression::ObservedQuantities> quantities;
+  const auto add = [&](const std::string& log, std::vector<regression::Observation> rows) {
+    for (auto& row : rows) {
+      table.logs.push_back(std::filesystem::path(log).filename().string());
+      table.rows.push_back(std::move(row));
+    }
+    return table.rows.size();
+  };
   std::size_t next_series = 0;
   for (std::size_t i = 0; i < o.logs.size(); ++i) {
     const std::string& log = o.logs[i];
@@ -141,19 +107,23 @@ void RunObserve(const ObserveOptions& o) {
       regression::DepthLogObservations d = regression::ObserveDepthIndexedLog(
           log, MapOf(log, o.map_path), strata, intervals, friction);
       these = d.quantities;
-      all.push_back({log, std::move(d.observations)});
-      std::cout << log << ": " << all.back().observations.size() << " depth intervals of "
-                << Significant(o.interval_ft) << " ft (a depth-indexed log)\n";
+      const std::size_t count = d.observations.size();
+      add(log, std::move(d.observations));
+      std::cout << log << ": " << count << " depth intervals of " << Significant(o.interval_ft)
+                << " ft (a depth-indexed log)\n";
     } else {
       regression::AnalysisSeries& s = series[next_series++];
       if (friction) regression::ApplyFriction(s, *friction);
       if (o.by == "depth") {
-        all.push_back({log, regression::ObserveByDepth(s, strata, intervals)});
-        std::cout << log << ": " << all.back().observations.size() << " depth intervals of "
-                  << Significant(o.interval_ft) << " ft (on-bottom samples)\n";
+        std::vector<regression::Observation> rows =
+            regression::ObserveByDepth(s, strata, intervals);
+        const std::size_t count = rows.size();
+        add(log, std::move(rows));
+        std::cout << log << ": " << count << " depth intervals of " << Significant(o.interval_ft)
+                  << " ft (on-bottom samples)\n";
       } else {
         const regression::SegmentationReport report = regression::FindStates(s);
-        all.push_back({log, regression::Observe(s, report.states, strata)});
+        add(log, regression::Observe(s, report.states, strata));
         std::cout << log << ": " << report.states.size() << " states (from "
                   << (report.used_speed_setpoint ? "the speed set-point" : "the measured speed")
                   << " and "
@@ -168,8 +138,9 @@ void RunObserve(const ObserveOptions& o) {
     }
     quantities = these;
   }
+  table.quantities = *quantities;
   WriteFileAtomically(o.output_path,
-                      [&](std::ostream& out) { WriteObservationsCsv(all, *quantities, out); });
+                      [&](std::ostream& out) { regression::WriteObservationsCsv(table, out); });
   std::cout << "Wrote " << o.output_path << "\n";
 }
 

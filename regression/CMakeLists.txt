@@ -1,4 +1,7 @@
+find_package(Ceres REQUIRED)
+
 drillkit_add_library(regression
   SOURCES observation.cc analysis_series.cc segmentation.cc least_squares.cc friction.cc
-    depth_intervals.cc
-  DEPENDS drillkit::acquisition drillkit::filters drillkit::model)
+    depth_intervals.cc observation_table.cc
+    rock_fits.cc
+  DEPENDS drillkit::acquisition drillkit::filters drillkit::model Ceres::ceres)

@@ -191,14 +191,20 @@ SeriesSampler::SeriesSampler(const AnalysisSeries& series) {
   axes_[1] = column(acquisition::Quantity::kVibrationTransverse);
   axes_[2] = column(acquisition::Quantity::kVibrationLongitudinal);
   bailing_ = column(acquisition::Quantity::kBailingAirPressure);
+  speed_setpoint_ = column(acquisition::Quantity::kRotarySpeedSetpoint);
 }
 
 ObservationSample SeriesSampler::Sample(const SeriesRow& r) const {
   const auto other = [&](int c) { return c >= 0 ? r.others[static_cast<std::size_t>(c)] : kNaN; };
-  return {r.depth_ft,      r.feed_psi,
-          r.rpm,           r.rot_psi,
-          r.dist_psi,      r.rate_ft_per_hr,
-          r.rn_in_per_rev, {other(axes_[0]), other(axes_[1]), other(axes_[2])},
+  return {r.depth_ft,
+          r.feed_psi,
+          r.rpm,
+          other(speed_setpoint_),
+          r.rot_psi,
+          r.dist_psi,
+          r.rate_ft_per_hr,
+          r.rn_in_per_rev,
+          {other(axes_[0]), other(axes_[1]), other(axes_[2])},
           other(bailing_)};
 }
 

@@ -55,6 +55,7 @@ class SeriesSampler {
  private:
   int axes_[3];
   int bailing_;
+  int speed_setpoint_;
 };
 
 // Reads `reader` to the end: every channel through the anti-alias filter and decimated to

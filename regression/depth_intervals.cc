@@ -98,6 +98,7 @@ DepthLogObservations ObserveDepthIndexedLog(
                                               optional_channel(Quantity::kVibrationTransverse),
                                               optional_channel(Quantity::kVibrationLongitudinal)};
   const auto bailing = optional_channel(Quantity::kBailingAirPressure);
+  const auto speed_setpoint = optional_channel(Quantity::kRotarySpeedSetpoint);
 
   std::map<long, Interval> intervals;
   acquisition::Block block;
@@ -117,6 +118,7 @@ DepthLogObservations ObserveDepthIndexedLog(
           {depth_ft,
            block.channels[w][k],
            rpm,
+           value(speed_setpoint),
            load,
            dist,
            r,

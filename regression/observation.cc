@@ -41,7 +41,8 @@ void ObservationAccumulator::Add(const ObservationSample& s) {
   }
   ++samples_;
   depth_.Add(s.depth_ft);
-  w_.Add(s.w), rpm_.Add(s.rpm), rotation_.Add(s.rotation), dist_.Add(s.dist);
+  w_.Add(s.w), rpm_.Add(s.rpm), rpm_setpoint_.Add(s.rpm_setpoint);
+  rotation_.Add(s.rotation), dist_.Add(s.dist);
   rate_.Add(s.rate_ft_per_hr), rn_.Add(s.rn_in_per_rev);
   for (int a = 0; a < 3; ++a) squares_[a].Add(s.vibration_g[a] * s.vibration_g[a]);
   air_.Add(s.bailing_air_psi);
@@ -66,6 +67,7 @@ Observation ObservationAccumulator::Finish(const State& state,
   o.rock = inside ? strata.LayerAt(o.depth_ft).rock_id : "";
   o.w = w_.Mean(), o.w_sd = w_.Sd();
   o.rpm = rpm_.Mean(), o.rpm_sd = rpm_.Sd();
+  o.rpm_setpoint = rpm_setpoint_.Mean();
   o.rotation = rotation_.Mean(), o.rotation_sd = rotation_.Sd();
   o.dist = dist_.Mean(), o.dist_sd = dist_.Sd();
   o.rate_ft_per_hr = rate_.Mean(), o.rate_sd_ft_per_hr = rate_.Sd();

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "acquisition/quantity.h"
@@ -46,6 +47,7 @@ struct Observation {
   std::string rock;
   double w = 0.0, w_sd = 0.0;
   double rpm = 0.0, rpm_sd = 0.0;
+  double rpm_setpoint = 0.0;  // the rotary set-point's mean, NaN when not recorded
   double rotation = 0.0, rotation_sd = 0.0;
   double dist = 0.0, dist_sd = 0.0;  // rotation less the friction line (eq 5.9)
   double rate_ft_per_hr = 0.0, rate_sd_ft_per_hr = 0.0;
@@ -63,7 +65,7 @@ struct Observation {
 // One sample to average into an observation; NaN where unknown (skipped per value).
 struct ObservationSample {
   double depth_ft;
-  double w, rpm, rotation, dist;
+  double w, rpm, rpm_setpoint, rotation, dist;
   double rate_ft_per_hr, rn_in_per_rev;
   double vibration_g[3];  // axial, transverse, longitudinal
   double bailing_air_psi;
@@ -91,7 +93,7 @@ class ObservationAccumulator {
     double Mean() const;
     double Sd() const;
   };
-  Stat w_, rpm_, rotation_, dist_, rate_, rn_, depth_, squares_[3], air_;
+  Stat w_, rpm_, rpm_setpoint_, rotation_, dist_, rate_, rn_, depth_, squares_[3], air_;
   double low_ft_ = 0.0, high_ft_ = 0.0;
   int samples_ = 0;
 };

@@ -184,7 +184,7 @@ TEST(Observe, FrictionLineFittedFromStatesInAir) {
   std::string header, first;
   std::getline(in, header);
   std::getline(in, first);
-  EXPECT_THAT(header, HasSubstr(",feed_psi,feed_sd_psi,rpm,rpm_sd,rot_psi,rot_sd_psi,dist_psi,"));
+  EXPECT_THAT(header, HasSubstr(",feed_psi,feed_sd_psi,rpm,rpm_sd,rpm_setpoint,rot_psi,rot_sd_psi,dist_psi,"));
   EXPECT_THAT(first, Not(HasSubstr(",,,")));  // dist_psi and its sd are filled
 }
 
@@ -213,7 +213,7 @@ TEST(Observe, ByDepthAndDepthIndexedLogs) {
   std::ifstream in(csv);
   std::string header;
   std::getline(in, header);
-  EXPECT_THAT(header, HasSubstr(",wob_klbf,wob_sd_klbf,rpm,rpm_sd,torque_ft_lbf,"));
+  EXPECT_THAT(header, HasSubstr(",wob_klbf,wob_sd_klbf,rpm,rpm_sd,rpm_setpoint,torque_ft_lbf,"));
 
   const std::string mixed = (dir.path() / "mixed.csv").string();
   run = RunDrillkit({"observe", SourcePath("samples/logs/feed-steps-five-rocks.flac"), volve,

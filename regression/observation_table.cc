@@ -1,0 +1,294 @@
+#include "regression/observation_table.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <limits>
+#include <map>
+#include <ostream>
+#include <sstream>
+
+#include "acquisition/number_text.h"
+#include "core/error.h"
+#include "core/json_reader.h"
+
+namespace drillkit::regression {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::string Trim(std::string text) {
+  if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);  // a byte-order mark
+  const auto first = text.find_first_not_of(" \t\r");
+  if (first == std::string::npos) return "";
+  const auto last = text.find_last_not_of(" \t\r");
+  return text.substr(first, last - first + 1);
+}
+
+std::vector<std::string> SplitRow(const std::string& line) {
+  std::vector<std::string> cells;
+  std::stringstream in(line);
+  std::string cell;
+  while (std::getline(in, cell, ',')) cells.push_back(Trim(cell));
+  if (!line.empty() && line.back() == ',') cells.emplace_back();
+  return cells;
+}
+
+// A CSV file read whole: its header's columns by name and the data rows, with line numbers
+// for messages.
+class Csv {
+ public:
+  explicit Csv(const std::string& path) : path_(path) {
+    std::ifstream in(path);
+    if (!in) throw InputError(path, "", "cannot open the observations table");
+    std::string line;
+    int number = 0;
+    while (std::getline(in, line)) {
+      ++number;
+      if (Trim(line).empty()) continue;
+      if (header_.empty()) {
+        header_ = SplitRow(line);
+        for (std::size_t c = 0; c < header_.size(); ++c) columns_[header_[c]] = c;
+        continue;
+      }
+      std::vector<std::string> cells = SplitRow(line);
+      if (cells.size() != header_.size()) {
+        throw InputError(path, "line " + std::to_string(number),
+                         "expected " + std::to_string(header_.size()) +
+                             " cells as in the header, got " + std::to_string(cells.size()));
+      }
+      rows_.push_back(std::move(cells));
+      lines_.push_back(number);
+    }
+    if (header_.empty()) throw InputError(path, "", "expected a header row, the file is empty");
+  }
+
+  std::size_t Column(const std::string& name) const {
+    const auto it = columns_.find(name);
+    if (it == columns_.end()) {
+      throw InputError(path_, "header", "expected a column named \"" + name + "\"");
+    }
+    return it->second;
+  }
+  bool Has(const std::string& name) const { return columns_.count(name) > 0; }
+  std::size_t size() const { return rows_.size(); }
+  const std::string& Text(std::size_t row, std::size_t column) const { return rows_[row][column]; }
+  // A number, NaN for an empty or missing-value cell.
+  double Number(std::size_t row, std::size_t column) const {
+    const std::string& text = rows_[row][column];
+    if (text.empty() || acquisition::IsMissingValue(text)) return kNaN;
+    const std::optional<double> v = acquisition::ParseDecimal(text, false);
+    if (!v) {
+      throw InputError(path_, "line " + std::to_string(lines_[row]) + ", column " + header_[column],
+                       "expected a number, got \"" + text + "\"");
+    }
+    return *v;
+  }
+
+ private:
+  std::string path_;
+  std::vector<std::string> header_;
+  std::map<std::string, std::size_t> columns_;
+  std::vector<std::vector<std::string>> rows_;
+  std::vector<int> lines_;
+};
+
+}  // namespace
+
+void WriteObservationsCsv(const ObservationTable& table, std::ostream& out) {
+  const ObservationColumns c = ColumnsFor(table.quantities);
+  out << "log,state,test,stepped,start_s,end_s,depth_ft,depth_from_ft,depth_to_ft,rock," << c.w
+      << ',' << c.w_sd << ",rpm,rpm_sd,rpm_setpoint," << c.rotation << ',' << c.rotation_sd << ','
+      << c.dist << ',' << c.dist_sd
+      << ",rate_ft_per_hr,rate_sd_ft_per_hr,rn_in_per_rev,rn_sd_in_per_rev,"
+         "vibration_axial_rms_g,vibration_transverse_rms_g,vibration_longitudinal_rms_g,"
+         "bailing_air_psi,samples,valid_fraction\n"
+      << std::setprecision(10);
+  const auto cell = [&](double v) -> std::ostream& {
+    if (std::isfinite(v)) out << v;
+    return out;
+  };
+  std::map<std::string, int> state_of_log;
+  for (std::size_t i = 0; i < table.rows.size(); ++i) {
+    const Observation& o = table.rows[i];
+    out << table.logs[i] << ',' << ++state_of_log[table.logs[i]] << ',' << o.state.test << ','
+        << o.state.stepped << ',';
+    for (const double v :
+         {o.state.start_s, o.state.end_s, o.depth_ft, o.depth_from_ft, o.depth_to_ft}) {
+      cell(v) << ',';
+    }
+    out << o.rock << ',';
+    for (const double v :
+         {o.w, o.w_sd, o.rpm, o.rpm_sd, o.rpm_setpoint, o.rotation, o.rotation_sd, o.dist,
+          o.dist_sd, o.rate_ft_per_hr, o.rate_sd_ft_per_hr, o.rn_in_per_rev, o.rn_sd_in_per_rev,
+          o.vibration_axial_rms_g, o.vibration_transverse_rms_g, o.vibration_longitudinal_rms_g,
+          o.bailing_air_psi}) {
+      cell(v) << ',';
+    }
+    out << o.samples << ',' << o.valid_fraction << '\n';
+  }
+}
+
+ObservationTable ReadObservationsCsv(const std::string& path) {
+  const Csv csv(path);
+  ObservationTable table;
+  if (csv.Has("wob_klbf")) table.quantities.w = acquisition::Quantity::kWeightOnBit;
+  if (csv.Has("torque_ft_lbf")) table.quantities.rotation = acquisition::Quantity::kTorque;
+  const ObservationColumns c = ColumnsFor(table.quantities);
+  const std::size_t log = csv.Column("log"), test = csv.Column("test"),
+                    stepped = csv.Column("stepped"), rock = csv.Column("rock");
+  const auto number_columns = {"start_s",
+                               "end_s",
+                               "depth_ft",
+                               "depth_from_ft",
+                               "depth_to_ft",
+                               c.w.c_str(),
+                               c.w_sd.c_str(),
+                               "rpm",
+                               "rpm_sd",
+                               "rpm_setpoint",
+                               c.rotation.c_str(),
+                               c.rotation_sd.c_str(),
+                               c.dist.c_str(),
+                               c.dist_sd.c_str(),
+                               "rate_ft_per_hr",
+                               "rate_sd_ft_per_hr",
+                               "rn_in_per_rev",
+                               "rn_sd_in_per_rev",
+                               "vibration_axial_rms_g",
+                               "vibration_transverse_rms_g",
+                               "vibration_longitudinal_rms_g",
+                               "bailing_air_psi",
+                               "samples",
+                               "valid_fraction"};
+  std::vector<std::size_t> columns;
+  for (const char* name : number_columns) columns.push_back(csv.Column(name));
+  for (std::size_t r = 0; r < csv.size(); ++r) {
+    std::vector<double> v;
+    for (const std::size_t column : columns) v.push_back(csv.Number(r, column));
+    Observation o;
+    const double test_number = csv.Number(r, test);
+    o.state.test = std::isfinite(test_number) ? static_cast<int>(test_number) : 0;
+    o.state.stepped = csv.Text(r, stepped);
+    o.state.start_s = o.state.steady_from_s = v[0];
+    o.state.end_s = o.state.steady_to_s = v[1];
+    o.depth_ft = v[2], o.depth_from_ft = v[3], o.depth_to_ft = v[4];
+    o.rock = csv.Text(r, rock);
+    o.w = v[5], o.w_sd = v[6], o.rpm = v[7], o.rpm_sd = v[8], o.rpm_setpoint = v[9];
+    o.rotation = v[10], o.rotation_sd = v[11], o.dist = v[12], o.dist_sd = v[13];
+    o.rate_ft_per_hr = v[14], o.rate_sd_ft_per_hr = v[15];
+    o.rn_in_per_rev = v[16], o.rn_sd_in_per_rev = v[17];
+    o.vibration_axial_rms_g = v[18], o.vibration_transverse_rms_g = v[19];
+    o.vibration_longitudinal_rms_g = v[20], o.bailing_air_psi = v[21];
+    o.samples = std::isfinite(v[22]) ? static_cast<int>(v[22]) : 0;
+    o.valid_fraction = v[23];
+    table.logs.push_back(csv.Text(r, log));
+    table.rows.push_back(o);
+  }
+  return table;
+}
+
+ObservationColumnMap ReadObservationColumnMap(const std::string& path) {
+  const nlohmann::json json = ReadJsonFile(path);
+  const JsonNode root(json, path);
+  root.CheckSchema("observation-columns", 1);
+  root.ExpectOnlyKeys({"schema", "description", "w", "rpm", "rate", "rock", "rotation", "dist",
+                       "depth", "test", "stepped"});
+  ObservationColumnMap map;
+  using acquisition::Quantity;
+  const auto spec = [&](const JsonNode& node, Quantity default_quantity, Quantity& quantity,
+                        std::initializer_list<Quantity> allowed) {
+    node.ExpectOnlyKeys({"column", "quantity", "unit"});
+    ColumnSpec c;
+    c.column = node.At("column").String();
+    quantity = default_quantity;
+    if (const auto q = node.Find("quantity")) {
+      const auto parsed = acquisition::QuantityFromName(q->String());
+      bool ok = false;
+      for (const Quantity a : allowed) ok = ok || (parsed && *parsed == a);
+      std::string names;
+      for (const Quantity a : allowed)
+        names += (names.empty() ? "" : " or ") + std::string(acquisition::QuantityName(a));
+      if (!ok) q->Fail("expected " + names);
+      quantity = *parsed;
+    }
+    const std::string unit = node.Find("unit") ? node.At("unit").String()
+                                               : std::string(acquisition::InternalUnit(quantity));
+    const auto conversion = acquisition::ConversionToInternal(quantity, unit);
+    if (!conversion) {
+      node.At("unit").Fail("expected a unit of " +
+                           std::string(acquisition::QuantityName(quantity)));
+    }
+    c.factor = conversion->factor;
+    c.offset = conversion->offset;
+    return c;
+  };
+  Quantity ignored;
+  map.w = spec(root.At("w"), Quantity::kFeedPressure, map.w_quantity,
+               {Quantity::kFeedPressure, Quantity::kWeightOnBit});
+  map.rpm = spec(root.At("rpm"), Quantity::kRotarySpeed, ignored, {Quantity::kRotarySpeed});
+  map.rate =
+      spec(root.At("rate"), Quantity::kPenetrationRate, ignored, {Quantity::kPenetrationRate});
+  if (const auto r = root.Find("rotation")) {
+    map.rotation = spec(*r, Quantity::kRotationPressure, map.rotation_quantity,
+                        {Quantity::kRotationPressure, Quantity::kTorque});
+  }
+  if (const auto d = root.Find("dist")) {
+    map.dist =
+        spec(*d, map.rotation_quantity, ignored, {Quantity::kRotationPressure, Quantity::kTorque});
+  }
+  if (const auto d = root.Find("depth")) {
+    map.depth = spec(*d, Quantity::kHoleDepth, ignored, {Quantity::kHoleDepth});
+  }
+  const JsonNode rock = root.At("rock");
+  if (rock.raw().is_array()) {
+    rock.ForEachElement([&](const JsonNode& column) { map.rock.push_back(column.String()); });
+    if (map.rock.empty()) rock.Fail("expected one column or more");
+  } else {
+    map.rock.push_back(rock.String());
+  }
+  if (const auto t = root.Find("test")) map.test = t->String();
+  if (const auto s = root.Find("stepped")) map.stepped = s->String();
+  return map;
+}
+
+ObservationTable ReadObservationsCsv(const std::string& path, const ObservationColumnMap& map) {
+  const Csv csv(path);
+  ObservationTable table;
+  table.quantities = {map.w_quantity, map.rotation_quantity};
+  const auto value = [&](std::size_t r, const std::optional<ColumnSpec>& spec) {
+    if (!spec) return kNaN;
+    return spec->factor * csv.Number(r, csv.Column(spec->column)) + spec->offset;
+  };
+  std::vector<std::size_t> rock_columns;
+  for (const std::string& name : map.rock) rock_columns.push_back(csv.Column(name));
+  for (std::size_t r = 0; r < csv.size(); ++r) {
+    Observation o;
+    o.state.stepped = map.stepped ? csv.Text(r, csv.Column(*map.stepped)) : "";
+    if (map.test) {
+      const double t = csv.Number(r, csv.Column(*map.test));
+      o.state.test = std::isfinite(t) ? static_cast<int>(t) : 0;
+    }
+    o.state.start_s = o.state.end_s = o.state.steady_from_s = o.state.steady_to_s = kNaN;
+    for (std::size_t i = 0; i < rock_columns.size(); ++i)
+      o.rock += (i ? "/" : "") + csv.Text(r, rock_columns[i]);
+    o.w = value(r, map.w);
+    o.rpm = value(r, map.rpm);
+    o.rate_ft_per_hr = value(r, map.rate);
+    o.rotation = value(r, map.rotation);
+    o.dist = value(r, map.dist);
+    o.depth_ft = o.depth_from_ft = o.depth_to_ft = value(r, map.depth);
+    o.rn_in_per_rev = o.rpm >= 1.0 ? o.rate_ft_per_hr / (5.0 * o.rpm) : kNaN;
+    o.w_sd = o.rpm_sd = o.rotation_sd = o.dist_sd = o.rate_sd_ft_per_hr = o.rn_sd_in_per_rev = kNaN;
+    o.rpm_setpoint = o.vibration_axial_rms_g = o.vibration_transverse_rms_g =
+        o.vibration_longitudinal_rms_g = o.bailing_air_psi = kNaN;
+    o.samples = 1;
+    o.valid_fraction = 1.0;
+    table.logs.push_back(std::filesystem::path(path).filename().string());
+    table.rows.push_back(o);
+  }
+  return table;
+}
+
+}  // namespace drillkit::regression

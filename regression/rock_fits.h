@@ -1,0 +1,87 @@
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "regression/friction.h"
+#include "regression/observation_table.h"
+
+namespace drillkit::regression {
+
+// How the steady-state fits of chapter 5 treat their observations.
+struct FitSettings {
+  // The thesis discarded 13-37 % of its observations by hand (table 5.1); drillkit does it by
+  // rule. An observation with less of its window valid than this has a dead channel span in
+  // it. A state whose R falls below the state before it in the same test while W or N rose
+  // is bit balling, which the thesis left out of its fits (5.3). R/N above the longest
+  // insert buries the inserts (section 5.4): the thesis's own laws predict it above 1200 psi
+  // in three rocks (table 5.2), so it is reported, and discarded only when asked.
+  double min_valid_fraction = 0.9;
+  double balling_drop = 0.05;  // R down by more than 5 % where W or N went up by more than 5 %
+  double longest_insert_in = 0.5;
+  bool discard_buried_inserts = false;
+  // Then a Huber fit (IRLS, k = 1.345 robust sigmas, the scale the residuals' MAD x 1.4826)
+  // and every observation more than outlier_sigma robust sigmas from it is discarded.
+  double huber_k = 1.345;
+  double outlier_sigma = 3.0;
+  // Floor of the robust sigma in ln R: 2 %, about the resolution of a 30 s state's R (the
+  // depth is quantised to 0.02 ft); a state within 6 % of the fit is never an outlier, however
+  // tightly the others agree.
+  double min_scale = 0.02;
+};
+
+// One parameter with its standard error and 95 % interval (t quantile on n - p).
+struct Estimate {
+  std::string name;
+  double value = 0.0;
+  double se = 0.0;
+  double low95 = 0.0;
+  double high95 = 0.0;
+};
+
+struct Discarded {
+  std::size_t row = 0;  // in the observation table
+  std::string reason;
+};
+
+// One law fitted to one rock's observations, or why not.
+struct LawFit {
+  std::string form;     // e.g. "R = K W^x N^y"
+  std::string skipped;  // empty when fitted
+  std::vector<Estimate> parameters;
+  double r2 = 0.0;         // eq 5.5 in the space fitted (ln R for the log-linear fits)
+  double r2_linear = 0.0;  // 1 - RSS / TSS of the law itself (R, P_dist)
+  double aic = 0.0;        // n ln(RSS / n) + 2 p, RSS of the law itself
+  double smearing = 1.0;   // log fits: Duan's factor mean(exp(residual)), E[R] = smearing K ...
+  int observations = 0;    // used
+  std::vector<Discarded> discarded;
+  double discarded_fraction = 0.0;
+  std::vector<std::string> notes;  // e.g. "y not determined: every N is 100 rev/min"
+
+  bool ok() const { return skipped.empty(); }
+  double Value(const std::string& name) const;  // a parameter's value; throws when absent
+};
+
+struct RockFits {
+  std::string rock;
+  int rows = 0;        // observations of the rock in the table
+  LawFit rate;         // eqs 5.2-5.5: ln R = ln K + x ln W + y ln N by QR (the model's)
+  LawFit rate_linear;  // the same law fitted in R space (Ceres), from the log estimates
+  std::vector<LawFit> alternatives;  // chapter 3's forms, fitted in R space
+  std::string best_form;  // lowest AIC among the power law (R space) and the alternatives
+  LawFit disturbance;     // P_dist = a W^b (table 5.4)
+  LawFit warren_torque;   // P_dist = [K1 + K2 sqrt(R/N)] W (eqs 5.7-5.8, table 5.3)
+};
+
+struct SteadyStateFits {
+  std::vector<RockFits> rocks;
+  LawFit droop;  // N = N_no_load - k P_rot (eq 6.3), from states with the rotary set-point
+};
+
+// Fits every rock of the table (rows with an empty rock are left out). A fit that cannot be
+// made says why in `skipped`: too few observations (fewer than parameters + 2), W, N or R
+// not positive for a log fit, every W equal.
+SteadyStateFits FitSteadyState(const ObservationTable& table, const FitSettings& settings = {});
+
+}  // namespace drillkit::regression

@@ -1,0 +1,232 @@
+// Steady-state fits of chapter 5 against truth: the synth logs' generating model
+// (samples/models/delta-mine-1990.json), closed forms on built tables, and numpy's
+// least-squares solution of the laboratory sweeps (tests/regression/golden/).
+#include "regression/rock_fits.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/json_reader.h"
+#include "model/model_file.h"
+#include "regression/friction.h"
+#include "regression/least_squares.h"
+#include "regression/segmentation.h"
+#include "tests/test_support.h"
+
+namespace drillkit::regression {
+namespace {
+
+using ::testing::HasSubstr;
+
+// The three sample logs observed as `drillkit observe` does: the friction line fitted from
+// the actuator log's rotary steps in air, then every state of the five-rock tests.
+ObservationTable SampleTable() {
+  const model::Strata strata =
+      model::ReadStrataFile(testing::SourcePath("samples/strata/synthetic-test-bench.json"));
+  std::vector<AnalysisSeries> series;
+  for (const char* name : {"actuator-steps", "feed-steps-five-rocks", "speed-steps-five-rocks"})
+    series.push_back(
+        DeriveSeriesOfFile(testing::SourcePath(std::string("samples/logs/") + name + ".flac"), ""));
+  std::vector<Observation> in_air;
+  for (const AnalysisSeries& s : series) {
+    for (const Observation& o : Observe(s, FindAirStates(s).states, strata)) in_air.push_back(o);
+  }
+  const FrictionFit friction = FitFrictionLine(in_air);
+  ObservationTable table;
+  for (AnalysisSeries& s : series) {
+    ApplyFriction(s, friction.line);
+    for (const Observation& o : Observe(s, FindStates(s).states, strata)) {
+      table.logs.push_back("log");
+      table.rows.push_back(o);
+    }
+  }
+  return table;
+}
+
+// The bounds: x and y within 0.05, b within 0.03, predicted R and P_dist within 5 %
+// of the truth at every observed (W, N); the droop within 5 %. Nothing is discarded: the
+// sample logs have no corrupted states.
+TEST(FitSteadyState, RecoversTheModelFromTheSampleLogs) {
+  const model::DrillModel truth =
+      model::ReadModelFile(testing::SourcePath("samples/models/delta-mine-1990.json"));
+  const ObservationTable table = SampleTable();
+  const SteadyStateFits fits = FitSteadyState(table);
+  ASSERT_EQ(fits.rocks.size(), 5u);
+  for (const RockFits& rock : fits.rocks) {
+    SCOPED_TRACE(rock.rock);
+    ASSERT_TRUE(rock.rate.ok()) << rock.rate.skipped;
+    ASSERT_TRUE(rock.disturbance.ok()) << rock.disturbance.skipped;
+    const model::Rock& want = truth.rocks.at(rock.rock);
+    EXPECT_NEAR(rock.rate.Value("x"), want.penetration_rate.x, 0.05);
+    EXPECT_NEAR(rock.rate.Value("y"), want.penetration_rate.y, 0.05);
+    EXPECT_NEAR(rock.disturbance.Value("b"), want.disturbance_pressure.b, 0.03);
+    EXPECT_TRUE(rock.rate.discarded.empty());
+    EXPECT_EQ(rock.rate.observations, 15);  // 9 feed states and 6 speed states per rock
+    EXPECT_GT(rock.rate.r2, 0.999);
+    for (const Observation& o : table.rows) {
+      if (o.rock != rock.rock) continue;
+      const double r = std::exp(rock.rate.Value("ln_K") + rock.rate.Value("x") * std::log(o.w) +
+                                rock.rate.Value("y") * std::log(o.rpm));
+      const double r_true = want.penetration_rate.RateFtPerHr(o.w, o.rpm);
+      EXPECT_NEAR(r, r_true, 0.05 * r_true) << o.w << " psi, " << o.rpm << " rev/min";
+      const double d =
+          std::exp(rock.disturbance.Value("ln_a")) * std::pow(o.w, rock.disturbance.Value("b"));
+      const double d_true = want.disturbance_pressure.DistPsi(o.w);
+      EXPECT_NEAR(d, d_true, 0.05 * d_true) << o.w << " psi";
+    }
+    // The generating law is the power law: it is the best form by AIC.
+    EXPECT_EQ(rock.best_form, "R = K W^x N^y (R space)");
+    // R space and log space agree on noise this small.
+    EXPECT_NEAR(rock.rate_linear.Value("x"), rock.rate.Value("x"), 0.02);
+  }
+  ASSERT_TRUE(fits.droop.ok()) << fits.droop.skipped;
+  EXPECT_NEAR(fits.droop.Value("k"), truth.rotary_droop.rpm_per_psi,
+              0.05 * truth.rotary_droop.rpm_per_psi);
+}
+
+// A built table: R = 0.01 W^0.8 N^1.1 exactly at a 4 x 4 grid of (W, N), one test per N.
+ObservationTable Exact() {
+  ObservationTable t;
+  int test = 0;
+  for (const double n : {40.0, 60.0, 80.0, 100.0}) {
+    ++test;
+    for (const double w : {500.0, 1000.0, 1500.0, 2000.0}) {
+      Observation o;
+      o.rock = "rock";
+      o.state.test = test;
+      o.state.stepped = "feed";
+      o.w = w, o.rpm = n;
+      o.rate_ft_per_hr = 0.01 * std::pow(w, 0.8) * std::pow(n, 1.1);
+      o.rn_in_per_rev = o.rate_ft_per_hr / (5.0 * n);
+      o.dist = 3.0 * std::pow(w, 0.75);
+      o.rotation = o.dist + 300.0;
+      o.rpm_setpoint = std::nan("");
+      o.valid_fraction = 1.0;
+      t.logs.push_back("built");
+      t.rows.push_back(o);
+    }
+  }
+  return t;
+}
+
+TEST(FitSteadyState, ExactDataExactCoefficients) {
+  const SteadyStateFits fits = FitSteadyState(Exact());
+  const RockFits& r = fits.rocks.at(0);
+  EXPECT_NEAR(r.rate.Value("ln_K"), std::log(0.01), 1e-10);
+  EXPECT_NEAR(r.rate.Value("x"), 0.8, 1e-12);
+  EXPECT_NEAR(r.rate.Value("y"), 1.1, 1e-12);
+  EXPECT_NEAR(r.rate.r2, 1.0, 1e-12);
+  EXPECT_NEAR(r.rate.smearing, 1.0, 1e-12);
+  EXPECT_NEAR(r.disturbance.Value("b"), 0.75, 1e-12);
+  EXPECT_NEAR(std::exp(r.disturbance.Value("ln_a")), 3.0, 1e-10);
+  EXPECT_NEAR(r.rate_linear.Value("x"), 0.8, 1e-8);
+  EXPECT_FALSE(fits.droop.ok());  // no set-point recorded
+}
+
+// Each corruption is discarded with its reason, the rest fitted exactly.
+TEST(FitSteadyState, CorruptedObservationsAreDiscardedWithTheirReasons) {
+  ObservationTable t = Exact();
+  t.rows[5].rate_ft_per_hr *= 3.0;                              // a spike in R: an outlier
+  t.rows[10].valid_fraction = 0.4;                              // a dead channel span
+  t.rows[15].rate_ft_per_hr = t.rows[14].rate_ft_per_hr * 0.7;  // R fell as W rose: balling
+  t.rows[3].w = 0.0;                                            // a dead feed transducer
+  const RockFits r = FitSteadyState(t).rocks.at(0);
+  std::map<std::size_t, std::string> why;
+  for (const Discarded& d : r.rate.discarded) why[d.row] = d.reason;
+  ASSERT_EQ(why.size(), 4u);
+  EXPECT_THAT(why[5], HasSubstr("robust sigmas from the Huber fit"));
+  EXPECT_THAT(why[10], HasSubstr("dead channel span"));
+  EXPECT_THAT(why[15], HasSubstr("bit balling"));
+  EXPECT_THAT(why[3], HasSubstr("not positive"));
+  EXPECT_DOUBLE_EQ(r.rate.discarded_fraction, 4.0 / 16.0);
+  EXPECT_EQ(r.rate.observations, 12);
+  EXPECT_NEAR(r.rate.Value("x"), 0.8, 1e-10);
+  EXPECT_NEAR(r.rate.Value("y"), 1.1, 1e-10);
+}
+
+// Residuals of exactly +-0.1 in ln R (every point twice, R e^0.1 and R e^-0.1): the fit is
+// the exact law, R^2 follows, and Duan's smearing factor is cosh(0.1).
+TEST(FitSteadyState, SmearingFactorOfKnownResiduals) {
+  ObservationTable t = Exact();
+  const std::size_t n = t.rows.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    Observation up = t.rows[i], down = t.rows[i];
+    up.rate_ft_per_hr *= std::exp(0.1);
+    down.rate_ft_per_hr *= std::exp(-0.1);
+    up.state.test = down.state.test = 0;  // no balling check between the copies
+    t.rows[i] = up;
+    t.rows.push_back(down);
+    t.logs.push_back("built");
+  }
+  FitSettings s;
+  s.min_scale = 0.2;  // residuals of 0.1 are not outliers here
+  const RockFits r = FitSteadyState(t, s).rocks.at(0);
+  EXPECT_NEAR(r.rate.Value("x"), 0.8, 1e-10);
+  EXPECT_NEAR(r.rate.smearing, std::cosh(0.1), 1e-12);
+  // SE of x: s^2 = 32 x 0.01 / (32 - 3), (X^T X)^-1 from the design's ln W spread.
+  double sxx = 0.0, mean = 0.0;
+  for (const double w : {500.0, 1000.0, 1500.0, 2000.0}) mean += std::log(w) / 4.0;
+  for (const double w : {500.0, 1000.0, 1500.0, 2000.0})
+    sxx += 8.0 * std::pow(std::log(w) - mean, 2);
+  const double se_x = std::sqrt(32 * 0.01 / 29.0 / sxx);  // ln W and ln N are orthogonal here
+  const Estimate& x = r.rate.parameters.at(1);
+  EXPECT_NEAR(x.se, se_x, 1e-12);
+  EXPECT_NEAR(x.high95 - x.value, StudentT95(29) * se_x, 1e-12);
+}
+
+TEST(FitSteadyState, FitsThatCannotBeMadeSayWhy) {
+  ObservationTable t = Exact();
+  t.rows.resize(3);
+  t.logs.resize(3);
+  EXPECT_THAT(FitSteadyState(t).rocks.at(0).rate.skipped,
+              HasSubstr("3 usable observations; a 2-parameter fit needs at least 4"));
+  t = Exact();
+  for (Observation& o : t.rows) o.w = 1000.0;
+  EXPECT_THAT(FitSteadyState(t).rocks.at(0).rate.skipped, HasSubstr("every W is the same"));
+  t = Exact();
+  for (Observation& o : t.rows) o.dist = std::nan("");
+  EXPECT_THAT(FitSteadyState(t).rocks.at(0).disturbance.skipped,
+              HasSubstr("0 usable observations"));
+  // One speed: the reduced law, y reported as not determined.
+  t = Exact();
+  t.rows.resize(4);
+  t.logs.resize(4);
+  t.rows.insert(t.rows.end(), t.rows.begin(), t.rows.end());
+  t.logs.resize(8, "built");
+  const RockFits r = FitSteadyState(t).rocks.at(0);
+  ASSERT_TRUE(r.rate.ok()) << r.rate.skipped;
+  EXPECT_EQ(r.rate.form, "R = K W^x (one speed)");
+  EXPECT_THAT(r.rate.notes.at(0), HasSubstr("y not determined: every N is 40 rev/min"));
+  EXPECT_NEAR(r.rate.Value("x"), 0.8, 1e-12);
+}
+
+// The laboratory PDC sweeps, per test series (bit), against numpy.linalg.lstsq with no
+// outlier rule (1e-9: two least-squares solvers on the same 9-24 rows).
+TEST(FitSteadyState, LabSweepsMatchNumpy) {
+  const ObservationTable t = ReadObservationsCsv(
+      std::string(DRILLKIT_SHARED_DIR) + "/data/public/lab-pdc-rop/ROP_data_Akhtarmanesh_SWG.csv",
+      ReadObservationColumnMap(
+          testing::SourcePath("tests/regression/maps/lab-pdc-rop.columns.json")));
+  FitSettings s;
+  s.outlier_sigma = 1e9;
+  const SteadyStateFits fits = FitSteadyState(t, s);
+  const auto golden = ReadJsonFile(testing::SourcePath("tests/regression/golden/lab_pdc_rop.json"));
+  ASSERT_EQ(fits.rocks.size(), golden["series"].size());
+  for (const RockFits& r : fits.rocks) {
+    SCOPED_TRACE(r.rock);
+    const auto& g = golden["series"][r.rock];
+    ASSERT_TRUE(r.rate.ok()) << r.rate.skipped;
+    EXPECT_EQ(r.rate.observations, g["observations"].get<int>());
+    EXPECT_NEAR(r.rate.Value("ln_K"), g["ln_K"].get<double>(), 1e-9);
+    EXPECT_NEAR(r.rate.Value("x"), g["x"].get<double>(), 1e-9);
+    if (!g["one_speed"].get<bool>()) {
+      EXPECT_NEAR(r.rate.Value("y"), g["y"].get<double>(), 1e-9);
+    }
+    EXPECT_NEAR(r.rate.r2, g["r2"].get<double>(), 1e-9);
+  }
+}
+
+}  // namespace
+}  // namespace drillkit::regression
