@@ -15,6 +15,7 @@ void AddFilterInfoCommand(CLI::App& app);
 void AddDeriveCommand(CLI::App& app);
 void AddObserveCommand(CLI::App& app);
 void AddSpectrumCommand(CLI::App& app);
+void AddFitCommand(CLI::App& app);
 
 // An option check: a finite number above zero, its message one short line.
 CLI::Validator Positive();

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   drillkit::cli::AddDeriveCommand(app);
   drillkit::cli::AddObserveCommand(app);
   drillkit::cli::AddSpectrumCommand(app);
+  drillkit::cli::AddFitCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& done) {

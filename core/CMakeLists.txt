@@ -1,3 +1,3 @@
 drillkit_add_library(core
-  SOURCES error.cc json_reader.cc atomic_file.cc
+  SOURCES error.cc json_reader.cc atomic_file.cc sha256.cc
   DEPENDS nlohmann_json::nlohmann_json)

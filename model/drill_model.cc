@@ -25,6 +25,15 @@ const Rock& DrillModel::RockById(const std::string& rock_id) const {
   return it->second;
 }
 
+void RequireFeedPressureW(const DrillModel& model,
+                          const std::string& file,
+                          const std::string& task) {
+  if (model.w_quantity == WQuantity::kFeedPressure) return;
+  throw InputError(file, "w_quantity",
+                   "expected feed_pressure for " + task +
+                       ", which drives the feed actuator in psi; this model's W is weight on bit");
+}
+
 std::string DisplayName(const std::string& rock_id, const Rock& rock) {
   if (!rock.display_name.empty()) return rock.display_name;
   std::string name = rock_id;

@@ -104,8 +104,14 @@ struct Provenance {
   std::string notes;
 };
 
+// What W is in the laws: the thesis's rig logs feed pressure (psi); rigs with a load cell
+// log weight on bit (klbf). The simulator drives the feed actuator in psi, so it runs only
+// feed-pressure models.
+enum class WQuantity { kFeedPressure, kWeightOnBit };
+
 // The identified drill and rock: everything the simulator needs to run the plant.
 struct DrillModel {
+  WQuantity w_quantity = WQuantity::kFeedPressure;
   std::map<std::string, Rock> rocks;  // by rock id, e.g. "sandy_shale"
   RotationFriction rotation_friction;
   RotaryDroop rotary_droop;
@@ -117,6 +123,12 @@ struct DrillModel {
   // The rock with this id; throws drillkit::Error when the model has none.
   const Rock& RockById(const std::string& rock_id) const;
 };
+
+// Throws drillkit::InputError naming `file` when the model's W is not feed pressure, for
+// `task` (the simulator, the synth).
+void RequireFeedPressureW(const DrillModel& model,
+                          const std::string& file,
+                          const std::string& task);
 
 // The display name of a rock: its own, or the id with underscores as spaces and words
 // capitalised ("sandy_shale" -> "Sandy Shale").

@@ -96,9 +96,13 @@ Provenance ReadProvenance(const JsonNode& node) {
 DrillModel ModelFromJson(const nlohmann::json& document, const std::string& file) {
   const JsonNode root(document, file);
   root.CheckSchema("model", kMajorVersion);
-  root.ExpectOnlyKeys(
-      {"schema", "rocks", "rotation_friction", "rotary_droop", "actuators", "rig", "provenance"});
+  root.ExpectOnlyKeys({"schema", "w_quantity", "rocks", "rotation_friction", "rotary_droop",
+                       "actuators", "rig", "provenance"});
   DrillModel model;
+  if (const auto w = root.Find("w_quantity")) {
+    model.w_quantity = w->Choice<WQuantity>(
+        {{"feed_pressure", WQuantity::kFeedPressure}, {"weight_on_bit", WQuantity::kWeightOnBit}});
+  }
 
   const JsonNode rocks = root.At("rocks");
   rocks.ForEachMember([&](const std::string& id, const JsonNode& rock) {
@@ -157,6 +161,7 @@ DrillModel ReadModelFile(const std::string& path) {
 nlohmann::json ModelToJson(const DrillModel& model) {
   nlohmann::json out;
   out["schema"] = "drillkit.model/" + std::to_string(kMajorVersion);
+  if (model.w_quantity == WQuantity::kWeightOnBit) out["w_quantity"] = "weight_on_bit";
   nlohmann::json rocks = nlohmann::json::object();
   for (const auto& [id, rock] : model.rocks) {
     nlohmann::json entry;

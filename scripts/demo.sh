@@ -49,8 +49,16 @@ echo "== Vibration spectra of the 1 kHz actuator log (Welch), RMS per band"
 "$drillkit" spectrum samples/logs/actuator-steps.flac --band 10:50 --band 50:200 \
   --band 200:500 -o "$out/actuator-steps.psd.csv"
 echo
+echo "== The laws of chapter 5 re-fitted from the sample logs, and the fitted plant simulated"
+"$drillkit" fit samples/logs/actuator-steps.flac samples/logs/feed-steps-five-rocks.flac \
+  samples/logs/speed-steps-five-rocks.flac --strata samples/strata/synthetic-test-bench.json \
+  --base samples/models/delta-mine-1990.json -o "$out/fitted-model.json"
+"$drillkit" simulate --model "$out/fitted-model.json" --scenario samples/scenarios/fig8-3.json \
+  -o "$out/fig8-3-fitted.csv"
+echo
 echo "Wrote $out/fig8-3.csv (10 Hz time series), $out/fig8-3.svg (figure),"
 echo "$out/feed-steps.flac with its channel map and truth file, and its analysis series"
 echo "$out/feed-steps.series.csv, and its observations $out/feed-steps.observations.csv"
 echo "(by state, with the fitted friction line, and by depth), and the actuator log's"
-echo "spectra $out/actuator-steps.psd.csv."
+echo "spectra $out/actuator-steps.psd.csv, the re-fitted model $out/fitted-model.json and its"
+echo "fig 8.3 run $out/fig8-3-fitted.csv."

@@ -184,7 +184,9 @@ TEST(Observe, FrictionLineFittedFromStatesInAir) {
   std::string header, first;
   std::getline(in, header);
   std::getline(in, first);
-  EXPECT_THAT(header, HasSubstr(",feed_psi,feed_sd_psi,rpm,rpm_sd,rpm_setpoint,rot_psi,rot_sd_psi,dist_psi,"));
+  EXPECT_THAT(
+      header,
+      HasSubstr(",feed_psi,feed_sd_psi,rpm,rpm_sd,rpm_setpoint,rot_psi,rot_sd_psi,dist_psi,"));
   EXPECT_THAT(first, Not(HasSubstr(",,,")));  // dist_psi and its sd are filled
 }
 

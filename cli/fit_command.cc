@@ -1,0 +1,283 @@
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "cli/commands.h"
+#include "cli/observe_logs.h"
+#include "cli/table.h"
+#include "core/error.h"
+#include "core/sha256.h"
+#include "core/version.h"
+#include "model/model_file.h"
+#include "model/strata.h"
+#include "regression/rock_fits.h"
+
+namespace drillkit::cli {
+namespace {
+
+struct FitOptions {
+  std::vector<std::string> logs;
+  std::string map_path;
+  std::string strata_path;
+  std::string observations_path;
+  std::string columns_path;
+  std::string base_path;
+  std::string output_path;
+  bool smearing = false;
+  bool discard_buried_inserts = false;
+  double outlier_sigma = 3.0;
+};
+
+std::string Estimate(const regression::LawFit& f, const std::string& name, int digits = 4) {
+  for (const auto& e : f.parameters) {
+    if (e.name == name) return Significant(e.value, digits) + " +- " + Significant(e.se, 2);
+  }
+  return "-";
+}
+
+// K from ln K, with Duan's smearing factor when asked.
+double RateK(const regression::LawFit& rate, bool smearing) {
+  return std::exp(rate.Value("ln_K")) * (smearing ? rate.smearing : 1.0);
+}
+
+void PrintTables(const regression::SteadyStateFits& fits,
+                 const regression::ObservationTable& table,
+                 bool smearing) {
+  const std::string w = table.quantities.w == acquisition::Quantity::kFeedPressure ? "psi" : "klbf";
+  std::cout << "\nPenetration rate, R = K W^x N^y (eqs 5.2-5.5; like table 5.1; R ft/hr, W " << w
+            << ", N rev/min; +- one standard error)\n";
+  TextTable rate({"rock", "K", "x", "y", "R^2", "used", "% discarded", "smearing"});
+  for (const auto& r : fits.rocks) {
+    if (!r.rate.ok()) {
+      rate.AddRow({r.rock, "skipped: " + r.rate.skipped, "", "", "", "", "", ""});
+      continue;
+    }
+    rate.AddRow({r.rock, Significant(RateK(r.rate, smearing), 4), Estimate(r.rate, "x"),
+                 Estimate(r.rate, "y"), Fixed(r.rate.r2, 3), std::to_string(r.rate.observations),
+                 Fixed(100.0 * r.rate.discarded_fraction, 2), Fixed(r.rate.smearing, 4)});
+  }
+  rate.Print(std::cout);
+  std::cout << "\nPenetration-rate forms compared in R space (chapter 3), by R^2 and AIC\n";
+  TextTable forms({"rock", "form", "R^2", "AIC", ""});
+  for (const auto& r : fits.rocks) {
+    std::vector<const regression::LawFit*> all = {&r.rate_linear};
+    for (const auto& a : r.alternatives) all.push_back(&a);
+    for (const regression::LawFit* f : all) {
+      if (f->form.empty()) continue;
+      forms.AddRow({r.rock, f->form, f->ok() ? Fixed(f->r2, 4) : "skipped",
+                    f->ok() ? Fixed(f->aic, 1) : f->skipped, f->form == r.best_form ? "best" : ""});
+    }
+  }
+  forms.Print(std::cout);
+  std::cout << "\nDisturbance pressure, P_dist = a W^b (like table 5.4)\n";
+  TextTable dist({"rock", "a", "b", "R^2", "used", "% discarded"});
+  for (const auto& r : fits.rocks) {
+    if (!r.disturbance.ok()) {
+      dist.AddRow({r.rock, "skipped: " + r.disturbance.skipped, "", "", "", ""});
+      continue;
+    }
+    dist.AddRow({r.rock, Significant(std::exp(r.disturbance.Value("ln_a")), 4),
+                 Estimate(r.disturbance, "b"), Fixed(r.disturbance.r2, 3),
+                 std::to_string(r.disturbance.observations),
+                 Fixed(100.0 * r.disturbance.discarded_fraction, 2)});
+  }
+  dist.Print(std::cout);
+  std::cout << "\nWarren's torque model, P_dist = [K1 + K2 sqrt(R/N)] W (eq 5.7; like table 5.3)\n";
+  TextTable warren({"rock", "K1", "K2", "R^2"});
+  for (const auto& r : fits.rocks) {
+    if (!r.warren_torque.ok()) {
+      warren.AddRow({r.rock, "skipped: " + r.warren_torque.skipped, "", ""});
+      continue;
+    }
+    warren.AddRow({r.rock, Estimate(r.warren_torque, "K1"), Estimate(r.warren_torque, "K2"),
+                   Fixed(r.warren_torque.r2, 3)});
+  }
+  warren.Print(std::cout);
+  if (fits.droop.ok()) {
+    std::cout << "\nRotary droop (eq 6.3): N = N_no_load - " << Estimate(fits.droop, "k", 4)
+              << " P_rot, from " << fits.droop.observations
+              << " states with the rotary set-point\n";
+  } else {
+    std::cout << "\nRotary droop (eq 6.3): not fitted (" << fits.droop.skipped << ")\n";
+  }
+  const auto section = [](bool& opened, const char* title) {
+    if (!opened) std::cout << "\n" << title << "\n";
+    opened = true;
+  };
+  bool discards = false, notes = false;
+  for (const auto& r : fits.rocks) {
+    for (const auto* f : {&r.rate, &r.disturbance}) {
+      for (const auto& d : f->discarded) {
+        section(discards, "Discarded observations");
+        const auto& o = table.rows[d.row];
+        std::cout << "  " << table.logs[d.row] << " at " << Fixed(o.depth_ft, 2) << " ft ("
+                  << r.rock << ", " << (f == &r.rate ? "R" : "P_dist") << " fit): " << d.reason
+                  << "\n";
+      }
+    }
+  }
+  for (const auto& r : fits.rocks) {
+    for (const auto* f : {&r.rate, &r.disturbance}) {
+      for (const std::string& note : f->notes) {
+        section(notes, "Notes");
+        std::cout << "  " << r.rock << ": " << note << "\n";
+      }
+    }
+  }
+}
+
+std::string Now() {
+  const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+  return text;
+}
+
+// The model to write: the base, with what the logs determined in its place.
+model::DrillModel BuildModel(const FitOptions& o,
+                             const regression::SteadyStateFits& fits,
+                             const LoggedObservations& observed,
+                             std::vector<std::string>& from_base) {
+  model::DrillModel m = model::ReadModelFile(o.base_path);
+  m.w_quantity = observed.table.quantities.w == acquisition::Quantity::kFeedPressure
+                     ? model::WQuantity::kFeedPressure
+                     : model::WQuantity::kWeightOnBit;
+  std::set<std::string> fitted;
+  for (const auto& r : fits.rocks) {
+    if (!r.rate.ok() || !r.disturbance.ok() || r.rate.parameters.size() != 3) continue;
+    model::Rock rock = m.rocks.count(r.rock) ? m.rocks.at(r.rock) : model::Rock{};
+    rock.penetration_rate = {RateK(r.rate, o.smearing),
+                             r.rate.Value("x"),
+                             r.rate.Value("y"),
+                             {r.rate.r2, r.rate.observations, r.rate.discarded_fraction}};
+    rock.disturbance_pressure = {
+        std::exp(r.disturbance.Value("ln_a")),
+        r.disturbance.Value("b"),
+        {r.disturbance.r2, r.disturbance.observations, r.disturbance.discarded_fraction}};
+    if (r.warren_torque.ok()) {
+      rock.warren = model::WarrenTorqueLaw{r.warren_torque.Value("K1"),
+                                           r.warren_torque.Value("K2"),
+                                           {r.warren_torque.r2, r.warren_torque.observations, 0.0}};
+    } else {
+      rock.warren.reset();
+    }
+    m.rocks[r.rock] = rock;
+    fitted.insert(r.rock);
+  }
+  for (const auto& [id, rock] : m.rocks) {
+    if (!fitted.count(id)) from_base.push_back("rock " + id);
+  }
+  if (observed.friction_fit) {
+    m.rotation_friction = observed.friction_fit->line;
+  } else {
+    from_base.push_back("rotation_friction");
+  }
+  if (fits.droop.ok()) {
+    m.rotary_droop.rpm_per_psi = std::max(0.0, fits.droop.Value("k"));
+  } else {
+    from_base.push_back("rotary_droop");
+  }
+  from_base.push_back("actuators (step-test identification is not built yet)");
+  from_base.push_back("rig");
+  m.provenance.source = "drillkit fit";
+  m.provenance.created = Now();
+  m.provenance.drillkit_version = kVersion;
+  m.provenance.inputs.clear();
+  std::vector<std::string> inputs = o.logs;
+  for (const std::string* p : {&o.observations_path, &o.columns_path, &o.strata_path, &o.base_path})
+    if (!p->empty()) inputs.push_back(*p);
+  for (const std::string& path : inputs)
+    m.provenance.inputs.push_back(path + " sha256:" + Sha256OfFile(path));
+  std::string from;
+  for (const std::string& f : from_base) from += (from.empty() ? "" : ", ") + f;
+  m.provenance.notes = "Settings: outlier rule " + Significant(o.outlier_sigma) +
+                       " robust sigmas (Huber, k 1.345), buried inserts " +
+                       (o.discard_buried_inserts ? "discarded" : "kept") + ", smearing " +
+                       (o.smearing ? "applied to K" : "not applied") + ". From the base model " +
+                       o.base_path + ": " + from + ".";
+  return m;
+}
+
+void RunFit(const FitOptions& o) {
+  if (o.logs.empty() == o.observations_path.empty()) {
+    throw InputError("fit", "options", "expected logs or --observations FILE, one of the two");
+  }
+  LoggedObservations observed;
+  if (!o.logs.empty()) {
+    if (o.strata_path.empty()) throw InputError("fit", "options", "expected --strata S with logs");
+    const model::Strata strata = model::ReadStrataFile(o.strata_path);
+    observed = ObserveLogs({o.logs, o.map_path, "", false, 1.0}, strata);
+  } else {
+    observed.table =
+        o.columns_path.empty()
+            ? regression::ReadObservationsCsv(o.observations_path)
+            : regression::ReadObservationsCsv(o.observations_path,
+                                              regression::ReadObservationColumnMap(o.columns_path));
+    std::cout << o.observations_path << ": " << observed.table.rows.size() << " observations\n";
+  }
+  if (!o.output_path.empty() && o.base_path.empty()) {
+    throw InputError("fit", "--base",
+                     "expected a base model to write " + o.output_path +
+                         ": the logs cannot determine the rig facts and actuators");
+  }
+  regression::FitSettings settings;
+  settings.outlier_sigma = o.outlier_sigma;
+  settings.discard_buried_inserts = o.discard_buried_inserts;
+  if (!o.base_path.empty()) {
+    settings.longest_insert_in = model::ReadModelFile(o.base_path).rig.longest_insert_in;
+  }
+  const regression::SteadyStateFits fits = regression::FitSteadyState(observed.table, settings);
+  PrintTables(fits, observed.table, o.smearing);
+
+  int made = fits.droop.ok() ? 1 : 0, skipped = 0;
+  for (const auto& r : fits.rocks) {
+    for (const auto* f : {&r.rate, &r.disturbance, &r.warren_torque}) (f->ok() ? made : skipped)++;
+  }
+  if (made == 0) throw NoResultError("no fit could be made from the observations");
+  if (skipped > 0) {
+    std::cerr << "drillkit: warning: " << skipped << " fits skipped (the tables say why)\n";
+  }
+  if (o.output_path.empty()) return;
+  std::vector<std::string> from_base;
+  const model::DrillModel m = BuildModel(o, fits, observed, from_base);
+  model::WriteModelFile(o.output_path, m);
+  std::cout << "\nWrote " << o.output_path << "; from the base model: ";
+  for (std::size_t i = 0; i < from_base.size(); ++i) std::cout << (i ? ", " : "") << from_base[i];
+  std::cout << "\n";
+}
+
+}  // namespace
+
+void AddFitCommand(CLI::App& app) {
+  auto o = std::make_shared<FitOptions>();
+  CLI::App* fit = app.add_subcommand(
+      "fit", "Fit the bit-rock laws of chapter 5 from test logs or an observation table");
+  fit->add_option("LOG", o->logs, "Test logs (recordings, exports, depth-indexed logs)");
+  fit->add_option("--channels", o->map_path, "Channel map for every LOG; default each sidecar");
+  fit->add_option("--strata", o->strata_path, "Strata file giving the rock by depth (with LOGs)");
+  fit->add_option("--observations", o->observations_path,
+                  "An observation table instead of logs (drillkit observe's, or your own)");
+  fit->add_option("--columns", o->columns_path,
+                  "drillkit.observation-columns/1 map for your own table's columns");
+  fit->add_option("--base", o->base_path,
+                  "Model giving what the logs do not determine (rig, actuators, ...)");
+  fit->add_option("-o,--output", o->output_path, "Model file to write (needs --base)");
+  fit->add_flag("--smearing", o->smearing,
+                "Apply Duan's smearing factor to K (mean, not median, R)");
+  fit->add_flag("--discard-buried-inserts", o->discard_buried_inserts,
+                "Discard observations with R/N above the longest insert (section 5.4)");
+  fit->add_option("--outlier-sigma", o->outlier_sigma,
+                  "Robust sigmas from the Huber fit beyond which an observation is an outlier")
+      ->capture_default_str()
+      ->check(Positive());
+  fit->callback([o] { RunFit(*o); });
+}
+
+}  // namespace drillkit::cli

@@ -1,0 +1,173 @@
+// drillkit fit end to end: the sample logs to a model that simulate runs, the round trip
+// through the logs' protocols, observation tables in, and every bad input.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "core/json_reader.h"
+#include "model/model_file.h"
+#include "regression/observation_table.h"
+#include "tests/test_support.h"
+
+namespace drillkit::cli {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::RunDrillkit;
+using testing::SourcePath;
+
+std::vector<std::string> SampleLogs() {
+  return {SourcePath("samples/logs/actuator-steps.flac"),
+          SourcePath("samples/logs/feed-steps-five-rocks.flac"),
+          SourcePath("samples/logs/speed-steps-five-rocks.flac")};
+}
+
+std::vector<std::string> FitArgs(const std::string& output) {
+  std::vector<std::string> args = {"fit"};
+  for (const auto& log : SampleLogs()) args.push_back(log);
+  args.insert(args.end(),
+              {"--strata", SourcePath("samples/strata/synthetic-test-bench.json"), "--base",
+               SourcePath("samples/models/delta-mine-1990.json"), "-o", output});
+  return args;
+}
+
+// The model written runs in simulate without edits, records its inputs with their hashes,
+// and carries every fit's statistics.
+TEST(Fit, SampleLogsToAModelThatSimulates) {
+  const testing::TempDir dir;
+  const std::string model_path = (dir.path() / "fitted.json").string();
+  const auto run = RunDrillkit(FitArgs(model_path));
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_THAT(run.out, HasSubstr("like table 5.1"));
+  EXPECT_THAT(run.out, HasSubstr("Friction line fitted to 7 states"));
+  EXPECT_THAT(run.out, HasSubstr("from the base model: actuators"));
+  const model::DrillModel m = model::ReadModelFile(model_path);
+  EXPECT_EQ(m.rocks.size(), 5u);
+  EXPECT_EQ(m.rocks.at("sandy_shale").penetration_rate.fit.observations, 15);
+  EXPECT_NEAR(*m.rocks.at("sandy_shale").penetration_rate.fit.r2, 1.0, 1e-3);
+  EXPECT_NEAR(m.rotation_friction.offset_psi, 325.0, 10.0);
+  EXPECT_EQ(m.provenance.source, "drillkit fit");
+  ASSERT_EQ(m.provenance.inputs.size(), 5u);
+  EXPECT_THAT(m.provenance.inputs[0], HasSubstr("actuator-steps.flac sha256:"));
+  const auto sim = RunDrillkit({"simulate", "--model", model_path, "--scenario",
+                                SourcePath("samples/scenarios/fig8-3.json"), "-o",
+                                (dir.path() / "run.csv").string()});
+  EXPECT_EQ(sim.exit_code, 0) << sim.err;
+}
+
+// The fitted model driven through the logs' own protocols: its steady feed pressure,
+// rotation pressure and R per state against what the logs recorded (their observations),
+// within the issue's 5 % NRMSE (RMS error over the log's RMS).
+TEST(Fit, RoundTripThroughTheLogsProtocols) {
+  const testing::TempDir dir;
+  const std::string model_path = (dir.path() / "fitted.json").string();
+  ASSERT_EQ(RunDrillkit(FitArgs(model_path)).exit_code, 0);
+  for (const std::string name : {"feed-steps-five-rocks", "speed-steps-five-rocks"}) {
+    SCOPED_TRACE(name);
+    const std::string log = SourcePath("samples/logs/" + name + ".flac");
+    const std::string obs = (dir.path() / (name + ".csv")).string();
+    ASSERT_EQ(RunDrillkit({"observe", log, "--strata",
+                           SourcePath("samples/strata/synthetic-test-bench.json"), "-o", obs})
+                  .exit_code,
+              0);
+    const std::string replay = (dir.path() / (name + ".flac")).string();
+    const auto synth = RunDrillkit({"synth", "--model", model_path, "--strata",
+                                    SourcePath("samples/strata/synthetic-test-bench.json"),
+                                    "--protocol", SourcePath("samples/protocols/" + name + ".json"),
+                                    "-o", replay, "--seed", "1"});
+    ASSERT_EQ(synth.exit_code, 0) << synth.err;
+    const auto truth = ReadJsonFile((dir.path() / (name + ".truth.json")).string())["states"];
+    const regression::ObservationTable recorded = regression::ReadObservationsCsv(obs);
+    ASSERT_EQ(truth.size(), recorded.rows.size());
+    double err[3] = {0, 0, 0}, scale[3] = {0, 0, 0};
+    for (std::size_t i = 0; i < truth.size(); ++i) {
+      const auto& s = truth[i]["steady"];
+      const regression::Observation& o = recorded.rows[i];
+      const double simulated[3] = {s["feed_psi"], s["rot_psi"], s["rate_ft_per_hr"]};
+      const double logged[3] = {o.w, o.rotation, o.rate_ft_per_hr};
+      for (int k = 0; k < 3; ++k) {
+        err[k] += std::pow(simulated[k] - logged[k], 2);
+        scale[k] += logged[k] * logged[k];
+      }
+    }
+    for (int k = 0; k < 3; ++k) EXPECT_LT(std::sqrt(err[k] / scale[k]), 0.05) << k;
+  }
+}
+
+TEST(Fit, ObservationTablesIn) {
+  const testing::TempDir dir;
+  const std::string obs = (dir.path() / "obs.csv").string();
+  std::vector<std::string> observe = {"observe"};
+  for (const auto& log : SampleLogs()) observe.push_back(log);
+  observe.insert(observe.end(),
+                 {"--strata", SourcePath("samples/strata/synthetic-test-bench.json"), "-o", obs});
+  ASSERT_EQ(RunDrillkit(observe).exit_code, 0);
+  auto run = RunDrillkit({"fit", "--observations", obs});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_THAT(run.out, HasSubstr("75 observations"));
+  EXPECT_THAT(run.out, HasSubstr("sandy_shale"));
+  // A user's own table: the laboratory sweeps, weight on bit in lbf, one speed per 2015
+  // series (their y is not determined, and said so).
+  run = RunDrillkit(
+      {"fit", "--observations",
+       std::string(DRILLKIT_SHARED_DIR) + "/data/public/lab-pdc-rop/ROP_data_Akhtarmanesh_SWG.csv",
+       "--columns", SourcePath("tests/regression/maps/lab-pdc-rop.columns.json")});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_THAT(run.out, HasSubstr("R ft/hr, W klbf"));
+  EXPECT_THAT(run.out, HasSubstr("SWG_4B_100/4: y not determined: every N is 100 rev/min"));
+}
+
+TEST(Fit, BadInputIsOneLineAndNothingWritten) {
+  const testing::TempDir dir;
+  const std::string out = (dir.path() / "m.json").string();
+  const std::string obs = dir.Write("few.csv", "name,WOB,RPM,ROP\nA,1000,60,10\nA,1200,60,11\n");
+  const std::string columns = dir.Write("c.json", R"({"schema": "drillkit.observation-columns/1",
+      "w": {"column": "WOB"}, "rpm": {"column": "RPM"}, "rate": {"column": "ROP"},
+      "rock": "name"})");
+  struct Case {
+    std::vector<std::string> args;
+    int exit_code;
+    std::string says;
+  };
+  const std::vector<Case> cases = {
+      {{"fit", "-o", out}, 2, "expected logs or --observations FILE"},
+      {{"fit", SourcePath("samples/logs/feed-steps-five-rocks.flac"), "-o", out},
+       2,
+       "expected --strata S with logs"},
+      {{"fit", "--observations", obs, "--columns", columns, "-o", out},
+       2,
+       "--base: expected a base model"},
+      {{"fit", "--observations", obs, "--columns", columns}, 3, "no fit could be made"},
+      {{"fit", "--observations", columns}, 2, "c.json: line 2: expected 2 cells"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.says);
+    const auto run = RunDrillkit(c.args);
+    EXPECT_EQ(run.exit_code, c.exit_code) << run.err;
+    EXPECT_EQ(testing::LineCount(run.err), 1) << run.err;
+    EXPECT_THAT(run.err, HasSubstr(c.says));
+  }
+  EXPECT_EQ(dir.Entries(), (std::vector<std::string>{"c.json", "few.csv"}));
+}
+
+// A weight-on-bit model is refused by the simulator, which drives feed pressure.
+TEST(Fit, SimulatorRefusesAWeightOnBitModel) {
+  const testing::TempDir dir;
+  std::ifstream in(SourcePath("samples/models/delta-mine-1990.json"));
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string json = text.str();
+  json.insert(json.find('{') + 1, "\n  \"w_quantity\": \"weight_on_bit\",");
+  const std::string model = dir.Write("wob.json", json);
+  const auto run = RunDrillkit({"simulate", "--model", model, "--scenario",
+                                SourcePath("samples/scenarios/fig8-3.json"), "-o",
+                                (dir.path() / "run.csv").string()});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_THAT(run.err, HasSubstr("wob.json: w_quantity: expected feed_pressure for the simulator"));
+}
+
+}  // namespace
+}  // namespace drillkit::cli
