@@ -20,9 +20,13 @@ namespace {
 
 using ::testing::HasSubstr;
 
+// What is done to a state's steady window of the 10 Hz series, to corrupt it.
+enum class Corruption { kBitBalling, kSpike, kDeadSpan };
+
 // The three sample logs observed as `drillkit observe` does: the friction line fitted from
-// the actuator log's rotary steps in air, then every state of the five-rock tests.
-ObservationTable SampleTable() {
+// the actuator log's rotary steps in air, then every state of the five-rock tests, with
+// `corrupt` applied to the states it names (by their row in the table).
+ObservationTable SampleTable(const std::map<std::size_t, Corruption>& corrupt = {}) {
   const model::Strata strata =
       model::ReadStrataFile(testing::SourcePath("samples/strata/synthetic-test-bench.json"));
   std::vector<AnalysisSeries> series;
@@ -35,12 +39,35 @@ ObservationTable SampleTable() {
   }
   const FrictionFit friction = FitFrictionLine(in_air);
   ObservationTable table;
+  int log = 0;
   for (AnalysisSeries& s : series) {
     ApplyFriction(s, friction.line);
-    for (const Observation& o : Observe(s, FindStates(s).states, strata)) {
-      table.logs.push_back("log");
+    const std::vector<State> states = FindStates(s).states;
+    for (const State& state : states) {
+      const auto it = corrupt.find(table.rows.size() + (&state - states.data()));
+      if (it == corrupt.end()) continue;
+      int k = 0;
+      for (SeriesRow& row : s.rows) {
+        if (row.time_s < state.steady_from_s || row.time_s > state.steady_to_s) continue;
+        ++k;
+        switch (it->second) {
+          case Corruption::kBitBalling:  // the bit stops cutting as well: R down by 40 %
+            row.rate_ft_per_hr *= 0.6;
+            break;
+          case Corruption::kSpike:  // a feed transducer glitch: 3000 psi high for 5 s
+            if (k > 50 && k <= 100) row.feed_psi += 3000.0;
+            break;
+          case Corruption::kDeadSpan:  // the head position dead for half the window
+            if (k % 2 == 0) row.rate_ft_per_hr = std::nan("");
+            break;
+        }
+      }
+    }
+    for (const Observation& o : Observe(s, states, strata)) {
+      table.logs.push_back("log " + std::to_string(log));
       table.rows.push_back(o);
     }
+    ++log;
   }
   return table;
 }
@@ -84,6 +111,55 @@ TEST(FitSteadyState, RecoversTheModelFromTheSampleLogs) {
   ASSERT_TRUE(fits.droop.ok()) << fits.droop.skipped;
   EXPECT_NEAR(fits.droop.Value("k"), truth.rotary_droop.rpm_per_psi,
               0.05 * truth.rotary_droop.rpm_per_psi);
+}
+
+// 20 % of the states corrupted (15 of 75, three in each rock: bit balling in feed tests,
+// feed spikes, dead channel spans): the same bounds hold, and the corrupted states are the
+// ones the R fit discards, each for its own reason.
+TEST(FitSteadyState, CorruptedStatesAreTheOnesDiscarded) {
+  const model::DrillModel truth =
+      model::ReadModelFile(testing::SourcePath("samples/models/delta-mine-1990.json"));
+  // Three states of each rock, chosen in the clean table: for balling the third state of a
+  // feed test (R must fall from the state before), a later feed state for the spike, a
+  // speed state for the dead span.
+  const ObservationTable clean = SampleTable();
+  std::map<std::size_t, Corruption> corrupt;
+  std::map<std::string, int> feed_seen, speed_seen;
+  for (std::size_t i = 0; i < clean.rows.size(); ++i) {
+    const Observation& o = clean.rows[i];
+    if (o.state.stepped == "feed") {
+      const int k = ++feed_seen[o.rock];
+      if (k == 3) corrupt[i] = Corruption::kBitBalling;
+      if (k == 6) corrupt[i] = Corruption::kSpike;
+    } else if (++speed_seen[o.rock] == 3) {
+      corrupt[i] = Corruption::kDeadSpan;
+    }
+  }
+  ASSERT_EQ(corrupt.size(), 15u);
+  const ObservationTable table = SampleTable(corrupt);
+  ASSERT_EQ(table.rows.size(), 75u);
+  const SteadyStateFits fits = FitSteadyState(table);
+  std::map<std::size_t, std::string> discarded;
+  for (const RockFits& rock : fits.rocks) {
+    SCOPED_TRACE(rock.rock);
+    ASSERT_TRUE(rock.rate.ok()) << rock.rate.skipped;
+    const model::Rock& want = truth.rocks.at(rock.rock);
+    EXPECT_NEAR(rock.rate.Value("x"), want.penetration_rate.x, 0.05);
+    EXPECT_NEAR(rock.rate.Value("y"), want.penetration_rate.y, 0.05);
+    EXPECT_NEAR(rock.disturbance.Value("b"), want.disturbance_pressure.b, 0.03);
+    EXPECT_NEAR(rock.rate.discarded_fraction, 0.2, 1e-12);
+    for (const Discarded& d : rock.rate.discarded) discarded[d.row] = d.reason;
+    for (const Discarded& d : rock.disturbance.discarded)
+      EXPECT_TRUE(corrupt.count(d.row)) << d.row;
+  }
+  ASSERT_EQ(discarded.size(), corrupt.size());
+  for (const auto& [row, kind] : corrupt) {
+    SCOPED_TRACE(row);
+    ASSERT_TRUE(discarded.count(row));
+    EXPECT_THAT(discarded[row], HasSubstr(kind == Corruption::kBitBalling ? "bit balling"
+                                          : kind == Corruption::kSpike    ? "robust sigmas"
+                                                                          : "dead channel span"));
+  }
 }
 
 // A built table: R = 0.01 W^0.8 N^1.1 exactly at a 4 x 4 grid of (W, N), one test per N.
