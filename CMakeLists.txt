@@ -67,6 +67,7 @@ add_subdirectory(acquisition)
 add_subdirectory(model)
 add_subdirectory(sim)
 add_subdirectory(regression)
+add_subdirectory(identification)
 add_subdirectory(cli)
 
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/generated/core/version.h

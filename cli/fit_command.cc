@@ -9,12 +9,14 @@
 #include <string>
 #include <vector>
 
+#include "acquisition/channel_map.h"
 #include "cli/commands.h"
 #include "cli/observe_logs.h"
 #include "cli/table.h"
 #include "core/error.h"
 #include "core/sha256.h"
 #include "core/version.h"
+#include "identification/dynamics.h"
 #include "model/model_file.h"
 #include "model/strata.h"
 #include "regression/rock_fits.h"
@@ -133,6 +135,63 @@ void PrintTables(const regression::SteadyStateFits& fits,
   }
 }
 
+// The actuators identified from the logs' step tests (section 6.2): the log with the most
+// steps for each.
+struct Actuators {
+  std::optional<identification::ActuatorFit> rotary, feed;
+};
+
+Actuators IdentifyActuators(const FitOptions& o, double assumed_feed_delay_s) {
+  Actuators a;
+  for (const std::string& log : o.logs) {
+    const std::string map = o.map_path.empty() ? acquisition::SidecarMapPath(log) : o.map_path;
+    if (acquisition::ReadChannelMap(map).csv.index == acquisition::CsvLayout::Index::kDepth)
+      continue;
+    identification::DynamicsSeries series;
+    try {
+      series = identification::DeriveDynamicsSeries(log, map);
+    } catch (const InputError&) {
+      std::cout << log << ": no dynamics series (it needs 400 Hz or more, a multiple of 200)\n";
+      continue;
+    }
+    try {
+      auto fit = identification::FitRotaryActuator(series);
+      if (!a.rotary || fit.steps > a.rotary->steps) a.rotary = fit;
+    } catch (const NoResultError& e) {
+      std::cout << log << ": rotary actuator not fitted: " << e.what() << "\n";
+    }
+    try {
+      auto fit = identification::FitFeedActuator(series, assumed_feed_delay_s);
+      if (!a.feed || fit.steps > a.feed->steps) a.feed = fit;
+    } catch (const NoResultError& e) {
+      std::cout << log << ": feed actuator not fitted: " << e.what() << "\n";
+    }
+  }
+  return a;
+}
+
+void PrintActuators(const Actuators& a) {
+  if (!a.rotary && !a.feed) return;
+  std::cout << "\nActuators from step tests (section 6.2; +- one standard error)\n";
+  TextTable t({"actuator", "model", "parameters", "fit %", "lag-1 r", "steps"});
+  for (const auto* f : {&a.rotary, &a.feed}) {
+    if (!*f) continue;
+    std::string params;
+    for (const auto& p : (*f)->parameters)
+      params += (params.empty() ? "" : ", ") + p.name + " " + Significant(p.value, 4) + " +- " +
+                Significant(p.se, 2);
+    t.AddRow({f == &a.rotary ? "rotary" : "feed", (*f)->model, params, Fixed((*f)->fit_percent, 1),
+              std::isfinite((*f)->residual_lag1) ? Fixed((*f)->residual_lag1, 2) : "-",
+              std::to_string((*f)->steps)});
+  }
+  t.Print(std::cout);
+  for (const auto* f : {&a.rotary, &a.feed}) {
+    if (*f) {
+      for (const std::string& note : (*f)->notes) std::cout << "  " << note << "\n";
+    }
+  }
+}
+
 std::string Now() {
   const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
   char text[32];
@@ -144,6 +203,7 @@ std::string Now() {
 model::DrillModel BuildModel(const FitOptions& o,
                              const regression::SteadyStateFits& fits,
                              const LoggedObservations& observed,
+                             const Actuators& actuators,
                              std::vector<std::string>& from_base) {
   model::DrillModel m = model::ReadModelFile(o.base_path);
   m.w_quantity = observed.table.quantities.w == acquisition::Quantity::kFeedPressure
@@ -184,7 +244,28 @@ model::DrillModel BuildModel(const FitOptions& o,
   } else {
     from_base.push_back("rotary_droop");
   }
-  from_base.push_back("actuators (step-test identification is not built yet)");
+  if (actuators.rotary) {
+    // In air the droop and the friction line scale the speed by 1 / (1 + k c1) (eqs 6.3,
+    // 5.9): the actuator's own gain is the fitted one times (1 + k c1).
+    const auto& r = *actuators.rotary;
+    m.rotary_actuator = {
+        r.Value("wn_rad_per_s"), r.Value("zeta"), r.Value("delay_s"),
+        r.Value("gain") * (1.0 + m.rotary_droop.rpm_per_psi * m.rotation_friction.per_rpm_psi)};
+  } else {
+    from_base.push_back("rotary actuator");
+  }
+  if (actuators.feed) {
+    const auto& f = *actuators.feed;
+    m.feed_actuator.tau_s = f.Value("tau_s");
+    if (!f.delay_assumed) {
+      m.feed_actuator.delay_s = f.Value("delay_s");
+      m.feed_actuator.gain = f.Value("gain");
+    } else {
+      from_base.push_back("feed actuator delay and gain (no feed set-point recorded)");
+    }
+  } else {
+    from_base.push_back("feed actuator");
+  }
   from_base.push_back("rig");
   m.provenance.source = "drillkit fit";
   m.provenance.created = Now();
@@ -235,8 +316,13 @@ void RunFit(const FitOptions& o) {
   }
   const regression::SteadyStateFits fits = regression::FitSteadyState(observed.table, settings);
   PrintTables(fits, observed.table, o.smearing);
+  const double assumed_feed_delay_s =
+      o.base_path.empty() ? std::nan("") : model::ReadModelFile(o.base_path).feed_actuator.delay_s;
+  const Actuators actuators = IdentifyActuators(o, assumed_feed_delay_s);
+  PrintActuators(actuators);
 
-  int made = fits.droop.ok() ? 1 : 0, skipped = 0;
+  int made = (fits.droop.ok() ? 1 : 0) + (actuators.rotary ? 1 : 0) + (actuators.feed ? 1 : 0);
+  int skipped = 0;
   for (const auto& r : fits.rocks) {
     for (const auto* f : {&r.rate, &r.disturbance, &r.warren_torque}) (f->ok() ? made : skipped)++;
   }
@@ -246,7 +332,7 @@ void RunFit(const FitOptions& o) {
   }
   if (o.output_path.empty()) return;
   std::vector<std::string> from_base;
-  const model::DrillModel m = BuildModel(o, fits, observed, from_base);
+  const model::DrillModel m = BuildModel(o, fits, observed, actuators, from_base);
   model::WriteModelFile(o.output_path, m);
   std::cout << "\nWrote " << o.output_path << "; from the base model: ";
   for (std::size_t i = 0; i < from_base.size(); ++i) std::cout << (i ? ", " : "") << from_base[i];

@@ -43,12 +43,22 @@ TEST(Fit, SampleLogsToAModelThatSimulates) {
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_THAT(run.out, HasSubstr("like table 5.1"));
   EXPECT_THAT(run.out, HasSubstr("Friction line fitted to 7 states"));
-  EXPECT_THAT(run.out, HasSubstr("from the base model: actuators"));
+  EXPECT_THAT(run.out, HasSubstr("Actuators from step tests"));
+  EXPECT_THAT(run.out, HasSubstr("from the base model: feed actuator delay and gain (no feed "
+                                 "set-point recorded), rig"));
   const model::DrillModel m = model::ReadModelFile(model_path);
   EXPECT_EQ(m.rocks.size(), 5u);
   EXPECT_EQ(m.rocks.at("sandy_shale").penetration_rate.fit.observations, 15);
   EXPECT_NEAR(*m.rocks.at("sandy_shale").penetration_rate.fit.r2, 1.0, 1e-3);
   EXPECT_NEAR(m.rotation_friction.offset_psi, 325.0, 10.0);
+  EXPECT_NEAR(m.rotation_friction.per_rpm_psi, 1.8443, 0.05 * 1.8443);
+  // The actuators identified from the actuator log's steps (eq 6.2's wn 4.7, zeta 0.65,
+  // delay 0.2 s, gain 1 once the droop is taken out; eq 6.4's tau 0.3 s).
+  EXPECT_NEAR(m.rotary_actuator.wn_rad_per_s, 4.7, 0.05 * 4.7);
+  EXPECT_NEAR(m.rotary_actuator.zeta, 0.65, 0.05);
+  EXPECT_NEAR(m.rotary_actuator.delay_s, 0.2, 0.02);
+  EXPECT_NEAR(m.rotary_actuator.gain, 1.0, 0.01);
+  EXPECT_NEAR(m.feed_actuator.tau_s, 0.3, 0.03);
   EXPECT_EQ(m.provenance.source, "drillkit fit");
   ASSERT_EQ(m.provenance.inputs.size(), 5u);
   EXPECT_THAT(m.provenance.inputs[0], HasSubstr("actuator-steps.flac sha256:"));

@@ -1,0 +1,3 @@
+drillkit_add_test(identification_test
+  SOURCES dynamics_test.cc
+  DEPENDS drillkit::identification)
