@@ -10,3 +10,9 @@ target_compile_definitions(ingest_bench PRIVATE DRILLKIT_SOURCE_DIR="${PROJECT_S
 add_executable(filters_bench filters_bench.cc)
 target_link_libraries(filters_bench PRIVATE drillkit_cli_commands Threads::Threads)
 target_compile_definitions(filters_bench PRIVATE DRILLKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(fit_bench fit_bench.cc)
+target_link_libraries(fit_bench PRIVATE drillkit::regression drillkit::identification)
+target_compile_definitions(fit_bench PRIVATE DRILLKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                             DRILLKIT_BINARY="$<TARGET_FILE:drillkit>")
+add_dependencies(fit_bench drillkit)

@@ -88,10 +88,17 @@ struct ResponseCost {
 
 void QuietCeres() {
   static const bool quiet = [] {
-    FLAGS_minloglevel = google::GLOG_ERROR;
+    FLAGS_minloglevel = google::GLOG_FATAL;
     return true;
   }();
   (void)quiet;
+}
+
+// Covariance by dense SVD: a few parameters over a few thousand residuals.
+ceres::Covariance::Options DenseCovariance() {
+  ceres::Covariance::Options options;
+  options.algorithm_type = ceres::DENSE_SVD;
+  return options;
 }
 
 // Dense QR, up to 200 iterations, nothing printed; throws drillkit::NoResultError when the
@@ -179,7 +186,7 @@ ActuatorFit Solve(const std::vector<Window>& windows,
   fit.fit_percent = 100.0 * (1.0 - std::sqrt(rss / total));
   fit.residual_lag1 = energy > 0.0 ? lag / energy : 0.0;
   std::array<double, P * P> c{};
-  ceres::Covariance covariance({});
+  ceres::Covariance covariance(DenseCovariance());
   const std::vector<std::pair<const double*, const double*>> block = {{q.data(), q.data()}};
   const bool have = covariance.Compute(block, &problem) &&
                     covariance.GetCovarianceBlock(q.data(), q.data(), c.data());
@@ -202,14 +209,14 @@ double Cost(const std::vector<Window>& windows, const std::array<double, P>& q) 
   return sum;
 }
 
-// A coarse delay sweep over 0-1 s in 20 ms steps, the other parameters held at `start`,
+// A coarse delay sweep over 0-1 s in 50 ms steps, the other parameters held at `start`,
 // so that a bad first crossing cannot trap the fit: `start` moves to the best delay.
 template <bool kSecondOrder, int P>
 void SweepDelay(const std::vector<Window>& windows,
                 std::size_t delay,
                 std::array<double, P>& start) {
   double best = Cost<kSecondOrder, P>(windows, start);
-  for (double d = 0.0; d <= 1.0 + 1e-9; d += 0.02) {
+  for (double d = 0.0; d <= 1.0 + 1e-9; d += 0.05) {
     std::array<double, P> q = start;
     q[delay] = d;
     const double c = Cost<kSecondOrder, P>(windows, q);
@@ -465,7 +472,7 @@ ActuatorFit FitFeedActuator(const DynamicsSeries& series,
   fit.samples = samples;
   const double rss = 2.0 * summary.final_cost;
   fit.fit_percent = 100.0 * (1.0 - std::sqrt(rss / total));
-  ceres::Covariance covariance({});
+  ceres::Covariance covariance(DenseCovariance());
   double c = std::nan("");
   const std::vector<std::pair<const double*, const double*>> block = {{&tau, &tau}};
   if (covariance.Compute(block, &problem)) covariance.GetCovarianceBlock(&tau, &tau, &c);

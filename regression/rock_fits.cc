@@ -126,13 +126,12 @@ void FinishLinear(const Design& d,
   fit.observations = f.observations;
 }
 
-std::size_t CountDistinct(std::vector<double> v, double relative) {
-  std::sort(v.begin(), v.end());
-  std::size_t distinct = v.empty() ? 0 : 1;
-  for (std::size_t i = 1; i < v.size(); ++i) {
-    if (v[i] - v[i - 1] > relative * std::abs(v[i])) ++distinct;
-  }
-  return distinct;
+// Whether the values spread over more than `relative` of the largest (a dense sweep of
+// close values varies; repeats of one set-point within noise do not).
+bool Varies(const std::vector<double>& v, double relative) {
+  if (v.empty()) return false;
+  const auto [low, high] = std::minmax_element(v.begin(), v.end());
+  return *high - *low > relative * std::abs(*high);
 }
 
 double DiscardedFraction(const LawFit& fit, std::size_t rows) {
@@ -147,12 +146,17 @@ bool TooFew(LawFit& fit, std::size_t n, std::size_t parameters) {
 }
 
 // One observation's residual R - f(W, N; q) for Ceres.
+// Every observation's residual R - f(W, N; q) in one cost function (one residual block of
+// n residuals, not n blocks: Ceres' per-block overhead would dominate a 1e5-row fit).
 template <typename Law>
-struct LawResidual {
-  double w, n, r;
+struct LawResiduals {
+  const std::vector<double>* w;
+  const std::vector<double>* n;
+  const std::vector<double>* r;
   template <typename T>
-  bool operator()(const T* const q, T* out) const {
-    out[0] = T(r) - Law::Eval(q, T(w), T(n));
+  bool operator()(T const* const* q, T* out) const {
+    for (std::size_t i = 0; i < r->size(); ++i)
+      out[i] = T((*r)[i]) - Law::Eval(q[0], T((*w)[i]), T((*n)[i]));
     return true;
   }
 };
@@ -166,21 +170,20 @@ bool CeresFit(const std::vector<double>& w,
               std::array<double, P>& p,
               std::array<double, P>& se,
               double& rss) {
-  using Residual = LawResidual<Law>;
+  using Residuals = LawResiduals<Law>;
   // Ceres reports through glog; drillkit reports a fit's troubles in the fit itself (a rank
   // deficient covariance gives NaN standard errors), and keeps stderr for its one-line
   // errors.
   static const bool quiet = [] {
-    FLAGS_minloglevel = google::GLOG_ERROR;
+    FLAGS_minloglevel = google::GLOG_FATAL;
     return true;
   }();
   (void)quiet;
   ceres::Problem problem;
-  for (std::size_t i = 0; i < r.size(); ++i) {
-    problem.AddResidualBlock(
-        new ceres::AutoDiffCostFunction<Residual, 1, P>(new Residual{w[i], n[i], r[i]}), nullptr,
-        p.data());
-  }
+  auto* cost = new ceres::DynamicAutoDiffCostFunction<Residuals, P>(new Residuals{&w, &n, &r});
+  cost->AddParameterBlock(P);
+  cost->SetNumResiduals(static_cast<int>(r.size()));
+  problem.AddResidualBlock(cost, nullptr, p.data());
   ceres::Solver::Options options;
   options.linear_solver_type = ceres::DENSE_QR;
   options.max_num_iterations = 200;
@@ -192,7 +195,10 @@ bool CeresFit(const std::vector<double>& w,
   ceres::Solve(options, &problem, &summary);
   if (!summary.IsSolutionUsable()) return false;
   rss = 2.0 * summary.final_cost;
+  // Dense SVD of the n x P Jacobian: for a few parameters it is far cheaper than the
+  // default sparse QR, and it reports a rank-deficient Jacobian rather than failing.
   ceres::Covariance::Options covariance_options;
+  covariance_options.algorithm_type = ceres::DENSE_SVD;
   ceres::Covariance covariance(covariance_options);
   std::vector<std::pair<const double*, const double*>> blocks = {{p.data(), p.data()}};
   std::array<double, P * P> c{};
@@ -333,10 +339,10 @@ RockFits FitRock(const ObservationTable& t,
   }
   std::vector<double> ws, ns;
   for (const std::size_t i : usable) ws.push_back(t.rows[i].w), ns.push_back(t.rows[i].rpm);
-  const bool one_speed = CountDistinct(ns, 0.02) < 2;
+  const bool one_speed = !Varies(ns, 0.02);
   const std::size_t p = one_speed ? 2 : 3;
   if (!TooFew(rate, usable.size(), p)) {
-    if (CountDistinct(ws, 0.02) < 2) {
+    if (!Varies(ws, 0.02)) {
       rate.skipped = "every W is the same (" + Number(ws.front(), 4) + "): x cannot be fitted";
     }
   }
@@ -483,7 +489,7 @@ RockFits FitRock(const ObservationTable& t,
   }
   std::vector<double> dist_w;
   for (const std::size_t i : with_dist) dist_w.push_back(t.rows[i].w);
-  if (!TooFew(dist, with_dist.size(), 2) && CountDistinct(dist_w, 0.02) < 2) {
+  if (!TooFew(dist, with_dist.size(), 2) && !Varies(dist_w, 0.02)) {
     dist.skipped = "every W is the same: b cannot be fitted";
   }
   if (dist.ok()) {

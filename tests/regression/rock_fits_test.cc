@@ -278,6 +278,30 @@ TEST(FitSteadyState, FitsThatCannotBeMadeSayWhy) {
   EXPECT_NEAR(r.rate.Value("x"), 0.8, 1e-12);
 }
 
+// A dense sweep (every W and N different, as depth intervals of a production log give
+// them) varies, however close its neighbouring values: fitted, not refused.
+TEST(FitSteadyState, DenseSweepsAreFitted) {
+  ObservationTable t;
+  for (int i = 0; i < 500; ++i) {
+    Observation o;
+    o.rock = "rock";
+    o.w = 1000.0 + i;
+    o.rpm = 60.0 + 0.1 * (i % 97);
+    o.rate_ft_per_hr = 0.01 * std::pow(o.w, 0.8) * std::pow(o.rpm, 1.1);
+    o.dist = 3.0 * std::pow(o.w, 0.75);
+    o.rn_in_per_rev = o.rate_ft_per_hr / (5.0 * o.rpm);
+    o.rpm_setpoint = std::nan("");
+    o.valid_fraction = 1.0;
+    t.logs.push_back("dense");
+    t.rows.push_back(o);
+  }
+  const RockFits r = FitSteadyState(t).rocks.at(0);
+  ASSERT_TRUE(r.rate.ok()) << r.rate.skipped;
+  EXPECT_NEAR(r.rate.Value("x"), 0.8, 1e-9);
+  EXPECT_NEAR(r.rate.Value("y"), 1.1, 1e-9);
+  EXPECT_NEAR(r.disturbance.Value("b"), 0.75, 1e-9);
+}
+
 // The laboratory PDC sweeps, per test series (bit), against numpy.linalg.lstsq with no
 // outlier rule (1e-9: two least-squares solvers on the same 9-24 rows).
 TEST(FitSteadyState, LabSweepsMatchNumpy) {
