@@ -1,6 +1,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <string>
 
 namespace drillkit::cli {
 
@@ -19,5 +20,8 @@ void AddFitCommand(CLI::App& app);
 
 // An option check: a finite number above zero, its message one short line.
 CLI::Validator Positive();
+
+// --by state|depth and --interval-ft, as observe and fit take them.
+void AddObservingOptions(CLI::App& command, std::string& by, double& interval_ft);
 
 }  // namespace drillkit::cli

@@ -35,6 +35,8 @@ struct FitOptions {
   bool smearing = false;
   bool discard_buried_inserts = false;
   double outlier_sigma = 3.0;
+  std::string by = "state";
+  double interval_ft = 1.0;
 };
 
 std::string Estimate(const regression::LawFit& f, const std::string& name, int digits = 4) {
@@ -206,9 +208,14 @@ model::DrillModel BuildModel(const FitOptions& o,
                              const Actuators& actuators,
                              std::vector<std::string>& from_base) {
   model::DrillModel m = model::ReadModelFile(o.base_path);
-  m.w_quantity = observed.table.quantities.w == acquisition::Quantity::kFeedPressure
-                     ? model::WQuantity::kFeedPressure
-                     : model::WQuantity::kWeightOnBit;
+  const model::WQuantity w = observed.table.quantities.w == acquisition::Quantity::kFeedPressure
+                                 ? model::WQuantity::kFeedPressure
+                                 : model::WQuantity::kWeightOnBit;
+  if (w != m.w_quantity) {
+    // The base's laws are in another W: none of them can stand beside the fitted ones.
+    m.rocks.clear();
+    m.w_quantity = w;
+  }
   std::set<std::string> fitted;
   for (const auto& r : fits.rocks) {
     if (!r.rate.ok() || !r.disturbance.ok() || r.rate.parameters.size() != 3) continue;
@@ -230,6 +237,11 @@ model::DrillModel BuildModel(const FitOptions& o,
     }
     m.rocks[r.rock] = rock;
     fitted.insert(r.rock);
+  }
+  if (m.rocks.empty()) {
+    throw NoResultError(o.output_path +
+                        ": not written: no rock has both its penetration-rate and its "
+                        "disturbance-pressure law fitted, and the base has none in this W");
   }
   for (const auto& [id, rock] : m.rocks) {
     if (!fitted.count(id)) from_base.push_back("rock " + id);
@@ -294,7 +306,7 @@ void RunFit(const FitOptions& o) {
   if (!o.logs.empty()) {
     if (o.strata_path.empty()) throw InputError("fit", "options", "expected --strata S with logs");
     const model::Strata strata = model::ReadStrataFile(o.strata_path);
-    observed = ObserveLogs({o.logs, o.map_path, "", false, 1.0}, strata);
+    observed = ObserveLogs({o.logs, o.map_path, "", o.by == "depth", o.interval_ft}, strata);
   } else {
     observed.table =
         o.columns_path.empty()
@@ -348,6 +360,7 @@ void AddFitCommand(CLI::App& app) {
   fit->add_option("LOG", o->logs, "Test logs (recordings, exports, depth-indexed logs)");
   fit->add_option("--channels", o->map_path, "Channel map for every LOG; default each sidecar");
   fit->add_option("--strata", o->strata_path, "Strata file giving the rock by depth (with LOGs)");
+  AddObservingOptions(*fit, o->by, o->interval_ft);
   fit->add_option("--observations", o->observations_path,
                   "An observation table instead of logs (drillkit observe's, or your own)");
   fit->add_option("--columns", o->columns_path,

@@ -58,6 +58,18 @@ CLI::Validator Positive() {
       "POSITIVE");
 }
 
+void AddObservingOptions(CLI::App& command, std::string& by, double& interval_ft) {
+  command
+      .add_option("--by", by,
+                  "state: the states of test logs; depth: depth intervals of on-bottom "
+                  "samples, for production logs (depth-indexed logs always)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"state", "depth"}));
+  command.add_option("--interval-ft", interval_ft, "Depth interval for --by depth")
+      ->capture_default_str()
+      ->check(Positive());
+}
+
 void AddObserveCommand(CLI::App& app) {
   auto o = std::make_shared<ObserveOptions>();
   CLI::App* observe = app.add_subcommand(
@@ -71,15 +83,7 @@ void AddObserveCommand(CLI::App& app) {
   observe->add_option("--model", o->model_path,
                       "Model whose friction line gives P_dist (eq 5.9); default: fitted from the "
                       "logs' states with the bit turning in air");
-  observe
-      ->add_option("--by", o->by,
-                   "state: the states of test logs; depth: depth intervals of on-bottom "
-                   "samples, for production logs (depth-indexed logs always)")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"state", "depth"}));
-  observe->add_option("--interval-ft", o->interval_ft, "Depth interval for --by depth")
-      ->capture_default_str()
-      ->check(Positive());
+  AddObservingOptions(*observe, o->by, o->interval_ft);
   observe->add_option("-o,--output", o->output_path, "Observations CSV to write")->required();
   observe->callback([o] { RunObserve(*o); });
 }

@@ -130,6 +130,26 @@ TEST(Fit, ObservationTablesIn) {
   EXPECT_THAT(run.out, HasSubstr("SWG_4B_100/4: y not determined: every N is 100 rev/min"));
 }
 
+// A Volve USROP depth log (weight on bit and torque, depth-indexed) observed by depth
+// interval and fitted as one unit. Its P_dist needs a friction line in torque, which
+// drillkit does not fit, so no rock is complete: with a feed-pressure base (whose laws
+// cannot stand beside weight-on-bit ones) there is no model to write, exit 3.
+TEST(Fit, VolveDepthLog) {
+  const testing::TempDir dir;
+  const std::string out = (dir.path() / "volve.json").string();
+  const auto run = RunDrillkit(
+      {"fit", std::string(DRILLKIT_SHARED_DIR) + "/data/public/volve-usrop/USROP_A1_F-7_depth.csv",
+       "--channels", SourcePath("tests/acquisition/maps/equinor-depth-log.channels.json"),
+       "--strata", SourcePath("tests/regression/maps/volve-one-unit.strata.json"), "--interval-ft",
+       "10", "--base", SourcePath("samples/models/delta-mine-1990.json"), "-o", out});
+  EXPECT_EQ(run.exit_code, 3) << run.err;
+  EXPECT_THAT(run.out, HasSubstr("109 depth intervals of 10 ft (a depth-indexed log)"));
+  EXPECT_THAT(run.out, HasSubstr("R ft/hr, W klbf"));
+  EXPECT_THAT(run.out, HasSubstr("volve_well  10.22"));  // the R law itself is fitted
+  EXPECT_THAT(run.err, HasSubstr("volve.json: not written: no rock has both"));
+  EXPECT_EQ(dir.Entries(), std::vector<std::string>{});
+}
+
 TEST(Fit, BadInputIsOneLineAndNothingWritten) {
   const testing::TempDir dir;
   const std::string out = (dir.path() / "m.json").string();

@@ -268,3 +268,30 @@ TEST_F(BadModel, DiscardedFractionAboveOne) {
 
 }  // namespace
 }  // namespace drillkit::model
+
+namespace drillkit::model {
+namespace {
+
+TEST_F(BadModel, UnknownWQuantity) {
+  auto doc = Sample();
+  doc["w_quantity"] = "bit_weight";
+  EXPECT_THAT(
+      ErrorOf(doc),
+      HasSubstr("w_quantity: expected \"feed_pressure\" or \"weight_on_bit\", got \"bit_weight\""));
+}
+
+// A weight-on-bit model survives a write and a read; a feed-pressure model writes no key.
+TEST(ModelFile, WQuantityRoundTrip) {
+  DrillModel m = ReadModelFile(kSampleModel);
+  EXPECT_EQ(m.w_quantity, WQuantity::kFeedPressure);
+  EXPECT_FALSE(ModelToJson(m).contains("w_quantity"));
+  m.w_quantity = WQuantity::kWeightOnBit;
+  const testing::TempDir dir;
+  const std::string path = (dir.path() / "wob.json").string();
+  WriteModelFile(path, m);
+  EXPECT_EQ(ReadModelFile(path).w_quantity, WQuantity::kWeightOnBit);
+  EXPECT_THROW(RequireFeedPressureW(ReadModelFile(path), path, "the simulator"), InputError);
+}
+
+}  // namespace
+}  // namespace drillkit::model
