@@ -68,6 +68,7 @@ add_subdirectory(model)
 add_subdirectory(sim)
 add_subdirectory(regression)
 add_subdirectory(identification)
+add_subdirectory(validation)
 add_subdirectory(cli)
 
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/generated/core/version.h

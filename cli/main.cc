@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   drillkit::cli::AddObserveCommand(app);
   drillkit::cli::AddSpectrumCommand(app);
   drillkit::cli::AddFitCommand(app);
+  drillkit::cli::AddValidateCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& done) {

@@ -25,6 +25,7 @@ add_subdirectory(model)
 add_subdirectory(sim)
 add_subdirectory(regression)
 add_subdirectory(identification)
+add_subdirectory(validation)
 add_subdirectory(cli)
 
 # `cmake --install` gives a package another project can find_package() and link.

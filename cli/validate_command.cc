@@ -1,0 +1,120 @@
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cli/commands.h"
+#include "cli/table.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "model/model_file.h"
+#include "model/strata.h"
+#include "regression/analysis_series.h"
+#include "validation/replay.h"
+
+namespace drillkit::cli {
+namespace {
+
+struct ValidateOptions {
+  std::vector<std::string> logs;
+  std::string model_path;
+  std::string map_path;
+  std::string strata_path;
+  std::string output_dir;
+};
+
+std::string Percent(const validation::ChannelFit& f) {
+  return std::isfinite(f.fit_percent) ? Fixed(f.fit_percent, 1) : "-";
+}
+
+void WriteOverlay(const validation::Replay& r, std::ostream& out) {
+  out << "time_s,depth_ft,rock";
+  for (const char* name : validation::kChannelNames)
+    out << ",recorded_" << name << ",simulated_" << name;
+  out << '\n' << std::setprecision(8);
+  for (std::size_t k = 0; k < r.time_s.size(); ++k) {
+    out << r.time_s[k] << ',' << r.depth_ft[k] << ',' << r.rock[k];
+    for (std::size_t c = 0; c < 4; ++c) {
+      out << ',';
+      if (std::isfinite(r.recorded[c][k])) out << r.recorded[c][k];
+      out << ',';
+      if (std::isfinite(r.simulated[c][k])) out << r.simulated[c][k];
+    }
+    out << '\n';
+  }
+}
+
+void RunValidate(const ValidateOptions& o) {
+  const model::DrillModel model = model::ReadModelFile(o.model_path);
+  model::RequireFeedPressureW(model, o.model_path, "validation, which runs the simulator");
+  const model::Strata strata = model::ReadStrataFile(o.strata_path);
+  for (const auto& layer : strata.layers()) {
+    if (!model.rocks.count(layer.rock_id)) {
+      throw InputError(
+          o.strata_path, "layers",
+          "expected rocks the model has; " + o.model_path + " has no " + layer.rock_id);
+    }
+  }
+  if (!o.output_dir.empty()) std::filesystem::create_directories(o.output_dir);
+  for (const std::string& log : o.logs) {
+    regression::SeriesSettings settings;
+    settings.friction = model.rotation_friction;
+    const regression::AnalysisSeries series =
+        regression::DeriveSeriesOfFile(log, o.map_path, settings);
+    const validation::Replay r = validation::ReplayLog(series, model, strata);
+    std::cout << log << ": replayed through " << o.model_path << " (rotary from "
+              << (r.used_speed_setpoint ? "the speed set-point" : "the measured speed")
+              << ", feed from "
+              << (r.used_feed_setpoint ? "the feed set-point" : "the measured feed pressure")
+              << "; section 8.1)\n";
+    TextTable overall({"channel", "fit %", "RMS error", "samples"});
+    for (std::size_t c = 0; c < 4; ++c) {
+      overall.AddRow({validation::kChannelNames[c], Percent(r.overall[c]),
+                      Significant(r.overall[c].rms_error, 4),
+                      std::to_string(r.overall[c].samples)});
+    }
+    overall.Print(std::cout);
+    TextTable rocks({"rock", "feed fit %", "rot fit %", "rpm fit %", "R fit %"});
+    for (const auto& rock : r.per_rock) {
+      rocks.AddRow({rock.rock, Percent(rock.channels[0]), Percent(rock.channels[1]),
+                    Percent(rock.channels[2]), Percent(rock.channels[3])});
+    }
+    std::cout << "\n";
+    rocks.Print(std::cout);
+    if (!r.partings.empty()) std::cout << "\nWhere simulation and log part (largest first)\n";
+    for (const auto& p : r.partings) {
+      std::cout << "  " << validation::kChannelNames[p.channel] << ": " << Fixed(p.start_s, 1)
+                << " to " << Fixed(p.end_s, 1) << " s, simulated less recorded up to "
+                << Significant(p.peak_error, 4) << "\n";
+    }
+    if (!o.output_dir.empty()) {
+      const std::string path = (std::filesystem::path(o.output_dir) /
+                                (std::filesystem::path(log).stem().string() + ".validation.csv"))
+                                   .string();
+      WriteFileAtomically(path, [&](std::ostream& out) { WriteOverlay(r, out); });
+      std::cout << "Wrote " << path << "\n";
+    }
+    std::cout << "\n";
+  }
+}
+
+}  // namespace
+
+void AddValidateCommand(CLI::App& app) {
+  auto o = std::make_shared<ValidateOptions>();
+  CLI::App* validate = app.add_subcommand(
+      "validate", "Replay logs through the simulator on a model and compare (section 8.1)");
+  validate->add_option("LOG", o->logs, "Recordings or exports")->required();
+  validate->add_option("--model", o->model_path, "Model to validate")->required();
+  validate->add_option("--channels", o->map_path,
+                       "Channel map for every LOG; default each sidecar");
+  validate->add_option("--strata", o->strata_path, "Strata file giving the rock by depth")
+      ->required();
+  validate->add_option("--output-dir", o->output_dir,
+                       "Folder for each log's recorded-and-simulated series (LOG.validation.csv)");
+  validate->callback([o] { RunValidate(*o); });
+}
+
+}  // namespace drillkit::cli

@@ -1,0 +1,3 @@
+drillkit_add_library(validation
+  SOURCES replay.cc
+  DEPENDS drillkit::regression drillkit::sim)
