@@ -18,6 +18,7 @@ void AddObserveCommand(CLI::App& app);
 void AddSpectrumCommand(CLI::App& app);
 void AddFitCommand(CLI::App& app);
 void AddValidateCommand(CLI::App& app);
+void AddBatchCommands(CLI::App& app);
 
 // An option check: a finite number above zero, its message one short line.
 CLI::Validator Positive();

@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   drillkit::cli::AddSpectrumCommand(app);
   drillkit::cli::AddFitCommand(app);
   drillkit::cli::AddValidateCommand(app);
+  drillkit::cli::AddBatchCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& done) {
