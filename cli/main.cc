@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   drillkit::cli::AddFitCommand(app);
   drillkit::cli::AddValidateCommand(app);
   drillkit::cli::AddBatchCommands(app);
+  drillkit::cli::AddReportCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& done) {

@@ -140,4 +140,36 @@ void PlotRun(const sim::SimulationResult& result,
   if (error) throw InputError(path, "", "cannot move the finished plot into place");
 }
 
+std::string GnuplotSvg(const std::string& script) {
+  const std::filesystem::path path =
+      std::filesystem::temp_directory_path() /
+      ("drillkit-plot-" + std::to_string(::getpid()) + "-" +
+       std::to_string(reinterpret_cast<std::uintptr_t>(&script)) + ".gp");
+  {
+    std::ofstream out(path);
+    out << script;
+  }
+  const std::string errors = path.string() + ".err";
+  const std::string command = "gnuplot " + Quoted(path.string()) + " 2>" + Quoted(errors);
+  std::string svg;
+  FILE* pipe = ::popen(command.c_str(), "r");
+  if (!pipe) {
+    std::filesystem::remove(path);
+    throw Error("cannot run gnuplot (install the gnuplot-nox package)");
+  }
+  char buffer[4096];
+  std::size_t got;
+  while ((got = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) svg.append(buffer, got);
+  const int status = ::pclose(pipe);
+  std::string complaint;
+  std::getline(std::ifstream(errors) >> std::ws, complaint);
+  std::filesystem::remove(path);
+  std::filesystem::remove(errors);
+  const auto start = svg.find("<svg");
+  if (status != 0 || start == std::string::npos) {
+    throw Error("gnuplot failed to draw a report plot: " + complaint);
+  }
+  return svg.substr(start);
+}
+
 }  // namespace drillkit::cli

@@ -18,4 +18,9 @@ void PlotRun(const sim::SimulationResult& result,
              const model::DrillModel& model,
              const std::string& path);
 
+// Runs a gnuplot script that writes an SVG to its standard output (data inline as
+// datablocks) and returns the SVG; throws drillkit::Error with gnuplot's first line of
+// complaint when it fails, or when gnuplot is not installed.
+std::string GnuplotSvg(const std::string& script);
+
 }  // namespace drillkit::cli

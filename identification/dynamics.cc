@@ -173,6 +173,14 @@ ActuatorFit Solve(const std::vector<Window>& windows,
   int samples = 0;
   for (const Window& w : windows) {
     const std::vector<double> r = Residuals<kSecondOrder, P>(w, q);
+    StepResponse response;
+    for (std::size_t k = 0; k < r.size(); ++k) {
+      response.time_s.push_back(static_cast<double>(k) / w.rate_hz);
+      response.setpoint.push_back(w.u[k]);
+      response.measured.push_back(w.y[k]);
+      response.fitted.push_back(w.y[k] - r[k]);
+    }
+    fit.responses.push_back(std::move(response));
     const double mean = Mean(w.y, 0, w.y.size());
     for (std::size_t k = 0; k < r.size(); ++k) {
       rss += r[k] * r[k];

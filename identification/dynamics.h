@@ -53,8 +53,15 @@ struct ParameterFit {
   double se = 0.0;
 };
 
+// One step's window, measured and as fitted (for figure 6.2's comparison).
+struct StepResponse {
+  std::vector<double> time_s;  // from the window's start
+  std::vector<double> setpoint, measured, fitted;
+};
+
 struct ActuatorFit {
   std::string model;  // "second order plus delay (eq 6.2)" ...
+  std::vector<StepResponse> responses;  // empty where the set-point was not recorded
   std::vector<ParameterFit> parameters;
   int steps = 0;
   int samples = 0;

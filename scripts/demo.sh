@@ -60,10 +60,18 @@ echo "== The re-fitted plant replayed against the feed-steps log (section 8.1)"
 "$drillkit" validate --model "$out/fitted-model.json" samples/logs/feed-steps-five-rocks.flac \
   --strata samples/strata/synthetic-test-bench.json --output-dir "$out"
 echo
+echo "== The report: tables, the figures of chapters 5, 6 and 8, provenance"
+"$drillkit" observe samples/logs/actuator-steps.flac samples/logs/feed-steps-five-rocks.flac \
+  samples/logs/speed-steps-five-rocks.flac --strata samples/strata/synthetic-test-bench.json \
+  -o "$out/sample-logs.observations.csv"
+"$drillkit" report --model "$out/fitted-model.json" --observations "$out/sample-logs.observations.csv" \
+  --actuator-log samples/logs/actuator-steps.flac \
+  --validation "$out/feed-steps-five-rocks.validation.csv" -o "$out/report.html"
+echo
 echo "Wrote $out/fig8-3.csv (10 Hz time series), $out/fig8-3.svg (figure),"
 echo "$out/feed-steps.flac with its channel map and truth file, and its analysis series"
 echo "$out/feed-steps.series.csv, and its observations $out/feed-steps.observations.csv"
 echo "(by state, with the fitted friction line, and by depth), and the actuator log's"
 echo "spectra $out/actuator-steps.psd.csv, the re-fitted model $out/fitted-model.json and its"
 echo "fig 8.3 run $out/fig8-3-fitted.csv, and its validation against the feed-steps log"
-echo "$out/feed-steps-five-rocks.validation.csv."
+echo "$out/feed-steps-five-rocks.validation.csv, and the report $out/report.html."

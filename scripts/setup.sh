@@ -10,6 +10,7 @@ packages=(
   libeigen3-dev libceres-dev libsndfile1-dev libfftw3-dev
   libgtest-dev libgmock-dev libcli11-dev nlohmann-json3-dev
   gnuplot-nox
+  chromium
   clang libclang-rt-14-dev
 )
 
