@@ -16,3 +16,9 @@ target_link_libraries(fit_bench PRIVATE drillkit::regression drillkit::identific
 target_compile_definitions(fit_bench PRIVATE DRILLKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              DRILLKIT_BINARY="$<TARGET_FILE:drillkit>")
 add_dependencies(fit_bench drillkit)
+
+add_executable(batch_bench batch_bench.cc)
+target_link_libraries(batch_bench PRIVATE drillkit_cli_commands)
+target_compile_definitions(batch_bench PRIVATE DRILLKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                               DRILLKIT_BINARY="$<TARGET_FILE:drillkit>")
+add_dependencies(batch_bench drillkit)

@@ -42,14 +42,47 @@ struct BatchOptions {
   std::string manifest_path;
   std::string shard;
   int jobs = 0;
+  // For a CSV manifest, which holds only the holes:
+  std::string run = "observe";
+  std::string output_dir;
+  std::string model;
+  std::string strata;
 };
 
 // drillkit.batch/1 (docs/formats.md): {"schema", "output_dir", "run": ["observe", "fit",
 // "validate"], "model", "strata" and "channels" (the defaults), "holes": [{"log",
 // "channels", "strata"}], or "holes_csv": a CSV with a header line and one hole a line,
 // log[,channels[,strata]]}; paths relative to the manifest's folder.
-Manifest ReadManifest(const std::string& path) {
-  const nlohmann::json json = ReadJsonFile(path);
+// The steps a manifest or --run names: observe, fit, validate.
+std::string Step(const std::string& name, const JsonNode* where) {
+  if (name == "observe" || name == "fit" || name == "validate") return name;
+  if (where) where->Fail("expected \"observe\", \"fit\" or \"validate\"");
+  throw InputError("--run", name, "expected observe, fit or validate, comma separated");
+}
+
+Manifest ManifestFromJson(const nlohmann::json& json, const std::string& path);
+
+Manifest ReadManifest(const std::string& path, const BatchOptions& o) {
+  if (std::filesystem::path(path).extension() == ".csv") {
+    // A CSV manifest lists the holes; the rest comes from the options, as a JSON
+    // manifest's "holes_csv" does.
+    if (o.output_dir.empty())
+      throw InputError(path, "", "expected --output-dir with a CSV manifest");
+    nlohmann::json json = {{"schema", "drillkit.batch/1"},
+                           {"output_dir", fs::absolute(o.output_dir).string()},
+                           {"run", nlohmann::json::array()},
+                           {"holes_csv", fs::absolute(path).string()}};
+    std::stringstream steps(o.run);
+    for (std::string step; std::getline(steps, step, ',');)
+      json["run"].push_back(Step(step, nullptr));
+    if (!o.model.empty()) json["model"] = fs::absolute(o.model).string();
+    if (!o.strata.empty()) json["strata"] = fs::absolute(o.strata).string();
+    return ManifestFromJson(json, path);
+  }
+  return ManifestFromJson(ReadJsonFile(path), path);
+}
+
+Manifest ManifestFromJson(const nlohmann::json& json, const std::string& path) {
   const JsonNode root(json, path);
   root.CheckSchema("batch", 1);
   root.ExpectOnlyKeys({"schema", "description", "output_dir", "run", "model", "strata", "channels",
@@ -63,10 +96,8 @@ Manifest ReadManifest(const std::string& path) {
   m.model = resolve(root.StringOr("model", ""));
   const std::string strata = resolve(root.StringOr("strata", ""));
   const std::string channels = resolve(root.StringOr("channels", ""));
-  root.At("run").ForEachElement([&](const JsonNode& step) {
-    m.run.push_back(step.Choice<std::string>(
-        {{"observe", "observe"}, {"fit", "fit"}, {"validate", "validate"}}));
-  });
+  root.At("run").ForEachElement(
+      [&](const JsonNode& step) { m.run.push_back(Step(step.String(), &step)); });
   const auto add = [&](std::string log, std::string map, std::string hole_strata) {
     Hole h;
     h.log = resolve(log);
@@ -206,7 +237,7 @@ std::pair<int, int> ParseShard(const std::string& text) {
 }
 
 void RunBatch(const BatchOptions& o) {
-  const Manifest m = ReadManifest(o.manifest_path);
+  const Manifest m = ReadManifest(o.manifest_path, o);
   const auto [index, count] = o.shard.empty() ? std::pair<int, int>{0, 1} : ParseShard(o.shard);
   std::vector<const Hole*> mine;
   for (std::size_t i = 0; i < m.holes.size(); ++i) {
@@ -287,7 +318,15 @@ void AddBatchCommands(CLI::App& app) {
   auto o = std::make_shared<BatchOptions>();
   CLI::App* batch = app.add_subcommand(
       "batch", "Run observe, fit and validate over a fleet's holes on every core");
-  batch->add_option("MANIFEST", o->manifest_path, "drillkit.batch/1 manifest")->required();
+  batch
+      ->add_option("MANIFEST", o->manifest_path,
+                   "drillkit.batch/1 manifest (.json), or a CSV of holes (log,channels,strata)")
+      ->required();
+  batch->add_option("--run", o->run, "With a CSV manifest: the steps, comma separated")
+      ->capture_default_str();
+  batch->add_option("--output-dir", o->output_dir, "With a CSV manifest: the output folder");
+  batch->add_option("--model", o->model, "With a CSV manifest: the base / validated model");
+  batch->add_option("--strata", o->strata, "With a CSV manifest: the default strata");
   batch->add_option("--shard", o->shard, "I/N: every N-th hole from the I-th (0-based)");
   batch->add_option("--jobs", o->jobs, "Holes at a time; default one per core")->check(Positive());
   batch->callback([o] { RunBatch(*o); });

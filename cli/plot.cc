@@ -7,6 +7,9 @@
 #include <fstream>
 #include <iomanip>
 #include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "core/error.h"
 
@@ -170,6 +173,66 @@ std::string GnuplotSvg(const std::string& script) {
     throw Error("gnuplot failed to draw a report plot: " + complaint);
   }
   return svg.substr(start);
+}
+
+std::string DataBlock(const std::string& name, const std::vector<std::pair<double, double>>& xy) {
+  std::ostringstream out;
+  out << std::setprecision(8) << "$" << name << " << EOD\n";
+  for (const auto& [x, y] : xy) out << x << ' ' << y << '\n';
+  out << "EOD\n";
+  return out.str();
+}
+
+std::string ValidationOverlaySvg(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, "", "cannot open the validation series");
+  std::string header;
+  std::getline(in, header);
+  if (header.rfind("time_s,depth_ft,rock,recorded_feed_psi", 0) != 0) {
+    throw InputError(
+        path, "header",
+        "expected a drillkit validate series (time_s,depth_ft,rock,recorded_feed_psi,...)");
+  }
+  std::vector<std::vector<std::pair<double, double>>> recorded(4), simulated(4);
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> cells;
+    std::stringstream row(line);
+    for (std::string cell; std::getline(row, cell, ',');) cells.push_back(cell);
+    cells.resize(11);
+    const double t = std::stod(cells[0]);
+    for (int c = 0; c < 4; ++c) {
+      const std::string& a = cells[static_cast<std::size_t>(3 + 2 * c)];
+      const std::string& b = cells[static_cast<std::size_t>(4 + 2 * c)];
+      if (!a.empty()) recorded[static_cast<std::size_t>(c)].emplace_back(t, std::stod(a));
+      if (!b.empty()) simulated[static_cast<std::size_t>(c)].emplace_back(t, std::stod(b));
+    }
+  }
+  // At most about 3000 points a curve: the figure's width cannot show more.
+  for (auto* series : {&recorded, &simulated}) {
+    for (auto& curve : *series) {
+      const std::size_t every = std::max<std::size_t>(1, curve.size() / 3000);
+      std::vector<std::pair<double, double>> thin;
+      for (std::size_t k = 0; k < curve.size(); k += every) thin.push_back(curve[k]);
+      curve = std::move(thin);
+    }
+  }
+  const char* names[] = {"feed W (psi)", "rotation P_rot (psi)", "rotary speed N (rev/min)",
+                         "R (ft/hr)"};
+  std::string script = "set terminal svg size 900,1000 dynamic font 'Sans,11'\nset grid\n";
+  for (int c = 0; c < 4; ++c) {
+    script += DataBlock("r" + std::to_string(c), recorded[static_cast<std::size_t>(c)]) +
+              DataBlock("s" + std::to_string(c), simulated[static_cast<std::size_t>(c)]);
+  }
+  script += "set multiplot layout 4,1 title '" + std::filesystem::path(path).filename().string() +
+            "' noenhanced\n";
+  for (int c = 0; c < 4; ++c) {
+    script += std::string("set ylabel '") + names[c] + "' noenhanced\n" +
+              (c == 3 ? "set xlabel 't (s)'\n" : "") + "plot $r" + std::to_string(c) +
+              " with lines lc rgb '#1f4e9a' title 'log', $s" + std::to_string(c) +
+              " with lines lc rgb '#a0301e' title 'simulated'\n";
+  }
+  script += "unset multiplot\n";
+  return GnuplotSvg(script);
 }
 
 }  // namespace drillkit::cli

@@ -1,6 +1,8 @@
 #pragma once
 
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "sim/simulation.h"
 
@@ -18,9 +20,17 @@ void PlotRun(const sim::SimulationResult& result,
              const model::DrillModel& model,
              const std::string& path);
 
+// A gnuplot datablock `$name` of x y rows, for scripts that carry their data inline.
+std::string DataBlock(const std::string& name, const std::vector<std::pair<double, double>>& xy);
+
 // Runs a gnuplot script that writes an SVG to its standard output (data inline as
 // datablocks) and returns the SVG; throws drillkit::Error with gnuplot's first line of
 // complaint when it fails, or when gnuplot is not installed.
 std::string GnuplotSvg(const std::string& script);
+
+// The four-panel overlay of a `drillkit validate` series (LOG.validation.csv): feed and
+// rotation pressure, rotary speed and R, log against simulation, against time (figures
+// 8.1-8.2). Throws drillkit::InputError naming the file when it is not such a series.
+std::string ValidationOverlaySvg(const std::string& csv_path);
 
 }  // namespace drillkit::cli

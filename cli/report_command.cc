@@ -79,15 +79,6 @@ std::string Head(const std::string& title, const std::string& x, const std::stri
          "' noenhanced\n";
 }
 
-// Datablock $name from rows of x y.
-std::string Block(const std::string& name, const std::vector<std::pair<double, double>>& xy) {
-  std::ostringstream out;
-  out << std::setprecision(8) << "$" << name << " << EOD\n";
-  for (const auto& [x, y] : xy) out << x << ' ' << y << '\n';
-  out << "EOD\n";
-  return out.str();
-}
-
 std::string Figure(const std::string& svg, const std::string& caption) {
   return "<figure>" + svg + "<figcaption>" + Html(caption) + "</figcaption></figure>\n";
 }
@@ -133,7 +124,7 @@ std::string RockFigures(const regression::RockFits& r,
         continue;
       }
       const double held = std::pow(1.2, static_cast<double>(key));
-      script += Block("g" + std::to_string(k), points);
+      script += DataBlock("g" + std::to_string(k), points);
       plot += std::string(k ? ", " : "") + "$g" + std::to_string(k) + " with points pt 7 lc " +
               std::to_string(k + 1) + " title '" + (against_w ? "N ~ " : "W ~ ") +
               Significant(held, 3) + "'";
@@ -145,13 +136,13 @@ std::string RockFigures(const regression::RockFits& r,
       ++k;
     }
     if (!others.empty()) {
-      script += Block("o", others);
+      script += DataBlock("o", others);
       plot +=
           std::string(k ? ", " : "") + "$o with points pt 6 lc rgb '#999999' title 'other states'";
       ++k;
     }
     if (!out.empty()) {
-      script += Block("out", out);
+      script += DataBlock("out", out);
       plot += std::string(k ? ", " : "") +
               "$out with points pt 2 ps 1.5 lc rgb 'black' title 'discarded'";
     }
@@ -179,10 +170,10 @@ std::string RockFigures(const regression::RockFits& r,
                            const std::string& curve, const std::string& curve_title,
                            const std::string& caption) {
     if (kept.empty() && gone.empty()) return;
-    std::string script = Head(r.rock + ": " + title, xl, yl) + Block("k", kept);
+    std::string script = Head(r.rock + ": " + title, xl, yl) + DataBlock("k", kept);
     std::string plot = "plot $k with points pt 7 lc rgb '#1f4e9a' title 'observations'";
     if (!gone.empty()) {
-      script += Block("g", gone);
+      script += DataBlock("g", gone);
       plot += ", $g with points pt 2 ps 1.5 lc rgb 'black' title 'discarded'";
     }
     if (!curve.empty())
@@ -241,7 +232,7 @@ std::string ActuatorSection(const std::string& log) {
     const std::string script =
         Head(name + " actuator: first step", "t (s)",
              name == "rotary" ? "N (rev/min)" : "W (psi)") +
-        Block("s", sp) + Block("m", measured) + Block("f", fitted) +
+        DataBlock("s", sp) + DataBlock("m", measured) + DataBlock("f", fitted) +
         "plot $s with lines dt 2 lc rgb '#777777' title 'set-point', $m with lines lc rgb "
         "'#1f4e9a' title 'measured', $f with lines lw 2 lc rgb '#a0301e' title 'fitted'\n";
     html +=
@@ -251,55 +242,8 @@ std::string ActuatorSection(const std::string& log) {
 }
 
 std::string ValidationSection(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, "", "cannot open the validation series");
-  std::string header;
-  std::getline(in, header);
-  if (header.rfind("time_s,depth_ft,rock,recorded_feed_psi", 0) != 0) {
-    throw InputError(
-        path, "header",
-        "expected a drillkit validate series (time_s,depth_ft,rock,recorded_feed_psi,...)");
-  }
-  std::vector<std::vector<std::pair<double, double>>> recorded(4), simulated(4);
-  for (std::string line; std::getline(in, line);) {
-    std::vector<std::string> cells;
-    std::stringstream row(line);
-    for (std::string cell; std::getline(row, cell, ',');) cells.push_back(cell);
-    cells.resize(11);
-    const double t = std::stod(cells[0]);
-    for (int c = 0; c < 4; ++c) {
-      const std::string& a = cells[static_cast<std::size_t>(3 + 2 * c)];
-      const std::string& b = cells[static_cast<std::size_t>(4 + 2 * c)];
-      if (!a.empty()) recorded[static_cast<std::size_t>(c)].emplace_back(t, std::stod(a));
-      if (!b.empty()) simulated[static_cast<std::size_t>(c)].emplace_back(t, std::stod(b));
-    }
-  }
-  // At most about 3000 points a curve: the figure's width cannot show more.
-  for (auto* series : {&recorded, &simulated}) {
-    for (auto& curve : *series) {
-      const std::size_t every = std::max<std::size_t>(1, curve.size() / 3000);
-      std::vector<std::pair<double, double>> thin;
-      for (std::size_t k = 0; k < curve.size(); k += every) thin.push_back(curve[k]);
-      curve = std::move(thin);
-    }
-  }
-  const char* names[] = {"feed W (psi)", "rotation P_rot (psi)", "rotary speed N (rev/min)",
-                         "R (ft/hr)"};
-  std::string script = "set terminal svg size 900,1000 dynamic font 'Sans,11'\nset grid\n";
-  for (int c = 0; c < 4; ++c) {
-    script += Block("r" + std::to_string(c), recorded[static_cast<std::size_t>(c)]) +
-              Block("s" + std::to_string(c), simulated[static_cast<std::size_t>(c)]);
-  }
-  script += "set multiplot layout 4,1 title '" + std::filesystem::path(path).filename().string() +
-            "' noenhanced\n";
-  for (int c = 0; c < 4; ++c) {
-    script += std::string("set ylabel '") + names[c] + "' noenhanced\n" +
-              (c == 3 ? "set xlabel 't (s)'\n" : "") + "plot $r" + std::to_string(c) +
-              " with lines lc rgb '#1f4e9a' title 'log', $s" + std::to_string(c) +
-              " with lines lc rgb '#a0301e' title 'simulated'\n";
-  }
-  script += "unset multiplot\n";
-  return Figure(GnuplotSvg(script), "The log against the simulated plant (figures 8.1-8.2)");
+  return Figure(ValidationOverlaySvg(path),
+                "The log against the simulated plant (figures 8.1-8.2)");
 }
 
 void RunReport(const ReportOptions& o) {

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "cli/commands.h"
+#include "cli/plot.h"
 #include "cli/table.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -94,7 +95,10 @@ void RunValidate(const ValidateOptions& o) {
                                 (std::filesystem::path(log).stem().string() + ".validation.csv"))
                                    .string();
       WriteFileAtomically(path, [&](std::ostream& out) { WriteOverlay(r, out); });
-      std::cout << "Wrote " << path << "\n";
+      const std::string plot = path.substr(0, path.size() - 4) + ".svg";
+      const std::string svg = ValidationOverlaySvg(path);
+      WriteFileAtomically(plot, [&](std::ostream& out) { out << svg; });
+      std::cout << "Wrote " << path << " and " << plot << "\n";
     }
     std::cout << "\n";
   }
@@ -113,7 +117,8 @@ void AddValidateCommand(CLI::App& app) {
   validate->add_option("--strata", o->strata_path, "Strata file giving the rock by depth")
       ->required();
   validate->add_option("--output-dir", o->output_dir,
-                       "Folder for each log's recorded-and-simulated series (LOG.validation.csv)");
+                       "Folder for each log's recorded-and-simulated series and its figure "
+                       "(LOG.validation.csv, .svg)");
   validate->callback([o] { RunValidate(*o); });
 }
 

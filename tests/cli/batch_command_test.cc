@@ -84,6 +84,28 @@ TEST(Batch, ShardsTakeEveryNthHole) {
   EXPECT_EQ(lines[1]["shard"], "1/2");
 }
 
+// A CSV manifest lists the holes; the steps and the rest come from the options.
+TEST(Batch, CsvManifest) {
+  const testing::TempDir dir;
+  const std::string holes = dir.Write(
+      "holes.csv", "log\n" + SourcePath("samples/logs/speed-steps-five-rocks.flac") + "\n");
+  const auto run = RunDrillkit({"batch", holes, "--run", "observe,validate", "--model",
+                                SourcePath("samples/models/delta-mine-1990.json"), "--strata",
+                                SourcePath("samples/strata/synthetic-test-bench.json"),
+                                "--output-dir", (dir.path() / "out").string()});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const auto lines = Lines(run.out);
+  ASSERT_EQ(lines.size(), 3u);
+  EXPECT_EQ(lines[1]["step"], "validate");
+  EXPECT_EQ(lines[1]["status"], "ok");
+  EXPECT_TRUE(std::filesystem::exists(dir.path() / "out" / "speed-steps-five-rocks" /
+                                      "speed-steps-five-rocks.validation.svg"));
+  const auto bad = RunDrillkit(
+      {"batch", holes, "--run", "observe,dance", "--output-dir", (dir.path() / "o2").string()});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("--run: dance: expected observe, fit or validate"));
+}
+
 TEST(Batch, BadManifestOrShardIsOneLineExitTwo) {
   const testing::TempDir dir;
   const std::string bad = dir.Write("bad.json", R"({"schema": "drillkit.batch/1",

@@ -23,6 +23,11 @@ TEST(Validate, ReplaysTheLogAndWritesTheOverlay) {
   EXPECT_THAT(run.out, HasSubstr("rotary from the speed set-point, feed from the measured feed"));
   EXPECT_THAT(run.out, HasSubstr("rate_ft_per_hr"));
   EXPECT_THAT(run.out, HasSubstr("Where simulation and log part"));
+  // The overlay figure beside it (figures 8.1-8.2).
+  std::ifstream svg(dir.path() / "feed-steps-five-rocks.validation.svg");
+  std::string first;
+  std::getline(svg, first);
+  EXPECT_THAT(first, HasSubstr("<svg"));
   std::ifstream in(dir.path() / "feed-steps-five-rocks.validation.csv");
   std::string header;
   std::getline(in, header);

@@ -1,0 +1,82 @@
+// drillkit batch over a synthetic fleet: HOLES holes (a feed test and a speed test each in
+// the first rock, 100 Hz, seeds 1..HOLES) run through observe, fit and validate on 1 thread
+// and on every core; holes per second and the scaling. The holes are made first, untimed.
+// Usage: batch_bench [holes=100] [workdir=/tmp]
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <thread>
+
+#include "cli/synth_recording.h"
+#include "model/model_file.h"
+
+namespace {
+
+drillkit::sim::Protocol HoleProtocol() {
+  drillkit::sim::Protocol p;
+  p.sample_rate_hz = 100.0;
+  p.start_depth_ft = 1.0;
+  drillkit::sim::ProtocolTest feed;
+  feed.kind = drillkit::sim::ProtocolTest::Kind::kFeedSteps;
+  feed.rpm = 60.0;
+  feed.steps = {500, 750, 1000, 1250, 1500};
+  drillkit::sim::ProtocolTest speed;
+  speed.kind = drillkit::sim::ProtocolTest::Kind::kSpeedSteps;
+  speed.feed_psi = 1000.0;
+  speed.steps = {30, 50, 70, 90};
+  p.tests = {feed, speed};
+  return p;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int holes = argc > 1 ? std::atoi(argv[1]) : 100;
+  const std::filesystem::path work =
+      std::filesystem::path(argc > 2 ? argv[2] : "/tmp") / "drillkit-batch-bench";
+  std::filesystem::remove_all(work);
+  std::filesystem::create_directories(work);
+  const std::string source = DRILLKIT_SOURCE_DIR;
+  const auto model = drillkit::model::ReadModelFile(source + "/samples/models/delta-mine-1990.json");
+  const auto strata =
+      drillkit::model::ReadStrataFile(source + "/samples/strata/synthetic-test-bench.json");
+  std::ofstream manifest(work / "fleet.json");
+  manifest << "{\"schema\": \"drillkit.batch/1\", \"output_dir\": \"out\", \"run\": [\"observe\", "
+              "\"fit\", \"validate\"], \"model\": \""
+           << source << "/samples/models/delta-mine-1990.json\", \"strata\": \"" << source
+           << "/samples/strata/synthetic-test-bench.json\", \"holes\": [";
+  for (int h = 0; h < holes; ++h) {
+    const std::string path = (work / ("hole-" + std::to_string(h) + ".flac")).string();
+    drillkit::cli::SynthRecordingOptions options;
+    options.seed = static_cast<std::uint64_t>(h + 1);
+    const auto recording =
+        drillkit::cli::WriteSyntheticRecording(model, strata, HoleProtocol(), options, path);
+    drillkit::acquisition::WriteChannelMap(drillkit::acquisition::SidecarMapPath(path),
+                                           recording.map);
+    manifest << (h ? ", " : "") << "{\"log\": \"" << path << "\"}";
+  }
+  manifest << "]}\n";
+  manifest.close();
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  std::printf("batch_bench: %d synth holes (observe, fit, validate each), %u hardware threads\n",
+              holes, cores);
+  double one = 0.0;
+  for (const unsigned jobs : {1u, cores}) {
+    std::filesystem::remove_all(work / "out");
+    const std::string command = std::string(DRILLKIT_BINARY) + " batch " +
+                                (work / "fleet.json").string() + " --jobs " +
+                                std::to_string(jobs) + " > /dev/null";
+    const auto start = std::chrono::steady_clock::now();
+    if (std::system(command.c_str()) != 0) return 1;
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (jobs == 1) one = wall;
+    std::printf("%u thread(s): %.2f s, %.1f holes/s, %.2fx one thread\n", jobs, wall,
+                holes / wall, one / wall);
+  }
+  std::filesystem::remove_all(work);
+  return 0;
+}
