@@ -140,7 +140,7 @@ TEST(Fit, VolveDepthLog) {
   const auto run = RunDrillkit(
       {"fit", std::string(DRILLKIT_SHARED_DIR) + "/data/public/volve-usrop/USROP_A1_F-7_depth.csv",
        "--channels", SourcePath("tests/acquisition/maps/equinor-depth-log.channels.json"),
-       "--strata", SourcePath("tests/regression/maps/volve-one-unit.strata.json"), "--interval-ft",
+       "--strata", SourcePath("tests/regression/maps/one-unit-well.strata.json"), "--interval-ft",
        "10", "--base", SourcePath("samples/models/delta-mine-1990.json"), "-o", out});
   EXPECT_EQ(run.exit_code, 3) << run.err;
   EXPECT_THAT(run.out, HasSubstr("109 depth intervals of 10 ft (a depth-indexed log)"));
