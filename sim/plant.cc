@@ -93,7 +93,8 @@ void Plant::UpdateAlgebraic(PlantState& state, bool bit_on_rock) const {
   }
   state.speed_rpm = std::max(state.speed_rpm, 0.0);
   const double ln_n = std::log(std::max(state.speed_rpm, settings_.min_speed_rpm));
-  state.rate_ft_per_hr = bit_on_rock ? std::exp(law.ln_k + law.x * ln_w + law.y * ln_n) : 0.0;  // eq. 5.2
+  state.rate_ft_per_hr =
+      bit_on_rock ? std::exp(law.ln_k + law.x * ln_w + law.y * ln_n) : 0.0;  // eq. 5.2
 }
 
 PlantState Plant::Initial(double depth_ft, double rpm_ref, double feed_psi) const {

@@ -33,7 +33,8 @@ Protocol ProtocolFromJson(const nlohmann::json& document, const std::string& fil
     p.drilling_rpm = d->At("rpm").PositiveNumber();
   }
   if (const auto v = root.Find("rock_margin_ft")) p.rock_margin_ft = v->NonNegativeNumber();
-  if (const auto v = root.Find("bailing_air_dies_at_s")) p.bailing_air_dies_at_s = v->NonNegativeNumber();
+  if (const auto v = root.Find("bailing_air_dies_at_s"))
+    p.bailing_air_dies_at_s = v->NonNegativeNumber();
   root.At("tests").ForEachElement([&](const JsonNode& node) {
     node.ExpectOnlyKeys({"kind", "rock", "rpm", "feed_psi", "steps", "state_s"});
     ProtocolTest t;
@@ -51,7 +52,8 @@ Protocol ProtocolFromJson(const nlohmann::json& document, const std::string& fil
     if (!needs_feed && node.Has("feed_psi")) {
       node.At("feed_psi").Fail("expected no feed_psi for this kind of test");
     }
-    node.At("steps").ForEachElement([&](const JsonNode& step) { t.steps.push_back(step.NonNegativeNumber()); });
+    node.At("steps").ForEachElement(
+        [&](const JsonNode& step) { t.steps.push_back(step.NonNegativeNumber()); });
     if (t.steps.empty()) node.At("steps").Fail("expected at least one state");
     if (const auto v = node.Find("state_s")) t.state_s = v->PositiveNumber();
     p.tests.push_back(t);

@@ -16,7 +16,8 @@ namespace {
 filters::DiscreteStateSpace VibrationFilter(double corner_hz, double rate_hz) {
   const double w = 2.0 * std::numbers::pi * corner_hz;
   // s^4 / (s^4 + 2.6131 w s^3 + 3.4142 w^2 s^2 + 2.6131 w^3 s + w^4).
-  const double a1 = 2.0 * (std::cos(std::numbers::pi / 8.0) + std::cos(3.0 * std::numbers::pi / 8.0));
+  const double a1 =
+      2.0 * (std::cos(std::numbers::pi / 8.0) + std::cos(3.0 * std::numbers::pi / 8.0));
   const double a2 = 2.0 + std::sqrt(2.0);
   Eigen::VectorXd num = Eigen::VectorXd::Zero(5);
   num[0] = 1.0;
@@ -28,8 +29,11 @@ filters::DiscreteStateSpace VibrationFilter(double corner_hz, double rate_hz) {
 
 class Run {
  public:
-  Run(const model::DrillModel& model, const model::Strata& strata, const Protocol& protocol,
-      const SynthSettings& settings, const std::function<void(const FieldFrame&)>& sink)
+  Run(const model::DrillModel& model,
+      const model::Strata& strata,
+      const Protocol& protocol,
+      const SynthSettings& settings,
+      const std::function<void(const FieldFrame&)>& sink)
       : model_(model),
         strata_(strata),
         protocol_(protocol),
@@ -44,7 +48,8 @@ class Run {
       throw Error("the recording rate must divide the plant's 1 kHz step");
     }
     const double rod = model.rig.rod_length_ft;
-    rods_ = static_cast<int>(std::floor((protocol.start_depth_ft + settings.deck_height_ft) / rod)) + 1;
+    rods_ =
+        static_cast<int>(std::floor((protocol.start_depth_ft + settings.deck_height_ft) / rod)) + 1;
     truth_.initial_rods = rods_;
     truth_.deck_height_ft = settings.deck_height_ft;
     inputs_ = {protocol.drilling_rpm, protocol.drilling_feed_psi, true};
@@ -86,14 +91,16 @@ class Run {
     const double scale = drilling ? settings_.vibration_g_per_kpsi_rpm100 *
                                         (state_.feed_psi / 1000.0) * (state_.speed_rpm / 100.0)
                                   : 0.02;
-    double* axes[3] = {&f.vibration_axial_g, &f.vibration_transverse_g, &f.vibration_longitudinal_g};
+    double* axes[3] = {&f.vibration_axial_g, &f.vibration_transverse_g,
+                       &f.vibration_longitudinal_g};
     for (int a = 0; a < 3; ++a) {
       const double input = scale * unit(random_);
       Eigen::VectorXd& x = vibration_state_[a];
       *axes[a] = vibration_filter_.C.dot(x) + vibration_filter_.D * input;
       x = vibration_filter_.Phi * x + vibration_filter_.Gamma * input;
     }
-    const bool dead = protocol_.bailing_air_dies_at_s >= 0.0 && time_s_ >= protocol_.bailing_air_dies_at_s;
+    const bool dead =
+        protocol_.bailing_air_dies_at_s >= 0.0 && time_s_ >= protocol_.bailing_air_dies_at_s;
     if (!dead) {
       bailing_air_psi_ = (drilling ? settings_.bailing_air_psi : 0.5 * settings_.bailing_air_psi) +
                          settings_.bailing_air_noise_psi * unit(random_);
@@ -155,7 +162,8 @@ class Run {
     if (!test.rock.empty()) {
       const model::Layer* target = nullptr;
       for (const model::Layer& layer : strata_.layers()) {
-        if (layer.rock_id == test.rock && layer.bottom_ft > state_.depth_ft + protocol_.rock_margin_ft) {
+        if (layer.rock_id == test.rock &&
+            layer.bottom_ft > state_.depth_ft + protocol_.rock_margin_ft) {
           target = &layer;
           break;
         }
@@ -206,7 +214,8 @@ class Run {
         // A state must not straddle a rod change: fill up the rod first if it would.
         const model::Rock& rock = model_.RockById(rock_id);
         const double advance_ft =
-            rock.penetration_rate.RateFtPerHr(next.feed_ref_psi, next.rpm_ref) * test.state_s / 3600.0;
+            rock.penetration_rate.RateFtPerHr(next.feed_ref_psi, next.rpm_ref) * test.state_s /
+            3600.0;
         if (Travel() + advance_ft + 0.2 >= model_.rig.rod_length_ft) {
           DrillToRodChange();
         }
@@ -261,8 +270,10 @@ class Run {
 
 }  // namespace
 
-SynthTruth Synthesize(const model::DrillModel& model, const model::Strata& strata,
-                      const Protocol& protocol, const SynthSettings& settings,
+SynthTruth Synthesize(const model::DrillModel& model,
+                      const model::Strata& strata,
+                      const Protocol& protocol,
+                      const SynthSettings& settings,
                       const std::function<void(const FieldFrame&)>& sink) {
   return Run(model, strata, protocol, settings, sink).Go();
 }

@@ -14,25 +14,25 @@ namespace drillkit::sim {
 // What the field instruments would see at one recording instant, in physical units.
 struct FieldFrame {
   double time_s = 0.0;
-  double feed_psi = 0.0;           // W
-  double rot_psi = 0.0;            // P_rot
-  double rpm = 0.0;                // N
-  double head_travel_ft = 0.0;     // motor head travel down the mast, ripple included
+  double feed_psi = 0.0;        // W
+  double rot_psi = 0.0;         // P_rot
+  double rpm = 0.0;             // N
+  double head_travel_ft = 0.0;  // motor head travel down the mast, ripple included
   double rpm_setpoint = 0.0;
   double feed_setpoint_psi = 0.0;
   double vibration_axial_g = 0.0;
   double vibration_transverse_g = 0.0;
   double vibration_longitudinal_g = 0.0;
   double bailing_air_psi = 0.0;
-  bool bailing_air_dead = false;   // the transducer has died: its output is frozen
+  bool bailing_air_dead = false;  // the transducer has died: its output is frozen
 };
 
 // The exact schedule the log followed: what a test of segmentation and fitting checks
 // against.
 struct StateTruth {
-  int test = 0;                 // index into the protocol's tests
+  int test = 0;  // index into the protocol's tests
   ProtocolTest::Kind kind = ProtocolTest::Kind::kFeedSteps;
-  std::string rock;             // at the state's end
+  std::string rock;  // at the state's end
   double start_s = 0.0;
   double end_s = 0.0;
   double feed_setpoint_psi = 0.0;
@@ -65,13 +65,13 @@ struct SynthTruth {
 };
 
 struct SynthSettings {
-  double deck_height_ft = 3.0;       // bit above the collar, head at top, one rod
-  double head_speed_ft_per_s = 1.0;  // travel speed off bottom (rod changes, lifts)
-  double rod_change_pause_s = 10.0;  // connecting the new rod at the top
-  double lift_ft = 1.0;              // how far the bit is lifted for tests in air
-  double ripple_ft = 0.02;           // head ripple from bit bounce: three cones per turn
+  double deck_height_ft = 3.0;               // bit above the collar, head at top, one rod
+  double head_speed_ft_per_s = 1.0;          // travel speed off bottom (rod changes, lifts)
+  double rod_change_pause_s = 10.0;          // connecting the new rod at the top
+  double lift_ft = 1.0;                      // how far the bit is lifted for tests in air
+  double ripple_ft = 0.02;                   // head ripple from bit bounce: three cones per turn
   double vibration_g_per_kpsi_rpm100 = 0.3;  // vibration scale: 0.3 g at W 1000 psi, N 100
-  double vibration_corner_hz = 15.0;  // the accelerometers see nothing below ~10 Hz
+  double vibration_corner_hz = 15.0;         // the accelerometers see nothing below ~10 Hz
   double bailing_air_psi = 45.0;
   double bailing_air_noise_psi = 1.5;
   std::uint64_t seed = 1;
