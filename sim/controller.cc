@@ -30,7 +30,43 @@ double Keep(double cutoff_hz, double period_s) {
   return std::exp(-2.0 * std::numbers::pi * cutoff_hz * period_s);
 }
 
+void ValidateSchedule(const ScheduleSettings& s) {
+  const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  Require(positive(s.reference_gain_in_per_rev_per_psi),
+          "schedule.reference_gain_in_per_rev_per_psi", "a positive gain");
+  Require(positive(s.fallback_exponent), "schedule.fallback_exponent", "a positive exponent");
+  Require(positive(s.estimate_lag_s), "schedule.estimate_lag_s", "a positive time constant");
+  Require(positive(s.min_scale) && s.min_scale <= 1.0, "schedule.min_scale", "a value in (0, 1]");
+  Require(std::isfinite(s.max_scale) && s.max_scale >= 1.0, "schedule.max_scale", "a value >= 1");
+  Require(positive(s.min_feed_psi), "schedule.min_feed_psi", "a positive pressure");
+}
+
+void ValidateAdaptive(const AdaptiveSettings& a) {
+  const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  Require(positive(a.forgetting) && a.forgetting <= 1.0, "adaptive.forgetting",
+          "a factor in (0, 1]");
+  Require(positive(a.min_exponent), "adaptive.min_exponent", "a positive exponent");
+  Require(std::isfinite(a.max_exponent) && a.max_exponent >= a.min_exponent,
+          "adaptive.max_exponent", "an exponent >= min_exponent");
+  Require(std::isfinite(a.excitation_ln_feed) && a.excitation_ln_feed >= 0.0,
+          "adaptive.excitation_ln_feed", "a value >= 0");
+  Require(positive(a.initial_variance), "adaptive.initial_variance", "a positive variance");
+  Require(positive(a.measurement_lag_s), "adaptive.measurement_lag_s", "a positive time constant");
+}
+
 }  // namespace
+
+const char* ControllerKindName(ControllerKind kind) {
+  switch (kind) {
+    case ControllerKind::kThesis:
+      return "thesis";
+    case ControllerKind::kScheduled:
+      return "scheduled";
+    case ControllerKind::kAdaptive:
+      return "adaptive";
+  }
+  return "thesis";
+}
 
 const char* ModeName(Mode mode) {
   return mode == Mode::kPenetrationPerRev ? "rn" : "prot";
@@ -51,6 +87,10 @@ void ControllerSettings::Validate() const {
           "computation_delay_samples", "0 to 10 samples");
   ValidateLoop(rn_loop, "rn_loop");
   ValidateLoop(rot_loop, "rot_loop");
+  ValidateSchedule(schedule);
+  ValidateAdaptive(adaptive);
+  Require(std::isfinite(feed_forward.lead_s) && feed_forward.lead_s > 0.0, "feed_forward.lead_s",
+          "a positive time");
 }
 
 Mode NextMode(Mode current, double rn_in_per_rev, double rot_psi, const ControllerSettings& s) {
@@ -68,7 +108,9 @@ Mode NextMode(Mode current, double rn_in_per_rev, double rot_psi, const Controll
 Controller::Controller(const ControllerSettings& settings)
     : settings_((settings.Validate(), settings)),
       rn_error_keep_(Keep(settings.rn_loop.error_filter_hz, settings.period_s)),
-      rot_error_keep_(Keep(settings.rot_loop.error_filter_hz, settings.period_s)) {}
+      rot_error_keep_(Keep(settings.rot_loop.error_filter_hz, settings.period_s)),
+      estimate_keep_(std::exp(-settings.period_s / settings.schedule.estimate_lag_s)),
+      feed_lag_keep_(std::exp(-settings.period_s / settings.adaptive.measurement_lag_s)) {}
 
 ControllerState Controller::Initial(double demand_psi, const ControllerInputs& inputs) const {
   ControllerState state;
@@ -88,7 +130,61 @@ ControllerState Controller::Initial(double demand_psi, const ControllerInputs& i
   state.rot.integral_psi = state.demand_psi;
   state.pending_psi.assign(static_cast<std::size_t>(settings_.computation_delay_samples),
                            state.demand_psi);
+  const AdaptiveSettings& a = settings_.adaptive;
+  state.gain.exponent = settings_.schedule.fallback_exponent;
+  state.gain.theta[1] = state.gain.exponent;
+  state.gain.covariance[0][0] = 1e3;
+  state.gain.covariance[1][1] = a.initial_variance;
   return state;
+}
+
+void Controller::UpdateExponent(GainEstimate& gain, double ln_rn, double ln_feed) const {
+  const AdaptiveSettings& a = settings_.adaptive;
+  const double previous = gain.lagged_ln_feed;
+  gain.lagged_ln_feed = feed_lag_keep_ * gain.lagged_ln_feed + (1.0 - feed_lag_keep_) * ln_feed;
+  if (std::abs(gain.lagged_ln_feed - previous) < a.excitation_ln_feed) return;
+  // theta <- theta + k (y - phi' theta), k = P phi / (lambda + phi' P phi),
+  // P <- (P - k phi' P) / lambda, with phi = (1, lag(ln W)).
+  const double phi[2] = {1.0, gain.lagged_ln_feed};
+  double p_phi[2];
+  for (int i = 0; i < 2; ++i) {
+    p_phi[i] = gain.covariance[i][0] * phi[0] + gain.covariance[i][1] * phi[1];
+  }
+  const double denominator = a.forgetting + phi[0] * p_phi[0] + phi[1] * p_phi[1];
+  const double residual = ln_rn - (gain.theta[0] * phi[0] + gain.theta[1] * phi[1]);
+  for (int i = 0; i < 2; ++i) gain.theta[i] += p_phi[i] / denominator * residual;
+  for (int i = 0; i < 2; ++i) {
+    for (int j = 0; j < 2; ++j) {
+      gain.covariance[i][j] =
+          (gain.covariance[i][j] - p_phi[i] * p_phi[j] / denominator) / a.forgetting;
+    }
+  }
+  gain.exponent = std::clamp(gain.theta[1], a.min_exponent, a.max_exponent);
+}
+
+double Controller::Scale(GainEstimate& gain, const ControllerInputs& inputs) const {
+  if (settings_.kind == ControllerKind::kThesis) return 1.0;
+  const ScheduleSettings& s = settings_.schedule;
+  if (inputs.feed_psi < s.min_feed_psi || !(inputs.rn_in_per_rev > 0.0)) return gain.scale;
+  const double ln_rn = std::log(inputs.rn_in_per_rev);
+  const double ln_feed = std::log(inputs.feed_psi);
+  if (settings_.kind == ControllerKind::kAdaptive) {
+    if (!gain.started) {
+      gain.lagged_ln_feed = ln_feed;
+      gain.theta[0] = ln_rn - gain.theta[1] * ln_feed;
+    }
+    UpdateExponent(gain, ln_rn, ln_feed);
+  } else {
+    gain.exponent = std::isfinite(inputs.exponent) ? inputs.exponent : s.fallback_exponent;
+  }
+  // g = x (R/N) / W, the static gain of eq. 5.2 at fixed N, smoothed in logarithm.
+  const double ln_gain = std::log(gain.exponent) + ln_rn - ln_feed;
+  gain.ln_gain =
+      gain.started ? estimate_keep_ * gain.ln_gain + (1.0 - estimate_keep_) * ln_gain : ln_gain;
+  gain.started = true;
+  gain.scale = std::clamp(s.reference_gain_in_per_rev_per_psi / std::exp(gain.ln_gain), s.min_scale,
+                          s.max_scale);
+  return gain.scale;
 }
 
 double Controller::IntegralStep(const LoopSettings& loop, double error) const {
@@ -121,7 +217,12 @@ double Controller::Update(ControllerState& state, const ControllerInputs& inputs
       (1.0 - rn_error_keep_) * (s.rn_preset_in_per_rev - inputs.rn_in_per_rev);
   state.rot.filtered_error = rot_error_keep_ * state.rot.filtered_error +
                              (1.0 - rot_error_keep_) * (s.rot_preset_psi - inputs.rot_psi);
-  const double rn_minor = MinorOutput(s.rn_loop, state.rn, inputs.rn_in_per_rev);
+  const double previous_scale = state.gain.scale;
+  const double scale = Scale(state.gain, inputs);
+  LoopSettings rn_loop = s.rn_loop;
+  rn_loop.kp *= scale;
+  rn_loop.ki *= scale;
+  const double rn_minor = scale * MinorOutput(s.rn_loop, state.rn, inputs.rn_in_per_rev);
   const double rot_minor = MinorOutput(s.rot_loop, state.rot, inputs.rot_psi);
 
   // Section 8.2: the filtered error is what satisfies the switching condition.
@@ -131,10 +232,10 @@ double Controller::Update(ControllerState& state, const ControllerInputs& inputs
   state.mode = next;
 
   const bool rn_active = state.mode == Mode::kPenetrationPerRev;
-  const LoopSettings& loop = rn_active ? s.rn_loop : s.rot_loop;
+  const LoopSettings& loop = rn_active ? rn_loop : s.rot_loop;
   LoopState& active = rn_active ? state.rn : state.rot;
   LoopState& idle = rn_active ? state.rot : state.rn;
-  const LoopSettings& idle_loop = rn_active ? s.rot_loop : s.rn_loop;
+  const LoopSettings& idle_loop = rn_active ? s.rot_loop : rn_loop;
   const double minor = rn_active ? rn_minor : rot_minor;
   const double idle_minor = rn_active ? rot_minor : rn_minor;
 
@@ -142,6 +243,10 @@ double Controller::Update(ControllerState& state, const ControllerInputs& inputs
   if (state.switched) {
     // Integral preload: the new loop starts from the demand in force.
     active.integral_psi = state.demand_psi - proportional + minor;
+  } else if (rn_active && scale != previous_scale) {
+    // Bumpless gain change: the integral takes up the change of the proportional and
+    // minor-loop terms, so the demand moves only by the integral's own step.
+    active.integral_psi += (previous_scale - scale) / scale * (proportional - minor);
   }
   const double unsaturated = proportional + active.integral_psi - minor;
   double demand = std::clamp(unsaturated, s.feed_min_psi, s.feed_max_psi);
@@ -151,6 +256,11 @@ double Controller::Update(ControllerState& state, const ControllerInputs& inputs
   if (!winding_up) {
     active.integral_psi += step;
     demand = std::clamp(proportional + active.integral_psi - minor, s.feed_min_psi, s.feed_max_psi);
+  }
+  if (demand > inputs.feed_cap_psi) {
+    // The feed-forward's cap: the loop is held at it (back-calculation), and resumes from it.
+    demand = std::max(inputs.feed_cap_psi, s.feed_min_psi);
+    active.integral_psi = demand - proportional + minor;
   }
   // External reset: the idle loop would hand over this very demand.
   idle.integral_psi = demand - idle_loop.kp * idle.filtered_error + idle_minor;

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -42,8 +43,59 @@ struct LoopSettings {
   double minor_limit_psi = 1000.0;
 };
 
+// What sets the R/N loop's gains (docs/control.md).
+enum class ControllerKind {
+  kThesis,     // fixed gains, sections 7.2 and 8.2
+  kScheduled,  // gains divided by the local plant gain, from the rock's identified exponent
+  kAdaptive,   // the same division, the exponent estimated on line by recursive least squares
+};
+const char* ControllerKindName(ControllerKind kind);  // "thesis", "scheduled", "adaptive"
+
+// The R/N loop's static plant gain is d(R/N)/dW = x (R/N) / W (eq. 5.2 at fixed N): it
+// changes several-fold between rocks and with N. The scheduled and adaptive kinds multiply
+// the R/N loop's kp, ki and kv by reference_gain / g, with g = x (R/N) / W estimated each
+// sample from the measured R/N and W, so the loop gain stays where the gains were tuned
+// (they act unchanged where g equals the reference).
+struct ScheduleSettings {
+  double reference_gain_in_per_rev_per_psi = 2.0e-4;  // > 0
+  // The rock at the bit is known (the scenario's strata, read at the measured depth) and its
+  // identified x used; false: every rock is unknown.
+  bool rock_known = true;
+  double fallback_exponent = 0.75;  // x when the rock at the bit is unknown, > 0
+  // ln g passes a first-order lag of this time constant (> 0), so the gains move smoothly.
+  double estimate_lag_s = 1.0;
+  // The multiplier is held within [min_scale, max_scale] (0 < min <= 1 <= max).
+  double min_scale = 0.1;
+  double max_scale = 10.0;
+  // W below this is not used to estimate g (the bit barely loaded), psi > 0.
+  double min_feed_psi = 100.0;
+};
+
+// Recursive least squares with forgetting on ln(R/N) = c + x lag(ln W), the measured W
+// passed through the measurement lag so that it lines up with the filtered R (section 7.6).
+// The intercept c takes up the rock's K and the speed; x is the exponent of the schedule.
+struct AdaptiveSettings {
+  double forgetting = 0.98;   // per sample, in (0, 1]
+  double min_exponent = 0.3;  // x is held within [min, max], > 0
+  double max_exponent = 1.5;
+  double excitation_ln_feed = 2e-3;  // |change of lag(ln W)| per sample below this: no update
+  double initial_variance = 10.0;    // of x at the start, > 0
+  double measurement_lag_s = 0.1;    // the R measurement's lag (section 7.6), > 0
+};
+
+// Feed-forward from a strata column known ahead (section 4.4): when the bit is less than
+// lead_s of drilling above an interface into a rock that needs less feed for the R/N preset,
+// the demand is capped at that rock's W for the preset at the measured speed (eq. 5.2
+// solved for W). The cap holds until the bit is lead_s into the new rock; the loop then
+// takes over from the capped demand.
+struct FeedForwardSettings {
+  bool enabled = false;
+  double lead_s = 0.8;  // > 0
+};
+
 // The controller of sections 7.2-7.3 and 8.2.
 struct ControllerSettings {
+  ControllerKind kind = ControllerKind::kThesis;
   double period_s = 0.1;                  // 10 Hz (section 7.3.5), > 0
   double rn_preset_in_per_rev = 0.5;      // mode 1 set-point, > 0
   double rn_hysteresis_in_per_rev = 0.1;  // epsilon of section 7.2.4, >= 0
@@ -60,6 +112,9 @@ struct ControllerSettings {
   // Samples between reading the inputs and writing the output (0: computed and written at
   // the same instant; 1: written one period later).
   int computation_delay_samples = 1;
+  ScheduleSettings schedule;
+  AdaptiveSettings adaptive;
+  FeedForwardSettings feed_forward;
 
   // Throws drillkit::Error naming the first invalid field.
   void Validate() const;
@@ -75,6 +130,23 @@ Mode NextMode(Mode current, double rn_in_per_rev, double rot_psi, const Controll
 struct ControllerInputs {
   double rn_in_per_rev = 0.0;
   double rot_psi = 0.0;
+  double feed_psi = 0.0;  // measured W, for the gain estimate
+  // The identified x of the rock at the bit; NaN when the rock is unknown.
+  double exponent = std::numeric_limits<double>::quiet_NaN();
+  // The strata feed-forward's ceiling on the demand, psi (+infinity: none).
+  double feed_cap_psi = std::numeric_limits<double>::infinity();
+};
+
+// The on-line estimate of the R/N loop's plant gain.
+struct GainEstimate {
+  double ln_gain = 0.0;  // lag of ln(x (R/N) / W)
+  bool started = false;  // false until W first exceeds the schedule's min_feed_psi
+  double scale = 1.0;    // the multiplier in force on the R/N gains
+  // Recursive least squares (adaptive kind): theta = (c, x), its covariance, lag(ln W).
+  double theta[2] = {0.0, 0.0};
+  double covariance[2][2] = {{0.0, 0.0}, {0.0, 0.0}};
+  double lagged_ln_feed = 0.0;
+  double exponent = 0.0;  // the x in use
 };
 
 struct LoopState {
@@ -91,6 +163,7 @@ struct ControllerState {
   double demand_psi = 0.0;          // the last computed W demand
   std::vector<double> pending_psi;  // demands waiting out the computation delay
   bool switched = false;            // the last Update changed the mode
+  GainEstimate gain;
 };
 
 // The two-mode feed-pressure controller. Immutable; state in ControllerState. Each Update
@@ -113,11 +186,16 @@ class Controller {
 
  private:
   double IntegralStep(const LoopSettings& loop, double error) const;
+  // Advances the gain estimate and returns the R/N gains' multiplier (1 for kThesis).
+  double Scale(GainEstimate& gain, const ControllerInputs& inputs) const;
+  void UpdateExponent(GainEstimate& gain, double ln_rn, double ln_feed) const;
   double MinorOutput(const LoopSettings& loop, LoopState& state, double y) const;
 
   ControllerSettings settings_;
   double rn_error_keep_;   // e^(-2 pi f T) of the R/N loop's error filter
   double rot_error_keep_;  // same, P_rot loop
+  double estimate_keep_;   // e^(-T / estimate_lag_s)
+  double feed_lag_keep_;   // e^(-T / measurement lag), for the adaptive regressor
 };
 
 }  // namespace drillkit::sim

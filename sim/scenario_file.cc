@@ -21,11 +21,71 @@ LoopSettings ReadLoop(const JsonNode& node, LoopSettings loop) {
   return loop;
 }
 
+ScheduleSettings ReadSchedule(const JsonNode& node) {
+  node.ExpectOnlyKeys({"reference_gain_in_per_rev_per_psi", "rock_known", "fallback_exponent",
+                       "estimate_lag_s", "min_scale", "max_scale", "min_feed_psi"});
+  ScheduleSettings s;
+  if (const auto v = node.Find("reference_gain_in_per_rev_per_psi")) {
+    s.reference_gain_in_per_rev_per_psi = v->PositiveNumber();
+  }
+  if (const auto v = node.Find("rock_known")) s.rock_known = v->Boolean();
+  if (const auto v = node.Find("fallback_exponent")) s.fallback_exponent = v->PositiveNumber();
+  if (const auto v = node.Find("estimate_lag_s")) s.estimate_lag_s = v->PositiveNumber();
+  if (const auto v = node.Find("min_scale")) {
+    s.min_scale = v->PositiveNumber();
+    if (s.min_scale > 1.0) v->Fail("expected a value in (0, 1]");
+  }
+  if (const auto v = node.Find("max_scale")) {
+    s.max_scale = v->PositiveNumber();
+    if (s.max_scale < 1.0) v->Fail("expected a value >= 1");
+  }
+  if (const auto v = node.Find("min_feed_psi")) s.min_feed_psi = v->PositiveNumber();
+  return s;
+}
+
+AdaptiveSettings ReadAdaptive(const JsonNode& node) {
+  node.ExpectOnlyKeys({"forgetting", "min_exponent", "max_exponent", "excitation_ln_feed",
+                       "initial_variance", "measurement_lag_s"});
+  AdaptiveSettings a;
+  if (const auto v = node.Find("forgetting")) {
+    a.forgetting = v->PositiveNumber();
+    if (a.forgetting > 1.0) v->Fail("expected a factor in (0, 1]");
+  }
+  if (const auto v = node.Find("min_exponent")) a.min_exponent = v->PositiveNumber();
+  if (const auto v = node.Find("max_exponent")) {
+    a.max_exponent = v->PositiveNumber();
+    if (a.max_exponent < a.min_exponent) v->Fail("expected an exponent >= min_exponent");
+  }
+  if (const auto v = node.Find("excitation_ln_feed")) {
+    a.excitation_ln_feed = v->NonNegativeNumber();
+  }
+  if (const auto v = node.Find("initial_variance")) a.initial_variance = v->PositiveNumber();
+  if (const auto v = node.Find("measurement_lag_s")) a.measurement_lag_s = v->PositiveNumber();
+  return a;
+}
+
+FeedForwardSettings ReadFeedForward(const JsonNode& node) {
+  node.ExpectOnlyKeys({"enabled", "lead_s"});
+  FeedForwardSettings f;
+  f.enabled = node.At("enabled").Boolean();
+  if (const auto v = node.Find("lead_s")) f.lead_s = v->PositiveNumber();
+  return f;
+}
+
 ControllerSettings ReadController(const JsonNode& node) {
-  node.ExpectOnlyKeys({"period_s", "rn_preset_in_per_rev", "rn_hysteresis_in_per_rev",
+  node.ExpectOnlyKeys({"kind", "period_s", "rn_preset_in_per_rev", "rn_hysteresis_in_per_rev",
                        "rot_max_psi", "rot_preset_psi", "feed_max_psi", "feed_min_psi", "rn_loop",
-                       "rot_loop", "minor_loop", "integral_gain", "computation_delay_samples"});
+                       "rot_loop", "minor_loop", "integral_gain", "computation_delay_samples",
+                       "schedule", "adaptive", "feed_forward"});
   ControllerSettings c;
+  if (const auto v = node.Find("kind")) {
+    c.kind = v->Choice<ControllerKind>({{"thesis", ControllerKind::kThesis},
+                                        {"scheduled", ControllerKind::kScheduled},
+                                        {"adaptive", ControllerKind::kAdaptive}});
+  }
+  if (const auto v = node.Find("schedule")) c.schedule = ReadSchedule(*v);
+  if (const auto v = node.Find("adaptive")) c.adaptive = ReadAdaptive(*v);
+  if (const auto v = node.Find("feed_forward")) c.feed_forward = ReadFeedForward(*v);
   if (const auto v = node.Find("period_s")) c.period_s = v->PositiveNumber();
   c.rn_preset_in_per_rev = node.At("rn_preset_in_per_rev").PositiveNumber();
   if (const auto v = node.Find("rn_hysteresis_in_per_rev")) {

@@ -1,8 +1,11 @@
 #include "sim/simulation.h"
 
 #include <cmath>
+#include <limits>
+#include <optional>
 
 #include "core/error.h"
+#include "sim/feed_forward.h"
 
 namespace drillkit::sim {
 
@@ -39,6 +42,15 @@ SimulationResult Simulate(const model::DrillModel& model, const Scenario& scenar
   scenario.Validate();
   const Plant plant(model, scenario.strata, scenario.plant);
   const Controller controller(scenario.controller);
+  const ControllerSettings& settings = scenario.controller;
+  std::optional<FeedForward> feed_forward;
+  if (settings.feed_forward.enabled) feed_forward.emplace(model, scenario.strata, settings);
+  std::vector<double> layer_exponents;
+  for (const model::Layer& layer : scenario.strata.layers()) {
+    layer_exponents.push_back(settings.schedule.rock_known
+                                  ? model.RockById(layer.rock_id).penetration_rate.x
+                                  : std::numeric_limits<double>::quiet_NaN());
+  }
   const long steps_per_period = std::lround(scenario.controller.period_s / scenario.plant.step_s);
   const long max_periods =
       static_cast<long>(std::ceil(scenario.stop_time_s / scenario.controller.period_s));
@@ -58,7 +70,12 @@ SimulationResult Simulate(const model::DrillModel& model, const Scenario& scenar
     const double time_s = static_cast<double>(period) * scenario.controller.period_s;
     rpm_setpoint = scenario.schedule.RpmAt(time_s, deepest_ft);
     const Measurement m = plant.Measure(state);
-    const double demand = controller.Update(control, {m.rn_in_per_rev, m.rot_psi});
+    ControllerInputs inputs{m.rn_in_per_rev, m.rot_psi, state.feed_psi,
+                            layer_exponents[state.layer]};
+    if (feed_forward) {
+      inputs.feed_cap_psi = feed_forward->CapPsi(state.depth_ft, m.rate_ft_per_hr, m.speed_rpm);
+    }
+    const double demand = controller.Update(control, inputs);
     if (control.switched) result.switches.push_back({time_s, state.depth_ft, control.mode});
     if (record) {
       Sample sample;
@@ -75,13 +92,14 @@ SimulationResult Simulate(const model::DrillModel& model, const Scenario& scenar
       sample.rn_in_per_rev =
           state.rate_ft_per_hr / (5.0 * std::max(state.speed_rpm, scenario.plant.min_speed_rpm));
       sample.mode = control.mode;
+      sample.gain_scale = control.gain.scale;
       result.samples.push_back(sample);
     }
     const bool done = (scenario.stop_depth_ft && state.depth_ft >= *scenario.stop_depth_ft) ||
                       period == max_periods;
     if (done) break;
-    const PlantInputs inputs{rpm_setpoint, demand};
-    for (long k = 0; k < steps_per_period; ++k) plant.Advance(state, inputs);
+    const PlantInputs held{rpm_setpoint, demand};
+    for (long k = 0; k < steps_per_period; ++k) plant.Advance(state, held);
     deepest_ft = std::max(deepest_ft, state.depth_ft);
   }
   result.reached_stop_depth =

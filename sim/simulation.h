@@ -44,6 +44,7 @@ struct Sample {
   double rate_ft_per_hr = 0.0;
   double rn_in_per_rev = 0.0;  // R / (5 N) of the plant (not the filtered measurement)
   Mode mode = Mode::kPenetrationPerRev;
+  double gain_scale = 1.0;  // the R/N gains' multiplier in force (1 for the thesis kind)
 };
 
 struct ModeSwitch {

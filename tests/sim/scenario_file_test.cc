@@ -133,6 +133,42 @@ TEST_F(BadScenario, UnknownEnumValues) {
   EXPECT_THAT(ErrorOf(doc), HasSubstr("controller.integral_gain: expected \"per_second\""));
 }
 
+TEST_F(BadScenario, ControllerKindAndItsSettings) {
+  auto doc = Fig83();
+  doc["controller"]["kind"] = "fuzzy";
+  EXPECT_THAT(ErrorOf(doc), HasSubstr("controller.kind: expected \"thesis\""));
+  doc = Fig83();
+  doc["controller"]["schedule"] = {{"min_scale", 2.0}};
+  EXPECT_EQ(ErrorOf(doc), "controller.schedule.min_scale: expected a value in (0, 1]");
+  doc = Fig83();
+  doc["controller"]["adaptive"] = {{"forgetting", 1.5}};
+  EXPECT_EQ(ErrorOf(doc), "controller.adaptive.forgetting: expected a factor in (0, 1]");
+  doc = Fig83();
+  doc["controller"]["feed_forward"] = {{"lead_s", 1.0}};
+  EXPECT_THAT(ErrorOf(doc), HasSubstr("controller.feed_forward.enabled: required key is missing"));
+  doc = Fig83();
+  doc["controller"]["schedule"] = {{"gain", 1.0}};
+  EXPECT_THAT(ErrorOf(doc), HasSubstr("controller.schedule.gain: unknown key"));
+}
+
+TEST(ScenarioFile, ReadsTheScheduledControllersSettings) {
+  auto doc = ReadJsonFile(kFig83);
+  doc["strata"] = testing::SourcePath("samples/strata/chapter8-five-layers.json");
+  doc["controller"]["kind"] = "adaptive";
+  doc["controller"]["schedule"] = {
+      {"reference_gain_in_per_rev_per_psi", 3e-4}, {"rock_known", false}, {"max_scale", 5.0}};
+  doc["controller"]["adaptive"] = {{"forgetting", 0.95}};
+  doc["controller"]["feed_forward"] = {{"enabled", true}, {"lead_s", 1.2}};
+  const Scenario s = ScenarioFromJson(doc, "inline.json");
+  EXPECT_EQ(s.controller.kind, ControllerKind::kAdaptive);
+  EXPECT_DOUBLE_EQ(s.controller.schedule.reference_gain_in_per_rev_per_psi, 3e-4);
+  EXPECT_FALSE(s.controller.schedule.rock_known);
+  EXPECT_DOUBLE_EQ(s.controller.schedule.max_scale, 5.0);
+  EXPECT_DOUBLE_EQ(s.controller.adaptive.forgetting, 0.95);
+  EXPECT_TRUE(s.controller.feed_forward.enabled);
+  EXPECT_DOUBLE_EQ(s.controller.feed_forward.lead_s, 1.2);
+}
+
 TEST_F(BadScenario, SpeedStepNeedsOneTrigger) {
   auto doc = Fig83();
   doc["operator"]["rpm_steps"] = {{{"rpm", 30}}};

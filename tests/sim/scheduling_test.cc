@@ -1,0 +1,166 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "model/model_file.h"
+#include "sim/controller.h"
+#include "sim/feed_forward.h"
+#include "tests/test_support.h"
+
+namespace drillkit::sim {
+namespace {
+
+// The thesis's R/N loop, P only or PI, with the error filter out of the way (a 1 kHz pole
+// keeps e^-628 per sample) and no computation delay, so one Update is one closed-form step.
+ControllerSettings Scheduled(ControllerKind kind = ControllerKind::kScheduled) {
+  ControllerSettings s;
+  s.kind = kind;
+  s.rn_loop = {4000.0, 500.0, 0.0, 1000.0};
+  s.rot_loop = {0.05, 0.1, 0.0};
+  s.computation_delay_samples = 0;
+  return s;
+}
+
+// g = x (R/N) / W; the multiplier is reference / g from the first sample on (the estimate
+// starts at its first value, so a constant input gives it exactly).
+TEST(Scheduling, MultiplierIsTheReferenceOverTheLocalGain) {
+  const ControllerSettings s = Scheduled();
+  const Controller controller(s);
+  const ControllerInputs inputs{0.45, 2000.0, 800.0, 0.5};
+  ControllerState state = controller.Initial(800.0, inputs);
+  for (int k = 0; k < 20; ++k) controller.Update(state, inputs);
+  const double gain = 0.5 * 0.45 / 800.0;
+  EXPECT_NEAR(state.gain.scale, 2.0e-4 / gain, 1e-12);
+  EXPECT_NEAR(std::exp(state.gain.ln_gain), gain, 1e-15);
+}
+
+TEST(Scheduling, UnknownRockUsesTheFallbackExponent) {
+  const ControllerSettings s = Scheduled();
+  const Controller controller(s);
+  const ControllerInputs inputs{0.45, 2000.0, 800.0};  // exponent NaN
+  ControllerState state = controller.Initial(800.0, inputs);
+  controller.Update(state, inputs);
+  EXPECT_NEAR(state.gain.scale, 2.0e-4 / (0.75 * 0.45 / 800.0), 1e-12);
+}
+
+TEST(Scheduling, MultiplierIsBounded) {
+  const ControllerSettings s = Scheduled();
+  const Controller controller(s);
+  // g = 1.2 * 0.9 / 150 = 7.2e-3: 2e-4 / g = 0.028, below the 0.1 floor.
+  ControllerInputs steep{0.9, 2000.0, 150.0, 1.2};
+  ControllerState state = controller.Initial(150.0, steep);
+  controller.Update(state, steep);
+  EXPECT_DOUBLE_EQ(state.gain.scale, 0.1);
+  // g = 0.3 * 0.05 / 2900 = 5.2e-6: 39x, above the ceiling of 10.
+  ControllerInputs flat{0.05, 2000.0, 2900.0, 0.3};
+  state = controller.Initial(2900.0, flat);
+  controller.Update(state, flat);
+  EXPECT_DOUBLE_EQ(state.gain.scale, 10.0);
+  // Below min_feed_psi nothing is estimated and the multiplier stays at 1.
+  ControllerInputs unloaded{0.05, 2000.0, 50.0, 0.3};
+  state = controller.Initial(50.0, unloaded);
+  controller.Update(state, unloaded);
+  EXPECT_DOUBLE_EQ(state.gain.scale, 1.0);
+}
+
+// When the estimate moves, the demand moves only by the integral's own step at the new
+// multiplier: the proportional term's change is taken up by the integral.
+TEST(Scheduling, GainChangeIsBumpless) {
+  ControllerSettings s = Scheduled();
+  s.schedule.estimate_lag_s = 0.2;
+  const Controller controller(s);
+  const ControllerInputs before{0.45, 2000.0, 800.0, 0.5};
+  ControllerState state = controller.Initial(800.0, before);
+  const double d1 = controller.Update(state, before);
+  const double scale_before = state.gain.scale;
+  ControllerInputs after = before;
+  after.feed_psi = 1600.0;  // g halves: the multiplier climbs towards twice
+  const double d2 = controller.Update(state, after);
+  ASSERT_GT(state.gain.scale, 1.2 * scale_before);
+  EXPECT_NEAR(d2 - d1, state.gain.scale * 500.0 * 0.05, 1e-9);
+}
+
+// Recursive least squares recovers x from ln(R/N) = c + x lag(ln W) with W excited.
+TEST(Adaptive, RecoversTheExponentFromTheFeedAndRate) {
+  const ControllerSettings s = Scheduled(ControllerKind::kAdaptive);
+  const Controller controller(s);
+  const double x = 0.614;
+  const double c = -4.6;
+  const double keep = std::exp(-0.1 / 0.1);  // the 0.1 s lag at 10 Hz
+  double lagged = std::log(1000.0);
+  const auto inputs_at = [&](int k) {
+    const double feed_psi = 1000.0 * (1.0 + 0.3 * std::sin(0.7 * k) + 0.1 * std::sin(2.3 * k));
+    lagged = keep * lagged + (1.0 - keep) * std::log(feed_psi);
+    return ControllerInputs{std::exp(c + x * lagged), 2000.0, feed_psi};
+  };
+  ControllerInputs first{std::exp(c + x * lagged), 2000.0, 1000.0};
+  ControllerState state = controller.Initial(1000.0, first);
+  controller.Update(state, first);
+  // The prior weighs 0.98^k against the data: after 600 samples, about 5e-6 of it is left.
+  for (int k = 1; k < 600; ++k) controller.Update(state, inputs_at(k));
+  EXPECT_NEAR(state.gain.exponent, x, 1e-6);
+  EXPECT_NEAR(state.gain.theta[0], c, 1e-5);
+}
+
+// The estimate stays within its bounds whatever the data say.
+TEST(Adaptive, ExponentIsBounded) {
+  const ControllerSettings s = Scheduled(ControllerKind::kAdaptive);
+  const Controller controller(s);
+  ControllerState state = controller.Initial(1000.0, {0.4, 2000.0, 1000.0});
+  for (int k = 0; k < 200; ++k) {
+    const double feed_psi = 1000.0 * (1.0 + 0.3 * std::sin(0.7 * k));
+    // R/N falling steeply as W rises: a negative "exponent".
+    controller.Update(state, {0.4 * std::pow(feed_psi / 1000.0, -3.0), 2000.0, feed_psi});
+  }
+  EXPECT_DOUBLE_EQ(state.gain.exponent, s.adaptive.min_exponent);
+}
+
+// The feed-forward's cap holds the demand, and the loop resumes from it without a jump: the
+// first free sample adds only the integral's step.
+TEST(FeedCap, HoldsTheDemandAndReleasesBumplessly) {
+  ControllerSettings s = Scheduled(ControllerKind::kThesis);
+  const Controller controller(s);
+  ControllerInputs inputs{0.4, 2000.0, 1500.0};
+  ControllerState state = controller.Initial(1500.0, inputs);
+  inputs.feed_cap_psi = 1200.0;
+  for (int k = 0; k < 5; ++k) EXPECT_DOUBLE_EQ(controller.Update(state, inputs), 1200.0);
+  inputs.feed_cap_psi = std::numeric_limits<double>::infinity();
+  EXPECT_NEAR(controller.Update(state, inputs), 1200.0 + 500.0 * 0.1, 1e-9);
+}
+
+TEST(FeedForward, FeedForPresetGivesThePreset) {
+  model::PenetrationRateLaw law;
+  law.K = 0.49012;
+  law.x = 0.4889;
+  law.y = 0.6191;
+  for (const double rpm : {20.0, 45.0, 120.0}) {
+    const double w = FeedForPresetPsi(law, 0.5, rpm);
+    EXPECT_NEAR(law.RateFtPerHr(w, rpm) / (5.0 * rpm), 0.5, 1e-12);
+  }
+}
+
+// Bankston Fork Limestone over Sandy Shale over Brereton Limestone.
+TEST(FeedForward, CapsOnlyNearAnInterfaceIntoASofterRock) {
+  const model::DrillModel model =
+      model::ReadModelFile(testing::SourcePath("samples/models/delta-mine-1990.json"));
+  const model::Strata strata({{0.0, 1.0, "bankston_fork_limestone"},
+                              {1.0, 2.0, "sandy_shale"},
+                              {2.0, 3.0, "brereton_limestone"}});
+  ControllerSettings s = Scheduled(ControllerKind::kThesis);
+  s.feed_forward.enabled = true;
+  s.feed_forward.lead_s = 1.0;
+  const FeedForward ff(model, strata, s);
+  const double rate = 90.0;  // ft/hr: 1 s of drilling is 0.025 ft
+  const double rpm = 118.0;
+  const double shale = FeedForPresetPsi(model.RockById("sandy_shale").penetration_rate, 0.5, rpm);
+  EXPECT_TRUE(std::isinf(ff.CapPsi(0.9, rate, rpm)));   // 4 s above the interface
+  EXPECT_DOUBLE_EQ(ff.CapPsi(0.98, rate, rpm), shale);  // 0.8 s above it
+  EXPECT_DOUBLE_EQ(ff.CapPsi(1.01, rate, rpm), shale);  // 0.4 s below it
+  EXPECT_TRUE(std::isinf(ff.CapPsi(1.5, rate, rpm)));
+  // Sandy Shale into the harder limestone: nothing to cap.
+  EXPECT_TRUE(std::isinf(ff.CapPsi(1.99, rate, rpm)));
+}
+
+}  // namespace
+}  // namespace drillkit::sim
