@@ -20,6 +20,7 @@ void AddFitCommand(CLI::App& app);
 void AddValidateCommand(CLI::App& app);
 void AddBatchCommands(CLI::App& app);
 void AddReportCommand(CLI::App& app);
+void AddMarginsCommand(CLI::App& app);
 
 // An option check: a finite number above zero, its message one short line.
 CLI::Validator Positive();

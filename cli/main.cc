@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   drillkit::cli::AddValidateCommand(app);
   drillkit::cli::AddBatchCommands(app);
   drillkit::cli::AddReportCommand(app);
+  drillkit::cli::AddMarginsCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& done) {

@@ -170,7 +170,7 @@ std::string GnuplotSvg(const std::string& script) {
   std::filesystem::remove(errors);
   const auto start = svg.find("<svg");
   if (status != 0 || start == std::string::npos) {
-    throw Error("gnuplot failed to draw a report plot: " + complaint);
+    throw Error("gnuplot failed to draw a plot: " + complaint);
   }
   return svg.substr(start);
 }

@@ -1,0 +1,3 @@
+drillkit_add_test(control_test
+  SOURCES loop_test.cc
+  DEPENDS drillkit::control)
