@@ -39,6 +39,8 @@ void ValidateSchedule(const ScheduleSettings& s) {
   Require(positive(s.min_scale) && s.min_scale <= 1.0, "schedule.min_scale", "a value in (0, 1]");
   Require(std::isfinite(s.max_scale) && s.max_scale >= 1.0, "schedule.max_scale", "a value >= 1");
   Require(positive(s.min_feed_psi), "schedule.min_feed_psi", "a positive pressure");
+  Require(positive(s.fallback_dist_exponent), "schedule.fallback_dist_exponent",
+          "a positive exponent");
 }
 
 void ValidateAdaptive(const AdaptiveSettings& a) {
@@ -226,8 +228,10 @@ double Controller::Update(ControllerState& state, const ControllerInputs& inputs
   const double rot_minor = MinorOutput(s.rot_loop, state.rot, inputs.rot_psi);
 
   // Section 8.2: the filtered error is what satisfies the switching condition.
-  const Mode next = NextMode(state.mode, s.rn_preset_in_per_rev - state.rn.filtered_error,
-                             s.rot_preset_psi - state.rot.filtered_error, s);
+  Mode next = NextMode(state.mode, s.rn_preset_in_per_rev - state.rn.filtered_error,
+                       s.rot_preset_psi - state.rot.filtered_error, s);
+  // The feed-forward's cap says a softer rock is at hand: R/N is what to regulate there.
+  if (std::isfinite(inputs.feed_cap_psi)) next = Mode::kPenetrationPerRev;
   state.switched = next != state.mode;
   state.mode = next;
 
@@ -257,9 +261,17 @@ double Controller::Update(ControllerState& state, const ControllerInputs& inputs
     active.integral_psi += step;
     demand = std::clamp(proportional + active.integral_psi - minor, s.feed_min_psi, s.feed_max_psi);
   }
-  if (demand > inputs.feed_cap_psi) {
-    // The feed-forward's cap: the loop is held at it (back-calculation), and resumes from it.
-    demand = std::max(inputs.feed_cap_psi, s.feed_min_psi);
+  double cap_psi = inputs.feed_cap_psi;
+  if (rn_active && s.kind != ControllerKind::kThesis && s.schedule.rot_override &&
+      inputs.feed_psi >= s.schedule.min_feed_psi && inputs.rot_psi > 0.0) {
+    const double b = std::isfinite(inputs.dist_exponent) ? inputs.dist_exponent
+                                                         : s.schedule.fallback_dist_exponent;
+    const double slope = b * inputs.rot_psi / inputs.feed_psi;  // psi of P_rot per psi of W
+    cap_psi = std::min(cap_psi, inputs.feed_psi + (s.rot_preset_psi - inputs.rot_psi) / slope);
+  }
+  if (demand > cap_psi) {
+    // The loop is held at the cap (back-calculation), and resumes from it.
+    demand = std::max(cap_psi, s.feed_min_psi);
     active.integral_psi = demand - proportional + minor;
   }
   // External reset: the idle loop would hand over this very demand.

@@ -69,6 +69,16 @@ struct ScheduleSettings {
   double max_scale = 10.0;
   // W below this is not used to estimate g (the bit barely loaded), psi > 0.
   double min_feed_psi = 100.0;
+  // Override of the R/N loop by the rotation pressure (min-select): entering a harder rock
+  // R/N falls and the loop raises the feed, but the switch to P_rot regulation acts only
+  // once P_rot is over its maximum and then after the actuator's delay and lag, which holds
+  // P_rot over its maximum for a second or more (the thesis's own gains do the same). With
+  // the override, the R/N loop's demand is capped at the feed that brings P_rot to its
+  // preset, W + (P_rot preset - P_rot) / (b P_rot / W) from the measured W and P_rot, with b
+  // the rock's exponent of P_dist = a W^b (table 5.4; an overestimate of the slope, so the
+  // cap approaches from below).
+  bool rot_override = true;
+  double fallback_dist_exponent = 0.7;  // b when the rock at the bit is unknown, > 0
 };
 
 // Recursive least squares with forgetting on ln(R/N) = c + x lag(ln W), the measured W
@@ -133,6 +143,8 @@ struct ControllerInputs {
   double feed_psi = 0.0;  // measured W, for the gain estimate
   // The identified x of the rock at the bit; NaN when the rock is unknown.
   double exponent = std::numeric_limits<double>::quiet_NaN();
+  // The b of P_dist = a W^b of the rock at the bit; NaN when the rock is unknown.
+  double dist_exponent = std::numeric_limits<double>::quiet_NaN();
   // The strata feed-forward's ceiling on the demand, psi (+infinity: none).
   double feed_cap_psi = std::numeric_limits<double>::infinity();
 };

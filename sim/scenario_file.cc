@@ -23,7 +23,8 @@ LoopSettings ReadLoop(const JsonNode& node, LoopSettings loop) {
 
 ScheduleSettings ReadSchedule(const JsonNode& node) {
   node.ExpectOnlyKeys({"reference_gain_in_per_rev_per_psi", "rock_known", "fallback_exponent",
-                       "estimate_lag_s", "min_scale", "max_scale", "min_feed_psi"});
+                       "estimate_lag_s", "min_scale", "max_scale", "min_feed_psi", "rot_override",
+                       "fallback_dist_exponent"});
   ScheduleSettings s;
   if (const auto v = node.Find("reference_gain_in_per_rev_per_psi")) {
     s.reference_gain_in_per_rev_per_psi = v->PositiveNumber();
@@ -40,6 +41,10 @@ ScheduleSettings ReadSchedule(const JsonNode& node) {
     if (s.max_scale < 1.0) v->Fail("expected a value >= 1");
   }
   if (const auto v = node.Find("min_feed_psi")) s.min_feed_psi = v->PositiveNumber();
+  if (const auto v = node.Find("rot_override")) s.rot_override = v->Boolean();
+  if (const auto v = node.Find("fallback_dist_exponent")) {
+    s.fallback_dist_exponent = v->PositiveNumber();
+  }
   return s;
 }
 

@@ -45,11 +45,15 @@ SimulationResult Simulate(const model::DrillModel& model, const Scenario& scenar
   const ControllerSettings& settings = scenario.controller;
   std::optional<FeedForward> feed_forward;
   if (settings.feed_forward.enabled) feed_forward.emplace(model, scenario.strata, settings);
-  std::vector<double> layer_exponents;
+  // What the scheduled kinds know of the rock at the bit: eq. 5.2's x and table 5.4's b.
+  std::vector<std::pair<double, double>> layer_exponents;
   for (const model::Layer& layer : scenario.strata.layers()) {
-    layer_exponents.push_back(settings.schedule.rock_known
-                                  ? model.RockById(layer.rock_id).penetration_rate.x
-                                  : std::numeric_limits<double>::quiet_NaN());
+    const model::Rock& rock = model.RockById(layer.rock_id);
+    constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
+    layer_exponents.push_back(
+        settings.schedule.rock_known
+            ? std::make_pair(rock.penetration_rate.x, rock.disturbance_pressure.b)
+            : std::make_pair(kUnknown, kUnknown));
   }
   const long steps_per_period = std::lround(scenario.controller.period_s / scenario.plant.step_s);
   const long max_periods =
@@ -71,7 +75,8 @@ SimulationResult Simulate(const model::DrillModel& model, const Scenario& scenar
     rpm_setpoint = scenario.schedule.RpmAt(time_s, deepest_ft);
     const Measurement m = plant.Measure(state);
     ControllerInputs inputs{m.rn_in_per_rev, m.rot_psi, state.feed_psi,
-                            layer_exponents[state.layer]};
+                            layer_exponents[state.layer].first,
+                            layer_exponents[state.layer].second};
     if (feed_forward) {
       inputs.feed_cap_psi = feed_forward->CapPsi(state.depth_ft, m.rate_ft_per_hr, m.speed_rpm);
     }

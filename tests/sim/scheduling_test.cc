@@ -129,6 +129,36 @@ TEST(FeedCap, HoldsTheDemandAndReleasesBumplessly) {
   EXPECT_NEAR(controller.Update(state, inputs), 1200.0 + 500.0 * 0.1, 1e-9);
 }
 
+// The P_rot override: the R/N loop's demand is capped at W + (preset - P_rot) / (b P_rot / W).
+TEST(RotOverride, CapsTheDemandAtTheFeedForThePreset) {
+  const Controller controller(Scheduled());
+  // W 2000 psi, P_rot 2500 psi, b 0.8: slope 1 psi per psi, so the cap is 2000 + 300.
+  const ControllerInputs inputs{0.2, 2500.0, 2000.0, 0.9, 0.8};
+  ControllerState state = controller.Initial(2000.0, inputs);
+  for (int k = 0; k < 10; ++k) EXPECT_LE(controller.Update(state, inputs), 2300.0 + 1e-9);
+  EXPECT_NEAR(state.demand_psi, 2300.0, 1e-9);
+  EXPECT_EQ(state.mode, Mode::kPenetrationPerRev);
+  // The thesis kind has no override: its R/N loop runs on up.
+  ControllerSettings thesis = Scheduled(ControllerKind::kThesis);
+  const Controller plain(thesis);
+  ControllerState free = plain.Initial(2000.0, inputs);
+  for (int k = 0; k < 10; ++k) plain.Update(free, inputs);
+  EXPECT_GT(free.demand_psi, 2300.0);
+}
+
+// While the feed-forward caps the demand a softer rock is at hand, so R/N is regulated even
+// where P_rot would have the P_rot loop act.
+TEST(FeedCap, RegulatesRnWhileCapped) {
+  const Controller controller(Scheduled(ControllerKind::kThesis));
+  ControllerInputs inputs{0.3, 3300.0, 2500.0};
+  ControllerState state = controller.Initial(2500.0, inputs);
+  controller.Update(state, inputs);
+  ASSERT_EQ(state.mode, Mode::kRotationPressure);
+  inputs.feed_cap_psi = 1200.0;
+  EXPECT_DOUBLE_EQ(controller.Update(state, inputs), 1200.0);
+  EXPECT_EQ(state.mode, Mode::kPenetrationPerRev);
+}
+
 TEST(FeedForward, FeedForPresetGivesThePreset) {
   model::PenetrationRateLaw law;
   law.K = 0.49012;
