@@ -21,6 +21,7 @@ void AddValidateCommand(CLI::App& app);
 void AddBatchCommands(CLI::App& app);
 void AddReportCommand(CLI::App& app);
 void AddMarginsCommand(CLI::App& app);
+void AddTuneCommand(CLI::App& app);
 
 // An option check: a finite number above zero, its message one short line.
 CLI::Validator Positive();

@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   drillkit::cli::AddBatchCommands(app);
   drillkit::cli::AddReportCommand(app);
   drillkit::cli::AddMarginsCommand(app);
+  drillkit::cli::AddTuneCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& done) {

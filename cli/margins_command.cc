@@ -127,7 +127,7 @@ void RunMargins(const MarginsOptions& options) {
   std::cout << "Stability margins of scenario " << scenario.name << " ("
             << sim::ControllerKindName(scenario.controller.kind)
             << " controller), linearised at each rock's steady state\n";
-  TextTable table({"rock", "N_ref (rpm)", "mode", "W (psi)", "R/N (in/rev)", "gain x",
+  TextTable table({"rock", "N_ref (rpm)", "mode", "W (psi)", "R/N (in/rev)", "gain scale",
                    "gain margin (dB)", "at (Hz)", "phase margin (deg)", "at (Hz)",
                    "delay margin (s)", "closed loop"});
   for (const Case& c : cases) {

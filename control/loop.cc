@@ -45,6 +45,8 @@ const char* OperatingModeName(OperatingMode mode) {
       return "prot";
     case OperatingMode::kFeedSaturated:
       return "saturated";
+    case OperatingMode::kRotOverride:
+      return "override";
   }
   return "rn";
 }
@@ -77,7 +79,13 @@ OperatingPoint FindOperatingPoint(const model::DrillModel& model,
                      ? OperatingMode::kRotationPressure
                      : OperatingMode::kFeedSaturated;
   }
-  if (point.mode == OperatingMode::kRotationPressure) {
+  // The scheduled kinds' override caps the R/N loop before P_rot reaches its maximum.
+  const bool override = controller.kind != sim::ControllerKind::kThesis &&
+                        controller.schedule.rot_override &&
+                        point.mode != OperatingMode::kFeedSaturated &&
+                        rot(point.feed_demand_psi) > controller.rot_preset_psi;
+  if (override) point.mode = OperatingMode::kRotOverride;
+  if (point.mode == OperatingMode::kRotationPressure || override) {
     point.feed_demand_psi = Solve(rot, controller.rot_preset_psi, low, high);
   }
 
@@ -95,7 +103,7 @@ OperatingPoint FindOperatingPoint(const model::DrillModel& model,
   const double d_rate = (up.rate_ft_per_hr - down.rate_ft_per_hr) / (2.0 * h);
   const double d_speed = (up.speed_rpm - down.speed_rpm) / (2.0 * h);
   const double d_dist = (up.dist_psi - down.dist_psi) / (2.0 * h);
-  if (point.mode == OperatingMode::kRotationPressure) {
+  if (point.mode == OperatingMode::kRotationPressure || override) {
     point.lagged_per_psi = d_dist;
     point.direct_per_psi = model.rotation_friction.per_rpm_psi * d_speed;
   } else {
@@ -103,6 +111,11 @@ OperatingPoint FindOperatingPoint(const model::DrillModel& model,
     point.lagged_per_psi = d_rate / (5.0 * point.speed_rpm);
     point.direct_per_psi =
         -point.rate_ft_per_hr / (5.0 * point.speed_rpm * point.speed_rpm) * d_speed;
+  }
+  if (override) {
+    const double b = controller.schedule.rock_known ? model.RockById(rock_id).disturbance_pressure.b
+                                                    : controller.schedule.fallback_dist_exponent;
+    point.override_slope = b * point.rot_psi / point.feed_psi;
   }
   if (controller.kind != sim::ControllerKind::kThesis &&
       point.mode == OperatingMode::kPenetrationPerRev) {
@@ -152,7 +165,9 @@ LinearLoop::LinearLoop(const model::DrillModel& model,
     gamma_before_ = rest.Phi * first.Gamma;
   }
 
-  const bool rn = point.mode != OperatingMode::kRotationPressure;
+  override_ = point.mode == OperatingMode::kRotOverride;
+  override_gain_ = override_ ? 1.0 / point.override_slope : 0.0;
+  const bool rn = point.mode == OperatingMode::kPenetrationPerRev;
   const sim::LoopSettings& loop = rn ? controller.rn_loop : controller.rot_loop;
   if (!rn) scale_ = 1.0;
   kp_ = loop.kp;
@@ -170,6 +185,11 @@ LinearLoop::LinearLoop(const model::DrillModel& model,
 
 std::complex<double> LinearLoop::Controller(std::complex<double> z) const {
   const std::complex<double> back = 1.0 / z;
+  if (override_) {
+    // v = W - y / slope: the feed-through of W closes an inner loop, 1 / (1 - z^-d W/u).
+    const std::complex<double> delay = std::pow(back, computation_delay_);
+    return override_gain_ * delay / (1.0 - delay * Plant(z, true));
+  }
   const std::complex<double> filter = (1.0 - error_keep_) / (1.0 - error_keep_ * back);
   const std::complex<double> pi = kp_ + ki_ / (1.0 - back);
   // The minor loop acts on y itself, with the sign of the error's.
@@ -179,13 +199,14 @@ std::complex<double> LinearLoop::Controller(std::complex<double> z) const {
   return scale_ * (pi * filter + minor) * std::pow(back, computation_delay_);
 }
 
-std::complex<double> LinearLoop::Plant(std::complex<double> z) const {
+std::complex<double> LinearLoop::Plant(std::complex<double> z, bool feed) const {
   const Eigen::Matrix2cd resolvent =
       (z * Eigen::Matrix2cd::Identity() - phi_.cast<std::complex<double>>()).inverse();
   const Eigen::Vector2cd input =
       gamma_now_.cast<std::complex<double>>() + gamma_before_.cast<std::complex<double>>() / z;
-  return (c_.cast<std::complex<double>>() * resolvent * input)(0) *
-         std::pow(1.0 / z, delay_samples_);
+  const Eigen::RowVector2cd output =
+      feed ? Eigen::RowVector2cd(1.0, 0.0) : Eigen::RowVector2cd(c_.cast<std::complex<double>>());
+  return (output * resolvent * input)(0) * std::pow(1.0 / z, delay_samples_);
 }
 
 std::complex<double> LinearLoop::Response(double frequency_hz) const {
@@ -219,7 +240,9 @@ Eigen::MatrixXd LinearLoop::ClosedLoop() const {
           ? Eigen::RowVectorXd(minor_keep_ * unit(minor) + minor_input_ * (y - unit(y_before)))
           : Eigen::RowVectorXd(minor_keep_ * unit(minor) + minor_input_ * y);
   const Eigen::RowVectorXd integral_now = unit(integral) + ki_ * filtered;
-  const Eigen::RowVectorXd computed = scale_ * (kp_ * filtered + integral_now - minor_now);
+  const Eigen::RowVectorXd computed =
+      override_ ? Eigen::RowVectorXd(unit(0) - override_gain_ * y)
+                : Eigen::RowVectorXd(scale_ * (kp_ * filtered + integral_now - minor_now));
   const Eigen::RowVectorXd applied = d > 0 ? unit(v0 + d - 1) : computed;
   const Eigen::RowVectorXd input_now = m > 0 ? unit(h0 + m - 1) : applied;
   const Eigen::RowVectorXd input_before = unit(h0 + m);
@@ -235,9 +258,12 @@ Eigen::MatrixXd LinearLoop::ClosedLoop() const {
     next.row(v0) = computed;
     for (int i = 1; i < d; ++i) next.row(v0 + i) = unit(v0 + i - 1);
   }
-  next.row(f) = filtered;
-  next.row(integral) = integral_now;
-  next.row(minor) = minor_now;
+  // Under the override the R/N loop's states are recomputed from the cap every sample.
+  if (!override_) {
+    next.row(f) = filtered;
+    next.row(integral) = integral_now;
+    next.row(minor) = minor_now;
+  }
   next.row(y_before) = y;
   return next;
 }

@@ -15,8 +15,11 @@ enum class OperatingMode {
   kPenetrationPerRev,  // R/N at its preset
   kRotationPressure,   // the preset R/N needs P_rot above its maximum: P_rot at its preset
   kFeedSaturated,      // no feed within the limits reaches either preset: the loop is open
+  // The scheduled kinds' P_rot override caps the R/N loop where the preset R/N needs P_rot
+  // above its preset: P_rot held at its preset without a switch.
+  kRotOverride,
 };
-const char* OperatingModeName(OperatingMode mode);  // "rn", "prot", "saturated"
+const char* OperatingModeName(OperatingMode mode);  // "rn", "prot", "saturated", "override"
 
 // The steady state of one rock at one rotary speed set-point, and the closed loop's plant
 // linearised there: a small change dW of the demand (after the feed actuator) moves the
@@ -37,6 +40,8 @@ struct OperatingPoint {
   // The R/N gains' multiplier the scheduled and adaptive kinds hold here (1 for the thesis
   // kind and in P_rot regulation): reference / (x (R/N) / W), bounded.
   double gain_scale = 1.0;
+  // kRotOverride: the override's estimate b P_rot / W of dP_rot/dW, psi per psi.
+  double override_slope = 0.0;
 };
 
 // Solves the steady plant (sim::Plant at rest) for the feed that holds the active preset.
@@ -83,7 +88,8 @@ class LinearLoop {
 
  private:
   std::complex<double> Controller(std::complex<double> z) const;
-  std::complex<double> Plant(std::complex<double> z) const;
+  // y(z) / u(z), or with `feed` the actuator's output W(z) / u(z).
+  std::complex<double> Plant(std::complex<double> z, bool feed = false) const;
 
   bool open_loop_ = false;
   double period_s_ = 0.0;
@@ -102,6 +108,9 @@ class LinearLoop {
   double minor_keep_ = 0.0;   // derivative: Tn / (Tn + T); lag: e^(-T / Tn)
   double minor_input_ = 0.0;  // derivative: kv / (Tn + T); lag: (1 - e^(-T / Tn)) kv
   int computation_delay_ = 0;
+  // kRotOverride: the demand is W + (preset - P_rot) / slope, W the actuator's state.
+  bool override_ = false;
+  double override_gain_ = 0.0;  // 1 / slope
 };
 
 }  // namespace drillkit::control

@@ -1,0 +1,219 @@
+#include "control/tune.h"
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <thread>
+#include <utility>
+
+#include "control/loop.h"
+#include "sim/run_summary.h"
+
+namespace drillkit::control {
+namespace {
+
+constexpr double kRnErrorTolerance = 0.01;
+constexpr double kOvershootTolerance = 0.05;
+constexpr double kProtOverTolerance_s = 1.0;
+constexpr double kRateLostTolerance = 0.02;
+constexpr double kFeedSwingTolerance_psi = 50.0;
+constexpr double kSettledTolerance = 0.02;
+
+// Steady operating points by (rock, speed set-point), found once per run.
+class OperatingPoints {
+ public:
+  OperatingPoints(const model::DrillModel& model, const sim::Scenario& scenario)
+      : model_(model), scenario_(scenario) {}
+
+  const OperatingPoint& At(const std::string& rock, double rpm) {
+    const auto key = std::make_pair(rock, rpm);
+    auto it = points_.find(key);
+    if (it == points_.end()) {
+      it = points_
+               .emplace(key, FindOperatingPoint(model_, rock, rpm, scenario_.controller,
+                                                scenario_.plant))
+               .first;
+    }
+    return it->second;
+  }
+
+ private:
+  const model::DrillModel& model_;
+  const sim::Scenario& scenario_;
+  std::map<std::pair<std::string, double>, OperatingPoint> points_;
+};
+
+}  // namespace
+
+CaseCost ScoreRun(const model::DrillModel& model,
+                  const sim::Scenario& scenario,
+                  const sim::SimulationResult& result,
+                  const CostWeights& weights) {
+  CaseCost c;
+  c.scenario = scenario.name;
+  const sim::ControllerSettings& controller = scenario.controller;
+  const double preset = controller.rn_preset_in_per_rev;
+  const double period_s = controller.period_s;
+  OperatingPoints points(model, scenario);
+  const auto& layers = scenario.strata.layers();
+
+  double error_sum = 0.0;
+  long error_count = 0;
+  double ideal_rate_sum = 0.0;
+  double lost_rate_sum = 0.0;
+  std::map<std::size_t, double> over_s;  // by layer
+  const std::size_t first_layer = result.samples.empty() ? 0 : result.samples.front().layer;
+  for (const sim::Sample& s : result.samples) {
+    if (s.layer == first_layer && s.time_s < weights.judge_from_s) continue;
+    const OperatingPoint& point = points.At(layers[s.layer].rock_id, s.rpm_setpoint);
+    if (point.mode == OperatingMode::kPenetrationPerRev &&
+        s.mode == sim::Mode::kPenetrationPerRev) {
+      error_sum += std::abs(s.rn_in_per_rev - preset);
+      ++error_count;
+    }
+    c.overshoot_in_per_rev = std::max(c.overshoot_in_per_rev, s.rn_in_per_rev - preset);
+    if (s.rot_psi > controller.rot_max_psi) over_s[s.layer] += period_s;
+    ideal_rate_sum += point.rate_ft_per_hr;
+    lost_rate_sum += std::max(0.0, point.rate_ft_per_hr - s.rate_ft_per_hr);
+  }
+  c.rn_error_in_per_rev = error_count > 0 ? error_sum / static_cast<double>(error_count) : 0.0;
+  for (const auto& [layer, seconds] : over_s) c.prot_over_s = std::max(c.prot_over_s, seconds);
+  c.rate_lost_fraction = ideal_rate_sum > 0.0 ? lost_rate_sum / ideal_rate_sum : 0.0;
+
+  const sim::RunSummary summary = sim::Summarize(result, scenario.strata);
+  for (const sim::LayerSummary& layer : summary.layers) {
+    c.feed_ptp_psi = std::max(c.feed_ptp_psi, layer.feed_ptp_psi);
+    // Where the layer's steady state regulates R/N, the settled R/N must reach the preset.
+    const double rpm = scenario.schedule.RpmAt(layer.exit_time_s, layer.bottom_ft);
+    if (points.At(layer.rock_id, rpm).mode == OperatingMode::kPenetrationPerRev) {
+      c.settled_error_in_per_rev =
+          std::max(c.settled_error_in_per_rev, std::abs(layer.settled_rn_in_per_rev - preset));
+    }
+  }
+  const double swing = c.feed_ptp_psi / kFeedSwingTolerance_psi;
+  const double settled = c.settled_error_in_per_rev / kSettledTolerance;
+  c.cost = weights.rn_error * c.rn_error_in_per_rev / kRnErrorTolerance +
+           weights.overshoot * c.overshoot_in_per_rev / kOvershootTolerance +
+           weights.prot_over * c.prot_over_s / kProtOverTolerance_s +
+           weights.rate_lost * c.rate_lost_fraction / kRateLostTolerance +
+           weights.oscillation * swing * swing + weights.settled_error * settled * settled;
+  c.meets_targets = c.feed_ptp_psi < kFeedSwingTolerance_psi &&
+                    c.settled_error_in_per_rev <= kSettledTolerance &&
+                    c.prot_over_s <= kProtOverTolerance_s;
+  return c;
+}
+
+Evaluation Evaluate(const model::DrillModel& model,
+                    const std::vector<sim::Scenario>& scenarios,
+                    sim::ControllerKind kind,
+                    const Gains& gains,
+                    const CostWeights& weights,
+                    int threads) {
+  Evaluation evaluation;
+  evaluation.gains = gains;
+  evaluation.cases.resize(scenarios.size());
+  std::atomic<std::size_t> next{0};
+  const auto work = [&] {
+    for (std::size_t i = next++; i < scenarios.size(); i = next++) {
+      sim::Scenario scenario = scenarios[i];
+      scenario.controller.kind = kind;
+      scenario.controller.rn_loop.kp = gains.kp;
+      scenario.controller.rn_loop.ki = gains.ki;
+      scenario.controller.rn_loop.kv = gains.kv;
+      evaluation.cases[i] = ScoreRun(model, scenario, sim::Simulate(model, scenario), weights);
+    }
+  };
+  const int workers =
+      std::clamp(threads, 1, static_cast<int>(std::max<std::size_t>(1, scenarios.size())));
+  std::vector<std::thread> pool;
+  for (int t = 1; t < workers; ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  for (const CaseCost& c : evaluation.cases) {
+    evaluation.cost += c.cost / static_cast<double>(scenarios.size());
+  }
+  return evaluation;
+}
+
+TuneResult Tune(const model::DrillModel& model,
+                const std::vector<sim::Scenario>& scenarios,
+                const TuneSettings& settings,
+                const std::function<void(const Evaluation&, int)>& progress) {
+  TuneResult result;
+  result.best.cost = std::numeric_limits<double>::infinity();
+  const auto evaluate = [&](const Gains& gains) {
+    Evaluation e =
+        Evaluate(model, scenarios, settings.kind, gains, settings.weights, settings.threads);
+    ++result.evaluations;
+    result.simulations += static_cast<long>(scenarios.size());
+    if (progress) progress(e, result.evaluations);
+    if (e.cost < result.best.cost) result.best = e;
+    return e.cost;
+  };
+  for (const double kp : settings.kp_grid) {
+    for (const double ki : settings.ki_grid) {
+      for (const double kv : settings.kv_grid) evaluate({kp, ki, kv});
+    }
+  }
+
+  // Nelder-Mead over p = (ln kp, ln ki, kv / 50), kv held >= 0.
+  using Point = std::array<double, 3>;
+  const auto to_gains = [](const Point& p) {
+    return Gains{std::exp(p[0]), std::exp(p[1]), std::max(0.0, 50.0 * p[2])};
+  };
+  const Gains start = result.best.gains;
+  const Point origin{std::log(start.kp), std::log(start.ki), start.kv / 50.0};
+  const int budget = result.evaluations + settings.refine_evaluations;
+  std::vector<std::pair<double, Point>> simplex{{result.best.cost, origin}};
+  for (std::size_t axis = 0; axis < 3 && result.evaluations < budget; ++axis) {
+    Point p = origin;
+    p[axis] += axis == 2 ? 1.0 : std::log(1.5);
+    simplex.push_back({evaluate(to_gains(p)), p});
+  }
+  while (simplex.size() == 4 && result.evaluations < budget) {
+    std::sort(simplex.begin(), simplex.end(),
+              [](const auto& a, const auto& b) { return a.first < b.first; });
+    Point centroid{};
+    for (int i = 0; i < 3; ++i) {
+      for (std::size_t k = 0; k < 3; ++k)
+        centroid[k] += simplex[static_cast<std::size_t>(i)].second[k] / 3.0;
+    }
+    const auto along = [&](double t) {
+      Point p;
+      for (std::size_t k = 0; k < 3; ++k)
+        p[k] = centroid[k] + t * (simplex[3].second[k] - centroid[k]);
+      return p;
+    };
+    const Point reflected = along(-1.0);
+    const double reflected_cost = evaluate(to_gains(reflected));
+    if (reflected_cost < simplex[0].first) {
+      const Point expanded = along(-2.0);
+      const double expanded_cost = evaluate(to_gains(expanded));
+      simplex[3] = expanded_cost < reflected_cost ? std::make_pair(expanded_cost, expanded)
+                                                  : std::make_pair(reflected_cost, reflected);
+    } else if (reflected_cost < simplex[2].first) {
+      simplex[3] = {reflected_cost, reflected};
+    } else {
+      const Point contracted = along(reflected_cost < simplex[3].first ? -0.5 : 0.5);
+      const double contracted_cost = evaluate(to_gains(contracted));
+      if (contracted_cost < std::min(reflected_cost, simplex[3].first)) {
+        simplex[3] = {contracted_cost, contracted};
+      } else {
+        // Shrink towards the best point.
+        for (std::size_t i = 1; i < 4 && result.evaluations < budget; ++i) {
+          for (std::size_t k = 0; k < 3; ++k) {
+            simplex[i].second[k] =
+                simplex[0].second[k] + 0.5 * (simplex[i].second[k] - simplex[0].second[k]);
+          }
+          simplex[i].first = evaluate(to_gains(simplex[i].second));
+        }
+      }
+    }
+  }
+  return result;
+}
+
+}  // namespace drillkit::control

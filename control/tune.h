@@ -1,0 +1,94 @@
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "model/drill_model.h"
+#include "sim/simulation.h"
+
+namespace drillkit::control {
+
+// The R/N loop's gains that tuning searches (psi per in/rev; ki per sample or per second as
+// the scenario says; the scheduled kinds' gains at their reference plant gain).
+struct Gains {
+  double kp = 0.0;
+  double ki = 0.0;
+  double kv = 0.0;
+};
+
+// Each term is divided by its tolerance, so 1 is "at the limit": a mean R/N error of
+// 0.01 in/rev, an overshoot of 0.05 in/rev, 1 s of P_rot above its maximum at one interface,
+// 2 % of the penetration rate lost, a settled feed swing of 50 psi (squared, so that a
+// sustained oscillation dominates), a settled R/N 0.02 in/rev off its preset (squared).
+struct CostWeights {
+  double rn_error = 1.0;
+  double overshoot = 1.0;
+  double prot_over = 1.0;
+  double rate_lost = 1.0;
+  double oscillation = 1.0;
+  double settled_error = 1.0;
+  // The first seconds of a run are the collaring transient from no feed: not judged.
+  double judge_from_s = 5.0;
+};
+
+// How one scenario ran under one set of gains.
+struct CaseCost {
+  std::string scenario;
+  double rn_error_in_per_rev = 0.0;       // mean |R/N - preset| where R/N is regulated
+  double overshoot_in_per_rev = 0.0;      // largest R/N above the preset
+  double prot_over_s = 0.0;               // longest time with P_rot above its maximum, per layer
+  double rate_lost_fraction = 0.0;        // of the steady operating points' penetration rate
+  double feed_ptp_psi = 0.0;              // largest settled feed swing of a layer
+  double settled_error_in_per_rev = 0.0;  // largest settled |R/N - preset| where reachable
+  double cost = 0.0;
+  // The acceptance: settled swing under 50 psi, settled R/N within 0.02 in/rev where
+  // the rock allows it, P_rot above its maximum for no more than 1 s.
+  bool meets_targets = false;
+};
+
+// Scores a finished run against the steady operating points of its layers.
+CaseCost ScoreRun(const model::DrillModel& model,
+                  const sim::Scenario& scenario,
+                  const sim::SimulationResult& result,
+                  const CostWeights& weights);
+
+struct Evaluation {
+  Gains gains;
+  double cost = 0.0;  // the mean of the cases' costs
+  std::vector<CaseCost> cases;
+};
+
+// Runs every scenario with its controller's kind replaced by `kind` and its R/N gains by
+// `gains`, on `threads` threads; the result does not depend on the thread count.
+Evaluation Evaluate(const model::DrillModel& model,
+                    const std::vector<sim::Scenario>& scenarios,
+                    sim::ControllerKind kind,
+                    const Gains& gains,
+                    const CostWeights& weights,
+                    int threads);
+
+struct TuneSettings {
+  sim::ControllerKind kind = sim::ControllerKind::kScheduled;
+  int threads = 2;
+  CostWeights weights;
+  // A coarse grid first, then Nelder-Mead in (ln kp, ln ki, kv / 50) from its best point.
+  std::vector<double> kp_grid = {1000.0, 2000.0, 4000.0, 8000.0};
+  std::vector<double> ki_grid = {125.0, 250.0, 500.0, 1000.0};
+  std::vector<double> kv_grid = {0.0, 50.0, 200.0};
+  int refine_evaluations = 40;
+};
+
+struct TuneResult {
+  Evaluation best;
+  int evaluations = 0;
+  long simulations = 0;
+};
+
+// `progress` is told of each evaluation as it finishes (may be empty).
+TuneResult Tune(const model::DrillModel& model,
+                const std::vector<sim::Scenario>& scenarios,
+                const TuneSettings& settings,
+                const std::function<void(const Evaluation&, int)>& progress);
+
+}  // namespace drillkit::control

@@ -1,0 +1,183 @@
+#include "control/tune.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "control/loop.h"
+#include "model/model_file.h"
+#include "sim/run_summary.h"
+#include "sim/scenario_file.h"
+#include "tests/test_support.h"
+
+namespace drillkit::control {
+namespace {
+
+model::DrillModel DeltaMine() {
+  return model::ReadModelFile(testing::SourcePath("samples/models/delta-mine-1990.json"));
+}
+
+sim::Scenario Sample(const model::DrillModel& model, const std::string& name) {
+  return sim::ReadScenarioForModel(testing::SourcePath("samples/scenarios/" + name + ".json"),
+                                   model);
+}
+
+std::vector<sim::Scenario> RobustGrid(const model::DrillModel& model) {
+  std::vector<std::string> files;
+  for (const auto& entry :
+       std::filesystem::directory_iterator(testing::SourcePath("samples/scenarios/robust"))) {
+    files.push_back(entry.path().string());
+  }
+  std::sort(files.begin(), files.end());
+  std::vector<sim::Scenario> scenarios;
+  for (const std::string& file : files) scenarios.push_back(sim::ReadScenarioForModel(file, model));
+  return scenarios;
+}
+
+Gains GainsOf(const sim::Scenario& scenario) {
+  const sim::LoopSettings& loop = scenario.controller.rn_loop;
+  return {loop.kp, loop.ki, loop.kv};
+}
+
+// A made-up run of 60 s in Sandy Shale at 130 rev/min: R/N 0.01 over the preset throughout,
+// 90 % of the steady rate, P_rot over its maximum for 1.5 s; every term in closed form.
+TEST(ScoreRun, TermsInClosedForm) {
+  const model::DrillModel model = DeltaMine();
+  sim::Scenario scenario = Sample(model, "robust/sandy_shale-130");
+  const OperatingPoint point =
+      FindOperatingPoint(model, "sandy_shale", 130.0, scenario.controller, scenario.plant);
+  sim::SimulationResult run;
+  for (int k = 0; k <= 600; ++k) {
+    sim::Sample s;
+    s.time_s = 0.1 * k;
+    s.rpm_setpoint = 130.0;
+    s.rn_in_per_rev = 0.51;
+    s.rate_ft_per_hr = 0.9 * point.rate_ft_per_hr;
+    s.feed_psi = 1100.0;
+    s.rot_psi = k >= 100 && k < 115 ? 3300.0 : 2000.0;
+    run.samples.push_back(s);
+  }
+  const CostWeights weights;
+  const CaseCost c = ScoreRun(model, scenario, run, weights);
+  EXPECT_NEAR(c.rn_error_in_per_rev, 0.01, 1e-12);
+  EXPECT_NEAR(c.overshoot_in_per_rev, 0.01, 1e-12);
+  EXPECT_NEAR(c.prot_over_s, 1.5, 1e-9);
+  EXPECT_NEAR(c.rate_lost_fraction, 0.1, 1e-12);
+  EXPECT_DOUBLE_EQ(c.feed_ptp_psi, 0.0);
+  EXPECT_NEAR(c.settled_error_in_per_rev, 0.01, 1e-12);
+  EXPECT_NEAR(c.cost, 1.0 + 0.2 + 1.5 + 5.0 + 0.0 + 0.25, 1e-9);
+  EXPECT_FALSE(c.meets_targets);  // 1.5 s of P_rot over the 1 s allowed
+}
+
+// The cases are independent: the evaluation is the same on one thread or two.
+TEST(Evaluate, DoesNotDependOnTheThreadCount) {
+  const model::DrillModel model = DeltaMine();
+  const std::vector<sim::Scenario> scenarios = {Sample(model, "robust/sandy_shale-30"),
+                                                Sample(model, "robust/lawson_shale-40"),
+                                                Sample(model, "robust/brereton_limestone-130")};
+  const Gains gains{4000.0, 500.0, 50.0};
+  const Evaluation one = Evaluate(model, scenarios, sim::ControllerKind::kScheduled, gains, {}, 1);
+  const Evaluation two = Evaluate(model, scenarios, sim::ControllerKind::kScheduled, gains, {}, 2);
+  EXPECT_EQ(one.cost, two.cost);
+  for (std::size_t i = 0; i < scenarios.size(); ++i) {
+    EXPECT_EQ(one.cases[i].cost, two.cases[i].cost);
+  }
+}
+
+// The search never ends above its best grid point, and on a small set it improves on the
+// thesis's own gains for the scheduled kind.
+TEST(Tune, ImprovesOnTheGridAndMeetsTheTargets) {
+  const model::DrillModel model = DeltaMine();
+  const std::vector<sim::Scenario> scenarios = {
+      Sample(model, "robust/sandy_shale-20"), Sample(model, "robust/anvil_rock_sandstone-130"),
+      Sample(model, "robust/bankston_fork_limestone-to-sandy_shale-130")};
+  TuneSettings settings;
+  settings.kp_grid = {2000.0, 4000.0};
+  settings.ki_grid = {250.0, 500.0};
+  settings.kv_grid = {50.0};
+  settings.refine_evaluations = 12;
+  double grid_best = std::numeric_limits<double>::infinity();
+  const TuneResult result = Tune(model, scenarios, settings, [&](const Evaluation& e, int count) {
+    if (count <= 4) grid_best = std::min(grid_best, e.cost);
+  });
+  EXPECT_EQ(result.evaluations, 16);
+  EXPECT_EQ(result.simulations, 48);
+  EXPECT_LE(result.best.cost, grid_best);
+  for (const CaseCost& c : result.best.cases) EXPECT_TRUE(c.meets_targets) << c.scenario;
+}
+
+// The acceptance, on the shipped grid (every rock at 20-130 rev/min, the hard-to-soft
+// and soft-to-hard interfaces): the gains tune found for the scheduled kind meet every
+// target; the thesis's controller and gains oscillate in the shales at low speed.
+TEST(RobustGrid, TunedScheduledGainsMeetEveryTargetAndTheThesisDoesNot) {
+  const model::DrillModel model = DeltaMine();
+  const std::vector<sim::Scenario> grid = RobustGrid(model);
+  ASSERT_EQ(grid.size(), 78u);
+  const Gains tuned = GainsOf(Sample(model, "fig8-3-scheduled"));
+  const Evaluation scheduled = Evaluate(model, grid, sim::ControllerKind::kScheduled, tuned, {}, 2);
+  for (const CaseCost& c : scheduled.cases) {
+    EXPECT_TRUE(c.meets_targets) << c.scenario << ": swing " << c.feed_ptp_psi << " psi, R/N off "
+                                 << c.settled_error_in_per_rev << ", P_rot over " << c.prot_over_s;
+  }
+  const Evaluation thesis =
+      Evaluate(model, grid, sim::ControllerKind::kThesis, GainsOf(grid.front()), {}, 2);
+  int oscillating = 0;
+  for (const CaseCost& c : thesis.cases) {
+    if (c.scenario == "sandy_shale-30" || c.scenario == "lawson_shale-30" ||
+        c.scenario == "sandy_shale-40") {
+      EXPECT_GT(c.feed_ptp_psi, 500.0) << c.scenario;
+      ++oscillating;
+    }
+  }
+  EXPECT_EQ(oscillating, 3);
+}
+
+// The margins of the tuned scheduled loop are positive in every rock at every speed, and
+// nearly the same everywhere the loop regulates R/N: the scheduling holds the loop gain.
+TEST(RobustGrid, ScheduledMarginsAreUniform) {
+  const model::DrillModel model = DeltaMine();
+  const sim::Scenario scenario = Sample(model, "fig8-3-scheduled");
+  double lowest = std::numeric_limits<double>::infinity();
+  double highest = -lowest;
+  for (const auto& [rock, laws] : model.rocks) {
+    for (double rpm = 20.0; rpm <= 130.0; rpm += 10.0) {
+      const OperatingPoint point =
+          FindOperatingPoint(model, rock, rpm, scenario.controller, scenario.plant);
+      const Margins m =
+          LinearLoop(model, point, scenario.controller, scenario.plant).ComputeMargins();
+      EXPECT_TRUE(m.stable) << rock << ' ' << rpm;
+      if (point.mode != OperatingMode::kPenetrationPerRev) continue;
+      EXPECT_GT(m.gain_margin_db, 3.0) << rock << ' ' << rpm;
+      EXPECT_GT(m.phase_margin_deg, 45.0) << rock << ' ' << rpm;
+      lowest = std::min(lowest, m.gain_margin_db);
+      highest = std::max(highest, m.gain_margin_db);
+    }
+  }
+  EXPECT_LT(highest - lowest, 3.0);
+}
+
+// Strata feed-forward: the R/N peak after the Bankston Fork to Sandy Shale interface falls to
+// 0.6 in/rev or below (feedback alone about 0.7), and the five layers take no more than 2 %
+// longer.
+TEST(FeedForward, CutsTheHardToSoftPeakWithoutLosingRate) {
+  const model::DrillModel model = DeltaMine();
+  for (const char* kind : {"scheduled", "thesis"}) {
+    sim::Scenario feedback = Sample(model, "fig8-3-scheduled");
+    sim::Scenario ahead = Sample(model, "fig8-3-feed-forward");
+    if (std::string(kind) == "thesis") {
+      feedback = Sample(model, "fig8-3");
+      ahead.controller = feedback.controller;
+      ahead.controller.feed_forward = Sample(model, "fig8-3-feed-forward").controller.feed_forward;
+    }
+    const sim::RunSummary without = sim::Summarize(sim::Simulate(model, feedback), feedback.strata);
+    const sim::RunSummary with = sim::Summarize(sim::Simulate(model, ahead), ahead.strata);
+    ASSERT_EQ(with.layers.at(1).rock_id, "sandy_shale");
+    EXPECT_GT(without.layers.at(1).peak_rn_in_per_rev, 0.65) << kind;
+    EXPECT_LE(with.layers.at(1).peak_rn_in_per_rev, 0.6) << kind;
+    ASSERT_TRUE(with.reached_stop_depth && without.reached_stop_depth);
+    EXPECT_LE(with.end_time_s, 1.02 * without.end_time_s) << kind;
+  }
+}
+
+}  // namespace
+}  // namespace drillkit::control
