@@ -22,3 +22,7 @@ target_link_libraries(batch_bench PRIVATE drillkit_cli_commands)
 target_compile_definitions(batch_bench PRIVATE DRILLKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                DRILLKIT_BINARY="$<TARGET_FILE:drillkit>")
 add_dependencies(batch_bench drillkit)
+
+add_executable(tune_bench tune_bench.cc)
+target_link_libraries(tune_bench PRIVATE drillkit::control)
+target_compile_definitions(tune_bench PRIVATE DRILLKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

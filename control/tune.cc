@@ -54,6 +54,7 @@ CaseCost ScoreRun(const model::DrillModel& model,
                   const CostWeights& weights) {
   CaseCost c;
   c.scenario = scenario.name;
+  c.simulated_s = result.end_time_s;
   const sim::ControllerSettings& controller = scenario.controller;
   const double preset = controller.rn_preset_in_per_rev;
   const double period_s = controller.period_s;
@@ -167,11 +168,15 @@ TuneResult Tune(const model::DrillModel& model,
   const Gains start = result.best.gains;
   const Point origin{std::log(start.kp), std::log(start.ki), start.kv / 50.0};
   const int budget = result.evaluations + settings.refine_evaluations;
+  // Past the budget a point is not run and counts as worst, which ends the search.
+  const auto refine = [&](const Gains& gains) {
+    return result.evaluations < budget ? evaluate(gains) : std::numeric_limits<double>::infinity();
+  };
   std::vector<std::pair<double, Point>> simplex{{result.best.cost, origin}};
   for (std::size_t axis = 0; axis < 3 && result.evaluations < budget; ++axis) {
     Point p = origin;
     p[axis] += axis == 2 ? 1.0 : std::log(1.5);
-    simplex.push_back({evaluate(to_gains(p)), p});
+    simplex.push_back({refine(to_gains(p)), p});
   }
   while (simplex.size() == 4 && result.evaluations < budget) {
     std::sort(simplex.begin(), simplex.end(),
@@ -188,17 +193,17 @@ TuneResult Tune(const model::DrillModel& model,
       return p;
     };
     const Point reflected = along(-1.0);
-    const double reflected_cost = evaluate(to_gains(reflected));
+    const double reflected_cost = refine(to_gains(reflected));
     if (reflected_cost < simplex[0].first) {
       const Point expanded = along(-2.0);
-      const double expanded_cost = evaluate(to_gains(expanded));
+      const double expanded_cost = refine(to_gains(expanded));
       simplex[3] = expanded_cost < reflected_cost ? std::make_pair(expanded_cost, expanded)
                                                   : std::make_pair(reflected_cost, reflected);
     } else if (reflected_cost < simplex[2].first) {
       simplex[3] = {reflected_cost, reflected};
     } else {
       const Point contracted = along(reflected_cost < simplex[3].first ? -0.5 : 0.5);
-      const double contracted_cost = evaluate(to_gains(contracted));
+      const double contracted_cost = refine(to_gains(contracted));
       if (contracted_cost < std::min(reflected_cost, simplex[3].first)) {
         simplex[3] = {contracted_cost, contracted};
       } else {
@@ -208,7 +213,7 @@ TuneResult Tune(const model::DrillModel& model,
             simplex[i].second[k] =
                 simplex[0].second[k] + 0.5 * (simplex[i].second[k] - simplex[0].second[k]);
           }
-          simplex[i].first = evaluate(to_gains(simplex[i].second));
+          simplex[i].first = refine(to_gains(simplex[i].second));
         }
       }
     }

@@ -42,6 +42,7 @@ struct CaseCost {
   double feed_ptp_psi = 0.0;              // largest settled feed swing of a layer
   double settled_error_in_per_rev = 0.0;  // largest settled |R/N - preset| where reachable
   double cost = 0.0;
+  double simulated_s = 0.0;  // how long the run drilled, plant time
   // The acceptance: settled swing under 50 psi, settled R/N within 0.02 in/rev where
   // the rock allows it, P_rot above its maximum for no more than 1 s.
   bool meets_targets = false;
