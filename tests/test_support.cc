@@ -11,13 +11,6 @@
 namespace drillkit::testing {
 namespace {
 
-std::string ReadAll(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream content;
-  content << in.rdbuf();
-  return content.str();
-}
-
 std::string ShellQuote(const std::string& word) {
   std::string quoted = "'";
   for (const char c : word) {
@@ -31,6 +24,13 @@ std::string ShellQuote(const std::string& word) {
 }
 
 }  // namespace
+
+std::string ReadText(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream content;
+  content << in.rdbuf();
+  return content.str();
+}
 
 TempDir::TempDir() {
   std::random_device seed_source;
@@ -73,8 +73,8 @@ RunResult RunDrillkit(const std::vector<std::string>& args) {
   const int status = std::system(command.c_str());
   RunResult result;
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  result.out = ReadAll(out_path);
-  result.err = ReadAll(err_path);
+  result.out = ReadText(out_path);
+  result.err = ReadText(err_path);
   return result;
 }
 

@@ -37,6 +37,9 @@ RunResult RunDrillkit(const std::vector<std::string>& args);
 // A path under the source tree, e.g. SourcePath("samples/models/delta-mine-1990.json").
 std::string SourcePath(const std::string& relative);
 
+// The whole of a file as text ("" when it cannot be read).
+std::string ReadText(const std::filesystem::path& path);
+
 // The number of lines in `text` (a final line without '\n' counts).
 int LineCount(const std::string& text);
 

@@ -19,13 +19,6 @@ using testing::SourcePath;
 const std::string kModel = SourcePath("samples/models/delta-mine-1990.json");
 const std::string kFig84 = SourcePath("samples/scenarios/fig8-4.json");
 
-std::string ReadText(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 TEST(Margins, PrintsTheTableAndWritesTheCsvAndHeatMap) {
   const testing::TempDir dir;
   const auto csv = dir.path() / "m.csv";
@@ -37,10 +30,10 @@ TEST(Margins, PrintsTheTableAndWritesTheCsvAndHeatMap) {
   EXPECT_THAT(run.out, HasSubstr("unstable"));
   EXPECT_THAT(run.out, HasSubstr("open (feed at its limit)"));  // Bankston Fork at 30
   // Header and five rocks at two speeds.
-  EXPECT_EQ(LineCount(ReadText(csv)), 11);
-  EXPECT_THAT(ReadText(csv), HasSubstr("sandy_shale,30,rn,"));
-  EXPECT_THAT(ReadText(svg), HasSubstr("<svg"));
-  EXPECT_THAT(ReadText(svg), HasSubstr("Sandy Shale"));
+  EXPECT_EQ(LineCount(testing::ReadText(csv)), 11);
+  EXPECT_THAT(testing::ReadText(csv), HasSubstr("sandy_shale,30,rn,"));
+  EXPECT_THAT(testing::ReadText(svg), HasSubstr("<svg"));
+  EXPECT_THAT(testing::ReadText(svg), HasSubstr("Sandy Shale"));
 }
 
 TEST(Margins, BadInputIsOneLineExitTwoAndNothingWritten) {
@@ -74,7 +67,7 @@ TEST(Tune, EvaluatesGainsAndWritesTheScenario) {
   EXPECT_THAT(run.out, HasSubstr("Evaluated the scheduled controller on 2 scenarios"));
   EXPECT_THAT(run.out, HasSubstr("met in 2 of 2 scenarios"));
   EXPECT_THAT(run.out, HasSubstr("Smallest margins: gain "));
-  EXPECT_EQ(LineCount(ReadText(report)), 3);
+  EXPECT_EQ(LineCount(testing::ReadText(report)), 3);
   const sim::Scenario tuned = sim::ReadScenarioFile(out.string());
   EXPECT_EQ(tuned.controller.kind, sim::ControllerKind::kScheduled);
   EXPECT_DOUBLE_EQ(tuned.controller.rn_loop.kp, 1705.8);
@@ -91,7 +84,9 @@ TEST(Tune, SearchesOnAScenarioDirectory) {
   const auto run =
       RunDrillkit({"tune", "--model", kModel, "--scenarios", dir.path().string(), "--refine", "4"});
   ASSERT_EQ(run.exit_code, 0) << run.err;
-  EXPECT_THAT(run.out, HasSubstr("Tuned the scheduled controller on 1 scenarios: 52 evaluations, 52 simulations"));
+  EXPECT_THAT(
+      run.out,
+      HasSubstr("Tuned the scheduled controller on 1 scenarios: 52 evaluations, 52 simulations"));
 }
 
 TEST(Tune, BadInputIsOneLineExitTwoAndNothingWritten) {

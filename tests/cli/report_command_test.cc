@@ -24,13 +24,6 @@ int Count(const std::string& text, const std::string& what) {
   return n;
 }
 
-std::string Slurp(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 // Five rocks x five figures (R against W and N, R/N, Warren, P_dist), the rotary step (the
 // field layout has no feed set-point, so no feed step figure) and the validation overlay.
 TEST(Report, EveryFigureRendersInChromium) {
@@ -55,7 +48,7 @@ TEST(Report, EveryFigureRendersInChromium) {
                    SourcePath("samples/logs/actuator-steps.flac"), "--validation",
                    (dir.path() / "feed-steps-five-rocks.validation.csv").string(), "-o", html});
   ASSERT_EQ(run.exit_code, 0) << run.err;
-  const std::string page = Slurp(html);
+  const std::string page = testing::ReadText(html);
   EXPECT_EQ(Count(page, "<svg"), 27);
   EXPECT_THAT(page, HasSubstr("like table 5.1"));
   EXPECT_THAT(page, HasSubstr("figure 6.2"));
@@ -78,9 +71,9 @@ TEST(Report, EveryFigureRendersInChromium) {
                 (flags + "--dump-dom file://" + html + " >" + dom.string() + " 2>>" + log.string())
                     .c_str()),
             0);
-  EXPECT_GT(std::filesystem::file_size(png), 100000u);  // a blank page is a few kB
-  EXPECT_EQ(Count(Slurp(dom), "<svg"), 27);             // every plot in the rendered page
-  EXPECT_EQ(Count(Slurp(log), "Uncaught"), 0);
+  EXPECT_GT(std::filesystem::file_size(png), 100000u);   // a blank page is a few kB
+  EXPECT_EQ(Count(testing::ReadText(dom), "<svg"), 27);  // every plot in the rendered page
+  EXPECT_EQ(Count(testing::ReadText(log), "Uncaught"), 0);
 }
 
 TEST(Report, BadInputIsOneLineExitTwoAndNothingWritten) {

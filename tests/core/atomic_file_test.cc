@@ -11,18 +11,11 @@
 namespace drillkit {
 namespace {
 
-std::string Contents(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 TEST(WriteFileAtomically, WritesTheWholeFile) {
   const testing::TempDir dir;
   const std::string path = (dir.path() / "out.txt").string();
   WriteFileAtomically(path, [](std::ostream& out) { out << "complete\n"; });
-  EXPECT_EQ(Contents(path), "complete\n");
+  EXPECT_EQ(testing::ReadText(path), "complete\n");
   EXPECT_EQ(dir.Entries(), std::vector<std::string>{"out.txt"});
 }
 
@@ -35,7 +28,7 @@ TEST(WriteFileAtomically, FailureLeavesTheOldFileAndNoTemporary) {
                                      throw std::runtime_error("failed part way");
                                    }),
                std::runtime_error);
-  EXPECT_EQ(Contents(path), "old\n");
+  EXPECT_EQ(testing::ReadText(path), "old\n");
   EXPECT_EQ(dir.Entries(), std::vector<std::string>{"out.txt"});
 }
 
