@@ -2,7 +2,9 @@
 # The main job on the shipped samples, as it stands: set up; check and print the Delta Mine
 # model (tables 5.1-5.4 of the thesis) and the strata; simulate thesis figure 8.3 with the
 # two-mode feed controller and draw its figure; write a synthetic field-test log with known
-# truth, inspect it and derive its 10 Hz analysis series. Outputs go to out/ (or $1).
+# truth, inspect it and derive its 10 Hz analysis series; observe, fit, validate, report; the
+# loop's margins, and a gain-scheduled controller tuned on the re-fitted plant. Outputs go to
+# out/ (or $1).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -68,10 +70,32 @@ echo "== The report: tables, the figures of chapters 5, 6 and 8, provenance"
   --actuator-log samples/logs/actuator-steps.flac \
   --validation "$out/feed-steps-five-rocks.validation.csv" -o "$out/report.html"
 echo
+echo "== Control beyond the thesis: the thesis's loop margins per rock and speed (fig 8.4 gains)"
+"$drillkit" margins --model samples/models/delta-mine-1990.json \
+  --scenario samples/scenarios/fig8-4.json -o "$out/fig8-4.margins.csv" --plot "$out/fig8-4.margins.svg"
+echo
+echo "== The gain-scheduled R/N loop tuned on the re-fitted plant over the robustness grid"
+"$drillkit" tune --model "$out/fitted-model.json" --scenarios samples/scenarios/robust \
+  --template samples/scenarios/fig8-3.json -o "$out/fig8-3-tuned.json" \
+  --report "$out/tune.costs.csv" 2>/dev/null
+"$drillkit" margins --model "$out/fitted-model.json" --scenario "$out/fig8-3-tuned.json" \
+  -o "$out/fig8-3-tuned.margins.csv" --plot "$out/fig8-3-tuned.margins.svg"
+"$drillkit" simulate --model "$out/fitted-model.json" --scenario "$out/fig8-3-tuned.json" \
+  -o "$out/fig8-3-tuned.csv" --plot "$out/fig8-3-tuned.svg"
+echo
+echo "== Figure 8.5's speeds with the tuned scheduled loop, and strata feed-forward on fig 8.3"
+"$drillkit" simulate --model samples/models/delta-mine-1990.json \
+  --scenario samples/scenarios/fig8-5-scheduled.json --plot "$out/fig8-5-scheduled.svg"
+"$drillkit" simulate --model samples/models/delta-mine-1990.json \
+  --scenario samples/scenarios/fig8-3-feed-forward.json --plot "$out/fig8-3-feed-forward.svg"
+echo
 echo "Wrote $out/fig8-3.csv (10 Hz time series), $out/fig8-3.svg (figure),"
 echo "$out/feed-steps.flac with its channel map and truth file, and its analysis series"
 echo "$out/feed-steps.series.csv, and its observations $out/feed-steps.observations.csv"
 echo "(by state, with the fitted friction line, and by depth), and the actuator log's"
 echo "spectra $out/actuator-steps.psd.csv, the re-fitted model $out/fitted-model.json and its"
 echo "fig 8.3 run $out/fig8-3-fitted.csv, and its validation against the feed-steps log"
-echo "$out/feed-steps-five-rocks.validation.csv, and the report $out/report.html."
+echo "$out/feed-steps-five-rocks.validation.csv, and the report $out/report.html;"
+echo "the margins of figure 8.4's gains $out/fig8-4.margins.{csv,svg}, the tuned scheduled"
+echo "controller $out/fig8-3-tuned.json with its costs, margins and run, and the scheduled"
+echo "fig 8.5 and feed-forward fig 8.3 figures."
