@@ -93,6 +93,8 @@ void ControllerSettings::Validate() const {
   ValidateAdaptive(adaptive);
   Require(std::isfinite(feed_forward.lead_s) && feed_forward.lead_s > 0.0, "feed_forward.lead_s",
           "a positive time");
+  Require(std::isfinite(feed_forward.depth_margin_ft) && feed_forward.depth_margin_ft >= 0.0,
+          "feed_forward.depth_margin_ft", "a depth >= 0");
 }
 
 Mode NextMode(Mode current, double rn_in_per_rev, double rot_psi, const ControllerSettings& s) {

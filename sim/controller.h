@@ -96,11 +96,14 @@ struct AdaptiveSettings {
 // Feed-forward from a strata column known ahead (section 4.4): when the bit is less than
 // lead_s of drilling above an interface into a rock that needs less feed for the R/N preset,
 // the demand is capped at that rock's W for the preset at the measured speed (eq. 5.2
-// solved for W). The cap holds until the bit is lead_s into the new rock; the loop then
-// takes over from the capped demand.
+// solved for W). The cap holds until the bit is lead_s into the new rock (each widened by
+// depth_margin_ft); the loop then takes over from the capped demand.
 struct FeedForwardSettings {
   bool enabled = false;
   double lead_s = 0.8;  // > 0
+  // How far the known interfaces may be off, ft (>= 0): the cap starts this much earlier
+  // and holds this much longer.
+  double depth_margin_ft = 0.0;
 };
 
 // The controller of sections 7.2-7.3 and 8.2.

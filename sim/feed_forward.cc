@@ -18,7 +18,8 @@ FeedForward::FeedForward(const model::DrillModel& model,
     : strata_(strata),
       rn_preset_in_per_rev_(settings.rn_preset_in_per_rev),
       feed_max_psi_(settings.feed_max_psi),
-      lead_s_(settings.feed_forward.lead_s) {
+      lead_s_(settings.feed_forward.lead_s),
+      depth_margin_ft_(settings.feed_forward.depth_margin_ft) {
   for (const model::Layer& layer : strata.layers()) {
     laws_.push_back(model.RockById(layer.rock_id).penetration_rate);
   }
@@ -31,7 +32,7 @@ double FeedForward::Needed(std::size_t layer, double speed_rpm) const {
 double FeedForward::CapPsi(double depth_ft, double rate_ft_per_hr, double speed_rpm) const {
   constexpr double kNone = std::numeric_limits<double>::infinity();
   if (!(rate_ft_per_hr > 0.0) || !(speed_rpm > 0.0)) return kNone;
-  const double lead_ft = lead_s_ * rate_ft_per_hr / 3600.0;
+  const double lead_ft = lead_s_ * rate_ft_per_hr / 3600.0 + depth_margin_ft_;
   const std::size_t here = strata_.LayerIndexAt(depth_ft);
   const auto& layers = strata_.layers();
   // Approaching the interface below: cap at the next rock's feed if it needs less.

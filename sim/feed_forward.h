@@ -35,6 +35,7 @@ class FeedForward {
   double rn_preset_in_per_rev_;
   double feed_max_psi_;
   double lead_s_;
+  double depth_margin_ft_;
 };
 
 }  // namespace drillkit::sim

@@ -70,10 +70,11 @@ AdaptiveSettings ReadAdaptive(const JsonNode& node) {
 }
 
 FeedForwardSettings ReadFeedForward(const JsonNode& node) {
-  node.ExpectOnlyKeys({"enabled", "lead_s"});
+  node.ExpectOnlyKeys({"enabled", "lead_s", "depth_margin_ft"});
   FeedForwardSettings f;
   f.enabled = node.At("enabled").Boolean();
   if (const auto v = node.Find("lead_s")) f.lead_s = v->PositiveNumber();
+  if (const auto v = node.Find("depth_margin_ft")) f.depth_margin_ft = v->NonNegativeNumber();
   return f;
 }
 
@@ -168,26 +169,29 @@ OperatorSchedule ReadOperator(const JsonNode& node) {
   return OperatorSchedule(initial, std::move(steps));
 }
 
+// A strata column inline, or a path relative to the scenario file's folder.
+model::Strata ReadStrata(const JsonNode& node, const std::string& file) {
+  if (!node.raw().is_string()) return model::StrataFromJson(node);
+  const std::filesystem::path relative = node.String();
+  const std::filesystem::path path =
+      relative.is_absolute() ? relative : std::filesystem::path(file).parent_path() / relative;
+  return model::ReadStrataFile(path.string());
+}
+
 }  // namespace
 
 Scenario ScenarioFromJson(const nlohmann::json& document, const std::string& file) {
   const JsonNode root(document, file);
   root.CheckSchema("scenario", kMajorVersion);
-  root.ExpectOnlyKeys({"schema", "name", "description", "strata", "operator", "controller", "plant",
-                       "start_depth_ft", "initial_feed_psi", "stop"});
+  root.ExpectOnlyKeys({"schema", "name", "description", "strata", "known_strata", "operator",
+                       "controller", "plant", "start_depth_ft", "initial_feed_psi", "stop"});
   Scenario scenario;
   scenario.name = root.StringOr("name", std::filesystem::path(file).stem().string());
   scenario.description = root.StringOr("description", "");
 
-  const JsonNode strata = root.At("strata");
-  if (strata.raw().is_string()) {
-    const std::filesystem::path relative = strata.String();
-    const std::filesystem::path path =
-        relative.is_absolute() ? relative : std::filesystem::path(file).parent_path() / relative;
-    scenario.strata = model::ReadStrataFile(path.string());
-  } else {
-    scenario.strata = model::StrataFromJson(strata);
-  }
+  scenario.strata = ReadStrata(root.At("strata"), file);
+  if (const auto known = root.Find("known_strata"))
+    scenario.known_strata = ReadStrata(*known, file);
   scenario.schedule = ReadOperator(root.At("operator"));
   scenario.controller = ReadController(root.At("controller"));
   if (const auto plant = root.Find("plant")) scenario.plant = ReadPlant(*plant);
@@ -232,13 +236,17 @@ Scenario ReadScenarioFile(const std::string& path) {
 
 Scenario ReadScenarioForModel(const std::string& path, const model::DrillModel& model) {
   Scenario scenario = ReadScenarioFile(path);
-  for (std::size_t i = 0; i < scenario.strata.layers().size(); ++i) {
-    const std::string& rock = scenario.strata.layers()[i].rock_id;
-    if (!model.rocks.contains(rock)) {
-      throw InputError(path, "strata layers[" + std::to_string(i) + "].rock",
-                       "unknown rock id \"" + rock + "\" (the model has no such rock)");
+  const auto check = [&](const model::Strata& strata, const std::string& key) {
+    for (std::size_t i = 0; i < strata.layers().size(); ++i) {
+      const std::string& rock = strata.layers()[i].rock_id;
+      if (!model.rocks.contains(rock)) {
+        throw InputError(path, key + " layers[" + std::to_string(i) + "].rock",
+                         "unknown rock id \"" + rock + "\" (the model has no such rock)");
+      }
     }
-  }
+  };
+  check(scenario.strata, "strata");
+  if (scenario.known_strata) check(*scenario.known_strata, "known_strata");
   return scenario;
 }
 

@@ -44,10 +44,11 @@ SimulationResult Simulate(const model::DrillModel& model, const Scenario& scenar
   const Controller controller(scenario.controller);
   const ControllerSettings& settings = scenario.controller;
   std::optional<FeedForward> feed_forward;
-  if (settings.feed_forward.enabled) feed_forward.emplace(model, scenario.strata, settings);
+  const model::Strata& believed = scenario.known_strata ? *scenario.known_strata : scenario.strata;
+  if (settings.feed_forward.enabled) feed_forward.emplace(model, believed, settings);
   // What the scheduled kinds know of the rock at the bit: eq. 5.2's x and table 5.4's b.
   std::vector<std::pair<double, double>> layer_exponents;
-  for (const model::Layer& layer : scenario.strata.layers()) {
+  for (const model::Layer& layer : believed.layers()) {
     const model::Rock& rock = model.RockById(layer.rock_id);
     constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
     layer_exponents.push_back(
@@ -74,9 +75,10 @@ SimulationResult Simulate(const model::DrillModel& model, const Scenario& scenar
     const double time_s = static_cast<double>(period) * scenario.controller.period_s;
     rpm_setpoint = scenario.schedule.RpmAt(time_s, deepest_ft);
     const Measurement m = plant.Measure(state);
-    ControllerInputs inputs{m.rn_in_per_rev, m.rot_psi, state.feed_psi,
-                            layer_exponents[state.layer].first,
-                            layer_exponents[state.layer].second};
+    const auto& [x, b] =
+        layer_exponents[scenario.known_strata ? believed.LayerIndexAt(state.depth_ft)
+                                              : state.layer];
+    ControllerInputs inputs{m.rn_in_per_rev, m.rot_psi, state.feed_psi, x, b};
     if (feed_forward) {
       inputs.feed_cap_psi = feed_forward->CapPsi(state.depth_ft, m.rate_ft_per_hr, m.speed_rpm);
     }

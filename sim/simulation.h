@@ -17,6 +17,9 @@ struct Scenario {
   std::string name;
   std::string description;
   model::Strata strata{{{0.0, 1.0, "rock"}}};
+  // The column the controller believes (neighbouring holes' logs, section 4.4) for the
+  // scheduled kinds' rock at the bit and the feed-forward; the plant's own when absent.
+  std::optional<model::Strata> known_strata;
   OperatorSchedule schedule{0.0};
   ControllerSettings controller;
   PlantSettings plant;

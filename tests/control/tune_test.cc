@@ -179,5 +179,27 @@ TEST(FeedForward, CutsTheHardToSoftPeakWithoutLosingRate) {
   }
 }
 
+// Feed-forward from a column that is off by 0.05 ft either way still cuts the peak to 0.6
+// in/rev when its depth margin covers the error, at no more than 3.5 % of rate.
+TEST(FeedForward, ADepthMarginCoversAColumnThatIsOff) {
+  const model::DrillModel model = DeltaMine();
+  const sim::Scenario feedback = Sample(model, "fig8-3-scheduled");
+  const double feedback_s = sim::Simulate(model, feedback).end_time_s;
+  for (const double offset_ft : {-0.05, 0.05}) {
+    sim::Scenario ahead = Sample(model, "fig8-3-feed-forward");
+    ahead.controller.feed_forward.depth_margin_ft = 0.06;
+    std::vector<model::Layer> layers = ahead.strata.layers();
+    for (std::size_t i = 0; i < layers.size(); ++i) {
+      if (i > 0) layers[i].top_ft += offset_ft;
+      if (i + 1 < layers.size()) layers[i].bottom_ft += offset_ft;
+    }
+    ahead.known_strata = model::Strata(layers);
+    const sim::SimulationResult run = sim::Simulate(model, ahead);
+    const sim::RunSummary summary = sim::Summarize(run, ahead.strata);
+    EXPECT_LE(summary.layers.at(1).peak_rn_in_per_rev, 0.6) << offset_ft;
+    EXPECT_LE(run.end_time_s, 1.035 * feedback_s) << offset_ft;
+  }
+}
+
 }  // namespace
 }  // namespace drillkit::control

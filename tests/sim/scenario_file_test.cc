@@ -151,6 +151,17 @@ TEST_F(BadScenario, ControllerKindAndItsSettings) {
   EXPECT_THAT(ErrorOf(doc), HasSubstr("controller.schedule.gain: unknown key"));
 }
 
+TEST_F(BadScenario, UnknownRockInTheKnownStrata) {
+  auto doc = Fig83();
+  doc["known_strata"] = {{"schema", "drillkit.strata/1"},
+                         {"layers", {{{"top_ft", 0}, {"bottom_ft", 5}, {"rock", "granite"}}}}};
+  EXPECT_THAT(ErrorOf(doc), HasSubstr("known_strata layers[0].rock: unknown rock id \"granite\""));
+  doc = Fig83();
+  doc["controller"]["feed_forward"] = {{"enabled", true}, {"depth_margin_ft", -0.1}};
+  EXPECT_THAT(ErrorOf(doc),
+              HasSubstr("controller.feed_forward.depth_margin_ft: expected a number >= 0"));
+}
+
 TEST(ScenarioFile, ReadsTheScheduledControllersSettings) {
   auto doc = ReadJsonFile(kFig83);
   doc["strata"] = testing::SourcePath("samples/strata/chapter8-five-layers.json");
@@ -158,7 +169,9 @@ TEST(ScenarioFile, ReadsTheScheduledControllersSettings) {
   doc["controller"]["schedule"] = {
       {"reference_gain_in_per_rev_per_psi", 3e-4}, {"rock_known", false}, {"max_scale", 5.0}};
   doc["controller"]["adaptive"] = {{"forgetting", 0.95}};
-  doc["controller"]["feed_forward"] = {{"enabled", true}, {"lead_s", 1.2}};
+  doc["controller"]["feed_forward"] = {
+      {"enabled", true}, {"lead_s", 1.2}, {"depth_margin_ft", 0.05}};
+  doc["known_strata"] = testing::SourcePath("samples/strata/chapter8-five-layers.json");
   const Scenario s = ScenarioFromJson(doc, "inline.json");
   EXPECT_EQ(s.controller.kind, ControllerKind::kAdaptive);
   EXPECT_DOUBLE_EQ(s.controller.schedule.reference_gain_in_per_rev_per_psi, 3e-4);
@@ -167,6 +180,9 @@ TEST(ScenarioFile, ReadsTheScheduledControllersSettings) {
   EXPECT_DOUBLE_EQ(s.controller.adaptive.forgetting, 0.95);
   EXPECT_TRUE(s.controller.feed_forward.enabled);
   EXPECT_DOUBLE_EQ(s.controller.feed_forward.lead_s, 1.2);
+  EXPECT_DOUBLE_EQ(s.controller.feed_forward.depth_margin_ft, 0.05);
+  ASSERT_TRUE(s.known_strata.has_value());
+  EXPECT_EQ(s.known_strata->layers().size(), 5u);
 }
 
 TEST_F(BadScenario, SpeedStepNeedsOneTrigger) {

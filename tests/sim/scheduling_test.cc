@@ -6,6 +6,7 @@
 #include "model/model_file.h"
 #include "sim/controller.h"
 #include "sim/feed_forward.h"
+#include "sim/scenario_file.h"
 #include "tests/test_support.h"
 
 namespace drillkit::sim {
@@ -190,6 +191,42 @@ TEST(FeedForward, CapsOnlyNearAnInterfaceIntoASofterRock) {
   EXPECT_TRUE(std::isinf(ff.CapPsi(1.5, rate, rpm)));
   // Sandy Shale into the harder limestone: nothing to cap.
   EXPECT_TRUE(std::isinf(ff.CapPsi(1.99, rate, rpm)));
+}
+
+// The depth margin widens the window on both sides by its depth.
+TEST(FeedForward, DepthMarginWidensTheWindow) {
+  const model::DrillModel model =
+      model::ReadModelFile(testing::SourcePath("samples/models/delta-mine-1990.json"));
+  const model::Strata strata({{0.0, 1.0, "bankston_fork_limestone"}, {1.0, 2.0, "sandy_shale"}});
+  ControllerSettings s = Scheduled(ControllerKind::kThesis);
+  s.feed_forward.enabled = true;
+  s.feed_forward.lead_s = 1.0;
+  s.feed_forward.depth_margin_ft = 0.1;
+  const FeedForward ff(model, strata, s);
+  const double rate = 90.0;  // 1 s of drilling is 0.025 ft: the window is 1 -+ 0.125 ft
+  EXPECT_TRUE(std::isinf(ff.CapPsi(0.87, rate, 118.0)));
+  EXPECT_TRUE(std::isfinite(ff.CapPsi(0.88, rate, 118.0)));
+  EXPECT_TRUE(std::isfinite(ff.CapPsi(1.12, rate, 118.0)));
+  EXPECT_TRUE(std::isinf(ff.CapPsi(1.13, rate, 118.0)));
+}
+
+// The scheduled loop reads the rock at the bit from the column it believes: told Brereton
+// Limestone (x 1.08) where the bit is in Sandy Shale (x 0.4889), it settles at the same feed
+// with its multiplier smaller by 0.4889 / 1.08.
+TEST(KnownStrata, ScheduleUsesTheBelievedRock) {
+  const model::DrillModel model =
+      model::ReadModelFile(testing::SourcePath("samples/models/delta-mine-1990.json"));
+  Scenario scenario = ReadScenarioForModel(
+      testing::SourcePath("samples/scenarios/robust/sandy_shale-130.json"), model);
+  scenario.controller.kind = ControllerKind::kScheduled;
+  const SimulationResult right = Simulate(model, scenario);
+  scenario.known_strata = model::Strata({{0.0, 20.0, "brereton_limestone"}});
+  const SimulationResult wrong = Simulate(model, scenario);
+  // Both settled at R/N 0.5 within 1e-4 (40 s, the loop's time constant about 1 s).
+  ASSERT_NEAR(right.samples.back().rn_in_per_rev, 0.5, 1e-4);
+  ASSERT_NEAR(wrong.samples.back().rn_in_per_rev, 0.5, 1e-4);
+  EXPECT_NEAR(wrong.samples.back().gain_scale / right.samples.back().gain_scale, 0.4889 / 1.08,
+              1e-3);
 }
 
 }  // namespace
