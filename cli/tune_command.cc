@@ -67,10 +67,7 @@ WorstMargins MarginsOver(const model::DrillModel& model,
                          const control::Gains& gains) {
   WorstMargins worst;
   for (sim::Scenario scenario : scenarios) {
-    scenario.controller.kind = kind;
-    scenario.controller.rn_loop.kp = gains.kp;
-    scenario.controller.rn_loop.ki = gains.ki;
-    scenario.controller.rn_loop.kv = gains.kv;
+    scenario.controller = control::WithGains(scenario.controller, kind, gains);
     const double rpm = scenario.schedule.initial_rpm();
     for (const model::Layer& layer : scenario.strata.layers()) {
       const control::OperatingPoint point = control::FindOperatingPoint(

@@ -48,6 +48,16 @@ class OperatingPoints {
 
 }  // namespace
 
+sim::ControllerSettings WithGains(sim::ControllerSettings controller,
+                                  sim::ControllerKind kind,
+                                  const Gains& gains) {
+  controller.kind = kind;
+  controller.rn_loop.kp = gains.kp;
+  controller.rn_loop.ki = gains.ki;
+  controller.rn_loop.kv = gains.kv;
+  return controller;
+}
+
 CaseCost ScoreRun(const model::DrillModel& model,
                   const sim::Scenario& scenario,
                   const sim::SimulationResult& result,
@@ -120,10 +130,7 @@ Evaluation Evaluate(const model::DrillModel& model,
   const auto work = [&] {
     for (std::size_t i = next++; i < scenarios.size(); i = next++) {
       sim::Scenario scenario = scenarios[i];
-      scenario.controller.kind = kind;
-      scenario.controller.rn_loop.kp = gains.kp;
-      scenario.controller.rn_loop.ki = gains.ki;
-      scenario.controller.rn_loop.kv = gains.kv;
+      scenario.controller = WithGains(scenario.controller, kind, gains);
       evaluation.cases[i] = ScoreRun(model, scenario, sim::Simulate(model, scenario), weights);
     }
   };

@@ -17,6 +17,11 @@ struct Gains {
   double kv = 0.0;
 };
 
+// The controller settings with `kind` and the R/N gains put in.
+sim::ControllerSettings WithGains(sim::ControllerSettings controller,
+                                  sim::ControllerKind kind,
+                                  const Gains& gains);
+
 // Each term is divided by its tolerance, so 1 is "at the limit": a mean R/N error of
 // 0.01 in/rev, an overshoot of 0.05 in/rev, 1 s of P_rot above its maximum at one interface,
 // 2 % of the penetration rate lost, a settled feed swing of 50 psi (squared, so that a
