@@ -58,7 +58,7 @@ const char* ControllerKindName(ControllerKind kind);  // "thesis", "scheduled", 
 // (they act unchanged where g equals the reference).
 struct ScheduleSettings {
   double reference_gain_in_per_rev_per_psi = 2.0e-4;  // > 0
-  // The rock at the bit is known (the scenario's strata, read at the measured depth) and its
+  // The rock at the bit is known (the column the controller believes, read at the depth) and its
   // identified x used; false: every rock is unknown.
   bool rock_known = true;
   double fallback_exponent = 0.75;  // x when the rock at the bit is unknown, > 0
