@@ -75,9 +75,7 @@ SimulationResult Simulate(const model::DrillModel& model, const Scenario& scenar
     const double time_s = static_cast<double>(period) * scenario.controller.period_s;
     rpm_setpoint = scenario.schedule.RpmAt(time_s, deepest_ft);
     const Measurement m = plant.Measure(state);
-    const auto& [x, b] =
-        layer_exponents[scenario.known_strata ? believed.LayerIndexAt(state.depth_ft)
-                                              : state.layer];
+    const auto& [x, b] = layer_exponents[believed.LayerIndexAt(state.depth_ft)];
     ControllerInputs inputs{m.rn_in_per_rev, m.rot_psi, state.feed_psi, x, b};
     if (feed_forward) {
       inputs.feed_cap_psi = feed_forward->CapPsi(state.depth_ft, m.rate_ft_per_hr, m.speed_rpm);
