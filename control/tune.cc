@@ -22,30 +22,6 @@ constexpr double kRateLostTolerance = 0.02;
 constexpr double kFeedSwingTolerance_psi = 50.0;
 constexpr double kSettledTolerance = 0.02;
 
-// Steady operating points by (rock, speed set-point), found once per run.
-class OperatingPoints {
- public:
-  OperatingPoints(const model::DrillModel& model, const sim::Scenario& scenario)
-      : model_(model), scenario_(scenario) {}
-
-  const OperatingPoint& At(const std::string& rock, double rpm) {
-    const auto key = std::make_pair(rock, rpm);
-    auto it = points_.find(key);
-    if (it == points_.end()) {
-      it = points_
-               .emplace(key, FindOperatingPoint(model_, rock, rpm, scenario_.controller,
-                                                scenario_.plant))
-               .first;
-    }
-    return it->second;
-  }
-
- private:
-  const model::DrillModel& model_;
-  const sim::Scenario& scenario_;
-  std::map<std::pair<std::string, double>, OperatingPoint> points_;
-};
-
 }  // namespace
 
 sim::ControllerSettings WithGains(sim::ControllerSettings controller,
@@ -58,7 +34,24 @@ sim::ControllerSettings WithGains(sim::ControllerSettings controller,
   return controller;
 }
 
-CaseCost ScoreRun(const model::DrillModel& model,
+SteadyPoints::SteadyPoints(const model::DrillModel& model, const sim::Scenario& scenario) {
+  std::vector<double> speeds = {scenario.schedule.initial_rpm()};
+  for (const sim::RpmStep& step : scenario.schedule.steps()) speeds.push_back(step.rpm);
+  for (const model::Layer& layer : scenario.strata.layers()) {
+    for (const double rpm : speeds) {
+      const auto key = std::make_pair(layer.rock_id, rpm);
+      if (points_.contains(key)) continue;
+      points_.emplace(
+          key, FindOperatingPoint(model, layer.rock_id, rpm, scenario.controller, scenario.plant));
+    }
+  }
+}
+
+const OperatingPoint& SteadyPoints::At(const std::string& rock_id, double rpm_setpoint) const {
+  return points_.at(std::make_pair(rock_id, rpm_setpoint));
+}
+
+CaseCost ScoreRun(const SteadyPoints& points,
                   const sim::Scenario& scenario,
                   const sim::SimulationResult& result,
                   const CostWeights& weights) {
@@ -68,7 +61,6 @@ CaseCost ScoreRun(const model::DrillModel& model,
   const sim::ControllerSettings& controller = scenario.controller;
   const double preset = controller.rn_preset_in_per_rev;
   const double period_s = controller.period_s;
-  OperatingPoints points(model, scenario);
   const auto& layers = scenario.strata.layers();
 
   double error_sum = 0.0;
@@ -117,33 +109,50 @@ CaseCost ScoreRun(const model::DrillModel& model,
   return c;
 }
 
+Evaluator::Evaluator(const model::DrillModel& model,
+                     const std::vector<sim::Scenario>& scenarios,
+                     sim::ControllerKind kind,
+                     const CostWeights& weights,
+                     int threads)
+    : model_(model), scenarios_(scenarios), weights_(weights), threads_(threads) {
+  for (sim::Scenario& scenario : scenarios_) {
+    scenario.controller.kind = kind;
+    points_.emplace_back(model, scenario);
+  }
+}
+
+Evaluation Evaluator::operator()(const Gains& gains) const {
+  Evaluation evaluation;
+  evaluation.gains = gains;
+  evaluation.cases.resize(scenarios_.size());
+  std::atomic<std::size_t> next{0};
+  const auto work = [&] {
+    for (std::size_t i = next++; i < scenarios_.size(); i = next++) {
+      sim::Scenario scenario = scenarios_[i];
+      scenario.controller = WithGains(scenario.controller, scenario.controller.kind, gains);
+      evaluation.cases[i] =
+          ScoreRun(points_[i], scenario, sim::Simulate(model_, scenario), weights_);
+    }
+  };
+  const int workers =
+      std::clamp(threads_, 1, static_cast<int>(std::max<std::size_t>(1, scenarios_.size())));
+  std::vector<std::thread> pool;
+  for (int t = 1; t < workers; ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  for (const CaseCost& c : evaluation.cases) {
+    evaluation.cost += c.cost / static_cast<double>(scenarios_.size());
+  }
+  return evaluation;
+}
+
 Evaluation Evaluate(const model::DrillModel& model,
                     const std::vector<sim::Scenario>& scenarios,
                     sim::ControllerKind kind,
                     const Gains& gains,
                     const CostWeights& weights,
                     int threads) {
-  Evaluation evaluation;
-  evaluation.gains = gains;
-  evaluation.cases.resize(scenarios.size());
-  std::atomic<std::size_t> next{0};
-  const auto work = [&] {
-    for (std::size_t i = next++; i < scenarios.size(); i = next++) {
-      sim::Scenario scenario = scenarios[i];
-      scenario.controller = WithGains(scenario.controller, kind, gains);
-      evaluation.cases[i] = ScoreRun(model, scenario, sim::Simulate(model, scenario), weights);
-    }
-  };
-  const int workers =
-      std::clamp(threads, 1, static_cast<int>(std::max<std::size_t>(1, scenarios.size())));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < workers; ++t) pool.emplace_back(work);
-  work();
-  for (std::thread& t : pool) t.join();
-  for (const CaseCost& c : evaluation.cases) {
-    evaluation.cost += c.cost / static_cast<double>(scenarios.size());
-  }
-  return evaluation;
+  return Evaluator(model, scenarios, kind, weights, threads)(gains);
 }
 
 TuneResult Tune(const model::DrillModel& model,
@@ -152,9 +161,9 @@ TuneResult Tune(const model::DrillModel& model,
                 const std::function<void(const Evaluation&, int)>& progress) {
   TuneResult result;
   result.best.cost = std::numeric_limits<double>::infinity();
+  const Evaluator evaluator(model, scenarios, settings.kind, settings.weights, settings.threads);
   const auto evaluate = [&](const Gains& gains) {
-    Evaluation e =
-        Evaluate(model, scenarios, settings.kind, gains, settings.weights, settings.threads);
+    Evaluation e = evaluator(gains);
     ++result.evaluations;
     result.simulations += static_cast<long>(scenarios.size());
     if (progress) progress(e, result.evaluations);

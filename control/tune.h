@@ -1,9 +1,12 @@
 #pragma once
 
 #include <functional>
+#include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "control/loop.h"
 #include "model/drill_model.h"
 #include "sim/simulation.h"
 
@@ -53,8 +56,20 @@ struct CaseCost {
   bool meets_targets = false;
 };
 
-// Scores a finished run against the steady operating points of its layers.
-CaseCost ScoreRun(const model::DrillModel& model,
+// The steady operating point of every rock of a scenario's strata at every speed set-point
+// its schedule gives: what its runs are judged against. They depend on the controller's kind
+// and presets, not on the gains, so a search finds them once.
+class SteadyPoints {
+ public:
+  SteadyPoints(const model::DrillModel& model, const sim::Scenario& scenario);
+  const OperatingPoint& At(const std::string& rock_id, double rpm_setpoint) const;
+
+ private:
+  std::map<std::pair<std::string, double>, OperatingPoint> points_;
+};
+
+// Scores a finished run of `scenario` against the steady operating points of its layers.
+CaseCost ScoreRun(const SteadyPoints& points,
                   const sim::Scenario& scenario,
                   const sim::SimulationResult& result,
                   const CostWeights& weights);
@@ -65,8 +80,26 @@ struct Evaluation {
   std::vector<CaseCost> cases;
 };
 
-// Runs every scenario with its controller's kind replaced by `kind` and its R/N gains by
-// `gains`, on `threads` threads; the result does not depend on the thread count.
+// Runs every scenario with its controller's kind replaced by `kind` and its R/N gains by the
+// gains asked for, on `threads` threads; the result does not depend on the thread count.
+class Evaluator {
+ public:
+  Evaluator(const model::DrillModel& model,
+            const std::vector<sim::Scenario>& scenarios,
+            sim::ControllerKind kind,
+            const CostWeights& weights,
+            int threads);
+  Evaluation operator()(const Gains& gains) const;
+
+ private:
+  const model::DrillModel& model_;
+  std::vector<sim::Scenario> scenarios_;  // with the kind put in
+  std::vector<SteadyPoints> points_;      // per scenario
+  CostWeights weights_;
+  int threads_;
+};
+
+// One evaluation (an Evaluator used once).
 Evaluation Evaluate(const model::DrillModel& model,
                     const std::vector<sim::Scenario>& scenarios,
                     sim::ControllerKind kind,

@@ -58,7 +58,7 @@ TEST(ScoreRun, TermsInClosedForm) {
     run.samples.push_back(s);
   }
   const CostWeights weights;
-  const CaseCost c = ScoreRun(model, scenario, run, weights);
+  const CaseCost c = ScoreRun(SteadyPoints(model, scenario), scenario, run, weights);
   EXPECT_NEAR(c.rn_error_in_per_rev, 0.01, 1e-12);
   EXPECT_NEAR(c.overshoot_in_per_rev, 0.01, 1e-12);
   EXPECT_NEAR(c.prot_over_s, 1.5, 1e-9);
