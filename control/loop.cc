@@ -56,7 +56,6 @@ OperatingPoint FindOperatingPoint(const model::DrillModel& model,
                                   double rpm_setpoint,
                                   const sim::ControllerSettings& controller,
                                   const sim::PlantSettings& plant) {
-  model.RockById(rock_id);
   const SteadyPlant steady{sim::Plant(model, model::Strata({{0.0, 1.0, rock_id}}), plant),
                            rpm_setpoint};
   const double low = std::max(controller.feed_min_psi, plant.min_feed_psi);
