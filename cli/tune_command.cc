@@ -155,12 +155,15 @@ void PrintEvaluation(const control::Evaluation& e, std::ostream& out) {
   table.AddRow({"R/N error where regulated (in/rev)", Fixed(rn, 4), "", ""});
   table.AddRow({"R/N overshoot (in/rev)", Fixed(over, 3), "", ""});
   table.AddRow({"P_rot above its maximum, per layer (s)", Fixed(prot, 2),
-                Fixed(worst_prot->prot_over_s, 1), worst_prot->scenario});
+                Fixed(worst_prot->prot_over_s, 1),
+                worst_prot->prot_over_s > 0.0 ? worst_prot->scenario : ""});
   table.AddRow({"penetration rate lost (%)", Fixed(100.0 * rate, 2), "", ""});
   table.AddRow({"settled feed swing (psi p-p)", Fixed(swing, 0),
-                Fixed(worst_swing->feed_ptp_psi, 0), worst_swing->scenario});
+                Fixed(worst_swing->feed_ptp_psi, 0),
+                worst_swing->feed_ptp_psi > 0.0 ? worst_swing->scenario : ""});
   table.AddRow({"settled R/N off the preset (in/rev)", Fixed(settled, 4),
-                Fixed(worst_settled->settled_error_in_per_rev, 3), worst_settled->scenario});
+                Fixed(worst_settled->settled_error_in_per_rev, 3),
+                worst_settled->settled_error_in_per_rev > 0.0 ? worst_settled->scenario : ""});
   table.AddRow({"cost", Fixed(e.cost, 3), "", ""});
   table.Print(out);
   out << "Targets (settled swing < 50 psi, settled R/N within 0.02 in/rev where the rock allows, "
