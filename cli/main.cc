@@ -3,12 +3,14 @@
 #include <iostream>
 
 #include "cli/commands.h"
-#include "core/error.h"
+#include "core/cleanup.h"
+#include "core/exit_code.h"
 #include "core/version.h"
 
 // Exit codes (DESIGN.md): 0 success, 1 internal error, 2 bad usage or bad input, 3 ran but
-// produced no result.
+// produced no result; core/exit_code.h maps every failure to one of them.
 int main(int argc, char** argv) {
+  drillkit::InstallCleanupHandlers();
   CLI::App app("drillkit: models of rotary blasthole drills from field data", "drillkit");
   app.set_version_flag("--version", std::string("drillkit ") + drillkit::kVersion);
   app.require_subcommand(1);
@@ -35,15 +37,10 @@ int main(int argc, char** argv) {
     // One line, as for every other bad input (DESIGN.md's error policy).
     std::cerr << "drillkit: " << usage.what() << " (see --help)\n";
     return 2;
-  } catch (const drillkit::InputError& error) {
-    std::cerr << "drillkit: " << error.what() << '\n';
-    return 2;
-  } catch (const drillkit::NoResultError& error) {
-    std::cerr << "drillkit: " << error.what() << '\n';
-    return 3;
-  } catch (const std::exception& error) {
-    std::cerr << "drillkit: internal error: " << error.what() << '\n';
-    return 1;
+  } catch (...) {
+    const drillkit::Failure failure = drillkit::DescribeCurrentException();
+    std::cerr << "drillkit: " << failure.line << '\n';
+    return failure.exit_code;
   }
   return 0;
 }

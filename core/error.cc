@@ -1,7 +1,6 @@
 #include "core/error.h"
 
 namespace drillkit {
-namespace {
 
 std::string OneLine(std::string text) {
   for (char& c : text) {
@@ -9,6 +8,8 @@ std::string OneLine(std::string text) {
   }
   return text;
 }
+
+namespace {
 
 std::string Compose(const std::string& file,
                     const std::string& place,

@@ -5,6 +5,9 @@
 
 namespace drillkit {
 
+// `text` with every line break made a space: an error is one line on stderr.
+std::string OneLine(std::string text);
+
 // The one base of every exception drillkit's libraries throw. Only cli/ catches them and
 // turns them into messages and exit codes (DESIGN.md, Errors).
 class Error : public std::runtime_error {

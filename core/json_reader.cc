@@ -1,8 +1,11 @@
 #include "core/json_reader.h"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
+#include <vector>
 
 #include "core/error.h"
 
@@ -34,11 +37,79 @@ std::string TypeName(const nlohmann::json& value) {
   return std::string("a JSON ") + value.type_name();
 }
 
+// Refuses a key that an object already holds, naming the object, the key and both members'
+// positions: nlohmann would keep the last silently (a model's rock given twice, say).
+class DuplicateKeyCheck {
+ public:
+  explicit DuplicateKeyCheck(const std::string& file) : file_(file) {}
+
+  bool operator()(int /*depth*/, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
+    using Event = nlohmann::json::parse_event_t;
+    switch (event) {
+      case Event::object_start:
+      case Event::array_start:
+        frames_.push_back({event == Event::array_start, Child(), 0, {}, ""});
+        break;
+      case Event::key: {
+        Frame& frame = frames_.back();
+        const std::string key = parsed.get<std::string>();
+        ++frame.members;
+        const auto [it, added] = frame.keys.emplace(key, frame.members);
+        if (!added) {
+          throw InputError(file_, frame.path.empty() ? "top level" : frame.path,
+                           "expected each key once, got \"" + key + "\" as member " +
+                               std::to_string(it->second) + " and member " +
+                               std::to_string(frame.members));
+        }
+        frame.key = key;
+        break;
+      }
+      case Event::object_end:
+      case Event::array_end:
+        frames_.pop_back();
+        ElementDone();
+        break;
+      case Event::value:
+        ElementDone();
+        break;
+    }
+    return true;
+  }
+
+ private:
+  struct Frame {
+    bool array = false;
+    std::string path;
+    std::size_t members = 0;  // keys seen (objects) or elements done (arrays)
+    std::map<std::string, std::size_t> keys;
+    std::string key;
+  };
+
+  // The path of the value about to be read, as JsonNode names it.
+  std::string Child() const {
+    if (frames_.empty()) return "";
+    const Frame& parent = frames_.back();
+    if (parent.array) return parent.path + "[" + std::to_string(parent.members) + "]";
+    return parent.path.empty() ? parent.key : parent.path + "." + parent.key;
+  }
+  void ElementDone() {
+    if (!frames_.empty() && frames_.back().array) ++frames_.back().members;
+  }
+
+  const std::string& file_;
+  std::vector<Frame> frames_;
+};
+
 }  // namespace
 
 nlohmann::json ParseJson(std::string_view text, const std::string& file) {
+  if (text.size() > kMaxJsonBytes) {
+    throw InputError(file, "",
+                     "expected a JSON document of at most " + std::to_string(kMaxJsonBytes) +
+                         " bytes (drillkit's limit), got " + std::to_string(text.size()));
+  }
   try {
-    return nlohmann::json::parse(text.begin(), text.end());
+    return nlohmann::json::parse(text.begin(), text.end(), DuplicateKeyCheck(file));
   } catch (const nlohmann::json::parse_error& error) {
     const std::string what = error.what();
     // nlohmann's message reads "[json.exception.parse_error.101] parse error at line 1,
@@ -63,10 +134,30 @@ nlohmann::json ParseJson(std::string_view text, const std::string& file) {
 
 nlohmann::json ReadJsonFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "", "cannot open the file for reading");
-  std::ostringstream content;
-  content << in.rdbuf();
-  return ParseJson(content.str(), path);
+  if (!in) {
+    std::error_code error;
+    if (!std::filesystem::exists(path, error)) throw InputError(path, "", "no such file");
+    throw InputError(path, "", "cannot open the file for reading");
+  }
+  std::error_code error;
+  const auto size = std::filesystem::file_size(path, error);
+  if (!error && size > kMaxJsonBytes) {
+    throw InputError(path, "",
+                     "expected a JSON document of at most " + std::to_string(kMaxJsonBytes) +
+                         " bytes (drillkit's limit), got " + std::to_string(size));
+  }
+  // Read to the limit and no further: a device or a pipe has no size to check first.
+  std::string content;
+  char buffer[65536];
+  while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
+    content.append(buffer, static_cast<std::size_t>(in.gcount()));
+    if (content.size() > kMaxJsonBytes) {
+      throw InputError(path, "",
+                       "expected a JSON document of at most " + std::to_string(kMaxJsonBytes) +
+                           " bytes (drillkit's limit), got more");
+    }
+  }
+  return ParseJson(content, path);
 }
 
 JsonNode::JsonNode(const nlohmann::json& value, const std::string& file, std::string path)
@@ -130,6 +221,16 @@ double JsonNode::NumberInHalfOpen(double low, double high) const {
   if (!(number > low && number <= high)) {
     std::ostringstream range;
     range << "expected a number in (" << low << ", " << high << "], got " << value_->dump();
+    Fail(range.str());
+  }
+  return number;
+}
+
+double JsonNode::NumberIn(double low, double high) const {
+  const double number = Number();
+  if (!(number >= low && number <= high)) {
+    std::ostringstream range;
+    range << "expected a number from " << low << " to " << high << ", got " << value_->dump();
     Fail(range.str());
   }
   return number;

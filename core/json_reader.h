@@ -11,8 +11,13 @@
 
 namespace drillkit {
 
-// Parses a JSON document. A syntax error becomes an InputError naming `file`, the line and
-// column of the error, and what the parser expected. `file` is only used in messages.
+// The largest JSON document drillkit reads (models, scenarios, maps are kilobytes): a
+// larger one is refused before it is parsed.
+inline constexpr std::size_t kMaxJsonBytes = std::size_t{16} << 20;
+
+// Parses a JSON document; a key given twice in one object is refused, naming both members. A syntax
+// error becomes an InputError naming `file`, the line and column of the error, and what the parser
+// expected. `file` is only used in messages.
 nlohmann::json ParseJson(std::string_view text, const std::string& file);
 
 // Reads and parses a JSON file; an unreadable file is an InputError too.
@@ -40,6 +45,8 @@ class JsonNode {
   double NonNegativeNumber() const;
   // A finite number in (low, high].
   double NumberInHalfOpen(double low, double high) const;
+  // A finite number in [low, high]: the bounds are the message's.
+  double NumberIn(double low, double high) const;
   std::int64_t Integer() const;
   std::string String() const;
   bool Boolean() const;

@@ -34,6 +34,28 @@ TEST(ParseJson, HugeExponentIsRejectedAsNonFinite) {
             "m.json: line 2, column 8: expected a finite number, got 1e999");
 }
 
+TEST(ParseJson, KeyGivenTwiceNamesTheObjectAndBothMembers) {
+  // nlohmann alone keeps the last "sandy_shale" and drops the first without a word.
+  EXPECT_EQ(InputErrorOf([] {
+              ParseJson(R"({"rocks": {"sandy_shale": {}, "limestone": {}, "sandy_shale": {}}})",
+                        "m.json");
+            }),
+            "m.json: rocks: expected each key once, got \"sandy_shale\" as member 1 and member 3");
+  EXPECT_EQ(InputErrorOf([] {
+              ParseJson(R"({"layers": [{"rock": "a"}, {"rock": "b", "top_ft": 1, "rock": "c"}]})",
+                        "s.json");
+            }),
+            "s.json: layers[1]: expected each key once, got \"rock\" as member 1 and member 3");
+  EXPECT_EQ(InputErrorOf([] { ParseJson(R"({"a": [1, {"b": 2}], "c": {"b": 3}})", "ok.json"); }),
+            "");
+}
+
+TEST(ParseJson, DocumentOverTheLimitIsRefusedBeforeParsing) {
+  const std::string huge(kMaxJsonBytes + 1, ' ');
+  EXPECT_THAT(InputErrorOf([&] { ParseJson(huge, "big.json"); }),
+              HasSubstr("big.json: expected a JSON document of at most 16777216 bytes"));
+}
+
 TEST(JsonNode, MissingKeyNamesTheFullPath) {
   const nlohmann::json document = ParseJson(R"({"a": {"b": {}}})", "f.json");
   const JsonNode root(document, "f.json");

@@ -1,0 +1,178 @@
+#include "core/cleanup.h"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <atomic>
+#include <cerrno>
+#include <csignal>
+#include <cstring>
+#include <mutex>
+
+#include "core/error.h"
+
+namespace drillkit {
+namespace {
+
+constexpr int kSlots = 256;
+constexpr std::size_t kPathBytes = 4096;
+
+// Read by the signal handler without a lock: a slot's path is complete before its flag is
+// set (release), and the handler reads the flag first (acquire).
+std::array<std::array<char, kPathBytes>, kSlots> g_temporaries;
+std::array<std::atomic<bool>, kSlots> g_temporary_used;
+std::array<std::atomic<pid_t>, kSlots> g_children;
+std::mutex g_registry;
+
+void OnStopSignal(int signal_number) {
+  for (int i = 0; i < kSlots; ++i) {
+    if (g_temporary_used[static_cast<std::size_t>(i)].load(std::memory_order_acquire)) {
+      ::unlink(g_temporaries[static_cast<std::size_t>(i)].data());
+    }
+  }
+  for (auto& child : g_children) {
+    const pid_t pid = child.load(std::memory_order_acquire);
+    if (pid > 0) ::kill(pid, SIGTERM);
+  }
+  ::signal(signal_number, SIG_DFL);
+  ::raise(signal_number);
+}
+
+bool ProcessAlive(pid_t pid) {
+  return ::kill(pid, 0) == 0 || errno != ESRCH;
+}
+
+}  // namespace
+
+void InstallCleanupHandlers() {
+  struct sigaction action {};
+  action.sa_handler = OnStopSignal;
+  sigemptyset(&action.sa_mask);
+  for (const int signal_number : {SIGINT, SIGTERM, SIGHUP}) {
+    ::sigaction(signal_number, &action, nullptr);
+  }
+}
+
+std::filesystem::path TemporaryFor(const std::filesystem::path& target) {
+  const std::filesystem::path folder =
+      target.has_parent_path() ? target.parent_path() : std::filesystem::path(".");
+  return folder / ("." + target.filename().string() + ".tmp." +
+                   std::to_string(static_cast<long>(::getpid())));
+}
+
+int RegisterTemporary(const std::string& path) {
+  if (path.size() >= kPathBytes) {
+    throw InputError(path, "file name", "expected a path shorter than 4096 bytes");
+  }
+  const std::lock_guard<std::mutex> lock(g_registry);
+  for (int i = 0; i < kSlots; ++i) {
+    auto& used = g_temporary_used[static_cast<std::size_t>(i)];
+    if (used.load(std::memory_order_relaxed)) continue;
+    std::memcpy(g_temporaries[static_cast<std::size_t>(i)].data(), path.c_str(), path.size() + 1);
+    used.store(true, std::memory_order_release);
+    return i;
+  }
+  throw Error("more than 256 temporary outputs at once");
+}
+
+void ReleaseTemporary(int slot) {
+  if (slot < 0 || slot >= kSlots) return;
+  g_temporary_used[static_cast<std::size_t>(slot)].store(false, std::memory_order_release);
+}
+
+ScratchFile::ScratchFile(const std::string& target)
+    : path_(TemporaryFor(target).string()), slot_(RegisterTemporary(path_)) {}
+
+ScratchFile::~ScratchFile() {
+  ::unlink(path_.c_str());
+  ReleaseTemporary(slot_);
+}
+
+void RegisterChild(pid_t pid) {
+  const std::lock_guard<std::mutex> lock(g_registry);
+  for (auto& child : g_children) {
+    pid_t empty = 0;
+    if (child.compare_exchange_strong(empty, pid)) return;
+  }
+}
+
+void ReleaseChild(pid_t pid) {
+  const std::lock_guard<std::mutex> lock(g_registry);
+  for (auto& child : g_children) {
+    pid_t expected = pid;
+    if (child.compare_exchange_strong(expected, 0)) return;
+  }
+}
+
+void SweepStaleTemporaries(const std::filesystem::path& folder) {
+  std::error_code error;
+  for (std::filesystem::directory_iterator it(folder.empty() ? "." : folder, error), end;
+       !error && it != end; it.increment(error)) {
+    const std::string name = it->path().filename().string();
+    if (name.empty() || name.front() != '.') continue;
+    const auto marker = name.rfind(".tmp.");
+    if (marker == std::string::npos) continue;
+    const std::string digits = name.substr(marker + 5);
+    if (digits.empty() || digits.size() > 9 ||
+        digits.find_first_not_of("0123456789") != std::string::npos) {
+      continue;
+    }
+    const pid_t pid = static_cast<pid_t>(std::stol(digits));
+    if (pid == ::getpid() || ProcessAlive(pid)) continue;
+    std::error_code ignored;
+    std::filesystem::remove(it->path(), ignored);
+  }
+}
+
+int RunChildProcess(const std::vector<std::string>& argv,
+                    const std::string& stdin_path,
+                    const std::string& stdout_path,
+                    const std::string& stderr_path) {
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  const pid_t parent = ::getpid();
+  // A signal between the fork and RegisterChild still reaches the child: it dies with this
+  // process (PR_SET_PDEATHSIG).
+  const pid_t pid = ::fork();
+  if (pid < 0) return 127;
+  if (pid == 0) {
+    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (::getppid() != parent) ::_exit(128 + SIGTERM);
+    for (const int signal_number : {SIGINT, SIGTERM, SIGHUP}) ::signal(signal_number, SIG_DFL);
+    const auto redirect = [](const std::string& path, int fd, int flags) {
+      if (path.empty()) return;
+      const int opened = ::open(path.c_str(), flags, 0644);
+      if (opened < 0) ::_exit(127);
+      ::dup2(opened, fd);
+      ::close(opened);
+    };
+    if (stdin_path.empty()) {
+      redirect("/dev/null", 0, O_RDONLY);
+    } else {
+      redirect(stdin_path, 0, O_RDONLY);
+    }
+    redirect(stdout_path, 1, O_WRONLY | O_CREAT | O_TRUNC);
+    if (!stderr_path.empty() && stderr_path == stdout_path) {
+      ::dup2(1, 2);
+    } else {
+      redirect(stderr_path, 2, O_WRONLY | O_CREAT | O_TRUNC);
+    }
+    ::execvp(args[0], args.data());
+    ::_exit(127);
+  }
+  RegisterChild(pid);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  ReleaseChild(pid);
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
+  return 127;
+}
+
+}  // namespace drillkit
