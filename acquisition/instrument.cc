@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "core/error.h"
 
@@ -10,7 +11,8 @@ namespace drillkit::acquisition {
 Instrument::Instrument(const ChannelMap& map, int channels, InstrumentSettings settings)
     : levels_(std::ldexp(1.0, settings.adc_bits - 1)), random_(settings.seed) {
   for (const ChannelSpec& spec : map.channels) {
-    if (!spec.index || *spec.index >= channels) throw Error("instrument channel without an index");
+    if (!spec.index || *spec.index >= channels)
+      throw std::logic_error("instrument channel without an index");
     double noise = 0.0;
     switch (spec.quantity) {
       case Quantity::kFeedPressure:

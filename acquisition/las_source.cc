@@ -8,6 +8,7 @@
 #include "acquisition/number_text.h"
 #include "acquisition/quantity.h"
 #include "acquisition/sources.h"
+#include "core/csv.h"
 #include "core/error.h"
 
 namespace drillkit::acquisition {
@@ -107,7 +108,7 @@ class LasSource final : public SampleSource {
     bool saw_version = false;
     std::vector<std::string> curves;
     std::vector<std::string> units;
-    while (std::getline(text, line)) {
+    while (ReadBoundedLine(text, line, path, line_number_ + 1)) {
       ++line_number_;
       const std::string trimmed = Trim(line);
       if (trimmed.empty() || trimmed[0] == '#') continue;
@@ -244,7 +245,7 @@ class LasSource final : public SampleSource {
     tokens.clear();
     std::string line;
     while (tokens.size() < width_) {
-      if (!std::getline(data_, line)) {
+      if (!ReadBoundedLine(data_, line, info_.path, line_number_ + 1)) {
         if (tokens.empty()) return false;
         throw InputError(info_.path, Place(),
                          "the data end inside a depth step: expected " + std::to_string(width_) +

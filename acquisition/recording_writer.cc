@@ -32,8 +32,11 @@ int FormatFor(const std::string& path, int channels) {
 
 }  // namespace
 
-RecordingWriter::RecordingWriter(const std::string& path, int channels, double sample_rate_hz)
-    : path_(path), channels_(channels) {
+RecordingWriter::RecordingWriter(const std::string& path,
+                                 int channels,
+                                 double sample_rate_hz,
+                                 OutputSet* outputs)
+    : path_(path), outputs_(outputs != nullptr ? outputs : &own_), channels_(channels) {
   if (channels < 1 || channels > 64) throw InputError(path, "", "expected 1 to 64 channels");
   SF_INFO info{};
   info.channels = channels;
@@ -42,13 +45,8 @@ RecordingWriter::RecordingWriter(const std::string& path, int channels, double s
   if (static_cast<double>(info.samplerate) != sample_rate_hz || info.samplerate <= 0) {
     throw InputError(path, "", "expected a whole, positive number of samples per second");
   }
-  const std::filesystem::path target(path);
-  const std::filesystem::path folder =
-      target.has_parent_path() ? target.parent_path() : std::filesystem::path(".");
-  std::string name = ".";
-  name.append(target.filename().string()).append(".tmp.").append(std::to_string(::getpid()));
-  temporary_ = (folder / name).string();
-  file_ = sf_open(temporary_.c_str(), SFM_WRITE, &info);
+  const std::string temporary = outputs_->Reserve(path);
+  file_ = sf_open(temporary.c_str(), SFM_WRITE, &info);
   if (file_ == nullptr) {
     throw InputError(path, "",
                      std::string("cannot create the recording (") + sf_strerror(nullptr) + ")");
@@ -57,11 +55,7 @@ RecordingWriter::RecordingWriter(const std::string& path, int channels, double s
 }
 
 RecordingWriter::~RecordingWriter() {
-  if (file_ != nullptr) {
-    sf_close(file_);
-    std::error_code ignored;
-    std::filesystem::remove(temporary_, ignored);
-  }
+  if (file_ != nullptr) sf_close(file_);
 }
 
 void RecordingWriter::Write(std::span<const double> interleaved) {
@@ -74,16 +68,9 @@ void RecordingWriter::Write(std::span<const double> interleaved) {
 void RecordingWriter::Close() {
   const int status = sf_close(file_);
   file_ = nullptr;
-  std::error_code error;
-  if (status != 0) {
-    std::filesystem::remove(temporary_, error);
-    throw InputError(path_, "", "finishing the recording failed");
-  }
-  std::filesystem::rename(temporary_, path_, error);
-  if (error) {
-    std::filesystem::remove(temporary_, error);
-    throw InputError(path_, "", "cannot move the finished recording into place");
-  }
+  if (status != 0)
+    throw InputError(path_, "", "finishing the recording failed (is the disk full?)");
+  if (outputs_ == &own_) own_.Commit();
 }
 
 }  // namespace drillkit::acquisition

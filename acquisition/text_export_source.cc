@@ -9,13 +9,17 @@
 #include "acquisition/quantity.h"
 #include "acquisition/sources.h"
 #include "acquisition/timestamp.h"
+#include "core/csv.h"
 #include "core/error.h"
+#include "core/limits.h"
 
 namespace drillkit::acquisition {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr std::size_t kRowsForRate = 200;
+constexpr double kMinStepS = 1e-6;
+constexpr double kMaxGapS = 3600.0;
 
 std::string_view Trim(std::string_view text) {
   while (!text.empty() && (text.front() == ' ' || text.front() == '\r')) text.remove_prefix(1);
@@ -23,25 +27,11 @@ std::string_view Trim(std::string_view text) {
   return text;
 }
 
-// Splits on `delimiter` outside double quotes; quotes are removed and "" is a quote.
+// Splits one line per RFC 4180 (core/csv.h) and trims each cell. A quote left open at the
+// end of the line is taken as closed there: a logger's row is one line.
 std::vector<std::string> SplitRow(std::string_view line, char delimiter) {
-  std::vector<std::string> cells(1);
-  bool quoted = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (c == '"') {
-      if (quoted && i + 1 < line.size() && line[i + 1] == '"') {
-        cells.back() += '"';
-        ++i;
-      } else {
-        quoted = !quoted;
-      }
-    } else if (c == delimiter && !quoted) {
-      cells.emplace_back();
-    } else if (c != '\r') {
-      cells.back() += c;
-    }
-  }
+  std::vector<std::string> cells;
+  SplitCsvLine(line, delimiter, cells);
   for (auto& cell : cells) cell = std::string(Trim(cell));
   return cells;
 }
@@ -138,6 +128,11 @@ class TextExportSource final : public SampleSource {
                        intervals.end());
       step_s_ = intervals[intervals.size() / 2];
     }
+    if (!(step_s_ >= kMinStepS && step_s_ <= kMaxGapS)) {
+      throw InputError(path, "line " + std::to_string(line_number_),
+                       "expected a sample interval from 1e-6 s to 3600 s, got " +
+                           std::to_string(step_s_) + " s");
+    }
     info_.sample_rate_hz = 1.0 / step_s_;
     origin_ = pending_.front().index;
   }
@@ -208,7 +203,7 @@ class TextExportSource final : public SampleSource {
   }
 
   bool NextLine(std::string& line) {
-    while (!ended_ && std::getline(in_, line)) {
+    while (!ended_ && ReadBoundedLine(in_, line, info_.path, line_number_ + 1)) {
       ++line_number_;
       const std::string_view trimmed = Trim(line);
       if (trimmed.empty()) continue;
@@ -221,7 +216,7 @@ class TextExportSource final : public SampleSource {
 
   void SkipPast(const std::string& marker, const char* what) {
     std::string line;
-    while (std::getline(in_, line)) {
+    while (ReadBoundedLine(in_, line, info_.path, line_number_ + 1)) {
       ++line_number_;
       if (Trim(line) == marker) return;
     }
@@ -270,6 +265,20 @@ class TextExportSource final : public SampleSource {
       throw InputError(info_.path, place + ", column " + std::to_string(index_column_ + 1),
                        "expected time to increase, but it goes from " +
                            std::to_string(previous_index_) + " to " + std::to_string(row.index));
+    }
+    // A break longer than an hour is two logs; resampling across it would make up samples
+    // for all of it (a time of 1e308 would never end).
+    if (have_previous_ && !info_.depth_indexed && row.index - previous_index_ > kMaxGapS) {
+      throw InputError(
+          info_.path, place + ", column " + std::to_string(index_column_ + 1),
+          "expected rows at most 3600 s apart (drillkit's limit), but time jumps from " +
+              std::to_string(previous_index_) + " s to " + std::to_string(row.index) + " s");
+    }
+    if (step_s_ > 0.0 && !info_.depth_indexed &&
+        (row.index - origin_) / step_s_ > static_cast<double>(kMaxSamplesPerChannel)) {
+      throw InputError(info_.path, place + ", column " + std::to_string(index_column_ + 1),
+                       "expected at most " + std::to_string(kMaxSamplesPerChannel) +
+                           " samples per channel (drillkit's limit), the log runs past them");
     }
     have_previous_ = true;
     previous_index_ = row.index;

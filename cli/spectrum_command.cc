@@ -81,6 +81,14 @@ void RunSpectrum(const SpectrumOptions& o) {
     throw InputError(map_path, "channels",
                      "expected a vibration channel, or name the channels with --channel");
   }
+  // A segment longer than the recording (or than 2^24 samples, a 128 MB FFT) leaves no whole
+  // segment to average.
+  const std::int64_t frames = reader.info().frames;
+  if (!(o.segment_s * fs <= 16777216.0) ||
+      (frames > 0 && o.segment_s * fs > static_cast<double>(frames))) {
+    throw InputError("--segment-s", std::to_string(o.segment_s),
+                     "expected a segment of at most the recording's length and 2^24 samples");
+  }
   filters::WelchSettings settings;
   settings.segment_length = static_cast<std::size_t>(std::llround(o.segment_s * fs));
   settings.overlap = static_cast<std::size_t>(

@@ -1,8 +1,10 @@
 #include "filters/delay.h"
 
 #include <cmath>
+#include <sstream>
 
 #include "core/error.h"
+#include "core/limits.h"
 
 namespace drillkit::filters {
 
@@ -33,6 +35,12 @@ DelayLine::DelayLine(double delay_s, double step_s) {
   if (!(delay_s >= 0.0) || !std::isfinite(delay_s)) throw Error("the delay must be >= 0");
   if (!(step_s > 0.0)) throw Error("the delay line step must be positive");
   const double steps = delay_s / step_s;
+  if (!(steps <= kMaxDelayLineSamples)) {
+    std::ostringstream text;
+    text << "a delay of " << delay_s << " s at the step " << step_s << " s needs " << steps
+         << " samples, above drillkit's limit of " << kMaxDelayLineSamples << " per delay line";
+    throw Error(text.str());
+  }
   // A delay within 1e-9 of a whole number of steps is taken as whole, so 0.2 s at 1 ms is
   // exactly 200 samples despite rounding in 0.2 / 0.001.
   const double nearest = std::round(steps);

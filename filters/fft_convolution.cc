@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <stdexcept>
 #include <string>
 
 #include "core/error.h"
@@ -79,7 +80,7 @@ void FftConvolver::SetSteadyState(double level) {
 }
 
 void FftConvolver::ProcessBlock(std::span<const double> in, std::span<double> out) {
-  if (out.size() < in.size()) throw Error("the output block is shorter than the input");
+  if (out.size() < in.size()) throw std::logic_error("the output block is shorter than the input");
   const std::span<double> time = fft_->time();
   const std::span<std::complex<double>> spectrum = fft_->spectrum();
   const std::size_t keep = taps_ - 1;

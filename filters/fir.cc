@@ -3,6 +3,7 @@
 #include <cmath>
 #include <numbers>
 #include <numeric>
+#include <stdexcept>
 #include <utility>
 
 #include "core/error.h"
@@ -131,7 +132,7 @@ double FirFilter::Process(double x) {
 }
 
 void FirFilter::ProcessBlock(std::span<const double> in, std::span<double> out) {
-  if (out.size() < in.size()) throw Error("the output block is shorter than the input");
+  if (out.size() < in.size()) throw std::logic_error("the output block is shorter than the input");
   if (in.empty()) return;
   // On a straight line, [the taps - 1 newest inputs, oldest first, then the block], each
   // output is one contiguous dot product with the reversed taps, which the compiler

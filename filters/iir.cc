@@ -4,6 +4,7 @@
 #include <cmath>
 #include <complex>
 #include <numbers>
+#include <stdexcept>
 #include <string>
 
 #include "core/error.h"
@@ -100,7 +101,7 @@ double SosFilter::Process(double x) {
 }
 
 void SosFilter::ProcessBlock(std::span<const double> in, std::span<double> out) {
-  if (out.size() < in.size()) throw Error("the output block is shorter than the input");
+  if (out.size() < in.size()) throw std::logic_error("the output block is shorter than the input");
   // Section by section over the whole block, the state in locals: the same arithmetic as
   // Process in the same order, but the compiler keeps the state in registers, about three
   // times faster than sample by sample.

@@ -1,5 +1,6 @@
 #include "filters/state_space.h"
 
+#include <stdexcept>
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "core/error.h"
@@ -9,7 +10,7 @@ namespace drillkit::filters {
 DiscreteStateSpace DiscretizeZeroOrderHold(const ContinuousStateSpace& system, double step_s) {
   const Eigen::Index n = system.A.rows();
   if (system.A.cols() != n || system.B.size() != n || system.C.size() != n) {
-    throw Error("state-space matrices have inconsistent sizes");
+    throw std::logic_error("state-space matrices have inconsistent sizes");
   }
   if (!(step_s > 0.0)) throw Error("the discretisation step must be positive");
   Eigen::MatrixXd augmented = Eigen::MatrixXd::Zero(n + 1, n + 1);

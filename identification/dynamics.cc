@@ -9,6 +9,7 @@
 #include <memory>
 #include <numbers>
 #include <sstream>
+#include <stdexcept>
 
 #include "acquisition/recording.h"
 #include "core/error.h"
@@ -292,7 +293,7 @@ double ActuatorFit::Value(const std::string& name) const {
   for (const ParameterFit& p : parameters) {
     if (p.name == name) return p.value;
   }
-  throw Error("the actuator fit has no parameter " + name);
+  throw std::logic_error("the actuator fit has no parameter " + name);
 }
 
 DynamicsSeries DeriveDynamicsSeries(const std::string& path, const std::string& map_path) {

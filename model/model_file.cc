@@ -11,6 +11,18 @@ namespace {
 
 constexpr int kMajorVersion = 1;
 
+// The ranges a coefficient may take (docs/formats.md, "Model"): wide enough for any rig and
+// rock a fit can give (the laws' exponents may come out slightly negative from a narrow
+// range of W or N), narrow enough that every law stays finite over any rig's range.
+constexpr double kMinCoefficient = 1e-12;
+constexpr double kMaxCoefficient = 1e6;
+constexpr double kMinExponent = -1.0;
+constexpr double kMaxExponent = 5.0;
+constexpr double kMaxWarren = 1e3;
+constexpr double kMaxDelayS = 10.0;
+constexpr double kMaxActuatorGain = 10.0;
+constexpr double kMaxPressurePsi = 1e5;
+
 FitStats ReadFitStats(const JsonNode& node) {
   FitStats fit;
   if (const auto r2 = node.Find("r2")) {
@@ -55,22 +67,22 @@ Rock ReadRock(const JsonNode& node) {
 
   const JsonNode rate = node.At("penetration_rate");
   rate.ExpectOnlyKeys({"K", "x", "y", "r2", "observations", "discarded_fraction"});
-  rock.penetration_rate.K = rate.At("K").PositiveNumber();
-  rock.penetration_rate.x = rate.At("x").Number();
-  rock.penetration_rate.y = rate.At("y").Number();
+  rock.penetration_rate.K = rate.At("K").NumberIn(kMinCoefficient, kMaxCoefficient);
+  rock.penetration_rate.x = rate.At("x").NumberIn(kMinExponent, kMaxExponent);
+  rock.penetration_rate.y = rate.At("y").NumberIn(kMinExponent, kMaxExponent);
   rock.penetration_rate.fit = ReadFitStats(rate);
 
   const JsonNode dist = node.At("disturbance_pressure");
   dist.ExpectOnlyKeys({"a", "b", "r2", "observations", "discarded_fraction"});
-  rock.disturbance_pressure.a = dist.At("a").PositiveNumber();
-  rock.disturbance_pressure.b = dist.At("b").Number();
+  rock.disturbance_pressure.a = dist.At("a").NumberIn(kMinCoefficient, kMaxCoefficient);
+  rock.disturbance_pressure.b = dist.At("b").NumberIn(kMinExponent, kMaxExponent);
   rock.disturbance_pressure.fit = ReadFitStats(dist);
 
   if (const auto warren = node.Find("warren")) {
     warren->ExpectOnlyKeys({"K1", "K2", "r2", "observations", "discarded_fraction"});
     WarrenTorqueLaw law;
-    law.K1 = warren->At("K1").Number();
-    law.K2 = warren->At("K2").Number();
+    law.K1 = warren->At("K1").NumberIn(-kMaxWarren, kMaxWarren);
+    law.K2 = warren->At("K2").NumberIn(-kMaxWarren, kMaxWarren);
     law.fit = ReadFitStats(*warren);
     rock.warren = law;
   }
@@ -116,37 +128,37 @@ DrillModel ModelFromJson(const nlohmann::json& document, const std::string& file
   const JsonNode friction = root.At("rotation_friction");
   friction.ExpectOnlyKeys(
       {"offset_psi", "per_rpm_psi", "r2", "observations", "discarded_fraction"});
-  model.rotation_friction.offset_psi = friction.At("offset_psi").Number();
-  model.rotation_friction.per_rpm_psi = friction.At("per_rpm_psi").Number();
+  model.rotation_friction.offset_psi = friction.At("offset_psi").NumberIn(-1e4, 1e4);
+  model.rotation_friction.per_rpm_psi = friction.At("per_rpm_psi").NumberIn(-100.0, 100.0);
   model.rotation_friction.fit = ReadFitStats(friction);
 
   const JsonNode droop = root.At("rotary_droop");
   droop.ExpectOnlyKeys({"rpm_per_psi"});
-  model.rotary_droop.rpm_per_psi = droop.At("rpm_per_psi").NonNegativeNumber();
+  model.rotary_droop.rpm_per_psi = droop.At("rpm_per_psi").NumberIn(0.0, 1.0);
 
   const JsonNode actuators = root.At("actuators");
   actuators.ExpectOnlyKeys({"rotary", "feed"});
   const JsonNode rotary = actuators.At("rotary");
   rotary.ExpectOnlyKeys({"wn_rad_per_s", "zeta", "delay_s", "gain"});
-  model.rotary_actuator.wn_rad_per_s = rotary.At("wn_rad_per_s").PositiveNumber();
+  model.rotary_actuator.wn_rad_per_s = rotary.At("wn_rad_per_s").NumberInHalfOpen(0.0, 1e3);
   model.rotary_actuator.zeta = rotary.At("zeta").NumberInHalfOpen(0.0, 5.0);
-  model.rotary_actuator.delay_s = rotary.At("delay_s").NonNegativeNumber();
-  model.rotary_actuator.gain = rotary.At("gain").PositiveNumber();
+  model.rotary_actuator.delay_s = rotary.At("delay_s").NumberIn(0.0, kMaxDelayS);
+  model.rotary_actuator.gain = rotary.At("gain").NumberInHalfOpen(0.0, kMaxActuatorGain);
   const JsonNode feed = actuators.At("feed");
   feed.ExpectOnlyKeys({"tau_s", "delay_s", "gain"});
-  model.feed_actuator.tau_s = feed.At("tau_s").PositiveNumber();
-  model.feed_actuator.delay_s = feed.At("delay_s").NonNegativeNumber();
-  model.feed_actuator.gain = feed.At("gain").PositiveNumber();
+  model.feed_actuator.tau_s = feed.At("tau_s").NumberIn(1e-3, 100.0);
+  model.feed_actuator.delay_s = feed.At("delay_s").NumberIn(0.0, kMaxDelayS);
+  model.feed_actuator.gain = feed.At("gain").NumberInHalfOpen(0.0, kMaxActuatorGain);
 
   const JsonNode rig = root.At("rig");
   rig.ExpectOnlyKeys({"bit_diameter_in", "longest_insert_in", "rod_length_ft",
                       "rotary_speed_limit_rpm", "max_feed_psi", "relief_valve_psi"});
-  model.rig.bit_diameter_in = rig.At("bit_diameter_in").PositiveNumber();
-  model.rig.longest_insert_in = rig.At("longest_insert_in").PositiveNumber();
-  model.rig.rod_length_ft = rig.At("rod_length_ft").PositiveNumber();
-  model.rig.rotary_speed_limit_rpm = rig.At("rotary_speed_limit_rpm").PositiveNumber();
-  model.rig.max_feed_psi = rig.At("max_feed_psi").PositiveNumber();
-  model.rig.relief_valve_psi = rig.At("relief_valve_psi").PositiveNumber();
+  model.rig.bit_diameter_in = rig.At("bit_diameter_in").NumberInHalfOpen(0.0, 60.0);
+  model.rig.longest_insert_in = rig.At("longest_insert_in").NumberInHalfOpen(0.0, 10.0);
+  model.rig.rod_length_ft = rig.At("rod_length_ft").NumberInHalfOpen(0.0, 200.0);
+  model.rig.rotary_speed_limit_rpm = rig.At("rotary_speed_limit_rpm").NumberInHalfOpen(0.0, 1e3);
+  model.rig.max_feed_psi = rig.At("max_feed_psi").NumberInHalfOpen(0.0, kMaxPressurePsi);
+  model.rig.relief_valve_psi = rig.At("relief_valve_psi").NumberInHalfOpen(0.0, kMaxPressurePsi);
 
   if (const auto provenance = root.Find("provenance")) {
     model.provenance = ReadProvenance(*provenance);

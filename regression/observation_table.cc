@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "acquisition/number_text.h"
+#include "core/csv.h"
 #include "core/error.h"
 #include "core/json_reader.h"
 
@@ -26,40 +27,43 @@ std::string Trim(std::string text) {
   return text.substr(first, last - first + 1);
 }
 
-std::vector<std::string> SplitRow(const std::string& line) {
-  std::vector<std::string> cells;
-  std::stringstream in(line);
-  std::string cell;
-  while (std::getline(in, cell, ',')) cells.push_back(Trim(cell));
-  if (!line.empty() && line.back() == ',') cells.emplace_back();
-  return cells;
-}
-
-// A CSV file read whole: its header's columns by name and the data rows, with line numbers
-// for messages.
+// A CSV file read whole (RFC 4180, core/csv.h): its header's columns by name and the data
+// rows, with line numbers for messages. A column named twice is refused.
 class Csv {
  public:
   explicit Csv(const std::string& path) : path_(path) {
-    std::ifstream in(path);
-    if (!in) throw InputError(path, "", "cannot open the observations table");
-    std::string line;
-    int number = 0;
-    while (std::getline(in, line)) {
-      ++number;
-      if (Trim(line).empty()) continue;
+    std::ifstream in(path, std::ios::binary);
+    if (!in) {
+      std::error_code error;
+      throw InputError(path, "",
+                       std::filesystem::exists(path, error) ? "cannot open the observations table"
+                                                            : "no such file");
+    }
+    CsvReader reader(in, path);
+    std::vector<std::string> cells;
+    while (reader.Next(cells)) {
+      for (std::string& cell : cells) cell = Trim(cell);
+      if (cells.size() == 1 && cells[0].empty()) continue;
       if (header_.empty()) {
-        header_ = SplitRow(line);
-        for (std::size_t c = 0; c < header_.size(); ++c) columns_[header_[c]] = c;
+        header_ = cells;
+        for (std::size_t c = 0; c < header_.size(); ++c) {
+          const auto [it, added] = columns_.emplace(header_[c], c);
+          if (!added) {
+            throw InputError(path, "line " + std::to_string(reader.line()),
+                             "expected each column once, got \"" + header_[c] + "\" as column " +
+                                 std::to_string(it->second + 1) + " and column " +
+                                 std::to_string(c + 1));
+          }
+        }
         continue;
       }
-      std::vector<std::string> cells = SplitRow(line);
       if (cells.size() != header_.size()) {
-        throw InputError(path, "line " + std::to_string(number),
+        throw InputError(path, "line " + std::to_string(reader.line()),
                          "expected " + std::to_string(header_.size()) +
                              " cells as in the header, got " + std::to_string(cells.size()));
       }
-      rows_.push_back(std::move(cells));
-      lines_.push_back(number);
+      rows_.push_back(cells);
+      lines_.push_back(reader.line());
     }
     if (header_.empty()) throw InputError(path, "", "expected a header row, the file is empty");
   }
@@ -85,13 +89,23 @@ class Csv {
     }
     return *v;
   }
+  // A whole number from 0 to 1e9 (a test or a sample count), 0 for an empty cell.
+  int Count(std::size_t row, std::size_t column) const {
+    const double v = Number(row, column);
+    if (std::isnan(v)) return 0;
+    if (!(v >= 0.0 && v <= 1e9) || v != std::floor(v)) {
+      throw InputError(path_, "line " + std::to_string(lines_[row]) + ", column " + header_[column],
+                       "expected a whole number from 0 to 1e9, got \"" + rows_[row][column] + "\"");
+    }
+    return static_cast<int>(v);
+  }
 
  private:
   std::string path_;
   std::vector<std::string> header_;
   std::map<std::string, std::size_t> columns_;
   std::vector<std::vector<std::string>> rows_;
-  std::vector<int> lines_;
+  std::vector<std::size_t> lines_;
 };
 
 }  // namespace
@@ -112,13 +126,13 @@ void WriteObservationsCsv(const ObservationTable& table, std::ostream& out) {
   std::map<std::string, int> state_of_log;
   for (std::size_t i = 0; i < table.rows.size(); ++i) {
     const Observation& o = table.rows[i];
-    out << table.logs[i] << ',' << ++state_of_log[table.logs[i]] << ',' << o.state.test << ','
-        << o.state.stepped << ',';
+    out << CsvField(table.logs[i]) << ',' << ++state_of_log[table.logs[i]] << ',' << o.state.test
+        << ',' << CsvField(o.state.stepped) << ',';
     for (const double v :
          {o.state.start_s, o.state.end_s, o.depth_ft, o.depth_from_ft, o.depth_to_ft}) {
       cell(v) << ',';
     }
-    out << o.rock << ',';
+    out << CsvField(o.rock) << ',';
     for (const double v :
          {o.w, o.w_sd, o.rpm, o.rpm_sd, o.rpm_setpoint, o.rotation, o.rotation_sd, o.dist,
           o.dist_sd, o.rate_ft_per_hr, o.rate_sd_ft_per_hr, o.rn_in_per_rev, o.rn_sd_in_per_rev,
@@ -164,12 +178,12 @@ ObservationTable ReadObservationsCsv(const std::string& path) {
                                "valid_fraction"};
   std::vector<std::size_t> columns;
   for (const char* name : number_columns) columns.push_back(csv.Column(name));
+  const std::size_t samples = columns[22];
   for (std::size_t r = 0; r < csv.size(); ++r) {
     std::vector<double> v;
     for (const std::size_t column : columns) v.push_back(csv.Number(r, column));
     Observation o;
-    const double test_number = csv.Number(r, test);
-    o.state.test = std::isfinite(test_number) ? static_cast<int>(test_number) : 0;
+    o.state.test = csv.Count(r, test);
     o.state.stepped = csv.Text(r, stepped);
     o.state.start_s = o.state.steady_from_s = v[0];
     o.state.end_s = o.state.steady_to_s = v[1];
@@ -181,7 +195,7 @@ ObservationTable ReadObservationsCsv(const std::string& path) {
     o.rn_in_per_rev = v[16], o.rn_sd_in_per_rev = v[17];
     o.vibration_axial_rms_g = v[18], o.vibration_transverse_rms_g = v[19];
     o.vibration_longitudinal_rms_g = v[20], o.bailing_air_psi = v[21];
-    o.samples = std::isfinite(v[22]) ? static_cast<int>(v[22]) : 0;
+    o.samples = csv.Count(r, samples);
     o.valid_fraction = v[23];
     table.logs.push_back(csv.Text(r, log));
     table.rows.push_back(o);
@@ -266,10 +280,7 @@ ObservationTable ReadObservationsCsv(const std::string& path, const ObservationC
   for (std::size_t r = 0; r < csv.size(); ++r) {
     Observation o;
     o.state.stepped = map.stepped ? csv.Text(r, csv.Column(*map.stepped)) : "";
-    if (map.test) {
-      const double t = csv.Number(r, csv.Column(*map.test));
-      o.state.test = std::isfinite(t) ? static_cast<int>(t) : 0;
-    }
+    if (map.test) o.state.test = csv.Count(r, csv.Column(*map.test));
     o.state.start_s = o.state.end_s = o.state.steady_from_s = o.state.steady_to_s = kNaN;
     for (std::size_t i = 0; i < rock_columns.size(); ++i)
       o.rock += (i ? "/" : "") + csv.Text(r, rock_columns[i]);

@@ -9,6 +9,7 @@
 #include <map>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
 
 #include "core/error.h"
 #include "regression/least_squares.h"
@@ -569,7 +570,7 @@ double LawFit::Value(const std::string& name) const {
   for (const Estimate& e : parameters) {
     if (e.name == name) return e.value;
   }
-  throw Error("the fit " + form + " has no parameter " + name);
+  throw std::logic_error("the fit " + form + " has no parameter " + name);
 }
 
 SteadyStateFits FitSteadyState(const ObservationTable& table, const FitSettings& settings) {

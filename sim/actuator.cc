@@ -1,5 +1,7 @@
 #include "sim/actuator.h"
 
+#include <stdexcept>
+
 #include "core/error.h"
 
 namespace drillkit::sim {
@@ -21,8 +23,8 @@ Actuator::Actuator(const filters::ContinuousStateSpace& lag,
                    double step_s)
     : method_(method), delay_(method == DelayMethod::kExact ? delay_s : 0.0, step_s) {
   const filters::ContinuousStateSpace system = WithDelay(lag, delay_s, method);
-  if (system.A.rows() > kMaxStates) throw Error("an actuator has more than 6 states");
-  if (system.D != 0.0) throw Error("an actuator must have no direct feed-through");
+  if (system.A.rows() > kMaxStates) throw std::logic_error("an actuator has more than 6 states");
+  if (system.D != 0.0) throw std::logic_error("an actuator must have no direct feed-through");
   const filters::DiscreteStateSpace discrete = filters::DiscretizeZeroOrderHold(system, step_s);
   states_ = static_cast<int>(system.A.rows());
   const Eigen::RowVectorXd ca = system.C * system.A;

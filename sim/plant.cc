@@ -66,7 +66,10 @@ Plant::Plant(const model::DrillModel& model,
 }
 
 void Plant::UpdateLayer(PlantState& state) const {
-  while (state.depth_ft >= layer_bottoms_ft_[state.layer]) ++state.layer;
+  while (state.layer + 1 < layer_bottoms_ft_.size() &&
+         state.depth_ft >= layer_bottoms_ft_[state.layer]) {
+    ++state.layer;
+  }
 }
 
 void Plant::UpdateAlgebraic(PlantState& state, bool bit_on_rock) const {

@@ -4,6 +4,7 @@
 
 #include "core/error.h"
 #include "core/json_reader.h"
+#include "core/limits.h"
 
 namespace drillkit::sim {
 namespace {
@@ -127,7 +128,7 @@ PlantSettings ReadPlant(const JsonNode& node) {
                        "inertia_psi_per_rpm_per_s", "rate_noise_ft_per_hr", "dist_noise_psi",
                        "noise_seed"});
   PlantSettings p;
-  if (const auto v = node.Find("step_s")) p.step_s = v->PositiveNumber();
+  if (const auto v = node.Find("step_s")) p.step_s = v->NumberIn(1e-6, 1.0);
   if (const auto v = node.Find("delay")) {
     p.delay =
         v->Choice<DelayMethod>({{"exact", DelayMethod::kExact}, {"pade4", DelayMethod::kPade4}});
@@ -212,7 +213,9 @@ Scenario ScenarioFromJson(const nlohmann::json& document, const std::string& fil
                   std::to_string(scenario.strata.bottom_ft()) + " ft)");
     }
   }
-  if (const auto time = stop.Find("time_s")) scenario.stop_time_s = time->PositiveNumber();
+  if (const auto time = stop.Find("time_s")) {
+    scenario.stop_time_s = time->NumberInHalfOpen(0.0, kMaxRunSeconds);
+  }
   if (!stop.Has("depth_ft") && !stop.Has("time_s")) stop.Fail("expected depth_ft or time_s");
 
   const auto check = [&](const std::string& place, auto&& validate) {

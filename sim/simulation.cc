@@ -3,11 +3,39 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <sstream>
+#include <utility>
 
 #include "core/error.h"
+#include "core/limits.h"
 #include "sim/feed_forward.h"
 
 namespace drillkit::sim {
+namespace {
+
+// The simulator's guard on its own state: a law that overflows (a coefficient at the edge of
+// its range, an exponent on a huge feed) stops the run, naming the time and the quantity.
+void RequireFinite(const PlantState& state) {
+  const std::pair<const char*, double> quantities[] = {
+      {"depth_ft", state.depth_ft},
+      {"rate_ft_per_hr", state.rate_ft_per_hr},
+      {"feed_psi", state.feed_psi},
+      {"rot_psi", state.rot_psi},
+      {"dist_psi", state.dist_psi},
+      {"speed_rpm", state.speed_rpm},
+      {"measured rate_ft_per_hr", state.measured_rate_ft_per_hr}};
+  for (const auto& [name, value] : quantities) {
+    if (!std::isfinite(value)) {
+      std::ostringstream place;
+      place << "t = " << state.time_s << " s";
+      throw InputError("the simulation", place.str(),
+                       std::string("expected a finite ") + name + ", got " + std::to_string(value) +
+                           " (the model's laws overflow here)");
+    }
+  }
+}
+
+}  // namespace
 
 void Scenario::Validate() const {
   plant.Validate();
@@ -30,8 +58,13 @@ void Scenario::Validate() const {
   if (start_depth_ft < strata.top_ft() || start_depth_ft >= strata.bottom_ft()) {
     throw Error("the start depth lies outside the strata");
   }
-  if (!(stop_time_s > 0.0) || !std::isfinite(stop_time_s)) {
-    throw Error("the stop time must be positive");
+  if (!(stop_time_s > 0.0) || !(stop_time_s <= kMaxRunSeconds)) {
+    throw Error("the stop time must be positive and at most " + std::to_string(kMaxRunSeconds) +
+                " s (drillkit's limit on one run)");
+  }
+  if (!(stop_time_s / plant.step_s <= kMaxPlantStepsPerRun)) {
+    throw Error("the run needs " + std::to_string(stop_time_s / plant.step_s) +
+                " plant steps (stop time / plant step), above drillkit's limit of 1e9 per run");
   }
   if (!(initial_feed_psi >= 0.0) || !std::isfinite(initial_feed_psi)) {
     throw Error("initial_feed_psi must be >= 0");
@@ -105,6 +138,7 @@ SimulationResult Simulate(const model::DrillModel& model, const Scenario& scenar
     if (done) break;
     const PlantInputs held{rpm_setpoint, demand};
     for (long k = 0; k < steps_per_period; ++k) plant.Advance(state, held);
+    RequireFinite(state);
     deepest_ft = std::max(deepest_ft, state.depth_ft);
   }
   result.reached_stop_depth =

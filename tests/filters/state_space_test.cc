@@ -6,6 +6,7 @@
 #include <complex>
 #include <numbers>
 
+#include "core/error.h"
 #include "filters/delay.h"
 
 namespace drillkit::filters {
@@ -91,6 +92,20 @@ TEST(DelayLine, WholeStepDelayIsExact) {
     const double out = line.Process(state, static_cast<double>(k));
     EXPECT_DOUBLE_EQ(out, k >= 200 ? static_cast<double>(k - 200) : 0.0) << k;
   }
+}
+
+// A delay line longer than 1e7 samples is refused before its history is allocated (a delay
+// of 1e6 s at 1 ms once asked for 8 GB); 1e7 exactly is the limit and allowed.
+TEST(DelayLine, RefusesMoreSamplesThanItsCeiling) {
+  try {
+    const DelayLine line(1e6, 0.001);
+    FAIL() << "expected the ceiling";
+  } catch (const Error& error) {
+    EXPECT_STREQ(error.what(),
+                 "a delay of 1e+06 s at the step 0.001 s needs 1e+09 samples, above drillkit's "
+                 "limit of 1e+07 per delay line");
+  }
+  EXPECT_NO_THROW(DelayLine(10.0, 1e-6));
 }
 
 // A fractional delay interpolates linearly, so a ramp comes out exactly delayed.

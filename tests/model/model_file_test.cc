@@ -217,27 +217,48 @@ TEST_F(BadModel, NonPositiveK) {
   auto doc = Sample();
   doc["rocks"]["lawson_shale"]["penetration_rate"]["K"] = 0.0;
   EXPECT_EQ(ErrorOf(doc),
-            "rocks.lawson_shale.penetration_rate.K: expected a positive number, got 0.0");
+            "rocks.lawson_shale.penetration_rate.K: expected a number from 1e-12 to 1e+06, got 0.0");
 }
 
 TEST_F(BadModel, NonPositiveA) {
   auto doc = Sample();
   doc["rocks"]["brereton_limestone"]["disturbance_pressure"]["a"] = -6.098;
   EXPECT_EQ(ErrorOf(doc),
-            "rocks.brereton_limestone.disturbance_pressure.a: expected a positive number, got "
-            "-6.098");
+            "rocks.brereton_limestone.disturbance_pressure.a: expected a number from 1e-12 to 1e+06, "
+            "got -6.098");
 }
 
 TEST_F(BadModel, NegativeDelay) {
   auto doc = Sample();
   doc["actuators"]["feed"]["delay_s"] = -0.2;
-  EXPECT_EQ(ErrorOf(doc), "actuators.feed.delay_s: expected a number >= 0, got -0.2");
+  EXPECT_EQ(ErrorOf(doc), "actuators.feed.delay_s: expected a number from 0 to 10, got -0.2");
+}
+
+// Every coefficient is bounded where it is read (docs/formats.md, "Model"): an exponent of
+// 1e308 once overflowed the plant's depth to infinity and crashed the simulator.
+TEST_F(BadModel, CoefficientsOutsideTheirRanges) {
+  const std::pair<const char*, double> cases[] = {
+      {"/rocks/sandy_shale/penetration_rate/x", 5.5},
+      {"/rocks/sandy_shale/penetration_rate/y", -1.5},
+      {"/rocks/sandy_shale/disturbance_pressure/b", 1e308},
+      {"/rocks/sandy_shale/penetration_rate/K", 1e308},
+      {"/rotary_droop/rpm_per_psi", 2.0},
+      {"/actuators/rotary/wn_rad_per_s", 1e4},
+      {"/actuators/rotary/gain", 100.0},
+      {"/rig/max_feed_psi", 1e6},
+      {"/rotation_friction/offset_psi", 1e5},
+  };
+  for (const auto& [pointer, value] : cases) {
+    auto doc = Sample();
+    doc[nlohmann::json::json_pointer(pointer)] = value;
+    EXPECT_THAT(ErrorOf(doc), HasSubstr("expected a number")) << pointer;
+  }
 }
 
 TEST_F(BadModel, NonPositiveTimeConstant) {
   auto doc = Sample();
   doc["actuators"]["feed"]["tau_s"] = -0.3;
-  EXPECT_EQ(ErrorOf(doc), "actuators.feed.tau_s: expected a positive number, got -0.3");
+  EXPECT_EQ(ErrorOf(doc), "actuators.feed.tau_s: expected a number from 0.001 to 100, got -0.3");
 }
 
 TEST_F(BadModel, ZetaOutsideRange) {

@@ -200,7 +200,7 @@ TEST_F(BadScenario, MissingStrataFile) {
     ReadScenarioFile(path);
     FAIL();
   } catch (const InputError& error) {
-    EXPECT_THAT(error.what(), HasSubstr("no-such-strata.json: cannot open the file"));
+    EXPECT_THAT(error.what(), HasSubstr("no-such-strata.json: no such file"));
   }
 }
 
