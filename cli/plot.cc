@@ -2,15 +2,21 @@
 
 #include <unistd.h>
 
+#include <cctype>
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
+#include "acquisition/number_text.h"
+#include "core/cleanup.h"
+#include "core/csv.h"
 #include "core/error.h"
 
 namespace drillkit::cli {
@@ -27,6 +33,55 @@ std::string Quoted(const std::string& text) {
   return quoted + "'";
 }
 
+std::string ReadWhole(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream content;
+  content << in.rdbuf();
+  return content.str();
+}
+
+// Whether gnuplot's image at `path` is whole: an SVG closed by </svg>, a PNG ended by its
+// IEND chunk. A full disk cuts either short while gnuplot may still exit 0.
+bool CompleteImage(const std::string& path) {
+  std::string tail = ReadWhole(path);
+  if (tail.size() > 64) tail.erase(0, tail.size() - 64);
+  while (!tail.empty() && std::isspace(static_cast<unsigned char>(tail.back()))) tail.pop_back();
+  const auto ends_with = [&](std::string_view end) {
+    return tail.size() >= end.size() &&
+           tail.compare(tail.size() - end.size(), end.size(), end) == 0;
+  };
+  return ends_with("</svg>") || ends_with(std::string_view("IEND\xae\x42\x60\x82", 8));
+}
+
+// Runs gnuplot on `script`, its standard output to `stdout_path` ("" for none), and checks
+// that it exited 0 and left a whole image at `image_path`. Its script and its complaints go
+// to scratch files named for `target`, which also names the plot in messages.
+void RunGnuplot(const std::string& script,
+                const std::string& target,
+                const std::string& stdout_path,
+                const std::string& image_path) {
+  const ScratchFile script_file(target + ".gp");
+  {
+    std::ofstream out(script_file.path());
+    out << script;
+    out.close();
+    if (out.fail()) {
+      throw InputError(target, "", "writing the gnuplot script failed (is the disk full?)");
+    }
+  }
+  const ScratchFile errors(target + ".err");
+  const int status =
+      RunChildProcess({"gnuplot", script_file.path()}, "",
+                      stdout_path.empty() ? "/dev/null" : stdout_path, errors.path());
+  if (status == 127) throw Error("cannot run gnuplot (install the gnuplot-nox package)");
+  std::string complaint = ReadWhole(errors.path());
+  complaint = complaint.substr(0, complaint.find('\n'));
+  if (status != 0) throw Error("gnuplot failed to draw " + target + ": " + complaint);
+  if (!CompleteImage(image_path)) {
+    throw InputError(target, "", "gnuplot's image is incomplete (is the disk full?)");
+  }
+}
+
 constexpr const char* kLayerColours[] = {"#c8c8c8", "#f2d49b", "#e8b07a", "#b9d3ee", "#d8c3e6"};
 
 }  // namespace
@@ -41,31 +96,22 @@ void CheckPlotPath(const std::string& path) {
 void PlotRun(const sim::SimulationResult& result,
              const sim::Scenario& scenario,
              const model::DrillModel& model,
-             const std::string& path) {
+             const std::string& path,
+             OutputSet& outputs) {
   CheckPlotPath(path);
-  const std::filesystem::path target(path);
-  const std::filesystem::path folder =
-      target.has_parent_path() ? target.parent_path() : std::filesystem::path(".");
-  std::string stem = ".";
-  stem.append(target.filename().string()).append(".").append(std::to_string(::getpid()));
-  const std::filesystem::path data = folder / (stem + ".dat");
-  const std::filesystem::path script = folder / (stem + ".gp");
-  const std::filesystem::path image = folder / (stem + Extension(path));
-  const auto cleanup = [&] {
-    std::error_code ignored;
-    std::filesystem::remove(data, ignored);
-    std::filesystem::remove(script, ignored);
-    std::filesystem::remove(image, ignored);
-  };
-
+  const std::string image = outputs.Reserve(path);
+  const ScratchFile data(path + ".dat");
   {
-    std::ofstream out(data);
+    std::ofstream out(data.path());
     out << std::setprecision(7);
     for (const sim::Sample& s : result.samples) {
       out << s.depth_ft << ' ' << s.feed_psi << ' ' << s.feed_demand_psi << ' ' << s.rot_psi << ' '
           << s.rn_in_per_rev << ' ' << (s.mode == sim::Mode::kRotationPressure ? 1 : 0) << ' '
           << s.rpm << '\n';
     }
+    out.close();
+    if (out.fail())
+      throw InputError(path, "", "writing the plot's data failed (is the disk full?)");
   }
   const double top_ft = scenario.start_depth_ft;
   const double bottom_ft = result.end_depth_ft > top_ft ? result.end_depth_ft : top_ft + 1.0;
@@ -77,7 +123,7 @@ void PlotRun(const sim::SimulationResult& result,
   } else {
     gp << "set terminal pngcairo size 900,1100 font 'Sans,10'\n";
   }
-  gp << "set output " << Quoted(image.string()) << "\n"
+  gp << "set output " << Quoted(image) << "\n"
      << "set xrange [" << top_ft << ":" << bottom_ft << "]\n"
      << "set grid\nset key top right opaque\nset lmargin 12\n";
   int object = 1;
@@ -90,7 +136,7 @@ void PlotRun(const sim::SimulationResult& result,
   }
   gp << "set multiplot layout 4,1 title " << Quoted("drillkit simulate: " + scenario.name)
      << " noenhanced\n";
-  const std::string file = Quoted(data.string());
+  const std::string file = Quoted(data.path());
   gp << "set ylabel 'feed W (psi)'\nset format x ''\n"
      << "plot " << file << " using 1:2 with lines lw 1.5 lc rgb '#1f4e9a' title 'W', " << file
      << " using 1:3 with lines dt 2 lc rgb '#777777' title 'W demand'\n"
@@ -119,59 +165,19 @@ void PlotRun(const sim::SimulationResult& result,
   gp << "set yrange [-0.2:1.2]\nset ytics ('R/N' 0, 'P_{rot}' 1)\n"
      << "plot " << file << " using 1:6 with steps lw 1.5 lc rgb 'black' notitle\n"
      << "unset multiplot\n";
-  {
-    std::ofstream out(script);
-    out << gp.str();
-  }
-  const std::string command = "gnuplot " + Quoted(script.string()) + " 2>&1";
-  std::string output;
-  if (FILE* pipe = ::popen(command.c_str(), "r")) {
-    char buffer[512];
-    while (std::fgets(buffer, sizeof buffer, pipe)) output += buffer;
-    const int status = ::pclose(pipe);
-    if (status != 0 || !std::filesystem::exists(image)) {
-      cleanup();
-      throw Error("gnuplot failed to draw " + path + ": " + output.substr(0, output.find('\n')));
-    }
-  } else {
-    cleanup();
-    throw Error("cannot run gnuplot (install the gnuplot-nox package)");
-  }
-  std::error_code error;
-  std::filesystem::rename(image, target, error);
-  cleanup();
-  if (error) throw InputError(path, "", "cannot move the finished plot into place");
+  RunGnuplot(gp.str(), path, "", image);
 }
 
 std::string GnuplotSvg(const std::string& script) {
-  const std::filesystem::path path =
-      std::filesystem::temp_directory_path() /
-      ("drillkit-plot-" + std::to_string(::getpid()) + "-" +
-       std::to_string(reinterpret_cast<std::uintptr_t>(&script)) + ".gp");
-  {
-    std::ofstream out(path);
-    out << script;
-  }
-  const std::string errors = path.string() + ".err";
-  const std::string command = "gnuplot " + Quoted(path.string()) + " 2>" + Quoted(errors);
-  std::string svg;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (!pipe) {
-    std::filesystem::remove(path);
-    throw Error("cannot run gnuplot (install the gnuplot-nox package)");
-  }
-  char buffer[4096];
-  std::size_t got;
-  while ((got = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) svg.append(buffer, got);
-  const int status = ::pclose(pipe);
-  std::string complaint;
-  std::getline(std::ifstream(errors) >> std::ws, complaint);
-  std::filesystem::remove(path);
-  std::filesystem::remove(errors);
+  const std::string target =
+      (std::filesystem::temp_directory_path() /
+       ("drillkit-plot-" + std::to_string(reinterpret_cast<std::uintptr_t>(&script)) + ".svg"))
+          .string();
+  const ScratchFile svg_file(target);
+  RunGnuplot(script, target, svg_file.path(), svg_file.path());
+  std::string svg = ReadWhole(svg_file.path());
   const auto start = svg.find("<svg");
-  if (status != 0 || start == std::string::npos) {
-    throw Error("gnuplot failed to draw a plot: " + complaint);
-  }
+  if (start == std::string::npos) throw Error("gnuplot drew no SVG for a plot");
   return svg.substr(start);
 }
 
@@ -183,28 +189,36 @@ std::string DataBlock(const std::string& name, const std::vector<std::pair<doubl
   return out.str();
 }
 
-std::string ValidationOverlaySvg(const std::string& path) {
+std::string ValidationOverlaySvg(const std::string& path, const std::string& title) {
   std::ifstream in(path);
   if (!in) throw InputError(path, "", "cannot open the validation series");
-  std::string header;
-  std::getline(in, header);
-  if (header.rfind("time_s,depth_ft,rock,recorded_feed_psi", 0) != 0) {
+  CsvReader csv(in, path);
+  std::vector<std::string> cells;
+  if (!csv.Next(cells) || cells.size() < 11 || cells[0] != "time_s" || cells[1] != "depth_ft" ||
+      cells[2] != "rock" || cells[3] != "recorded_feed_psi") {
     throw InputError(
         path, "header",
         "expected a drillkit validate series (time_s,depth_ft,rock,recorded_feed_psi,...)");
   }
+  const auto number = [&](std::size_t column) {
+    const std::optional<double> value = acquisition::ParseDecimal(cells[column], false);
+    if (!value) {
+      throw InputError(
+          path, "line " + std::to_string(csv.line()) + ", column " + std::to_string(column + 1),
+          "expected a number, got \"" + cells[column] + "\"");
+    }
+    return *value;
+  };
   std::vector<std::vector<std::pair<double, double>>> recorded(4), simulated(4);
-  for (std::string line; std::getline(in, line);) {
-    std::vector<std::string> cells;
-    std::stringstream row(line);
-    for (std::string cell; std::getline(row, cell, ',');) cells.push_back(cell);
-    cells.resize(11);
-    const double t = std::stod(cells[0]);
-    for (int c = 0; c < 4; ++c) {
-      const std::string& a = cells[static_cast<std::size_t>(3 + 2 * c)];
-      const std::string& b = cells[static_cast<std::size_t>(4 + 2 * c)];
-      if (!a.empty()) recorded[static_cast<std::size_t>(c)].emplace_back(t, std::stod(a));
-      if (!b.empty()) simulated[static_cast<std::size_t>(c)].emplace_back(t, std::stod(b));
+  while (csv.Next(cells)) {
+    if (cells.size() != 11) {
+      throw InputError(path, "line " + std::to_string(csv.line()),
+                       "expected 11 cells as in the header, got " + std::to_string(cells.size()));
+    }
+    const double t = number(0);
+    for (std::size_t c = 0; c < 4; ++c) {
+      if (!cells[3 + 2 * c].empty()) recorded[c].emplace_back(t, number(3 + 2 * c));
+      if (!cells[4 + 2 * c].empty()) simulated[c].emplace_back(t, number(4 + 2 * c));
     }
   }
   // At most about 3000 points a curve: the figure's width cannot show more.
@@ -223,8 +237,7 @@ std::string ValidationOverlaySvg(const std::string& path) {
     script += DataBlock("r" + std::to_string(c), recorded[static_cast<std::size_t>(c)]) +
               DataBlock("s" + std::to_string(c), simulated[static_cast<std::size_t>(c)]);
   }
-  script += "set multiplot layout 4,1 title '" + std::filesystem::path(path).filename().string() +
-            "' noenhanced\n";
+  script += "set multiplot layout 4,1 title " + Quoted(title) + " noenhanced\n";
   for (int c = 0; c < 4; ++c) {
     script += std::string("set ylabel '") + names[c] + "' noenhanced\n" +
               (c == 3 ? "set xlabel 't (s)'\n" : "") + "plot $r" + std::to_string(c) +

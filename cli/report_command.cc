@@ -242,7 +242,7 @@ std::string ActuatorSection(const std::string& log) {
 }
 
 std::string ValidationSection(const std::string& path) {
-  return Figure(ValidationOverlaySvg(path),
+  return Figure(ValidationOverlaySvg(path, std::filesystem::path(path).filename().string()),
                 "The log against the simulated plant (figures 8.1-8.2)");
 }
 

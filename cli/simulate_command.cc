@@ -7,8 +7,9 @@
 #include "cli/commands.h"
 #include "cli/plot.h"
 #include "cli/table.h"
-#include "core/atomic_file.h"
+#include "core/csv.h"
 #include "core/error.h"
+#include "core/output_set.h"
 #include "model/model_file.h"
 #include "sim/run_summary.h"
 #include "sim/scenario_file.h"
@@ -30,7 +31,7 @@ void WriteRunCsv(const sim::SimulationResult& result,
          "rate_ft_per_hr,rn_in_per_rev,mode\n";
   out << std::setprecision(8);
   for (const sim::Sample& s : result.samples) {
-    out << s.time_s << ',' << s.depth_ft << ',' << strata.layers()[s.layer].rock_id << ','
+    out << s.time_s << ',' << s.depth_ft << ',' << CsvField(strata.layers()[s.layer].rock_id) << ','
         << s.rpm_setpoint << ',' << s.rpm << ',' << s.feed_demand_psi << ',' << s.feed_psi << ','
         << s.rot_psi << ',' << s.dist_psi << ',' << s.rate_ft_per_hr << ',' << s.rn_in_per_rev
         << ',' << sim::ModeName(s.mode) << '\n';
@@ -77,13 +78,13 @@ void RunSimulate(const SimulateOptions& options) {
   const sim::Scenario scenario = sim::ReadScenarioForModel(options.scenario_path, model);
   const sim::SimulationResult result = sim::Simulate(model, scenario);
   const sim::RunSummary summary = sim::Summarize(result, scenario.strata);
+  OutputSet outputs;
   if (!options.csv_path.empty()) {
-    WriteFileAtomically(options.csv_path,
-                        [&](std::ostream& out) { WriteRunCsv(result, scenario.strata, out); });
+    outputs.Write(options.csv_path,
+                  [&](std::ostream& out) { WriteRunCsv(result, scenario.strata, out); });
   }
-  if (!options.plot_path.empty()) {
-    PlotRun(result, scenario, model, options.plot_path);
-  }
+  if (!options.plot_path.empty()) PlotRun(result, scenario, model, options.plot_path, outputs);
+  outputs.Commit();
   PrintSummary(scenario, summary, std::cout);
 }
 

@@ -6,8 +6,8 @@
 #include "cli/commands.h"
 #include "cli/synth_recording.h"
 #include "cli/table.h"
-#include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/output_set.h"
 #include "core/version.h"
 #include "model/model_file.h"
 #include "sim/protocol.h"
@@ -109,15 +109,18 @@ void RunSynth(const SynthOptions& o) {
       o.layout == "full" ? acquisition::FieldLayout::kFull : acquisition::FieldLayout::kField;
   options.seed = o.seed;
   options.deck_height_ft = o.deck_height_ft;
+  OutputSet outputs;
   const SynthRecording recording =
-      WriteSyntheticRecording(model, strata, protocol, options, o.output_path);
+      WriteSyntheticRecording(model, strata, protocol, options, o.output_path, &outputs);
   const sim::SynthTruth& truth = recording.truth;
-  acquisition::WriteChannelMap(acquisition::SidecarMapPath(o.output_path), recording.map);
+  const nlohmann::json map = acquisition::ChannelMapToJson(recording.map);
+  outputs.Write(acquisition::SidecarMapPath(o.output_path),
+                [&](std::ostream& out) { out << map.dump(2) << '\n'; });
   std::filesystem::path truth_path(o.output_path);
   truth_path.replace_extension(".truth.json");
   const nlohmann::json document = TruthJson(o, protocol, truth, o.output_path);
-  WriteFileAtomically(truth_path.string(),
-                      [&](std::ostream& out) { out << document.dump(2) << '\n'; });
+  outputs.Write(truth_path.string(), [&](std::ostream& out) { out << document.dump(2) << '\n'; });
+  outputs.Commit();
   std::cout << "Wrote " << o.output_path << " (" << acquisition::ChannelCount(options.layout)
             << " channels, " << Fixed(protocol.sample_rate_hz, 0) << " Hz, "
             << Fixed(truth.duration_s, 1) << " s, " << truth.states.size() << " states, "

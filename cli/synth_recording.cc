@@ -45,7 +45,8 @@ SynthRecording WriteSyntheticRecording(const model::DrillModel& model,
                                        const model::Strata& strata,
                                        const sim::Protocol& protocol,
                                        const SynthRecordingOptions& options,
-                                       const std::string& path) {
+                                       const std::string& path,
+                                       OutputSet* outputs) {
   acquisition::RigFacts rig;
   rig.rod_length_ft = model.rig.rod_length_ft;
   rig.bit_diameter_in = model.rig.bit_diameter_in;
@@ -58,7 +59,7 @@ SynthRecording WriteSyntheticRecording(const model::DrillModel& model,
   out.map = acquisition::FieldTestChannelMap(options.layout, protocol.sample_rate_hz, rig);
   const acquisition::ChannelMap& map = out.map;
   const int width = acquisition::ChannelCount(options.layout);
-  acquisition::RecordingWriter writer(path, width, protocol.sample_rate_hz);
+  acquisition::RecordingWriter writer(path, width, protocol.sample_rate_hz, outputs);
   acquisition::InstrumentSettings instrument_settings;
   instrument_settings.seed = options.seed + 1;
   acquisition::Instrument instrument(map, width, instrument_settings);

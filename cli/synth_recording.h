@@ -5,6 +5,7 @@
 
 #include "acquisition/channel_map.h"
 #include "acquisition/field_layout.h"
+#include "core/output_set.h"
 #include "model/drill_model.h"
 #include "model/strata.h"
 #include "sim/protocol.h"
@@ -24,12 +25,14 @@ struct SynthRecording {
 };
 
 // Drives the plant through `protocol` (sim::Synthesize) and records it through the field
-// instruments (acquisition::Instrument, the layout's channel map) into `path`, atomically.
-// The map and the truth are returned for the caller to write beside it.
+// instruments (acquisition::Instrument, the layout's channel map) into `path`: through
+// `outputs`, to appear when the caller commits it with the map and the truth it writes beside
+// it, or (nullptr) atomically on its own. The map and the truth are returned.
 SynthRecording WriteSyntheticRecording(const model::DrillModel& model,
                                        const model::Strata& strata,
                                        const sim::Protocol& protocol,
                                        const SynthRecordingOptions& options,
-                                       const std::string& path);
+                                       const std::string& path,
+                                       OutputSet* outputs = nullptr);
 
 }  // namespace drillkit::cli

@@ -8,8 +8,10 @@
 #include "cli/commands.h"
 #include "cli/plot.h"
 #include "cli/table.h"
-#include "core/atomic_file.h"
+#include "core/cleanup.h"
+#include "core/csv.h"
 #include "core/error.h"
+#include "core/output_set.h"
 #include "model/model_file.h"
 #include "model/strata.h"
 #include "regression/analysis_series.h"
@@ -36,7 +38,7 @@ void WriteOverlay(const validation::Replay& r, std::ostream& out) {
     out << ",recorded_" << name << ",simulated_" << name;
   out << '\n' << std::setprecision(8);
   for (std::size_t k = 0; k < r.time_s.size(); ++k) {
-    out << r.time_s[k] << ',' << r.depth_ft[k] << ',' << r.rock[k];
+    out << r.time_s[k] << ',' << r.depth_ft[k] << ',' << CsvField(r.rock[k]);
     for (std::size_t c = 0; c < 4; ++c) {
       out << ',';
       if (std::isfinite(r.recorded[c][k])) out << r.recorded[c][k];
@@ -94,10 +96,13 @@ void RunValidate(const ValidateOptions& o) {
       const std::string path = (std::filesystem::path(o.output_dir) /
                                 (std::filesystem::path(log).stem().string() + ".validation.csv"))
                                    .string();
-      WriteFileAtomically(path, [&](std::ostream& out) { WriteOverlay(r, out); });
       const std::string plot = path.substr(0, path.size() - 4) + ".svg";
-      const std::string svg = ValidationOverlaySvg(path);
-      WriteFileAtomically(plot, [&](std::ostream& out) { out << svg; });
+      OutputSet outputs;
+      outputs.Write(path, [&](std::ostream& out) { WriteOverlay(r, out); });
+      const std::string svg = ValidationOverlaySvg(TemporaryFor(path).string(),
+                                                   std::filesystem::path(path).filename().string());
+      outputs.Write(plot, [&](std::ostream& out) { out << svg; });
+      outputs.Commit();
       std::cout << "Wrote " << path << " and " << plot << "\n";
     }
     std::cout << "\n";
