@@ -1,5 +1,3 @@
-#include <fcntl.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -7,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <sstream>
@@ -16,8 +15,11 @@
 
 #include "cli/commands.h"
 #include "core/atomic_file.h"
+#include "core/cleanup.h"
+#include "core/csv.h"
 #include "core/error.h"
 #include "core/json_reader.h"
+#include "core/sha256.h"
 #include "regression/observation_table.h"
 
 namespace drillkit::cli {
@@ -27,7 +29,7 @@ namespace fs = std::filesystem;
 
 // One hole of a fleet: its log, and the map and strata it is read with.
 struct Hole {
-  std::string id;  // the log's file name without extension: its output folder
+  std::string id;  // its output folder: the log's name without extension (AssignHoleIds)
   std::string log, channels, strata;
 };
 
@@ -61,6 +63,60 @@ std::string Step(const std::string& name, const JsonNode* where) {
 }
 
 Manifest ManifestFromJson(const nlohmann::json& json, const std::string& path);
+
+// A folder name made of letters, digits, '_', '-' and '.', never hidden, "." or "..".
+std::string SafeName(const std::string& text) {
+  std::string name;
+  for (const char c : text) {
+    const bool plain = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                       c == '_' || c == '-' || c == '.';
+    name += plain ? c : '_';
+  }
+  const auto first = name.find_first_not_of('.');
+  return first == std::string::npos ? "hole" : name.substr(first);
+}
+
+// Each hole's output folder: the log's name without extension; where two logs share it,
+// the folders that tell them apart are put in front ("bench1_hole7"), and a number after
+// any that still collide.
+void AssignHoleIds(std::vector<Hole>& holes) {
+  std::map<std::string, std::vector<std::size_t>> by_stem;
+  for (std::size_t i = 0; i < holes.size(); ++i) {
+    by_stem[SafeName(fs::path(holes[i].log).stem().string())].push_back(i);
+  }
+  for (const auto& [stem, group] : by_stem) {
+    if (group.size() == 1) {
+      holes[group.front()].id = stem;
+      continue;
+    }
+    std::vector<std::vector<std::string>> folders;
+    for (const std::size_t i : group) {
+      std::vector<std::string> parts;
+      for (const auto& part : fs::absolute(holes[i].log).lexically_normal().parent_path()) {
+        parts.push_back(part.string());
+      }
+      folders.push_back(parts);
+    }
+    std::size_t common = 0;
+    const auto same_at = [&](std::size_t k) {
+      for (const auto& f : folders) {
+        if (k >= f.size() || f[k] != folders.front()[k]) return false;
+      }
+      return true;
+    };
+    while (same_at(common)) ++common;
+    for (std::size_t g = 0; g < group.size(); ++g) {
+      std::string id;
+      for (std::size_t k = common; k < folders[g].size(); ++k) id += folders[g][k] + "_";
+      holes[group[g]].id = SafeName(id + stem);
+    }
+  }
+  std::map<std::string, int> seen;
+  for (Hole& h : holes) {
+    const int n = ++seen[h.id];
+    if (n > 1) h.id += "_" + std::to_string(n);
+  }
+}
 
 Manifest ReadManifest(const std::string& path, const BatchOptions& o) {
   if (std::filesystem::path(path).extension() == ".csv") {
@@ -103,7 +159,6 @@ Manifest ManifestFromJson(const nlohmann::json& json, const std::string& path) {
     h.log = resolve(log);
     h.channels = map.empty() ? channels : resolve(map);
     h.strata = hole_strata.empty() ? strata : resolve(hole_strata);
-    h.id = fs::path(h.log).stem().string();
     m.holes.push_back(h);
   };
   if (const auto holes = root.Find("holes")) {
@@ -113,22 +168,35 @@ Manifest ManifestFromJson(const nlohmann::json& json, const std::string& path) {
     });
   }
   if (const auto csv = root.Find("holes_csv")) {
-    // One hole a line: log[,channels[,strata]] after a header line.
+    // One hole a record: log[,channels[,strata]] after a header record.
     const std::string csv_path = resolve(csv->String());
-    std::ifstream in(csv_path);
+    std::ifstream in(csv_path, std::ios::binary);
     if (!in) csv->Fail("expected a readable CSV of holes, " + csv_path);
-    std::string line;
-    std::getline(in, line);
-    while (std::getline(in, line)) {
-      if (line.empty()) continue;
-      std::vector<std::string> cells;
-      std::stringstream row(line);
-      for (std::string cell; std::getline(row, cell, ',');) cells.push_back(cell);
+    CsvReader reader(in, csv_path);
+    std::vector<std::string> cells;
+    reader.Next(cells);
+    while (reader.Next(cells)) {
+      if (cells.size() == 1 && cells[0].empty()) continue;
+      if (cells.size() > 3) {
+        throw InputError(
+            csv_path, "line " + std::to_string(reader.line()),
+            "expected log[,channels[,strata]], got " + std::to_string(cells.size()) + " cells");
+      }
       cells.resize(3);
       add(cells[0], cells[1], cells[2]);
     }
   }
   if (m.holes.empty()) root.Fail("expected holes (\"holes\" or \"holes_csv\")");
+  if (m.run.empty()) root.At("run").Fail("expected at least one step: observe, fit or validate");
+  for (std::size_t i = 0; i < m.run.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if (m.run[i] == m.run[j]) {
+        root.At("run").Fail("expected each step once, got \"" + m.run[i] + "\" as step " +
+                            std::to_string(j + 1) + " and step " + std::to_string(i + 1));
+      }
+    }
+  }
+  AssignHoleIds(m.holes);
   for (const Hole& h : m.holes) {
     if (h.strata.empty()) root.Fail("expected a strata file for " + h.log);
   }
@@ -142,80 +210,128 @@ Manifest ManifestFromJson(const nlohmann::json& json, const std::string& path) {
 
 struct StepResult {
   std::string step;
-  std::string status;  // ok, skipped (up to date), failed
+  std::string status;  // ok, skipped (its record matches), failed
+  std::string reason;  // why it ran: no record, a failed run, which file changed
   int exit_code = 0;
   double seconds = 0.0;
 };
 
-// Runs drillkit itself with `args`, its output into `log_path`; the exit code.
-int RunSelf(const std::vector<std::string>& args, const std::string& log_path) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    const int fd = open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (fd >= 0) dup2(fd, 1), dup2(fd, 2);
-    std::vector<char*> argv;
-    static char self[] = "drillkit";
-    argv.push_back(self);
-    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    execv("/proc/self/exe", argv.data());
-    _exit(127);
+// A step's files: what it reads and what it writes, and the arguments it runs with.
+struct StepPlan {
+  std::vector<std::string> args;
+  std::vector<std::string> inputs;
+  std::vector<std::string> outputs;
+  std::string record;  // OUT/HOLE/STEP.record.json
+};
+
+// The digests of files, each read once per hole; "" for a file that does not exist.
+class Digests {
+ public:
+  const std::string& Of(const std::string& path) {
+    const auto it = known_.find(path);
+    if (it != known_.end()) return it->second;
+    std::error_code error;
+    return known_[path] = fs::is_regular_file(path, error) ? Sha256OfFile(path) : "";
   }
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 1;
+  void Forget(const std::string& path) { known_.erase(path); }
+
+ private:
+  std::map<std::string, std::string> known_;
+};
+
+// drillkit.step-record/1 (docs/formats.md, "Batch step record"): the arguments, the exit
+// code and the SHA-256 of every input and output of a step's last run.
+nlohmann::json RecordOf(const StepPlan& plan, int exit_code, Digests& digests) {
+  nlohmann::json record = {{"schema", "drillkit.step-record/1"},
+                           {"args", plan.args},
+                           {"exit_code", exit_code},
+                           {"inputs", nlohmann::json::object()},
+                           {"outputs", nlohmann::json::object()}};
+  for (const std::string& path : plan.inputs) record["inputs"][path] = digests.Of(path);
+  for (const std::string& path : plan.outputs) record["outputs"][path] = digests.Of(path);
+  return record;
 }
 
-bool UpToDate(const std::string& output, const std::vector<std::string>& inputs) {
-  std::error_code error;
-  const auto made = fs::last_write_time(output, error);
-  if (error) return false;
-  for (const std::string& input : inputs) {
-    if (input.empty()) continue;
-    const auto changed = fs::last_write_time(input, error);
-    if (error || changed > made) return false;
+// Why the step must run again, or "" when its record still holds: it exited 0 with these
+// arguments, and every input and output is as it recorded them.
+std::string WhyRedo(const StepPlan& plan, Digests& digests) {
+  nlohmann::json record;
+  try {
+    record = ReadJsonFile(plan.record);
+  } catch (const InputError&) {
+    return "no record of a run";
   }
-  return true;
+  if (!record.is_object() || record.value("schema", "") != "drillkit.step-record/1" ||
+      !record.value("exit_code", nlohmann::json()).is_number_integer()) {
+    return "its record is not a step record";
+  }
+  if (record["exit_code"].get<int>() != 0) return "its last run failed";
+  if (record.value("args", nlohmann::json()) != nlohmann::json(plan.args)) {
+    return "its arguments changed";
+  }
+  for (const auto& [kind, paths] :
+       {std::pair{"inputs", &plan.inputs}, std::pair{"outputs", &plan.outputs}}) {
+    const nlohmann::json& recorded = record.value(kind, nlohmann::json::object());
+    for (const std::string& path : *paths) {
+      const auto it = recorded.find(path);
+      if (it == recorded.end() || !it->is_string() || it->get<std::string>() != digests.Of(path)) {
+        return std::string(kind == std::string("inputs") ? "input" : "output") + " " +
+               fs::path(path).filename().string() + " changed";
+      }
+    }
+  }
+  return "";
 }
 
 std::vector<StepResult> RunHole(const Manifest& m, const Hole& h) {
   const fs::path dir = fs::path(m.output_dir) / h.id;
   fs::create_directories(dir);
+  const std::string stem = fs::path(h.log).stem().string();
   const std::string observations = (dir / "observations.csv").string();
   const std::string model = (dir / "model.json").string();
-  const std::string validation = (dir / (h.id + ".validation.csv")).string();
-  std::vector<std::string> inputs = {h.log, h.channels, h.strata};
-  if (h.channels.empty())
-    inputs.push_back(fs::path(h.log).replace_extension(".channels.json").string());
+  const std::string validation = (dir / (stem + ".validation.csv")).string();
+  const std::string overlay = (dir / (stem + ".validation.svg")).string();
+  std::vector<std::string> inputs = {h.log, h.strata};
+  inputs.push_back(h.channels.empty() ? fs::path(h.log).replace_extension(".channels.json").string()
+                                      : h.channels);
+  Digests digests;
   std::vector<StepResult> results;
   for (const std::string& step : m.run) {
-    std::vector<std::string> args = {step};
-    std::string output;
-    std::vector<std::string> needs = inputs;
+    StepPlan plan;
+    plan.args = {step};
+    plan.inputs = inputs;
+    plan.record = (dir / (step + ".record.json")).string();
     if (step == "observe") {
-      args.insert(args.end(), {h.log, "--strata", h.strata, "-o", observations});
-      output = observations;
+      plan.args.insert(plan.args.end(), {h.log, "--strata", h.strata, "-o", observations});
+      plan.outputs = {observations};
     } else if (step == "fit") {
-      args.insert(args.end(), {h.log, "--strata", h.strata, "--base", m.model, "-o", model});
-      output = model;
-      needs.push_back(m.model);
+      plan.args.insert(plan.args.end(),
+                       {h.log, "--strata", h.strata, "--base", m.model, "-o", model});
+      plan.outputs = {model};
+      plan.inputs.push_back(m.model);
     } else {
       const bool fitted = std::find(m.run.begin(), m.run.end(), "fit") != m.run.end();
       const std::string used = fitted ? model : m.model;
-      args.insert(args.end(),
-                  {"--model", used, h.log, "--strata", h.strata, "--output-dir", dir.string()});
-      output = validation;
-      needs.push_back(used);
+      plan.args.insert(plan.args.end(), {"--model", used, h.log, "--strata", h.strata,
+                                         "--output-dir", dir.string()});
+      plan.outputs = {validation, overlay};
+      plan.inputs.push_back(used);
     }
-    if (!h.channels.empty()) args.insert(args.end(), {"--channels", h.channels});
-    StepResult r{step, "ok", 0, 0.0};
-    if (UpToDate(output, needs)) {
+    if (!h.channels.empty()) plan.args.insert(plan.args.end(), {"--channels", h.channels});
+    StepResult r{step, "ok", WhyRedo(plan, digests), 0, 0.0};
+    if (r.reason.empty()) {
       r.status = "skipped";
     } else {
       const auto start = std::chrono::steady_clock::now();
-      r.exit_code = RunSelf(args, (dir / (step + ".log")).string());
+      std::vector<std::string> argv = {"/proc/self/exe"};
+      argv.insert(argv.end(), plan.args.begin(), plan.args.end());
+      const std::string log = (dir / (step + ".log")).string();
+      r.exit_code = RunChildProcess(argv, "", log, log);
       r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       if (r.exit_code != 0) r.status = "failed";
+      for (const std::string& output : plan.outputs) digests.Forget(output);
+      const nlohmann::json record = RecordOf(plan, r.exit_code, digests);
+      WriteFileAtomically(plan.record, [&](std::ostream& out) { out << record.dump(2) << '\n'; });
     }
     results.push_back(r);
     if (r.status == "failed") break;  // later steps need this one's output
@@ -225,15 +341,16 @@ std::vector<StepResult> RunHole(const Manifest& m, const Hole& h) {
 
 std::pair<int, int> ParseShard(const std::string& text) {
   const auto slash = text.find('/');
-  try {
-    if (slash != std::string::npos) {
-      const int index = std::stoi(text.substr(0, slash));
-      const int count = std::stoi(text.substr(slash + 1));
-      if (count >= 1 && index >= 0 && index < count) return {index, count};
-    }
-  } catch (const std::exception&) {
+  const auto whole = [](const std::string& digits) {
+    return !digits.empty() && digits.size() <= 6 &&
+           digits.find_first_not_of("0123456789") == std::string::npos;
+  };
+  if (slash != std::string::npos && whole(text.substr(0, slash)) && whole(text.substr(slash + 1))) {
+    const int index = std::stoi(text.substr(0, slash));
+    const int count = std::stoi(text.substr(slash + 1));
+    if (count >= 1 && index < count) return {index, count};
   }
-  throw InputError("--shard", text, "expected I/N with 0 <= I < N");
+  throw InputError("--shard", text, "expected I/N, two whole numbers with 0 <= I < N");
 }
 
 void RunBatch(const BatchOptions& o) {
@@ -262,6 +379,7 @@ void RunBatch(const BatchOptions& o) {
                                {"step", r.step},
                                {"status", r.status},
                                {"seconds", r.seconds}};
+        if (r.status != "skipped") line["reason"] = r.reason;
         if (r.status == "failed") {
           line["exit_code"] = r.exit_code;
           line["details"] = (fs::path(m.output_dir) / h.id / (r.step + ".log")).string();

@@ -61,7 +61,7 @@ TEST(Batch, RunsEveryHoleReportsTheFailingOneAndResumes) {
   EXPECT_TRUE(std::filesystem::exists(out / "feed-steps-five-rocks" / "observations.csv"));
   EXPECT_TRUE(std::filesystem::exists(out / "speed-steps-five-rocks" /
                                       "speed-steps-five-rocks.validation.csv"));
-  // Again: the outputs are newer than their inputs, so nothing is redone.
+  // Again: every step's record matches its inputs and outputs, so nothing is redone.
   run = RunDrillkit({"batch", manifest});
   int skipped = 0;
   for (const auto& line : Lines(run.out)) skipped += line.value("status", "") == "skipped";
@@ -117,7 +117,7 @@ TEST(Batch, BadManifestOrShardIsOneLineExitTwo) {
   EXPECT_THAT(run.err, HasSubstr("bad.json: run[1]: expected \"observe\""));
   run = RunDrillkit({"batch", Manifest(dir, R"(["observe"])"), "--shard", "2/2"});
   EXPECT_EQ(run.exit_code, 2);
-  EXPECT_THAT(run.err, HasSubstr("--shard: 2/2: expected I/N with 0 <= I < N"));
+  EXPECT_THAT(run.err, HasSubstr("--shard: 2/2: expected I/N, two whole numbers with 0 <= I < N"));
   const std::string wob = dir.Write("w.csv", "log,state,test,stepped\n");
   run = RunDrillkit({"merge", wob, "-o", (dir.path() / "m.csv").string()});
   EXPECT_EQ(run.exit_code, 2);
