@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer targets with clang in build-fuzz/ and runs each for a bounded time
+# Builds the libFuzzer targets (the readers of user files, and the simulator on a fuzzed
+# model and scenario) with clang in build-fuzz/ and runs each for a bounded time
 # (FUZZ_SECONDS, default 15) on its seed corpus in tests/fuzz/corpus/<target>/ (plus the
 # matching third-party files in ../shared/data/public when present). A crash, a sanitizer
 # report or an exception other than drillkit::InputError fails the run.
@@ -10,7 +11,7 @@ CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo 
   -DDRILLKIT_BUILD_BENCH=OFF >/dev/null
 cmake --build build-fuzz -j "$(nproc)"
 shared=../shared/data/public
-for target in channel_map strata model text_export las; do
+for target in channel_map strata model text_export las scenario protocol observations simulate; do
   work=$(mktemp -d)
   seeds=(tests/fuzz/corpus/$target)
   case $target in

@@ -9,7 +9,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     const auto document = drillkit::ParseJson(drillkit::fuzz::Text(data, size), "fuzz.json");
     const auto map = drillkit::acquisition::ChannelMapFromJson(document, "fuzz.json");
-    drillkit::acquisition::ChannelMapFromJson(drillkit::acquisition::ChannelMapToJson(map), "again");
+    drillkit::acquisition::ChannelMapFromJson(drillkit::acquisition::ChannelMapToJson(map),
+                                              "again");
   } catch (const drillkit::InputError&) {
   }
   return 0;

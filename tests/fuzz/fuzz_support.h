@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include <unistd.h>
@@ -14,6 +15,16 @@ namespace drillkit::fuzz {
 // The input as text.
 inline std::string Text(const std::uint8_t* data, std::size_t size) {
   return std::string(reinterpret_cast<const char*>(data), size);
+}
+
+// Whether a scenario document names its strata by path (a file the reader would open).
+inline bool NamesAFile(const nlohmann::json& scenario) {
+  if (!scenario.is_object()) return false;
+  for (const char* key : {"strata", "known_strata"}) {
+    const auto it = scenario.find(key);
+    if (it != scenario.end() && it->is_string()) return true;
+  }
+  return false;
 }
 
 // The input written to a file whose name ends in `extension` (readers that take paths),
