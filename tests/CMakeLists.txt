@@ -7,6 +7,9 @@ target_compile_definitions(drillkit_test_support PUBLIC
   DRILLKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   DRILLKIT_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
   DRILLKIT_BINARY="$<TARGET_FILE:drillkit>")
+if(DRILLKIT_SANITIZE)
+  target_compile_definitions(drillkit_test_support PUBLIC DRILLKIT_TEST_SANITIZED)
+endif()
 
 # drillkit_add_test(NAME SOURCES ... DEPENDS ...): one gtest executable per module.
 function(drillkit_add_test name)

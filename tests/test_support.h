@@ -1,5 +1,7 @@
 #pragma once
 
+#include <sys/types.h>
+
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -33,6 +35,26 @@ struct RunResult {
 
 // Runs the built `drillkit` with `args` (each shell-quoted), capturing stdout and stderr.
 RunResult RunDrillkit(const std::vector<std::string>& args);
+
+// Starts the built `drillkit` with `args` without waiting for it: standard input from
+// /dev/null, output and error to the given files (or /dev/null where ""). Returns its pid.
+pid_t StartDrillkit(const std::vector<std::string>& args,
+                    const std::string& out_path = "",
+                    const std::string& err_path = "");
+
+// A run of the built `drillkit` measured: its peak resident memory and wall time, and
+// whether it had to be killed for running past `limit_s` (a hang guard, not a timing test).
+struct MeasuredRun {
+  RunResult result;
+  long peak_kb = 0;
+  double seconds = 0.0;
+  bool killed = false;
+};
+MeasuredRun RunDrillkitMeasured(const std::vector<std::string>& args, double limit_s);
+
+// Whether the tests were built with the sanitizers (memory figures are then not the
+// program's own).
+bool Sanitized();
 
 // A path under the source tree, e.g. SourcePath("samples/models/delta-mine-1990.json").
 std::string SourcePath(const std::string& relative);
