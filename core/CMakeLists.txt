@@ -1,2 +1,4 @@
-drillkit_add_library(core SOURCES error.cc json_reader.cc atomic_file.cc sha256.cc csv.cc cleanup
-                         .cc output_set.cc exit_code.cc DEPENDS nlohmann_json::nlohmann_json)
+drillkit_add_library(core
+  SOURCES error.cc json_reader.cc atomic_file.cc sha256.cc csv.cc cleanup.cc output_set.cc
+    exit_code.cc
+  DEPENDS nlohmann_json::nlohmann_json)
