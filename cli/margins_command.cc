@@ -165,7 +165,8 @@ void AddMarginsCommand(CLI::App& app) {
       ->add_option("--rpm", options->speeds_rpm,
                    "Rotary speed set-points, comma-separated (default 20 to 130 by 10)")
       ->delimiter(',')
-      ->check(Positive());
+      ->check(Positive())
+      ->check(CLI::Range(0.0, 1000.0));
   margins->add_option("-o,--output", options->csv_path, "Write the margins as CSV to this file");
   margins->add_option("--plot", options->plot_path, "Draw the gain-margin heat map (.svg)");
   margins->callback([options] { RunMargins(*options); });

@@ -80,7 +80,9 @@ std::vector<double> WindowValues(Window window,
 
 std::vector<double> FirLowPass(
     int order, double cutoff_hz, double sample_rate_hz, Window window, double kaiser_beta) {
-  if (order < 1) throw Error("the FIR order must be at least 1");
+  if (order < 1 || order > kMaxFirOrder) {
+    throw Error("the FIR order must be from 1 to " + std::to_string(kMaxFirOrder));
+  }
   if (!(sample_rate_hz > 0.0)) throw Error("the sample rate must be positive");
   if (!(cutoff_hz > 0.0 && cutoff_hz < 0.5 * sample_rate_hz)) {
     throw Error("the cutoff " + std::to_string(cutoff_hz) +

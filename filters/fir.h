@@ -41,6 +41,9 @@ std::vector<double> WindowValues(Window window,
 // that reading; a literal 0.1 Hz is possible but 33 taps cannot reach it (docs/filters.md).
 inline constexpr int kDepthFilterOrder = 32;
 inline constexpr double kDepthFilterCutoffHz = 0.5;
+// The largest order designed: an order of 1e8 once ran for minutes. 65536 taps are far past
+// any filter drillkit applies (33 for depth, 401 in the FFT convolution's tests).
+inline constexpr int kMaxFirOrder = 65536;
 std::vector<double> FirLowPass(int order,
                                double cutoff_hz,
                                double sample_rate_hz,

@@ -78,8 +78,9 @@ Strata StrataFromJson(const JsonNode& root) {
   list.ForEachElement([&](const JsonNode& node) {
     node.ExpectOnlyKeys({"top_ft", "bottom_ft", "rock", "note"});
     Layer layer;
-    layer.top_ft = node.At("top_ft").Number();
-    layer.bottom_ft = node.At("bottom_ft").Number();
+    // Blastholes are tens of feet deep; 1e5 ft is deeper than any well drilled.
+    layer.top_ft = node.At("top_ft").NumberIn(-1e5, 1e5);
+    layer.bottom_ft = node.At("bottom_ft").NumberIn(-1e5, 1e5);
     layer.rock_id = node.At("rock").String();
     if (layer.rock_id.empty()) node.At("rock").Fail("expected a rock id, got an empty string");
     layers.push_back(layer);

@@ -233,6 +233,63 @@ std::vector<Case> Cases() {
          return std::vector<std::string>{"model", "check", in.Path("absent.json")};
        },
        2, "absent.json: no such file"},
+      {"strata check: a layer 1e308 ft deep",
+       [](const Inputs& in) {
+         Json strata = ReadJson(SourcePath("samples/strata/chapter8-five-layers.json"));
+         strata["layers"].back()["bottom_ft"] = 1e308;
+         return std::vector<std::string>{"strata", "check", in.Write("deep.json", strata)};
+       },
+       2, "bottom_ft: expected a number from -100000 to 100000, got 1e+308"},
+      {"filter-info: a FIR of order 1e8",
+       [](const Inputs&) {
+         return std::vector<std::string>{"filter-info", "--kind",    "fir",
+                                         "--order",     "100000000", "--cutoff-hz",
+                                         "1",           "--rate-hz", "10"};
+       },
+       2, "the FIR order must be from 1 to 65536"},
+      {"margins: a speed of 1e9 rev/min",
+       [](const Inputs& in) {
+         return std::vector<std::string>{
+             "margins", "--model", in.Path("model.json"), "--scenario", in.Path("scenario.json"),
+             "--rpm",   "1e9"};
+       },
+       2, "--rpm"},
+      {"observe: a strata file holding a key twice",
+       [sample_log](const Inputs& in) {
+         return std::vector<std::string>{
+             "observe",
+             sample_log,
+             "--strata",
+             in.dir().Write("twice.json",
+                            R"({"schema": "drillkit.strata/1", "layers": [{"top_ft": 0,
+                                "bottom_ft": 9, "rock": "a", "rock": "b"}]})"),
+             "-o",
+             in.Path("o.csv")};
+       },
+       2, "layers[0]: expected each key once, got \"rock\" as member 3 and member 4"},
+      {"merge: a table naming a column twice",
+       [](const Inputs& in) {
+         return std::vector<std::string>{"merge", in.dir().Write("t.csv", "log,rock,rock\na,b,c\n"),
+                                         "-o", in.Path("m.csv")};
+       },
+       2, "t.csv: line 1: expected each column once, got \"rock\" as column 2 and column 3"},
+      {"report: an observation table with an unclosed quote",
+       [](const Inputs& in) {
+         return std::vector<std::string>{"report",
+                                         "--model",
+                                         in.Path("model.json"),
+                                         "--observations",
+                                         in.dir().Write("q.csv", "log,state\n\"open,1\n"),
+                                         "-o",
+                                         in.Path("r.html")};
+       },
+       2, "q.csv: line 2: expected a closing quote"},
+      {"tune: a scenario that is not there",
+       [](const Inputs& in) {
+         return std::vector<std::string>{"tune", "--model", in.Path("model.json"), "--scenarios",
+                                         in.Path("none.json")};
+       },
+       2, "none.json: no such file"},
       {"batch: an empty run",
        [](const Inputs& in) {
          return std::vector<std::string>{
@@ -316,6 +373,46 @@ TEST(Reliability, RockNamesWithCommaQuoteAndNewlineRoundTrip) {
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_THAT(run.out, HasSubstr("shale, \"grey\""));
   EXPECT_THAT(testing::ReadText(merged), HasSubstr("\"shale, \"\"grey\"\"\nlower\""));
+}
+
+// A disk that fills part way: the run's CSV fits and its plot does not, or neither fits. The
+// command exits 2 naming the file, and the folder holds neither output nor temporary. Needs
+// root to mount the small tmpfs; skipped otherwise.
+TEST(Reliability, FullDiskLeavesNeitherOutput) {
+  const testing::TempDir dir;
+  const std::vector<std::string> run = {"simulate", "--model",
+                                        SourcePath("samples/models/delta-mine-1990.json"),
+                                        "--scenario", SourcePath("samples/scenarios/fig8-3.json")};
+  auto whole = run;
+  whole.insert(whole.end(), {"-o", (dir.path() / "run.csv").string(), "--plot",
+                             (dir.path() / "run.svg").string()});
+  ASSERT_EQ(testing::RunDrillkit(whole).exit_code, 0);
+  const auto csv_bytes = std::filesystem::file_size(dir.path() / "run.csv");
+  const auto svg_bytes = std::filesystem::file_size(dir.path() / "run.svg");
+  const std::filesystem::path disk = dir.path() / "disk";
+  std::filesystem::create_directories(disk);
+  for (const std::uintmax_t size : {csv_bytes + svg_bytes / 2, csv_bytes / 2}) {
+    SCOPED_TRACE("a disk of " + std::to_string(size) + " bytes");
+    const std::string mount = "mount -t tmpfs -o size=" + std::to_string(size) + " tmpfs '" +
+                              disk.string() + "' 2>/dev/null";
+    if (std::system(mount.c_str()) != 0) GTEST_SKIP() << "cannot mount a tmpfs (not root)";
+    auto full = run;
+    full.insert(full.end(),
+                {"-o", (disk / "run.csv").string(), "--plot", (disk / "run.svg").string()});
+    const auto result = testing::RunDrillkit(full);
+    const std::vector<std::string> left = [&] {
+      std::vector<std::string> names;
+      for (const auto& entry : std::filesystem::directory_iterator(disk)) {
+        names.push_back(entry.path().filename().string());
+      }
+      return names;
+    }();
+    std::system(("umount '" + disk.string() + "'").c_str());
+    EXPECT_EQ(result.exit_code, 2) << result.err;
+    EXPECT_EQ(testing::LineCount(result.err), 1) << result.err;
+    EXPECT_THAT(result.err, HasSubstr("is the disk full?"));
+    EXPECT_THAT(left, ::testing::IsEmpty());
+  }
 }
 
 }  // namespace
