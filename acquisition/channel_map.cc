@@ -11,6 +11,12 @@
 namespace drillkit::acquisition {
 namespace {
 
+// The bounds of a map's numbers (docs/formats.md, "Limits"): a transducer's volts and a
+// calibration's values and gains stay far inside what a double holds through every
+// conversion.
+constexpr double kMaxVolts = 1e4;
+constexpr double kMaxValue = 1e9;
+
 constexpr int kMajorVersion = 1;
 
 double Interpolate(const std::vector<double>& x, const std::vector<double>& y, double at) {
@@ -30,9 +36,9 @@ Calibration ReadCalibration(const JsonNode& node) {
     table.ExpectOnlyKeys({"volts", "values"});
     c.kind = Calibration::Kind::kTable;
     table.At("volts").ForEachElement(
-        [&](const JsonNode& v) { c.table_volts.push_back(v.Number()); });
+        [&](const JsonNode& v) { c.table_volts.push_back(v.NumberIn(-kMaxVolts, kMaxVolts)); });
     table.At("values").ForEachElement(
-        [&](const JsonNode& v) { c.table_values.push_back(v.Number()); });
+        [&](const JsonNode& v) { c.table_values.push_back(v.NumberIn(-kMaxValue, kMaxValue)); });
     if (c.table_volts.size() < 2) table.At("volts").Fail("expected at least two points");
     if (c.table_volts.size() != c.table_values.size()) {
       table.At("values").Fail("expected as many values as volts (" +
@@ -46,14 +52,14 @@ Calibration ReadCalibration(const JsonNode& node) {
   } else if (node.Has("pulses_per_rev")) {
     node.ExpectOnlyKeys({"hz_per_volt", "pulses_per_rev"});
     c.kind = Calibration::Kind::kPulse;
-    c.hz_per_volt = node.At("hz_per_volt").PositiveNumber();
-    c.pulses_per_rev = node.At("pulses_per_rev").PositiveNumber();
+    c.hz_per_volt = node.At("hz_per_volt").NumberInHalfOpen(0.0, 1e6);
+    c.pulses_per_rev = node.At("pulses_per_rev").NumberInHalfOpen(0.0, 1e4);
   } else {
     node.ExpectOnlyKeys({"gain", "offset"});
     c.kind = Calibration::Kind::kLinear;
-    c.gain = node.At("gain").Number();
+    c.gain = node.At("gain").NumberIn(-kMaxValue, kMaxValue);
     if (c.gain == 0.0) node.At("gain").Fail("expected a non-zero gain");
-    c.offset = node.NumberOr("offset", 0.0);
+    if (const auto v = node.Find("offset")) c.offset = v->NumberIn(-kMaxValue, kMaxValue);
   }
   return c;
 }
@@ -127,13 +133,16 @@ ChannelMap ChannelMapFromJson(const nlohmann::json& document, const std::string&
   root.ExpectOnlyKeys({"schema", "description", "sample_rate_hz", "channel_count",
                        "full_scale_volts", "sample_units", "csv", "rig", "channels"});
   ChannelMap map;
-  if (const auto v = root.Find("sample_rate_hz")) map.sample_rate_hz = v->PositiveNumber();
+  if (const auto v = root.Find("sample_rate_hz"))
+    map.sample_rate_hz = v->NumberInHalfOpen(0.0, 1e6);
   if (const auto v = root.Find("channel_count")) {
     const auto count = v->Integer();
     if (count < 1 || count > 64) v->Fail("expected 1 to 64 channels");
     map.channel_count = static_cast<int>(count);
   }
-  if (const auto v = root.Find("full_scale_volts")) map.full_scale_volts = v->PositiveNumber();
+  if (const auto v = root.Find("full_scale_volts")) {
+    map.full_scale_volts = v->NumberInHalfOpen(0.0, kMaxVolts);
+  }
   if (const auto v = root.Find("sample_units")) {
     map.samples_are_counts = v->Choice<bool>({{"normalized", false}, {"counts", true}});
   }
@@ -164,14 +173,19 @@ ChannelMap ChannelMapFromJson(const nlohmann::json& document, const std::string&
   if (const auto rig = root.Find("rig")) {
     rig->ExpectOnlyKeys({"rod_length_ft", "deck_height_ft", "bit_diameter_in", "longest_insert_in",
                          "retention_pressure_psi", "initial_rods"});
-    if (const auto v = rig->Find("rod_length_ft")) map.rig.rod_length_ft = v->PositiveNumber();
-    if (const auto v = rig->Find("deck_height_ft")) map.rig.deck_height_ft = v->Number();
-    if (const auto v = rig->Find("bit_diameter_in")) map.rig.bit_diameter_in = v->PositiveNumber();
+    if (const auto v = rig->Find("rod_length_ft")) {
+      map.rig.rod_length_ft = v->NumberInHalfOpen(0.0, 200.0);
+    }
+    if (const auto v = rig->Find("deck_height_ft"))
+      map.rig.deck_height_ft = v->NumberIn(-100.0, 100.0);
+    if (const auto v = rig->Find("bit_diameter_in")) {
+      map.rig.bit_diameter_in = v->NumberInHalfOpen(0.0, 60.0);
+    }
     if (const auto v = rig->Find("longest_insert_in")) {
-      map.rig.longest_insert_in = v->PositiveNumber();
+      map.rig.longest_insert_in = v->NumberInHalfOpen(0.0, 10.0);
     }
     if (const auto v = rig->Find("retention_pressure_psi")) {
-      map.rig.retention_pressure_psi = v->NonNegativeNumber();
+      map.rig.retention_pressure_psi = v->NumberIn(0.0, 1e5);
     }
     if (const auto v = rig->Find("initial_rods")) {
       const auto rods = v->Integer();
@@ -224,7 +238,7 @@ ChannelMap ChannelMapFromJson(const nlohmann::json& document, const std::string&
       node.At("calibration").Fail("expected a pulse calibration only on a rotary speed");
     }
     if (const auto v = node.Find("full_scale_volts"))
-      channel.full_scale_volts = v->PositiveNumber();
+      channel.full_scale_volts = v->NumberInHalfOpen(0.0, kMaxVolts);
     if (const auto v = node.Find("minus_retention")) {
       channel.minus_retention = v->Boolean();
       if (channel.minus_retention && channel.quantity != Quantity::kFeedPressure &&

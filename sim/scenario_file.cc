@@ -11,14 +11,23 @@ namespace {
 
 constexpr int kMajorVersion = 1;
 
+// The bounds of a scenario's settings (docs/formats.md, "Limits"): far past any drill's,
+// close enough that no setting overflows the loop.
+constexpr double kMaxGain = 1e9;
+constexpr double kMaxPressurePsi = 1e5;
+
 LoopSettings ReadLoop(const JsonNode& node, LoopSettings loop) {
   node.ExpectOnlyKeys({"kp", "ki", "kv", "error_filter_hz", "minor_filter_s", "minor_limit_psi"});
-  loop.kp = node.At("kp").NonNegativeNumber();
-  loop.ki = node.At("ki").NonNegativeNumber();
-  loop.kv = node.At("kv").NonNegativeNumber();
-  if (const auto f = node.Find("error_filter_hz")) loop.error_filter_hz = f->PositiveNumber();
-  if (const auto f = node.Find("minor_filter_s")) loop.minor_filter_s = f->PositiveNumber();
-  if (const auto f = node.Find("minor_limit_psi")) loop.minor_limit_psi = f->PositiveNumber();
+  loop.kp = node.At("kp").NumberIn(0.0, kMaxGain);
+  loop.ki = node.At("ki").NumberIn(0.0, kMaxGain);
+  loop.kv = node.At("kv").NumberIn(0.0, kMaxGain);
+  if (const auto f = node.Find("error_filter_hz"))
+    loop.error_filter_hz = f->NumberInHalfOpen(0.0, 1e6);
+  if (const auto f = node.Find("minor_filter_s"))
+    loop.minor_filter_s = f->NumberInHalfOpen(0.0, 1e3);
+  if (const auto f = node.Find("minor_limit_psi")) {
+    loop.minor_limit_psi = f->NumberInHalfOpen(0.0, kMaxPressurePsi);
+  }
   return loop;
 }
 
@@ -28,23 +37,25 @@ ScheduleSettings ReadSchedule(const JsonNode& node) {
                        "fallback_dist_exponent"});
   ScheduleSettings s;
   if (const auto v = node.Find("reference_gain_in_per_rev_per_psi")) {
-    s.reference_gain_in_per_rev_per_psi = v->PositiveNumber();
+    s.reference_gain_in_per_rev_per_psi = v->NumberInHalfOpen(0.0, 1.0);
   }
   if (const auto v = node.Find("rock_known")) s.rock_known = v->Boolean();
-  if (const auto v = node.Find("fallback_exponent")) s.fallback_exponent = v->PositiveNumber();
-  if (const auto v = node.Find("estimate_lag_s")) s.estimate_lag_s = v->PositiveNumber();
+  if (const auto v = node.Find("fallback_exponent"))
+    s.fallback_exponent = v->NumberInHalfOpen(0.0, 5.0);
+  if (const auto v = node.Find("estimate_lag_s")) s.estimate_lag_s = v->NumberInHalfOpen(0.0, 1e3);
   if (const auto v = node.Find("min_scale")) {
     s.min_scale = v->PositiveNumber();
     if (s.min_scale > 1.0) v->Fail("expected a value in (0, 1]");
   }
   if (const auto v = node.Find("max_scale")) {
-    s.max_scale = v->PositiveNumber();
+    s.max_scale = v->NumberInHalfOpen(0.0, 1e3);
     if (s.max_scale < 1.0) v->Fail("expected a value >= 1");
   }
-  if (const auto v = node.Find("min_feed_psi")) s.min_feed_psi = v->PositiveNumber();
+  if (const auto v = node.Find("min_feed_psi"))
+    s.min_feed_psi = v->NumberInHalfOpen(0.0, kMaxPressurePsi);
   if (const auto v = node.Find("rot_override")) s.rot_override = v->Boolean();
   if (const auto v = node.Find("fallback_dist_exponent")) {
-    s.fallback_dist_exponent = v->PositiveNumber();
+    s.fallback_dist_exponent = v->NumberInHalfOpen(0.0, 5.0);
   }
   return s;
 }
@@ -57,16 +68,18 @@ AdaptiveSettings ReadAdaptive(const JsonNode& node) {
     a.forgetting = v->PositiveNumber();
     if (a.forgetting > 1.0) v->Fail("expected a factor in (0, 1]");
   }
-  if (const auto v = node.Find("min_exponent")) a.min_exponent = v->PositiveNumber();
+  if (const auto v = node.Find("min_exponent")) a.min_exponent = v->NumberInHalfOpen(0.0, 5.0);
   if (const auto v = node.Find("max_exponent")) {
-    a.max_exponent = v->PositiveNumber();
+    a.max_exponent = v->NumberInHalfOpen(0.0, 5.0);
     if (a.max_exponent < a.min_exponent) v->Fail("expected an exponent >= min_exponent");
   }
   if (const auto v = node.Find("excitation_ln_feed")) {
-    a.excitation_ln_feed = v->NonNegativeNumber();
+    a.excitation_ln_feed = v->NumberIn(0.0, 10.0);
   }
-  if (const auto v = node.Find("initial_variance")) a.initial_variance = v->PositiveNumber();
-  if (const auto v = node.Find("measurement_lag_s")) a.measurement_lag_s = v->PositiveNumber();
+  if (const auto v = node.Find("initial_variance"))
+    a.initial_variance = v->NumberInHalfOpen(0.0, 1e6);
+  if (const auto v = node.Find("measurement_lag_s"))
+    a.measurement_lag_s = v->NumberInHalfOpen(0.0, 1e3);
   return a;
 }
 
@@ -74,8 +87,8 @@ FeedForwardSettings ReadFeedForward(const JsonNode& node) {
   node.ExpectOnlyKeys({"enabled", "lead_s", "depth_margin_ft"});
   FeedForwardSettings f;
   f.enabled = node.At("enabled").Boolean();
-  if (const auto v = node.Find("lead_s")) f.lead_s = v->PositiveNumber();
-  if (const auto v = node.Find("depth_margin_ft")) f.depth_margin_ft = v->NonNegativeNumber();
+  if (const auto v = node.Find("lead_s")) f.lead_s = v->NumberInHalfOpen(0.0, 600.0);
+  if (const auto v = node.Find("depth_margin_ft")) f.depth_margin_ft = v->NumberIn(0.0, 100.0);
   return f;
 }
 
@@ -93,15 +106,15 @@ ControllerSettings ReadController(const JsonNode& node) {
   if (const auto v = node.Find("schedule")) c.schedule = ReadSchedule(*v);
   if (const auto v = node.Find("adaptive")) c.adaptive = ReadAdaptive(*v);
   if (const auto v = node.Find("feed_forward")) c.feed_forward = ReadFeedForward(*v);
-  if (const auto v = node.Find("period_s")) c.period_s = v->PositiveNumber();
-  c.rn_preset_in_per_rev = node.At("rn_preset_in_per_rev").PositiveNumber();
+  if (const auto v = node.Find("period_s")) c.period_s = v->NumberInHalfOpen(0.0, 10.0);
+  c.rn_preset_in_per_rev = node.At("rn_preset_in_per_rev").NumberInHalfOpen(0.0, 10.0);
   if (const auto v = node.Find("rn_hysteresis_in_per_rev")) {
-    c.rn_hysteresis_in_per_rev = v->NonNegativeNumber();
+    c.rn_hysteresis_in_per_rev = v->NumberIn(0.0, 10.0);
   }
-  c.rot_max_psi = node.At("rot_max_psi").PositiveNumber();
-  c.rot_preset_psi = node.At("rot_preset_psi").PositiveNumber();
-  c.feed_max_psi = node.At("feed_max_psi").PositiveNumber();
-  if (const auto v = node.Find("feed_min_psi")) c.feed_min_psi = v->NonNegativeNumber();
+  c.rot_max_psi = node.At("rot_max_psi").NumberInHalfOpen(0.0, kMaxPressurePsi);
+  c.rot_preset_psi = node.At("rot_preset_psi").NumberInHalfOpen(0.0, kMaxPressurePsi);
+  c.feed_max_psi = node.At("feed_max_psi").NumberInHalfOpen(0.0, kMaxPressurePsi);
+  if (const auto v = node.Find("feed_min_psi")) c.feed_min_psi = v->NumberIn(0.0, kMaxPressurePsi);
   if (c.feed_max_psi <= c.feed_min_psi) {
     node.At("feed_max_psi").Fail("expected a pressure above feed_min_psi");
   }
@@ -133,15 +146,18 @@ PlantSettings ReadPlant(const JsonNode& node) {
     p.delay =
         v->Choice<DelayMethod>({{"exact", DelayMethod::kExact}, {"pade4", DelayMethod::kPade4}});
   }
-  if (const auto v = node.Find("min_feed_psi")) p.min_feed_psi = v->PositiveNumber();
-  if (const auto v = node.Find("min_speed_rpm")) p.min_speed_rpm = v->PositiveNumber();
-  if (const auto v = node.Find("measurement_lag_s")) p.measurement_lag_s = v->PositiveNumber();
+  if (const auto v = node.Find("min_feed_psi"))
+    p.min_feed_psi = v->NumberInHalfOpen(0.0, kMaxPressurePsi);
+  if (const auto v = node.Find("min_speed_rpm")) p.min_speed_rpm = v->NumberInHalfOpen(0.0, 1e3);
+  if (const auto v = node.Find("measurement_lag_s"))
+    p.measurement_lag_s = v->NumberInHalfOpen(0.0, 1e3);
   if (const auto v = node.Find("inertia_psi_per_rpm_per_s")) {
-    p.inertia_psi_per_rpm_per_s = v->NonNegativeNumber();
+    p.inertia_psi_per_rpm_per_s = v->NumberIn(0.0, 1e3);
   }
   if (const auto v = node.Find("rate_noise_ft_per_hr"))
-    p.rate_noise_ft_per_hr = v->NonNegativeNumber();
-  if (const auto v = node.Find("dist_noise_psi")) p.dist_noise_psi = v->NonNegativeNumber();
+    p.rate_noise_ft_per_hr = v->NumberIn(0.0, 1e4);
+  if (const auto v = node.Find("dist_noise_psi"))
+    p.dist_noise_psi = v->NumberIn(0.0, kMaxPressurePsi);
   if (const auto v = node.Find("noise_seed")) {
     const auto seed = v->Integer();
     if (seed < 0) v->Fail("expected a seed >= 0");
@@ -152,18 +168,18 @@ PlantSettings ReadPlant(const JsonNode& node) {
 
 OperatorSchedule ReadOperator(const JsonNode& node) {
   node.ExpectOnlyKeys({"rpm_setpoint", "rpm_steps"});
-  const double initial = node.At("rpm_setpoint").NonNegativeNumber();
+  const double initial = node.At("rpm_setpoint").NumberIn(0.0, 1e3);
   std::vector<RpmStep> steps;
   if (const auto list = node.Find("rpm_steps")) {
     list->ForEachElement([&](const JsonNode& item) {
       item.ExpectOnlyKeys({"at_time_s", "at_depth_ft", "rpm"});
       RpmStep step;
-      if (const auto t = item.Find("at_time_s")) step.at_time_s = t->NonNegativeNumber();
-      if (const auto d = item.Find("at_depth_ft")) step.at_depth_ft = d->Number();
+      if (const auto t = item.Find("at_time_s")) step.at_time_s = t->NumberIn(0.0, kMaxRunSeconds);
+      if (const auto d = item.Find("at_depth_ft")) step.at_depth_ft = d->NumberIn(-1e5, 1e5);
       if (step.at_time_s.has_value() == step.at_depth_ft.has_value()) {
         item.Fail("expected exactly one of at_time_s and at_depth_ft");
       }
-      step.rpm = item.At("rpm").NonNegativeNumber();
+      step.rpm = item.At("rpm").NumberIn(0.0, 1e3);
       steps.push_back(step);
     });
   }
@@ -196,9 +212,10 @@ Scenario ScenarioFromJson(const nlohmann::json& document, const std::string& fil
   scenario.schedule = ReadOperator(root.At("operator"));
   scenario.controller = ReadController(root.At("controller"));
   if (const auto plant = root.Find("plant")) scenario.plant = ReadPlant(*plant);
-  scenario.start_depth_ft = root.NumberOr("start_depth_ft", scenario.strata.top_ft());
+  scenario.start_depth_ft = scenario.strata.top_ft();
+  if (const auto v = root.Find("start_depth_ft")) scenario.start_depth_ft = v->NumberIn(-1e5, 1e5);
   if (const auto v = root.Find("initial_feed_psi"))
-    scenario.initial_feed_psi = v->NonNegativeNumber();
+    scenario.initial_feed_psi = v->NumberIn(0.0, kMaxPressurePsi);
 
   const JsonNode stop = root.At("stop");
   stop.ExpectOnlyKeys({"depth_ft", "time_s"});

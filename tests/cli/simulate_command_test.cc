@@ -101,7 +101,7 @@ TEST_F(SimulateBadInput, StopAboveStart) {
 TEST_F(SimulateBadInput, NegativeGain) {
   auto doc = Fig83();
   doc["controller"]["rn_loop"]["kp"] = -1;
-  ExpectRejected(doc, "controller.rn_loop.kp: expected a number >= 0");
+  ExpectRejected(doc, "controller.rn_loop.kp: expected a number from 0 to 1e+09");
 }
 
 TEST_F(SimulateBadInput, StepNotDividingThePeriod) {

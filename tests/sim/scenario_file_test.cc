@@ -109,7 +109,7 @@ TEST_F(BadScenario, StopDepthBelowStrata) {
 TEST_F(BadScenario, NegativeGain) {
   auto doc = Fig83();
   doc["controller"]["rn_loop"]["ki"] = -500;
-  EXPECT_EQ(ErrorOf(doc), "controller.rn_loop.ki: expected a number >= 0, got -500");
+  EXPECT_EQ(ErrorOf(doc), "controller.rn_loop.ki: expected a number from 0 to 1e+09, got -500");
 }
 
 TEST_F(BadScenario, NonFiniteGain) {
@@ -159,7 +159,7 @@ TEST_F(BadScenario, UnknownRockInTheKnownStrata) {
   doc = Fig83();
   doc["controller"]["feed_forward"] = {{"enabled", true}, {"depth_margin_ft", -0.1}};
   EXPECT_THAT(ErrorOf(doc),
-              HasSubstr("controller.feed_forward.depth_margin_ft: expected a number >= 0"));
+              HasSubstr("controller.feed_forward.depth_margin_ft: expected a number from 0 to 100"));
 }
 
 TEST(ScenarioFile, ReadsTheScheduledControllersSettings) {
