@@ -1,32 +1,41 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets (the readers of user files, and the simulator on a fuzzed
 # model and scenario) with clang in build-fuzz/ and runs each for a bounded time
-# (FUZZ_SECONDS, default 15) on its seed corpus in tests/fuzz/corpus/<target>/ (plus the
-# matching third-party files in ../shared/data/public when present). A crash, a sanitizer
-# report or an exception other than drillkit::InputError fails the run.
+# (FUZZ_SECONDS, default 15), FUZZ_JOBS at once (default one per core), on its seed corpus in
+# tests/fuzz/corpus/<target>/ (plus the matching third-party files in ../shared/data/public
+# when present). A crash, a sanitizer report or an exception other than drillkit::InputError
+# fails the run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${FUZZ_SECONDS:-15}
+jobs=${FUZZ_JOBS:-$(nproc)}
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDRILLKIT_FUZZ=ON \
   -DDRILLKIT_BUILD_BENCH=OFF >/dev/null
 cmake --build build-fuzz -j "$(nproc)"
-shared=../shared/data/public
-for target in channel_map strata model text_export las scenario protocol observations simulate; do
+
+fuzz_one() {
+  local target=$1 seconds=$2 shared=../shared/data/public
+  local work
   work=$(mktemp -d)
-  seeds=(tests/fuzz/corpus/$target)
+  local seeds=(tests/fuzz/corpus/$target)
   case $target in
     las) [ -d "$shared/lasio-las/standards_examples" ] && seeds+=("$shared/lasio-las/standards_examples") ;;
     text_export) [ -d "$shared/lab-pdc-rop" ] && seeds+=("$shared/lab-pdc-rop") ;;
   esac
-  echo "== fuzz $target for ${seconds}s"
-  status=0
+  local status=0
   build-fuzz/tests/fuzz/${target}_fuzz -max_total_time="$seconds" -max_len=8192 -timeout=10 \
     -artifact_prefix="$work/" -print_final_stats=1 "$work" "${seeds[@]}" >"$work.log" 2>&1 || status=$?
-  grep -E "DONE|stat::number_of_executed_units" "$work.log" || true
+  # One block a target, printed whole, so parallel targets do not interleave their lines.
+  printf '== fuzz %s for %ss\n%s\n' "$target" "$seconds" \
+    "$(grep -E "DONE|stat::number_of_executed_units" "$work.log" || true)"
   if [ "$status" -ne 0 ]; then
     tail -n 40 "$work.log" >&2
     echo "fuzz $target failed (exit $status); the input that failed is in $work" >&2
-    exit 1
+    return 1
   fi
   rm -rf "$work" "$work.log"
-done
+}
+export -f fuzz_one
+
+printf '%s\n' channel_map strata model text_export las scenario protocol observations simulate |
+  xargs -P "$jobs" -I{} bash -c 'fuzz_one "$1" "$2"' _ {} "$seconds"
