@@ -67,7 +67,11 @@ void PrintModel(const model::DrillModel& model, std::ostream& out) {
   out << "\nDisturbance pressure, P_dist = a W^b (psi; table 5.4)\n";
   TextTable dist({"Rock type", "P_dist", "R^2", "% data discarded"});
   for (const auto& [id, rock] : model.rocks) {
-    const auto& law = rock.disturbance_pressure;
+    if (!rock.disturbance_pressure) {
+      dist.AddRow({model::DisplayName(id, rock), "not fitted (rate_only)", "-", "-"});
+      continue;
+    }
+    const auto& law = *rock.disturbance_pressure;
     dist.AddRow({model::DisplayName(id, rock),
                  "P_dist = " + Significant(law.a) + " W^" + Significant(law.b), R2(law.fit.r2, 2),
                  Percent(law.fit.discarded_fraction)});

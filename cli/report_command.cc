@@ -289,14 +289,17 @@ void RunReport(const ReportOptions& o) {
   } else {
     for (const auto& [id, rock] : model.rocks) {
       const auto& p = rock.penetration_rate;
-      const auto& d = rock.disturbance_pressure;
       rate.push_back({id, Significant(p.K, 4), Significant(p.x, 4), Significant(p.y, 4),
                       p.fit.r2 ? Fixed(*p.fit.r2, 3) : "-",
                       p.fit.discarded_fraction ? Fixed(100 * *p.fit.discarded_fraction, 2) : "-",
                       "-"});
-      dist.push_back({id, Significant(d.a, 4), Significant(d.b, 4),
-                      d.fit.r2 ? Fixed(*d.fit.r2, 3) : "-",
-                      d.fit.discarded_fraction ? Fixed(100 * *d.fit.discarded_fraction, 2) : "-"});
+      if (const auto& d = rock.disturbance_pressure) {
+        dist.push_back(
+            {id, Significant(d->a, 4), Significant(d->b, 4), d->fit.r2 ? Fixed(*d->fit.r2, 3) : "-",
+             d->fit.discarded_fraction ? Fixed(100 * *d->fit.discarded_fraction, 2) : "-"});
+      } else {
+        dist.push_back({id, "not fitted (rate_only)", "-", "-", "-"});
+      }
       if (rock.warren)
         warren.push_back(
             {id, Significant(rock.warren->K1, 4), Significant(rock.warren->K2, 4), "-"});

@@ -112,7 +112,7 @@ OperatingPoint FindOperatingPoint(const model::DrillModel& model,
         -point.rate_ft_per_hr / (5.0 * point.speed_rpm * point.speed_rpm) * d_speed;
   }
   if (override) {
-    const double b = controller.schedule.rock_known ? model.RockById(rock_id).disturbance_pressure.b
+    const double b = controller.schedule.rock_known ? model.DisturbanceLaw(rock_id).b
                                                     : controller.schedule.fallback_dist_exponent;
     point.override_slope = b * point.rot_psi / point.feed_psi;
   }

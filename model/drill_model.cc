@@ -25,6 +25,16 @@ const Rock& DrillModel::RockById(const std::string& rock_id) const {
   return it->second;
 }
 
+const DisturbancePressureLaw& DrillModel::DisturbanceLaw(const std::string& rock_id) const {
+  const Rock& rock = RockById(rock_id);
+  if (!rock.disturbance_pressure) {
+    throw Error("the model's rock \"" + rock_id +
+                "\" holds its penetration-rate law alone (rate_only: no disturbance-pressure "
+                "law was fitted), and P_dist is needed here");
+  }
+  return *rock.disturbance_pressure;
+}
+
 void RequireFeedPressureW(const DrillModel& model,
                           const std::string& file,
                           const std::string& task) {
@@ -32,6 +42,28 @@ void RequireFeedPressureW(const DrillModel& model,
   throw InputError(file, "w_quantity",
                    "expected feed_pressure for " + task +
                        ", which drives the feed actuator in psi; this model's W is weight on bit");
+}
+
+bool IsRockId(const std::string& id) {
+  if (id.empty()) return false;
+  for (const char c : id) {
+    if (!((c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_')) return false;
+  }
+  return true;
+}
+
+std::string RockIdFromName(const std::string& name) {
+  std::string id;
+  for (const char c : name) {
+    const char lower = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if ((lower >= 'a' && lower <= 'z') || (lower >= '0' && lower <= '9')) {
+      id += lower;
+    } else if (!id.empty() && id.back() != '_') {
+      id += '_';
+    }
+  }
+  while (!id.empty() && id.back() == '_') id.pop_back();
+  return id.empty() ? "rock" : id;
 }
 
 std::string DisplayName(const std::string& rock_id, const Rock& rock) {

@@ -45,11 +45,14 @@ struct WarrenTorqueLaw {
   double DistPsi(double feed_psi, double rn_in_per_rev) const;
 };
 
-// The laws of one rock type, fitted with one bit.
+// The laws of one rock type, fitted with one bit. A rock whose disturbance pressure could
+// not be fitted (a log without a rotation load, or without a friction line to take from it)
+// holds its penetration-rate law alone: written and read back as `rate_only`, and refused by
+// name by whatever needs P_dist (DrillModel::DisturbanceLaw).
 struct Rock {
   std::string display_name;
   PenetrationRateLaw penetration_rate;
-  DisturbancePressureLaw disturbance_pressure;
+  std::optional<DisturbancePressureLaw> disturbance_pressure;
   std::optional<WarrenTorqueLaw> warren;
 };
 
@@ -122,6 +125,9 @@ struct DrillModel {
 
   // The rock with this id; throws drillkit::Error when the model has none.
   const Rock& RockById(const std::string& rock_id) const;
+  // Its disturbance-pressure law; throws drillkit::Error naming the rock when the model
+  // holds its penetration-rate law alone.
+  const DisturbancePressureLaw& DisturbanceLaw(const std::string& rock_id) const;
 };
 
 // Throws drillkit::InputError naming `file` when the model's W is not feed pressure, for
@@ -129,6 +135,14 @@ struct DrillModel {
 void RequireFeedPressureW(const DrillModel& model,
                           const std::string& file,
                           const std::string& task);
+
+// Whether `id` is a model rock id: lower-case letters, digits and underscores, not empty.
+bool IsRockId(const std::string& id);
+
+// A rock id for any name a table gives a rock: letters lower-cased, every run of other
+// characters one underscore, none at either end ("SWG/4" -> "swg_4", "Sandy Shale" ->
+// "sandy_shale"); "rock" when nothing is left.
+std::string RockIdFromName(const std::string& name);
 
 // The display name of a rock: its own, or the id with underscores as spaces and words
 // capitalised ("sandy_shale" -> "Sandy Shale").

@@ -52,16 +52,8 @@ void WriteFitStats(const FitStats& fit, nlohmann::json& out) {
   if (fit.discarded_fraction) out["discarded_fraction"] = *fit.discarded_fraction;
 }
 
-bool IsRockId(const std::string& id) {
-  if (id.empty()) return false;
-  for (const char c : id) {
-    if (!((c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_')) return false;
-  }
-  return true;
-}
-
 Rock ReadRock(const JsonNode& node) {
-  node.ExpectOnlyKeys({"name", "penetration_rate", "disturbance_pressure", "warren"});
+  node.ExpectOnlyKeys({"name", "penetration_rate", "disturbance_pressure", "rate_only", "warren"});
   Rock rock;
   rock.display_name = node.StringOr("name", "");
 
@@ -72,11 +64,25 @@ Rock ReadRock(const JsonNode& node) {
   rock.penetration_rate.y = rate.At("y").NumberIn(kMinExponent, kMaxExponent);
   rock.penetration_rate.fit = ReadFitStats(rate);
 
-  const JsonNode dist = node.At("disturbance_pressure");
-  dist.ExpectOnlyKeys({"a", "b", "r2", "observations", "discarded_fraction"});
-  rock.disturbance_pressure.a = dist.At("a").NumberIn(kMinCoefficient, kMaxCoefficient);
-  rock.disturbance_pressure.b = dist.At("b").NumberIn(kMinExponent, kMaxExponent);
-  rock.disturbance_pressure.fit = ReadFitStats(dist);
+  const bool rate_only = node.Find("rate_only") && node.At("rate_only").Boolean();
+  if (rate_only) {
+    if (node.Has("disturbance_pressure")) {
+      node.At("rate_only").Fail("expected no disturbance_pressure beside rate_only: true");
+    }
+  } else {
+    if (!node.Has("disturbance_pressure")) {
+      node.Fail(
+          "expected disturbance_pressure, or rate_only: true for a rock that holds its "
+          "penetration-rate law alone");
+    }
+    const JsonNode dist = node.At("disturbance_pressure");
+    dist.ExpectOnlyKeys({"a", "b", "r2", "observations", "discarded_fraction"});
+    DisturbancePressureLaw law;
+    law.a = dist.At("a").NumberIn(kMinCoefficient, kMaxCoefficient);
+    law.b = dist.At("b").NumberIn(kMinExponent, kMaxExponent);
+    law.fit = ReadFitStats(dist);
+    rock.disturbance_pressure = law;
+  }
 
   if (const auto warren = node.Find("warren")) {
     warren->ExpectOnlyKeys({"K1", "K2", "r2", "observations", "discarded_fraction"});
@@ -183,9 +189,14 @@ nlohmann::json ModelToJson(const DrillModel& model) {
                            {"y", rock.penetration_rate.y}};
     WriteFitStats(rock.penetration_rate.fit, rate);
     entry["penetration_rate"] = rate;
-    nlohmann::json dist = {{"a", rock.disturbance_pressure.a}, {"b", rock.disturbance_pressure.b}};
-    WriteFitStats(rock.disturbance_pressure.fit, dist);
-    entry["disturbance_pressure"] = dist;
+    if (rock.disturbance_pressure) {
+      const DisturbancePressureLaw& law = *rock.disturbance_pressure;
+      nlohmann::json dist = {{"a", law.a}, {"b", law.b}};
+      WriteFitStats(law.fit, dist);
+      entry["disturbance_pressure"] = dist;
+    } else {
+      entry["rate_only"] = true;
+    }
     if (rock.warren) {
       nlohmann::json warren = {{"K1", rock.warren->K1}, {"K2", rock.warren->K2}};
       WriteFitStats(rock.warren->fit, warren);

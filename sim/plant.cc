@@ -56,9 +56,9 @@ Plant::Plant(const model::DrillModel& model,
                   std::to_string(layer.top_ft) + " ft) that the model does not have");
     }
     const model::Rock& rock = it->second;
+    const model::DisturbancePressureLaw& dist = model_.DisturbanceLaw(layer.rock_id);
     layer_laws_.push_back({std::log(rock.penetration_rate.K), rock.penetration_rate.x,
-                           rock.penetration_rate.y, std::log(rock.disturbance_pressure.a),
-                           rock.disturbance_pressure.b});
+                           rock.penetration_rate.y, std::log(dist.a), dist.b});
     layer_bottoms_ft_.push_back(layer.bottom_ft);
   }
   // The last layer extends without end: below the column the bit stays in its rock.

@@ -86,7 +86,7 @@ SimulationResult Simulate(const model::DrillModel& model, const Scenario& scenar
     constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
     layer_exponents.push_back(
         settings.schedule.rock_known
-            ? std::make_pair(rock.penetration_rate.x, rock.disturbance_pressure.b)
+            ? std::make_pair(rock.penetration_rate.x, model.DisturbanceLaw(layer.rock_id).b)
             : std::make_pair(kUnknown, kUnknown));
   }
   const long steps_per_period = std::lround(scenario.controller.period_s / scenario.plant.step_s);

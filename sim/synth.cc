@@ -149,10 +149,10 @@ class Run {
     RodChange();
   }
 
-  double SteadyRotPsi(const model::Rock& rock, double feed_psi, double rpm) const {
+  double SteadyRotPsi(const std::string& rock_id, double feed_psi, double rpm) const {
     const double k = model_.rotary_droop.rpm_per_psi;
     const auto& f = model_.rotation_friction;
-    const double dist = rock.disturbance_pressure.DistPsi(feed_psi);
+    const double dist = model_.DisturbanceLaw(rock_id).DistPsi(feed_psi);
     const double n = (rpm - k * (f.offset_psi + dist)) / (1.0 + k * f.per_rpm_psi);
     return f.offset_psi + f.per_rpm_psi * n + dist;
   }
@@ -201,7 +201,7 @@ class Run {
       }
       const std::string rock_id = strata_.LayerAt(state_.depth_ft).rock_id;
       if (next.bit_on_rock && next.rpm_ref > 0.0) {
-        const double rot = SteadyRotPsi(model_.RockById(rock_id), next.feed_ref_psi,
+        const double rot = SteadyRotPsi(rock_id, next.feed_ref_psi,
                                         std::min(next.rpm_ref, model_.rig.rotary_speed_limit_rpm));
         if (rot >= model_.rig.relief_valve_psi) {
           truth_.skipped.push_back("test " + std::to_string(index) + " state " + std::to_string(s) +

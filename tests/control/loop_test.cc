@@ -48,8 +48,8 @@ TEST(OperatingPoint, HoldsThePresetAndLinearisesInClosedForm) {
   const model::Rock& rock = model.RockById("sandy_shale");
   const double w = p.feed_psi;
   const double k = model.rotary_droop.rpm_per_psi;
-  const double dn_dw = -k * rock.disturbance_pressure.a * rock.disturbance_pressure.b *
-                       std::pow(w, rock.disturbance_pressure.b - 1.0) /
+  const double dn_dw = -k * rock.disturbance_pressure->a * rock.disturbance_pressure->b *
+                       std::pow(w, rock.disturbance_pressure->b - 1.0) /
                        (1.0 + k * model.rotation_friction.per_rpm_psi);
   const double x = rock.penetration_rate.x;
   const double y = rock.penetration_rate.y;

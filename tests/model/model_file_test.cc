@@ -55,10 +55,10 @@ TEST(DeltaMineModel, EveryCoefficientMatchesTheThesisTables) {
     EXPECT_DOUBLE_EQ(rock.warren->K1, t.K1);
     EXPECT_DOUBLE_EQ(rock.warren->K2, t.K2);
     EXPECT_DOUBLE_EQ(*rock.warren->fit.r2, t.warren_r2);
-    EXPECT_DOUBLE_EQ(rock.disturbance_pressure.a, t.a);
-    EXPECT_DOUBLE_EQ(rock.disturbance_pressure.b, t.b);
-    EXPECT_DOUBLE_EQ(*rock.disturbance_pressure.fit.r2, t.dist_r2);
-    EXPECT_DOUBLE_EQ(*rock.disturbance_pressure.fit.discarded_fraction,
+    EXPECT_DOUBLE_EQ(rock.disturbance_pressure->a, t.a);
+    EXPECT_DOUBLE_EQ(rock.disturbance_pressure->b, t.b);
+    EXPECT_DOUBLE_EQ(*rock.disturbance_pressure->fit.r2, t.dist_r2);
+    EXPECT_DOUBLE_EQ(*rock.disturbance_pressure->fit.discarded_fraction,
                      t.dist_discarded_percent / 100.0);
   }
 }
@@ -113,7 +113,7 @@ TEST(DrillModelLaws, EvaluateTheirEquations) {
   // R = 0.49012 * 1000^0.4889 * 60^0.6191, computed independently.
   EXPECT_NEAR(sandy.penetration_rate.RateFtPerHr(1000.0, 60.0),
               0.49012 * std::exp(0.4889 * std::log(1000.0) + 0.6191 * std::log(60.0)), 1e-12);
-  EXPECT_NEAR(sandy.disturbance_pressure.DistPsi(1000.0), 14.525 * std::pow(1000.0, 0.664), 1e-9);
+  EXPECT_NEAR(sandy.disturbance_pressure->DistPsi(1000.0), 14.525 * std::pow(1000.0, 0.664), 1e-9);
   EXPECT_NEAR(sandy.warren->DistPsi(1000.0, 0.25), (2.8638 - 1.6986 * 0.5) * 1000.0, 1e-9);
   EXPECT_NEAR(model.rotation_friction.RotPsi(100.0), 325.0 + 184.43, 1e-12);
   EXPECT_EQ(DisplayName("sandy_shale", Rock{}), "Sandy Shale");
@@ -216,16 +216,18 @@ TEST_F(BadModel, NonFiniteNumber) {
 TEST_F(BadModel, NonPositiveK) {
   auto doc = Sample();
   doc["rocks"]["lawson_shale"]["penetration_rate"]["K"] = 0.0;
-  EXPECT_EQ(ErrorOf(doc),
-            "rocks.lawson_shale.penetration_rate.K: expected a number from 1e-12 to 1e+06, got 0.0");
+  EXPECT_EQ(
+      ErrorOf(doc),
+      "rocks.lawson_shale.penetration_rate.K: expected a number from 1e-12 to 1e+06, got 0.0");
 }
 
 TEST_F(BadModel, NonPositiveA) {
   auto doc = Sample();
   doc["rocks"]["brereton_limestone"]["disturbance_pressure"]["a"] = -6.098;
-  EXPECT_EQ(ErrorOf(doc),
-            "rocks.brereton_limestone.disturbance_pressure.a: expected a number from 1e-12 to 1e+06, "
-            "got -6.098");
+  EXPECT_EQ(
+      ErrorOf(doc),
+      "rocks.brereton_limestone.disturbance_pressure.a: expected a number from 1e-12 to 1e+06, "
+      "got -6.098");
 }
 
 TEST_F(BadModel, NegativeDelay) {
@@ -253,6 +255,44 @@ TEST_F(BadModel, CoefficientsOutsideTheirRanges) {
     doc[nlohmann::json::json_pointer(pointer)] = value;
     EXPECT_THAT(ErrorOf(doc), HasSubstr("expected a number")) << pointer;
   }
+}
+
+// A rock fitted from a log without a rotation load holds its penetration-rate law alone:
+// marked rate_only, read back as it was written, refused by whatever needs P_dist.
+TEST_F(BadModel, RateOnlyRockRoundTripsAndIsRefusedWhereP_distIsNeeded) {
+  auto doc = Sample();
+  doc["rocks"]["sandy_shale"].erase("disturbance_pressure");
+  doc["rocks"]["sandy_shale"]["rate_only"] = true;
+  const DrillModel model = ModelFromJson(doc, "rate-only.json");
+  EXPECT_FALSE(model.rocks.at("sandy_shale").disturbance_pressure.has_value());
+  EXPECT_EQ(ModelToJson(model)["rocks"]["sandy_shale"]["rate_only"], true);
+  EXPECT_EQ(ModelToJson(ModelFromJson(ModelToJson(model), "again")), ModelToJson(model));
+  try {
+    model.DisturbanceLaw("sandy_shale");
+    FAIL() << "expected the rock to be refused";
+  } catch (const Error& error) {
+    EXPECT_THAT(error.what(),
+                HasSubstr("rock \"sandy_shale\" holds its penetration-rate law alone"));
+  }
+  EXPECT_DOUBLE_EQ(model.DisturbanceLaw("lawson_shale").b,
+                   model.rocks.at("lawson_shale").disturbance_pressure->b);
+
+  doc["rocks"]["sandy_shale"].erase("rate_only");
+  EXPECT_THAT(ErrorOf(doc),
+              HasSubstr("rocks.sandy_shale: expected disturbance_pressure, or rate_only: true"));
+  doc["rocks"]["sandy_shale"]["rate_only"] = true;
+  doc["rocks"]["sandy_shale"]["disturbance_pressure"] = {{"a", 1.0}, {"b", 0.5}};
+  EXPECT_THAT(ErrorOf(doc), HasSubstr("rate_only: expected no disturbance_pressure beside"));
+}
+
+TEST(RockIdFromName, AnyNameBecomesAValidId) {
+  EXPECT_EQ(RockIdFromName("SWG/4"), "swg_4");
+  EXPECT_EQ(RockIdFromName("Sandy Shale"), "sandy_shale");
+  EXPECT_EQ(RockIdFromName("  Bankston Fork (LS-1)  "), "bankston_fork_ls_1");
+  EXPECT_EQ(RockIdFromName("\"quoted\", with\nnewline"), "quoted_with_newline");
+  EXPECT_EQ(RockIdFromName("***"), "rock");
+  for (const char* name : {"SWG/4", "a", "___", "Ünïcode"})
+    EXPECT_TRUE(IsRockId(RockIdFromName(name)));
 }
 
 TEST_F(BadModel, NonPositiveTimeConstant) {

@@ -88,7 +88,7 @@ TEST(FitSteadyState, RecoversTheModelFromTheSampleLogs) {
     const model::Rock& want = truth.rocks.at(rock.rock);
     EXPECT_NEAR(rock.rate.Value("x"), want.penetration_rate.x, 0.05);
     EXPECT_NEAR(rock.rate.Value("y"), want.penetration_rate.y, 0.05);
-    EXPECT_NEAR(rock.disturbance.Value("b"), want.disturbance_pressure.b, 0.03);
+    EXPECT_NEAR(rock.disturbance.Value("b"), want.disturbance_pressure->b, 0.03);
     EXPECT_TRUE(rock.rate.discarded.empty());
     EXPECT_EQ(rock.rate.observations, 15);  // 9 feed states and 6 speed states per rock
     EXPECT_GT(rock.rate.r2, 0.999);
@@ -100,7 +100,7 @@ TEST(FitSteadyState, RecoversTheModelFromTheSampleLogs) {
       EXPECT_NEAR(r, r_true, 0.05 * r_true) << o.w << " psi, " << o.rpm << " rev/min";
       const double d =
           std::exp(rock.disturbance.Value("ln_a")) * std::pow(o.w, rock.disturbance.Value("b"));
-      const double d_true = want.disturbance_pressure.DistPsi(o.w);
+      const double d_true = want.disturbance_pressure->DistPsi(o.w);
       EXPECT_NEAR(d, d_true, 0.05 * d_true) << o.w << " psi";
     }
     // The generating law is the power law: it is the best form by AIC.
@@ -146,7 +146,7 @@ TEST(FitSteadyState, CorruptedStatesAreTheOnesDiscarded) {
     const model::Rock& want = truth.rocks.at(rock.rock);
     EXPECT_NEAR(rock.rate.Value("x"), want.penetration_rate.x, 0.05);
     EXPECT_NEAR(rock.rate.Value("y"), want.penetration_rate.y, 0.05);
-    EXPECT_NEAR(rock.disturbance.Value("b"), want.disturbance_pressure.b, 0.03);
+    EXPECT_NEAR(rock.disturbance.Value("b"), want.disturbance_pressure->b, 0.03);
     EXPECT_NEAR(rock.rate.discarded_fraction, 0.2, 1e-12);
     for (const Discarded& d : rock.rate.discarded) discarded[d.row] = d.reason;
     for (const Discarded& d : rock.disturbance.discarded)
@@ -220,6 +220,47 @@ TEST(FitSteadyState, CorruptedObservationsAreDiscardedWithTheirReasons) {
   EXPECT_EQ(r.rate.observations, 12);
   EXPECT_NEAR(r.rate.Value("x"), 0.8, 1e-10);
   EXPECT_NEAR(r.rate.Value("y"), 1.1, 1e-10);
+}
+
+// The feed test of table 4.1 B1 drills with the bit not rotating: a state at N = 0.02 rev/min
+// and R = 0.04 ft/hr passes "W, N and R positive", and at ln N = -4 it would decide y (an
+// independent program's log once fitted y = 0.85 against a true 1.12 so). The physical
+// screens keep every such state out of both fits, each with its own reason, and the law
+// stays exact.
+TEST(FitSteadyState, PhysicalScreensKeepTheNonRotatingFeedTestOut) {
+  ObservationTable t = Exact();
+  const std::size_t exact_rows = t.rows.size();
+  for (const double w : {1000.0, 1500.0, 2000.0}) {
+    Observation o = t.rows.front();
+    o.w = w;
+    o.rpm = 0.02;
+    o.rate_ft_per_hr = 0.04;
+    o.dist = 50.0;
+    t.rows.push_back(o);
+    t.logs.push_back(t.logs.front());
+  }
+  Observation slow = t.rows.front();
+  slow.rate_ft_per_hr = 0.1;  // rotating, but not drilling
+  t.rows.push_back(slow);
+  t.logs.push_back(t.logs.front());
+  Observation brief = t.rows.front();
+  brief.state.steady_from_s = 100.0;
+  brief.state.steady_to_s = 106.0;  // 6 s of steady window
+  t.rows.push_back(brief);
+  t.logs.push_back(t.logs.front());
+  const RockFits r = FitSteadyState(t).rocks.at(0);
+  std::map<std::size_t, std::string> why;
+  for (const Discarded& d : r.rate.discarded) why[d.row] = d.Kind();
+  ASSERT_EQ(why.size(), 5u);
+  for (std::size_t k = 0; k < 3; ++k) EXPECT_EQ(why[exact_rows + k], "bit not rotating");
+  EXPECT_EQ(why[exact_rows + 3], "not drilling");
+  EXPECT_EQ(why[exact_rows + 4], "short steady window");
+  EXPECT_NEAR(r.rate.Value("x"), 0.8, 1e-10);
+  EXPECT_NEAR(r.rate.Value("y"), 1.1, 1e-10);
+  std::size_t dist_not_rotating = 0;
+  for (const Discarded& d : r.disturbance.discarded)
+    dist_not_rotating += d.Kind() == "bit not rotating";
+  EXPECT_EQ(dist_not_rotating, 3u);
 }
 
 // Residuals of exactly +-0.1 in ln R (every point twice, R e^0.1 and R e^-0.1): the fit is

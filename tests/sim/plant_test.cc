@@ -32,7 +32,8 @@ Steady SteadyFromEquations(const std::string& rock_id, double feed_psi, double r
   const double k = Model().rotary_droop.rpm_per_psi;
   const double c0 = Model().rotation_friction.offset_psi;
   const double c1 = Model().rotation_friction.per_rpm_psi;
-  const double dist = rock.disturbance_pressure.a * std::pow(feed_psi, rock.disturbance_pressure.b);
+  const double dist =
+      rock.disturbance_pressure->a * std::pow(feed_psi, rock.disturbance_pressure->b);
   const double n = (rpm_ref - k * (c0 + dist)) / (1.0 + k * c1);
   return {n, c0 + c1 * n + dist, dist,
           rock.penetration_rate.K * std::pow(feed_psi, rock.penetration_rate.x) *
@@ -75,6 +76,21 @@ INSTANTIATE_TEST_SUITE_P(EveryThesisRock,
 // Section 5.1: the relief valve caps P_rot, and the speed is the droop at the cap. The
 // Delta Mine laws stay under 3500 psi within the 3000 psi feed limit, so this rig's valve
 // is set to 3000 psi.
+// A rock holding its penetration-rate law alone cannot be drilled in the simulator: the plant
+// names it rather than run without its P_dist.
+TEST(Plant, RefusesARateOnlyRockByName) {
+  model::DrillModel model = Model();
+  model.rocks.at("lawson_shale").disturbance_pressure.reset();
+  try {
+    const Plant plant(model, OneRock("lawson_shale"), PlantSettings{});
+    FAIL() << "expected the rock to be refused";
+  } catch (const Error& error) {
+    EXPECT_NE(
+        std::string(error.what()).find("\"lawson_shale\" holds its penetration-rate law alone"),
+        std::string::npos);
+  }
+}
+
 TEST(Plant, ReliefValveCapsRotationPressure) {
   model::DrillModel model = Model();
   model.rig.relief_valve_psi = 3000.0;
