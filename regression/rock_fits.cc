@@ -108,7 +108,7 @@ std::vector<int> RobustKeep(const Design& d,
     if (sigmas > s.outlier_sigma) {
       discarded.push_back(
           {d.rows[static_cast<std::size_t>(i)],
-           "residual " + Number(sigmas, 2) + " robust sigmas from the Huber fit (an outlier)"});
+           "outlier: residual " + Number(sigmas, 2) + " robust sigmas from the Huber fit"});
     } else {
       keep.push_back(static_cast<int>(i));
     }
@@ -274,14 +274,28 @@ LawFit RSpaceFit(const std::string& form,
 // The physical and data screens of a rate observation; the reason it is unusable, or empty.
 std::string RateScreen(const Observation& o, const FitSettings& s) {
   if (!(o.w > 0.0) || !(o.rpm > 0.0) || !(o.rate_ft_per_hr > 0.0)) {
-    return "W, N or R not positive (the log fit of eq 5.3 needs all three)";
+    return "not positive: W, N or R (the log fit of eq 5.3 needs all three)";
+  }
+  if (o.rpm < s.min_rpm) {
+    return "bit not rotating: N " + Number(o.rpm) + " rev/min, below " + Number(s.min_rpm);
+  }
+  if (o.rate_ft_per_hr < s.min_rate_ft_per_hr) {
+    return "not drilling: R " + Number(o.rate_ft_per_hr) + " ft/hr, below " +
+           Number(s.min_rate_ft_per_hr);
+  }
+  const double window_s = o.state.steady_to_s - o.state.steady_from_s;
+  // A window of no length is one the table does not know (a user's table has no time).
+  if (o.state.stepped != "depth" && std::isfinite(window_s) && window_s > 0.0 &&
+      window_s * o.valid_fraction < s.min_valid_s) {
+    return "short steady window: " + Number(window_s * o.valid_fraction) + " s valid, below " +
+           Number(s.min_valid_s) + " s";
   }
   if (o.valid_fraction < s.min_valid_fraction) {
-    return "only " + Percent(o.valid_fraction) + " of its window valid (a dead channel span)";
+    return "dead channel span: only " + Percent(o.valid_fraction) + " of its window valid";
   }
   if (s.discard_buried_inserts && std::isfinite(o.rn_in_per_rev) &&
       o.rn_in_per_rev > s.longest_insert_in) {
-    return "R/N " + Number(o.rn_in_per_rev) + " in/rev above the longest insert " +
+    return "buried inserts: R/N " + Number(o.rn_in_per_rev) + " in/rev above the longest insert " +
            Number(s.longest_insert_in) + " in (buried inserts, section 5.4)";
   }
   return "";
@@ -307,9 +321,8 @@ std::map<std::size_t, std::string> BitBalling(const ObservationTable& t,
       const bool w_rose = b.w > a.w * (1.0 + s.balling_drop);
       const bool rose = w_rose || b.rpm > a.rpm * (1.0 + s.balling_drop);
       if (same_test && rose && b.rate_ft_per_hr < a.rate_ft_per_hr * (1.0 - s.balling_drop)) {
-        out[j] = "R fell " + Percent(1.0 - b.rate_ft_per_hr / a.rate_ft_per_hr) +
-                 " from the state before as " + (w_rose ? "W" : "N") +
-                 " rose (bit balling, section 5.3)";
+        out[j] = "bit balling: R fell " + Percent(1.0 - b.rate_ft_per_hr / a.rate_ft_per_hr) +
+                 " from the state before as " + (w_rose ? "W" : "N") + " rose (section 5.3)";
         continue;
       }
     }
@@ -480,10 +493,14 @@ RockFits FitRock(const ObservationTable& t,
     const Observation& o = t.rows[i];
     if (!(o.w > 0.0) || !(o.dist > 0.0)) {
       dist.discarded.push_back(
-          {i, "W or P_dist not positive (or P_dist unknown: no friction line)"});
+          {i, "not positive: W or P_dist (or P_dist unknown: no friction line)"});
     } else if (o.valid_fraction < s.min_valid_fraction) {
       dist.discarded.push_back(
-          {i, "only " + Percent(o.valid_fraction) + " of its window valid (a dead channel span)"});
+          {i, "dead channel span: only " + Percent(o.valid_fraction) + " of its window valid"});
+    } else if (o.rpm < s.min_rpm) {
+      // Without rotation the rotation load is no cutting torque.
+      dist.discarded.push_back(
+          {i, "bit not rotating: N " + Number(o.rpm) + " rev/min, below " + Number(s.min_rpm)});
     } else {
       with_dist.push_back(i);
     }

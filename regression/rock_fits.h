@@ -18,6 +18,14 @@ struct FitSettings {
   // insert buries the inserts (section 5.4): the thesis's own laws predict it above 1200 psi
   // in three rocks (table 5.2), so it is reported, and discarded only when asked.
   double min_valid_fraction = 0.9;
+  // Physical screens, before any fit, each its own reason: the bit not rotating (N below
+  // min_rpm: the feed test of table 4.1 B1, whose N of a few hundredths of a rev/min would
+  // otherwise sit at ln N = -4 and decide y), not drilling (R below min_rate_ft_per_hr), and
+  // a state whose steady window held fewer valid seconds than min_valid_s (depth intervals
+  // have no time and are not screened by it).
+  double min_rpm = 5.0;
+  double min_rate_ft_per_hr = 0.5;
+  double min_valid_s = 10.0;
   double balling_drop = 0.05;  // R down by more than 5 % where W or N went up by more than 5 %
   double longest_insert_in = 0.5;
   bool discard_buried_inserts = false;
@@ -42,7 +50,10 @@ struct Estimate {
 
 struct Discarded {
   std::size_t row = 0;  // in the observation table
-  std::string reason;
+  std::string reason;   // "KIND: details", e.g. "bit not rotating: N 0.02 rev/min, below 5"
+
+  // The reason's kind, the part before its colon: what the tables count by.
+  std::string Kind() const { return reason.substr(0, reason.find(':')); }
 };
 
 // One law fitted to one rock's observations, or why not.
