@@ -1,8 +1,10 @@
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <ctime>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <optional>
 #include <set>
@@ -13,7 +15,9 @@
 #include "cli/commands.h"
 #include "cli/observe_logs.h"
 #include "cli/table.h"
+#include "core/csv.h"
 #include "core/error.h"
+#include "core/output_set.h"
 #include "core/sha256.h"
 #include "core/version.h"
 #include "identification/dynamics.h"
@@ -32,6 +36,7 @@ struct FitOptions {
   std::string columns_path;
   std::string base_path;
   std::string output_path;
+  std::string discards_path;
   bool smearing = false;
   bool discard_buried_inserts = false;
   double outlier_sigma = 3.0;
@@ -49,6 +54,36 @@ std::string Estimate(const regression::LawFit& f, const std::string& name, int d
 // K from ln K, with Duan's smearing factor when asked.
 double RateK(const regression::LawFit& rate, bool smearing) {
   return std::exp(rate.Value("ln_K")) * (smearing ? rate.smearing : 1.0);
+}
+
+// Where an observation came from, as a user finds it again: its log, its row in the table,
+// and its depth or time where known (never "nan").
+std::string WhereIs(const regression::ObservationTable& table, std::size_t row) {
+  const regression::Observation& o = table.rows[row];
+  std::string where = table.logs[row] + " row " + std::to_string(row + 1);
+  if (std::isfinite(o.depth_ft)) where += " at " + Fixed(o.depth_ft, 2) + " ft";
+  if (std::isfinite(o.state.start_s)) {
+    where += ", " + Fixed(o.state.start_s, 1) + " to " + Fixed(o.state.end_s, 1) + " s";
+  }
+  return where;
+}
+
+// --discards FILE: every discarded observation of every fit, one a row.
+void WriteDiscards(const regression::SteadyStateFits& fits,
+                   const regression::ObservationTable& table,
+                   std::ostream& out) {
+  out << "rock,fit,row,log,depth_ft,start_s,end_s,kind,reason\n";
+  const auto number = [](double v) { return std::isfinite(v) ? Significant(v, 8) : ""; };
+  for (const auto& r : fits.rocks) {
+    for (const auto* f : {&r.rate, &r.disturbance, &r.warren_torque}) {
+      for (const auto& d : f->discarded) {
+        const regression::Observation& o = table.rows[d.row];
+        WriteCsvRecord(
+            out, {r.rock, f->form, std::to_string(d.row + 1), table.logs[d.row], number(o.depth_ft),
+                  number(o.state.start_s), number(o.state.end_s), d.Kind(), d.reason});
+      }
+    }
+  }
 }
 
 void PrintTables(const regression::SteadyStateFits& fits,
@@ -118,12 +153,24 @@ void PrintTables(const regression::SteadyStateFits& fits,
   bool discards = false, notes = false;
   for (const auto& r : fits.rocks) {
     for (const auto* f : {&r.rate, &r.disturbance}) {
-      for (const auto& d : f->discarded) {
-        section(discards, "Discarded observations");
-        const auto& o = table.rows[d.row];
-        std::cout << "  " << table.logs[d.row] << " at " << Fixed(o.depth_ft, 2) << " ft ("
-                  << r.rock << ", " << (f == &r.rate ? "R" : "P_dist") << " fit): " << d.reason
-                  << "\n";
+      if (f->discarded.empty()) continue;
+      section(discards,
+              "Discarded observations, counted by reason (the first three listed; every "
+              "one with --discards FILE)");
+      std::map<std::string, int> by_kind;
+      for (const auto& d : f->discarded) ++by_kind[d.Kind()];
+      std::string counts;
+      for (const auto& [kind, n] : by_kind) {
+        counts += (counts.empty() ? "" : ", ") + kind + " " + std::to_string(n);
+      }
+      std::cout << "  " << r.rock << ", " << (f == &r.rate ? "R" : "P_dist") << " fit: " << counts
+                << "\n";
+      for (std::size_t k = 0; k < f->discarded.size() && k < 3; ++k) {
+        const auto& d = f->discarded[k];
+        std::cout << "    " << WhereIs(table, d.row) << ": " << d.reason << "\n";
+      }
+      if (f->discarded.size() > 3) {
+        std::cout << "    and " << f->discarded.size() - 3 << " more\n";
       }
     }
   }
@@ -201,12 +248,21 @@ std::string Now() {
   return text;
 }
 
+// What became of the table's rocks in the model written: those written with their
+// penetration-rate law alone, and those not written, each with why.
+struct RockOutcome {
+  std::set<std::string> unobserved;  // rocks of the strata with no observation in the logs
+  std::vector<std::string> rate_only;
+  std::vector<std::string> not_written;
+};
+
 // The model to write: the base, with what the logs determined in its place.
 model::DrillModel BuildModel(const FitOptions& o,
                              const regression::SteadyStateFits& fits,
                              const LoggedObservations& observed,
                              const Actuators& actuators,
-                             std::vector<std::string>& from_base) {
+                             std::vector<std::string>& from_base,
+                             RockOutcome& outcome) {
   model::DrillModel m = model::ReadModelFile(o.base_path);
   const model::WQuantity w = observed.table.quantities.w == acquisition::Quantity::kFeedPressure
                                  ? model::WQuantity::kFeedPressure
@@ -217,17 +273,49 @@ model::DrillModel BuildModel(const FitOptions& o,
     m.w_quantity = w;
   }
   std::set<std::string> fitted;
+  std::map<std::string, std::string> name_of_id;
   for (const auto& r : fits.rocks) {
-    if (!r.rate.ok() || !r.disturbance.ok() || r.rate.parameters.size() != 3) continue;
-    model::Rock rock = m.rocks.count(r.rock) ? m.rocks.at(r.rock) : model::Rock{};
+    // A valid id from whatever the table calls the rock, unique in the model; the table's
+    // name stays the rock's display name.
+    std::string id = model::RockIdFromName(r.rock);
+    for (int n = 2; name_of_id.count(id) && name_of_id[id] != r.rock; ++n) {
+      id = model::RockIdFromName(r.rock) + "_" + std::to_string(n);
+    }
+    name_of_id[id] = r.rock;
+    const bool in_base = m.rocks.count(id) > 0;
+    const std::string unfit =
+        !r.rate.ok() ? "its penetration-rate law: " + r.rate.skipped
+        : r.rate.parameters.size() != 3
+            ? std::string("y not determined: its observations hold one rotary speed")
+            : std::string();
+    if (!unfit.empty()) {
+      // The base's laws stand in where the base has the rock; otherwise it is lost, and said.
+      if (in_base) {
+        from_base.push_back("rock " + id + " (" + unfit + ")");
+        fitted.insert(id);
+      } else {
+        outcome.not_written.push_back(r.rock + " (" + unfit + ")");
+      }
+      continue;
+    }
+    model::Rock rock = in_base ? m.rocks.at(id) : model::Rock{};
+    if (r.rock != id && r.rock != model::DisplayName(id, model::Rock{})) rock.display_name = r.rock;
     rock.penetration_rate = {RateK(r.rate, o.smearing),
                              r.rate.Value("x"),
                              r.rate.Value("y"),
                              {r.rate.r2, r.rate.observations, r.rate.discarded_fraction}};
-    rock.disturbance_pressure = {
-        std::exp(r.disturbance.Value("ln_a")),
-        r.disturbance.Value("b"),
-        {r.disturbance.r2, r.disturbance.observations, r.disturbance.discarded_fraction}};
+    if (r.disturbance.ok()) {
+      rock.disturbance_pressure = model::DisturbancePressureLaw{
+          std::exp(r.disturbance.Value("ln_a")),
+          r.disturbance.Value("b"),
+          {r.disturbance.r2, r.disturbance.observations, r.disturbance.discarded_fraction}};
+    } else if (in_base && rock.disturbance_pressure) {
+      from_base.push_back("rock " + id + " disturbance-pressure law (" + r.disturbance.skipped +
+                          ")");
+    } else {
+      rock.disturbance_pressure.reset();
+      outcome.rate_only.push_back(id + " (" + r.disturbance.skipped + ")");
+    }
     if (r.warren_torque.ok()) {
       rock.warren = model::WarrenTorqueLaw{r.warren_torque.Value("K1"),
                                            r.warren_torque.Value("K2"),
@@ -235,16 +323,24 @@ model::DrillModel BuildModel(const FitOptions& o,
     } else {
       rock.warren.reset();
     }
-    m.rocks[r.rock] = rock;
-    fitted.insert(r.rock);
+    m.rocks[id] = rock;
+    fitted.insert(id);
   }
   if (m.rocks.empty()) {
+    std::string rocks;
+    for (const std::string& r : outcome.not_written) rocks += (rocks.empty() ? "" : "; ") + r;
     throw NoResultError(o.output_path +
-                        ": not written: no rock has both its penetration-rate and its "
-                        "disturbance-pressure law fitted, and the base has none in this W");
+                        ": not written: no rock's penetration-rate law could "
+                        "be fitted, and the base has none in this W: " +
+                        rocks);
   }
   for (const auto& [id, rock] : m.rocks) {
     if (!fitted.count(id)) from_base.push_back("rock " + id);
+  }
+  for (const std::string& rock : outcome.unobserved) {
+    if (!m.rocks.count(rock)) {
+      outcome.not_written.push_back(rock + " (no observation of it in the logs, none in the base)");
+    }
   }
   if (observed.friction_fit) {
     m.rotation_friction = observed.friction_fit->line;
@@ -303,10 +399,12 @@ void RunFit(const FitOptions& o) {
     throw InputError("fit", "options", "expected logs or --observations FILE, one of the two");
   }
   LoggedObservations observed;
+  std::set<std::string> strata_rocks;  // with logs: every rock the strata name
   if (!o.logs.empty()) {
     if (o.strata_path.empty()) throw InputError("fit", "options", "expected --strata S with logs");
     const model::Strata strata = model::ReadStrataFile(o.strata_path);
     observed = ObserveLogs({o.logs, o.map_path, "", o.by == "depth", o.interval_ft}, strata);
+    for (const model::Layer& layer : strata.layers()) strata_rocks.insert(layer.rock_id);
   } else {
     observed.table =
         o.columns_path.empty()
@@ -328,6 +426,12 @@ void RunFit(const FitOptions& o) {
   }
   const regression::SteadyStateFits fits = regression::FitSteadyState(observed.table, settings);
   PrintTables(fits, observed.table, o.smearing);
+  // The discards and the model appear together, or neither.
+  OutputSet outputs;
+  if (!o.discards_path.empty()) {
+    outputs.Write(o.discards_path,
+                  [&](std::ostream& out) { WriteDiscards(fits, observed.table, out); });
+  }
   const double assumed_feed_delay_s =
       o.base_path.empty() ? std::nan("") : model::ReadModelFile(o.base_path).feed_actuator.delay_s;
   const Actuators actuators = IdentifyActuators(o, assumed_feed_delay_s);
@@ -342,13 +446,34 @@ void RunFit(const FitOptions& o) {
   if (skipped > 0) {
     std::cerr << "drillkit: warning: " << skipped << " fits skipped (the tables say why)\n";
   }
-  if (o.output_path.empty()) return;
+  if (o.output_path.empty()) {
+    outputs.Commit();
+    return;
+  }
   std::vector<std::string> from_base;
-  const model::DrillModel m = BuildModel(o, fits, observed, actuators, from_base);
-  model::WriteModelFile(o.output_path, m);
-  std::cout << "\nWrote " << o.output_path << "; from the base model: ";
-  for (std::size_t i = 0; i < from_base.size(); ++i) std::cout << (i ? ", " : "") << from_base[i];
-  std::cout << "\n";
+  RockOutcome outcome;
+  outcome.unobserved = strata_rocks;
+  for (const auto& r : fits.rocks) outcome.unobserved.erase(r.rock);
+  const model::DrillModel m = BuildModel(o, fits, observed, actuators, from_base, outcome);
+  const nlohmann::json document = model::ModelToJson(m);
+  outputs.Write(o.output_path, [&](std::ostream& out) { out << document.dump(2) << '\n'; });
+  outputs.Commit();
+  const auto list = [](const std::vector<std::string>& items, const char* separator) {
+    std::string text;
+    for (const std::string& item : items) text += (text.empty() ? "" : separator) + item;
+    return text;
+  };
+  std::cout << "\nWrote " << o.output_path << " with " << m.rocks.size()
+            << " rocks; from the base model: " << list(from_base, ", ") << "\n";
+  if (!outcome.rate_only.empty()) {
+    std::cout << "Written with the penetration-rate law alone (rate_only; simulate, validate, "
+                 "margins and tune refuse them): "
+              << list(outcome.rate_only, "; ") << "\n";
+  }
+  if (!outcome.not_written.empty()) {
+    throw NoResultError(o.output_path + " holds " + std::to_string(m.rocks.size()) +
+                        " rocks; not written: " + list(outcome.not_written, "; "));
+  }
 }
 
 }  // namespace
@@ -368,6 +493,8 @@ void AddFitCommand(CLI::App& app) {
   fit->add_option("--base", o->base_path,
                   "Model giving what the logs do not determine (rig, actuators, ...)");
   fit->add_option("-o,--output", o->output_path, "Model file to write (needs --base)");
+  fit->add_option("--discards", o->discards_path,
+                  "Write every discarded observation with its row, depth or time and reason (CSV)");
   fit->add_flag("--smearing", o->smearing,
                 "Apply Duan's smearing factor to K (mean, not median, R)");
   fit->add_flag("--discard-buried-inserts", o->discard_buried_inserts,

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "core/json_reader.h"
@@ -132,22 +133,65 @@ TEST(Fit, ObservationTablesIn) {
 
 // A Volve USROP depth log (weight on bit and torque, depth-indexed) observed by depth
 // interval and fitted as one unit. Its P_dist needs a friction line in torque, which
-// drillkit does not fit, so no rock is complete: with a feed-pressure base (whose laws
-// cannot stand beside weight-on-bit ones) there is no model to write, exit 3.
+// drillkit does not fit, so the rock is written with its penetration-rate law alone and
+// marked rate_only; the feed-pressure base's laws cannot stand beside weight-on-bit ones.
 TEST(Fit, VolveDepthLog) {
   const testing::TempDir dir;
   const std::string out = (dir.path() / "volve.json").string();
-  const auto run = RunDrillkit(
+  auto run = RunDrillkit(
       {"fit", std::string(DRILLKIT_SHARED_DIR) + "/data/public/volve-usrop/USROP_A1_F-7_depth.csv",
        "--channels", SourcePath("tests/acquisition/maps/equinor-depth-log.channels.json"),
        "--strata", SourcePath("tests/regression/maps/one-unit-well.strata.json"), "--interval-ft",
        "10", "--base", SourcePath("samples/models/delta-mine-1990.json"), "-o", out});
-  EXPECT_EQ(run.exit_code, 3) << run.err;
+  EXPECT_EQ(run.exit_code, 0) << run.err;
   EXPECT_THAT(run.out, HasSubstr("109 depth intervals of 10 ft (a depth-indexed log)"));
   EXPECT_THAT(run.out, HasSubstr("R ft/hr, W klbf"));
   EXPECT_THAT(run.out, HasSubstr("volve_well  10.22"));  // the R law itself is fitted
-  EXPECT_THAT(run.err, HasSubstr("volve.json: not written: no rock has both"));
-  EXPECT_EQ(dir.Entries(), std::vector<std::string>{});
+  EXPECT_THAT(run.out, HasSubstr("Wrote " + out + " with 1 rocks"));
+  EXPECT_THAT(run.out, HasSubstr("penetration-rate law alone (rate_only"));
+  const nlohmann::json model = nlohmann::json::parse(testing::ReadText(out));
+  EXPECT_EQ(model["w_quantity"], "weight_on_bit");
+  EXPECT_EQ(model["rocks"]["volve_well"]["rate_only"], true);
+  EXPECT_FALSE(model["rocks"]["volve_well"].contains("disturbance_pressure"));
+  run = RunDrillkit({"model", "check", out});
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_THAT(run.out, HasSubstr("not fitted (rate_only)"));
+}
+
+// Rock names as a strata file or a user's table gives them become valid model ids (the name
+// kept for display), so a model fit writes is one model check accepts; a rock of the strata
+// the logs never reached is named as not written, and the exit is 3.
+TEST(Fit, AwkwardRockNamesBecomeValidIdsAndNothingIsLostInSilence) {
+  const testing::TempDir dir;
+  nlohmann::json strata = nlohmann::json::parse(
+      testing::ReadText(SourcePath("samples/strata/synthetic-test-bench.json")));
+  strata["layers"][0]["rock"] = "Bankston Fork/LS-1";
+  strata["layers"][1]["rock"] = "SWG/4";
+  strata["layers"].push_back({{"top_ft", 125.0}, {"bottom_ft", 150.0}, {"rock", "granite"}});
+  const std::string strata_path = dir.Write("strata.json", strata.dump());
+  const std::string out = (dir.path() / "fitted.json").string();
+  auto run = RunDrillkit({"fit", SourcePath("samples/logs/feed-steps-five-rocks.flac"),
+                          SourcePath("samples/logs/speed-steps-five-rocks.flac"), "--strata",
+                          strata_path, "--base", SourcePath("samples/models/delta-mine-1990.json"),
+                          "-o", out, "--discards", (dir.path() / "discards.csv").string()});
+  EXPECT_EQ(run.exit_code, 3) << run.err;
+  EXPECT_THAT(run.err, HasSubstr("fitted.json holds 7 rocks; not written: granite (no observation "
+                                 "of it in the logs, none in the base)"));
+  const nlohmann::json model = nlohmann::json::parse(testing::ReadText(out));
+  EXPECT_EQ(model["rocks"]["bankston_fork_ls_1"]["name"], "Bankston Fork/LS-1");
+  EXPECT_EQ(model["rocks"]["swg_4"]["name"], "SWG/4");
+  // Without a friction line (no log in air, no --model) no P_dist is known: every
+  // observation's P_dist discard is in the file with its row and depth, and the rocks the base
+  // lacks are written rate_only.
+  EXPECT_EQ(model["rocks"]["swg_4"]["rate_only"], true);
+  const std::string discards = testing::ReadText(dir.path() / "discards.csv");
+  EXPECT_EQ(testing::LineCount(discards), 1 + 75);
+  EXPECT_THAT(discards, HasSubstr("SWG/4,P_dist = a W^b,"));
+  EXPECT_THAT(discards, HasSubstr(",not positive,not positive: W or P_dist"));
+  EXPECT_THAT(discards, ::testing::Not(HasSubstr("nan")));
+  run = RunDrillkit({"model", "check", out});
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_THAT(run.out, HasSubstr("SWG/4"));
 }
 
 TEST(Fit, BadInputIsOneLineAndNothingWritten) {
