@@ -210,7 +210,9 @@ Manifest ManifestFromJson(const nlohmann::json& json, const std::string& path) {
 
 struct StepResult {
   std::string step;
-  std::string status;  // ok, skipped (its record matches), failed
+  // ok, skipped (its record matches), partial (exit 3: it wrote what it could and named what
+  // it could not, in its step log), failed
+  std::string status;
   std::string reason;  // why it ran: no record, a failed run, which file changed
   int exit_code = 0;
   double seconds = 0.0;
@@ -328,7 +330,8 @@ std::vector<StepResult> RunHole(const Manifest& m, const Hole& h) {
       const std::string log = (dir / (step + ".log")).string();
       r.exit_code = RunChildProcess(argv, "", log, log);
       r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      if (r.exit_code != 0) r.status = "failed";
+      if (r.exit_code == 3) r.status = "partial";
+      if (r.exit_code != 0 && r.exit_code != 3) r.status = "failed";
       for (const std::string& output : plan.outputs) digests.Forget(output);
       const nlohmann::json record = RecordOf(plan, r.exit_code, digests);
       WriteFileAtomically(plan.record, [&](std::ostream& out) { out << record.dump(2) << '\n'; });
@@ -364,7 +367,7 @@ void RunBatch(const BatchOptions& o) {
                                    : std::max(1u, std::thread::hardware_concurrency());
   const bool terminal = isatty(2);
   std::atomic<std::size_t> next{0};
-  std::atomic<int> done{0}, failed{0};
+  std::atomic<int> done{0}, failed{0}, partial{0};
   std::mutex print;
   const auto work = [&] {
     for (std::size_t i; (i = next++) < mine.size();) {
@@ -372,28 +375,35 @@ void RunBatch(const BatchOptions& o) {
       const std::vector<StepResult> results = RunHole(m, h);
       const std::lock_guard<std::mutex> lock(print);
       bool ok = true;
+      bool whole = true;
       for (const StepResult& r : results) {
         ok = ok && r.status != "failed";
+        whole = whole && r.status != "partial";
         nlohmann::json line = {{"hole", h.id},
                                {"log", h.log},
                                {"step", r.step},
                                {"status", r.status},
                                {"seconds", r.seconds}};
         if (r.status != "skipped") line["reason"] = r.reason;
-        if (r.status == "failed") {
+        if (r.status == "failed" || r.status == "partial") {
           line["exit_code"] = r.exit_code;
           line["details"] = (fs::path(m.output_dir) / h.id / (r.step + ".log")).string();
         }
         if (!terminal) std::cout << line.dump() << std::endl;
       }
-      if (!ok) ++failed;
+      if (!ok) {
+        ++failed;
+      } else if (!whole) {
+        ++partial;
+      }
       ++done;
       if (terminal) {
         const int width = 30;
         const int filled = static_cast<int>(width * done / static_cast<int>(mine.size()));
         std::cerr << "\r[" << std::string(static_cast<std::size_t>(filled), '#')
                   << std::string(static_cast<std::size_t>(width - filled), ' ') << "] " << done
-                  << "/" << mine.size() << " holes, " << failed << " failed" << std::flush;
+                  << "/" << mine.size() << " holes, " << failed << " failed, " << partial
+                  << " partial" << std::flush;
       }
     }
   };
@@ -404,11 +414,13 @@ void RunBatch(const BatchOptions& o) {
   if (terminal) std::cerr << "\n";
   const nlohmann::json summary = {{"holes", mine.size()},
                                   {"failed", failed.load()},
+                                  {"partial", partial.load()},
                                   {"shard", std::to_string(index) + "/" + std::to_string(count)}};
   std::cout << summary.dump() << std::endl;
-  if (failed > 0) {
+  if (failed > 0 || partial > 0) {
     throw NoResultError(std::to_string(failed.load()) + " of " + std::to_string(mine.size()) +
-                        " holes failed; each one's step log is named in its result line");
+                        " holes failed and " + std::to_string(partial.load()) +
+                        " are partial; each one's step log is named in its result line");
   }
 }
 

@@ -137,6 +137,31 @@ TEST(BatchResume, AFailedStepIsNeverReportedDone) {
   EXPECT_EQ(fixed.ran, std::set<std::string>{"validate"});
 }
 
+// A fit that writes what it could and names what it could not (exit 3) is a partial hole:
+// reported as such, the later steps still run, and the batch exits 3.
+TEST(BatchResume, AHoleWithARockNotWrittenIsPartial) {
+  const testing::TempDir dir;
+  Json strata =
+      Json::parse(testing::ReadText(SourcePath("samples/strata/synthetic-test-bench.json")));
+  strata["layers"].push_back({{"top_ft", 125.0}, {"bottom_ft", 150.0}, {"rock", "granite"}});
+  const std::string manifest = dir.Write(
+      "manifest.json",
+      Json({{"schema", "drillkit.batch/1"},
+            {"output_dir", "fleet"},
+            {"run", {"fit"}},
+            {"model", SourcePath("samples/models/delta-mine-1990.json")},
+            {"strata", dir.Write("strata.json", strata.dump())},
+            {"holes", {{{"log", SourcePath("samples/logs/speed-steps-five-rocks.flac")}}}}})
+          .dump());
+  const auto run = testing::RunDrillkit({"batch", manifest});
+  EXPECT_EQ(run.exit_code, 3);
+  EXPECT_THAT(run.err, ::testing::HasSubstr("0 of 1 holes failed and 1 are partial"));
+  EXPECT_THAT(run.out, ::testing::HasSubstr("\"status\":\"partial\""));
+  EXPECT_THAT(run.out, ::testing::HasSubstr("\"partial\":1"));
+  EXPECT_THAT(testing::ReadText(dir.path() / "fleet" / "speed-steps-five-rocks" / "fit.log"),
+              ::testing::HasSubstr("not written: granite"));
+}
+
 // Logs of one name in different folders get different holes; a path ending in ".." cannot
 // name a folder outside the output.
 TEST(BatchResume, HoleIdsAreUniqueAndSafe) {
