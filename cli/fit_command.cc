@@ -92,15 +92,17 @@ void PrintTables(const regression::SteadyStateFits& fits,
   const std::string w = table.quantities.w == acquisition::Quantity::kFeedPressure ? "psi" : "klbf";
   std::cout << "\nPenetration rate, R = K W^x N^y (eqs 5.2-5.5; like table 5.1; R ft/hr, W " << w
             << ", N rev/min; +- one standard error)\n";
-  TextTable rate({"rock", "K", "x", "y", "R^2", "used", "% discarded", "smearing"});
+  // max h: the largest leverage (hat value) of one observation in the fit; p / n on average.
+  TextTable rate({"rock", "K", "x", "y", "R^2", "used", "% discarded", "smearing", "max h"});
   for (const auto& r : fits.rocks) {
     if (!r.rate.ok()) {
-      rate.AddRow({r.rock, "skipped: " + r.rate.skipped, "", "", "", "", "", ""});
+      rate.AddRow({r.rock, "skipped: " + r.rate.skipped, "", "", "", "", "", "", ""});
       continue;
     }
     rate.AddRow({r.rock, Significant(RateK(r.rate, smearing), 4), Estimate(r.rate, "x"),
                  Estimate(r.rate, "y"), Fixed(r.rate.r2, 3), std::to_string(r.rate.observations),
-                 Fixed(100.0 * r.rate.discarded_fraction, 2), Fixed(r.rate.smearing, 4)});
+                 Fixed(100.0 * r.rate.discarded_fraction, 2), Fixed(r.rate.smearing, 4),
+                 Fixed(r.rate.max_leverage, 2)});
   }
   rate.Print(std::cout);
   std::cout << "\nPenetration-rate forms compared in R space (chapter 3), by R^2 and AIC\n";

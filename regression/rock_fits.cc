@@ -116,12 +116,52 @@ std::vector<int> RobustKeep(const Design& d,
   return keep;
 }
 
+// The hat values h_i = diag(X (X^T X)^-1 X^T) of a full-column-rank design, from its thin QR:
+// h_i is the squared norm of row i of Q.
+Eigen::VectorXd HatValues(const Eigen::MatrixXd& x) {
+  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(x);
+  const Eigen::MatrixXd q = qr.householderQ() * Eigen::MatrixXd::Identity(x.rows(), x.cols());
+  return q.rowwise().squaredNorm();
+}
+
+// Cook's distance on the kept rows, the largest beyond the bound discarded and the fit redone
+// until none is beyond it (or too few would be left for a residual scale).
+void InfluenceScreen(const Design& d,
+                     const FitSettings& s,
+                     std::vector<int>& keep,
+                     std::vector<Discarded>& discarded) {
+  const auto p = d.x.cols();
+  while (static_cast<Eigen::Index>(keep.size()) > p + 2) {
+    const Eigen::MatrixXd x = Rows(d.x, keep);
+    const Eigen::VectorXd y = Rows(d.y, keep);
+    const LinearFit f = FitLinear(x, y);
+    if (!f.full_rank) return;
+    const Eigen::VectorXd h = HatValues(x);
+    const Eigen::VectorXd e = y - x * f.coefficients;
+    const double s2 =
+        std::max(f.residual_sum_of_squares / static_cast<double>(f.dof), s.min_scale * s.min_scale);
+    Eigen::Index worst = 0;
+    double worst_d = -1.0;
+    for (Eigen::Index i = 0; i < x.rows(); ++i) {
+      const double cook =
+          e(i) * e(i) * h(i) / (static_cast<double>(p) * s2 * std::pow(1.0 - h(i), 2));
+      if (cook > worst_d) worst_d = cook, worst = i;
+    }
+    if (!(worst_d > s.max_cooks_distance)) return;
+    discarded.push_back({d.rows[static_cast<std::size_t>(keep[static_cast<std::size_t>(worst)])],
+                         "high influence: Cook's distance " + Number(worst_d, 3) + " (leverage " +
+                             Number(h(worst), 3) + "), above " + Number(s.max_cooks_distance)});
+    keep.erase(keep.begin() + worst);
+  }
+}
+
 // Fills `fit` from ordinary least squares on the kept rows.
 void FinishLinear(const Design& d,
                   const std::vector<int>& keep,
                   const std::vector<std::string>& names,
                   LawFit& fit) {
   const LinearFit f = FitLinear(Rows(d.x, keep), Rows(d.y, keep));
+  if (f.full_rank) fit.max_leverage = HatValues(Rows(d.x, keep)).maxCoeff();
   fit.parameters = Estimates(names, f.coefficients, f.standard_errors, f.dof);
   fit.r2 = f.r2;  // eq 5.5: (p A^T Y - n Ybar^2) / (Y^T Y - n Ybar^2) is this R^2
   fit.observations = f.observations;
@@ -393,6 +433,7 @@ RockFits FitRock(const ObservationTable& t,
       }
     }
     keep = kept_after;
+    InfluenceScreen(d, s, keep, rate.discarded);
     std::sort(rate.discarded.begin(), rate.discarded.end(),
               [](const Discarded& a, const Discarded& b) { return a.row < b.row; });
     if (!TooFew(rate, keep.size(), p)) {
@@ -522,7 +563,8 @@ RockFits FitRock(const ObservationTable& t,
       d.x(r, 1) = std::log(o.w);
       d.y(r) = std::log(o.dist);
     }
-    const std::vector<int> keep = RobustKeep(d, s, dist.discarded);
+    std::vector<int> keep = RobustKeep(d, s, dist.discarded);
+    InfluenceScreen(d, s, keep, dist.discarded);
     if (!TooFew(dist, keep.size(), 2)) {
       FinishLinear(d, keep, {"ln_a", "b"}, dist);
       std::vector<double> y;

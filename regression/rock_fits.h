@@ -37,6 +37,11 @@ struct FitSettings {
   // depth is quantised to 0.02 ft); a state within 6 % of the fit is never an outlier, however
   // tightly the others agree.
   double min_scale = 0.02;
+  // Last, influence: an observation whose Cook's distance on the fit of the rest exceeds
+  // max_cooks_distance is discarded (one at a time, the largest first), so no single state
+  // decides a law. D_i = e_i^2 h_i / (p s^2 (1 - h_i)^2), s^2 = RSS / (n - p) floored at
+  // min_scale^2 so that an exact fit's well-placed points are kept. 1 is Cook's own bound.
+  double max_cooks_distance = 1.0;
 };
 
 // One parameter with its standard error and 95 % interval (t quantile on n - p).
@@ -65,7 +70,9 @@ struct LawFit {
   double r2_linear = 0.0;  // 1 - RSS / TSS of the law itself (R, P_dist)
   double aic = 0.0;        // n ln(RSS / n) + 2 p, RSS of the law itself
   double smearing = 1.0;   // log fits: Duan's factor mean(exp(residual)), E[R] = smearing K ...
-  int observations = 0;    // used
+  double max_leverage =
+      0.0;               // log fits: the largest hat value h_i of the rows used (p / n on average)
+  int observations = 0;  // used
   std::vector<Discarded> discarded;
   double discarded_fraction = 0.0;
   std::vector<std::string> notes;  // e.g. "y not determined: every N is 100 rev/min"

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "core/json_reader.h"
 #include "model/model_file.h"
@@ -227,6 +228,27 @@ TEST(FitSteadyState, CorruptedObservationsAreDiscardedWithTheirReasons) {
 // independent program's log once fitted y = 0.85 against a true 1.12 so). The physical
 // screens keep every such state out of both fits, each with its own reason, and the law
 // stays exact.
+// One state far out in ln W with a wrong R would decide x alone; its Cook's distance is far
+// above 1 and it is discarded, the exact law recovered from the rest, and the largest
+// leverage left reported.
+TEST(FitSteadyState, AnInfluentialStateIsScreenedByCooksDistance) {
+  ObservationTable t = Exact();
+  Observation far = t.rows.front();
+  far.w *= 20.0;              // ln W 3 beyond the others: leverage near 1
+  far.rate_ft_per_hr *= 0.5;  // and a rate the law does not give
+  t.rows.push_back(far);
+  t.logs.push_back(t.logs.front());
+  FitSettings s;
+  s.outlier_sigma = 1e9;  // the Huber rule would catch it too; this is the influence screen's
+  const RockFits r = FitSteadyState(t, s).rocks.at(0);
+  ASSERT_EQ(r.rate.discarded.size(), 1u);
+  EXPECT_EQ(r.rate.discarded[0].row, t.rows.size() - 1);
+  EXPECT_EQ(r.rate.discarded[0].Kind(), "high influence");
+  EXPECT_NEAR(r.rate.Value("x"), 0.8, 1e-10);
+  EXPECT_GT(r.rate.max_leverage, 0.0);
+  EXPECT_LT(r.rate.max_leverage, 1.0);
+}
+
 TEST(FitSteadyState, PhysicalScreensKeepTheNonRotatingFeedTestOut) {
   ObservationTable t = Exact();
   const std::size_t exact_rows = t.rows.size();
@@ -350,8 +372,10 @@ TEST(FitSteadyState, LabSweepsMatchNumpy) {
       std::string(DRILLKIT_SHARED_DIR) + "/data/public/lab-pdc-rop/ROP_data_Akhtarmanesh_SWG.csv",
       ReadObservationColumnMap(
           testing::SourcePath("tests/regression/maps/lab-pdc-rop.columns.json")));
+  // numpy fits every row: no outlier rule, no influence screen.
   FitSettings s;
   s.outlier_sigma = 1e9;
+  s.max_cooks_distance = std::numeric_limits<double>::infinity();
   const SteadyStateFits fits = FitSteadyState(t, s);
   const auto golden = ReadJsonFile(testing::SourcePath("tests/regression/golden/lab_pdc_rop.json"));
   ASSERT_EQ(fits.rocks.size(), golden["series"].size());
