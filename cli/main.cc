@@ -1,10 +1,12 @@
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <exception>
 #include <iostream>
 
 #include "cli/commands.h"
 #include "core/cleanup.h"
 #include "core/exit_code.h"
+#include "core/suggest.h"
 #include "core/version.h"
 
 // Exit codes (DESIGN.md): 0 success, 1 internal error, 2 bad usage or bad input, 3 ran but
@@ -34,7 +36,19 @@ int main(int argc, char** argv) {
   } catch (const CLI::Success& done) {
     return app.exit(done);
   } catch (const CLI::ParseError& usage) {
-    // One line, as for every other bad input (DESIGN.md's error policy).
+    // One line, as for every other bad input (DESIGN.md's error policy). A first word that
+    // names no subcommand is said so, with the nearest and the list.
+    std::vector<std::string> names;
+    for (const CLI::App* sub : app.get_subcommands({})) names.push_back(sub->get_name());
+    const std::string first = argc > 1 ? argv[1] : "";
+    if (!first.empty() && first[0] != '-' &&
+        std::find(names.begin(), names.end(), first) == names.end()) {
+      std::string all;
+      for (const std::string& name : names) all += (all.empty() ? "" : ", ") + name;
+      std::cerr << "drillkit: " << first << ": no such subcommand"
+                << drillkit::DidYouMean(first, names) << " (subcommands: " << all << ")\n";
+      return 2;
+    }
     std::cerr << "drillkit: " << usage.what() << " (see --help)\n";
     return 2;
   } catch (...) {
