@@ -311,6 +311,21 @@ void WriteChannelMap(const std::string& path, const ChannelMap& map) {
   WriteFileAtomically(path, [&](std::ostream& out) { out << document.dump(2) << '\n'; });
 }
 
+std::string ResolveChannelMap(const std::string& recording_path, const std::string& given) {
+  std::error_code error;
+  if (!std::filesystem::exists(recording_path, error)) {
+    throw InputError(recording_path, "", "no such file");
+  }
+  if (!given.empty()) return given;
+  const std::string sidecar = SidecarMapPath(recording_path);
+  if (!std::filesystem::exists(sidecar, error)) {
+    throw InputError(recording_path, "",
+                     "expected a channel map: pass --channels MAP or put " + sidecar +
+                         " beside the recording (docs/formats.md, \"Channel map\")");
+  }
+  return sidecar;
+}
+
 std::string SidecarMapPath(const std::string& recording_path) {
   std::filesystem::path path(recording_path);
   path.replace_extension(".channels.json");

@@ -100,4 +100,9 @@ void WriteChannelMap(const std::string& path, const ChannelMap& map);
 // The sidecar map of a recording: NAME.channels.json beside NAME.ext.
 std::string SidecarMapPath(const std::string& recording_path);
 
+// The channel map a recording is read with: `given`, or else its sidecar. Throws an
+// InputError naming the recording when it does not exist ("no such file"), or when no map is
+// given and none lies beside it (saying how to give one).
+std::string ResolveChannelMap(const std::string& recording_path, const std::string& given);
+
 }  // namespace drillkit::acquisition

@@ -12,6 +12,7 @@
 #include "core/csv.h"
 #include "core/error.h"
 #include "core/limits.h"
+#include "core/suggest.h"
 
 namespace drillkit::acquisition {
 namespace {
@@ -89,8 +90,9 @@ class TextExportSource final : public SampleSource {
     for (const std::string& name : wanted) {
       const auto it = std::find(header.begin(), header.end(), name);
       if (it == header.end() || it == index_it) {
-        throw InputError(path, "line " + std::to_string(header_line),
-                         "expected a column \"" + name + "\" in the header");
+        throw InputError(
+            path, "line " + std::to_string(header_line),
+            "expected a column \"" + name + "\" in the header" + DidYouMean(name, header));
       }
       wanted_columns_.push_back(static_cast<std::size_t>(it - header.begin()));
     }

@@ -195,7 +195,7 @@ struct Actuators {
 Actuators IdentifyActuators(const FitOptions& o, double assumed_feed_delay_s) {
   Actuators a;
   for (const std::string& log : o.logs) {
-    const std::string map = o.map_path.empty() ? acquisition::SidecarMapPath(log) : o.map_path;
+    const std::string map = acquisition::ResolveChannelMap(log, o.map_path);
     if (acquisition::ReadChannelMap(map).csv.index == acquisition::CsvLayout::Index::kDepth)
       continue;
     identification::DynamicsSeries series;

@@ -40,13 +40,7 @@ std::string SpanText(const acquisition::InvalidSpan& span, bool depth_indexed) {
 }
 
 void RunInspect(const InspectOptions& o) {
-  std::string map_path =
-      o.map_path.empty() ? acquisition::SidecarMapPath(o.recording_path) : o.map_path;
-  if (o.map_path.empty() && !std::filesystem::exists(map_path)) {
-    throw InputError(
-        o.recording_path, "",
-        "expected a channel map: pass --channels MAP or put " + map_path + " beside the recording");
-  }
+  const std::string map_path = acquisition::ResolveChannelMap(o.recording_path, o.map_path);
   const acquisition::ChannelMap map = acquisition::ReadChannelMap(map_path);
   acquisition::RecordingReader reader(o.recording_path, map, map_path);
   const acquisition::SourceInfo& info = reader.info();

@@ -14,7 +14,7 @@ namespace drillkit::cli {
 namespace {
 
 std::string MapOf(const std::string& log, const std::string& map_path) {
-  return map_path.empty() ? acquisition::SidecarMapPath(log) : map_path;
+  return acquisition::ResolveChannelMap(log, map_path);
 }
 
 bool IsDepthIndexed(const std::string& log, const std::string& map_path) {

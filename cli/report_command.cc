@@ -196,7 +196,7 @@ std::string RockFigures(const regression::RockFits& r,
 }
 
 std::string ActuatorSection(const std::string& log) {
-  const std::string map = acquisition::SidecarMapPath(log);
+  const std::string map = acquisition::ResolveChannelMap(log, "");
   const identification::DynamicsSeries series = identification::DeriveDynamicsSeries(log, map);
   std::string html = "<h2>Actuators (section 6.2)</h2>\n<p>From " + Html(log) + ". " +
                      Html(series.filters) + ".</p>\n";

@@ -55,7 +55,7 @@ bool IsVibration(acquisition::Quantity q) {
 void RunSpectrum(const SpectrumOptions& o) {
   std::vector<Band> bands;
   for (const std::string& text : o.bands) bands.push_back(ParseBand(text));
-  const std::string map_path = o.map_path.empty() ? acquisition::SidecarMapPath(o.log) : o.map_path;
+  const std::string map_path = acquisition::ResolveChannelMap(o.log, o.map_path);
   acquisition::ReaderOptions reader_options;
   reader_options.watch_health = false;  // a spectrum needs the samples, not their judgement
   acquisition::RecordingReader reader(o.log, acquisition::ReadChannelMap(map_path), map_path, {},

@@ -217,8 +217,7 @@ AnalysisSeries DeriveSeriesOfFile(const std::string& recording_path,
                                   const std::string& map_path,
                                   const SeriesSettings& settings) {
   using acquisition::Quantity;
-  const std::string map_file =
-      map_path.empty() ? acquisition::SidecarMapPath(recording_path) : map_path;
+  const std::string map_file = acquisition::ResolveChannelMap(recording_path, map_path);
   acquisition::RecordingReader reader(recording_path, acquisition::ReadChannelMap(map_file),
                                       map_file,
                                       {Quantity::kFeedPressure, Quantity::kRotarySpeed,

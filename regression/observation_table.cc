@@ -13,6 +13,7 @@
 #include "core/csv.h"
 #include "core/error.h"
 #include "core/json_reader.h"
+#include "core/suggest.h"
 
 namespace drillkit::regression {
 namespace {
@@ -71,7 +72,13 @@ class Csv {
   std::size_t Column(const std::string& name) const {
     const auto it = columns_.find(name);
     if (it == columns_.end()) {
-      throw InputError(path_, "header", "expected a column named \"" + name + "\"");
+      std::string hint = DidYouMean(name, header_);
+      if (hint.empty() && !Has("log")) {
+        hint =
+            " (a table of your own? map its columns with --columns, docs/formats.md, "
+            "\"Observation columns\")";
+      }
+      throw InputError(path_, "header", "expected a column named \"" + name + "\"" + hint);
     }
     return it->second;
   }

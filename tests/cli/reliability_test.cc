@@ -290,6 +290,40 @@ std::vector<Case> Cases() {
                                          in.Path("none.json")};
        },
        2, "none.json: no such file"},
+      {"a misspelt subcommand",
+       [](const Inputs&) {
+         return std::vector<std::string>{"simulat", "--model", "m.json"};
+       },
+       2, "simulat: no such subcommand; did you mean \"simulate\"? (subcommands: model,"},
+      {"inspect: a recording that does not exist",
+       [](const Inputs& in) {
+         return std::vector<std::string>{"inspect", in.Path("gone.flac")};
+       },
+       2, "gone.flac: no such file"},
+      {"inspect: a recording without a map beside it",
+       [](const Inputs& in) {
+         return std::vector<std::string>{"inspect", in.dir().Write("bare.csv", "time_s,W\n0,1\n")};
+       },
+       2, "bare.csv: expected a channel map: pass --channels MAP or put"},
+      {"fit: a foreign table without --columns",
+       [](const Inputs& in) {
+         return std::vector<std::string>{"fit", "--observations",
+                                         in.dir().Write("own.csv", "name,WOB\nA,1\n")};
+       },
+       2,
+       "own.csv: header: expected a column named \"log\" (a table of your own? map its columns "
+       "with --columns"},
+      {"inspect: a map naming a column nearly as the header does",
+       [](const Inputs& in) {
+         in.dir().Write("near.channels.json",
+                        R"({"schema": "drillkit.channels/1", "csv": {"index_column": "time_s"},
+                            "channels": [{"column": "Weight on bit kkgf",
+                                          "quantity": "weight_on_bit", "unit": "klbf"}]})");
+         return std::vector<std::string>{
+             "inspect", in.dir().Write("near.csv", "time_s,Weight on Bit\n0,1\n0.1,1\n")};
+       },
+       2,
+       "expected a column \"Weight on bit kkgf\" in the header; did you mean \"Weight on Bit\"?"},
       {"batch: an empty run",
        [](const Inputs& in) {
          return std::vector<std::string>{
