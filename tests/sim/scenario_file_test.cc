@@ -158,8 +158,9 @@ TEST_F(BadScenario, UnknownRockInTheKnownStrata) {
   EXPECT_THAT(ErrorOf(doc), HasSubstr("known_strata layers[0].rock: unknown rock id \"granite\""));
   doc = Fig83();
   doc["controller"]["feed_forward"] = {{"enabled", true}, {"depth_margin_ft", -0.1}};
-  EXPECT_THAT(ErrorOf(doc),
-              HasSubstr("controller.feed_forward.depth_margin_ft: expected a number from 0 to 100"));
+  EXPECT_THAT(
+      ErrorOf(doc),
+      HasSubstr("controller.feed_forward.depth_margin_ft: expected a number from 0 to 100"));
 }
 
 TEST(ScenarioFile, ReadsTheScheduledControllersSettings) {
