@@ -9,11 +9,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${FUZZ_SECONDS:-15}
 jobs=${FUZZ_JOBS:-$(nproc)}
-targets=(channel_map strata model text_export las scenario protocol observations simulate)
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDRILLKIT_FUZZ=ON \
   -DDRILLKIT_BUILD_BENCH=OFF >/dev/null
-# Only the fuzz targets and the libraries they link: the CLI is not fuzzed.
-cmake --build build-fuzz -j "$(nproc)" --target "${targets[@]/%/_fuzz}"
+cmake --build build-fuzz -j "$(nproc)"
 
 fuzz_one() {
   local target=$1 seconds=$2 shared=../shared/data/public
@@ -39,5 +37,5 @@ fuzz_one() {
 }
 export -f fuzz_one
 
-printf '%s\n' "${targets[@]}" |
+printf '%s\n' channel_map strata model text_export las scenario protocol observations simulate |
   xargs -P "$jobs" -I{} bash -c 'fuzz_one "$1" "$2"' _ {} "$seconds"
