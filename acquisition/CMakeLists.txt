@@ -3,5 +3,6 @@ pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
 
 drillkit_add_library(acquisition
   SOURCES quantity.cc number_text.cc timestamp.cc channel_map.cc sound_file_source.cc text_export_source.cc las_source.cc
+          survey.cc
           health.cc depth.cc recording.cc recording_writer.cc instrument.cc field_layout.cc
   DEPENDS drillkit::core PkgConfig::SNDFILE)

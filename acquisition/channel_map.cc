@@ -7,6 +7,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/json_reader.h"
+#include "core/suggest.h"
 
 namespace drillkit::acquisition {
 namespace {
@@ -64,7 +65,8 @@ Calibration ReadCalibration(const JsonNode& node) {
   return c;
 }
 
-nlohmann::json CalibrationToJson(const Calibration& c) {
+template <class Json>
+Json CalibrationToJson(const Calibration& c) {
   switch (c.kind) {
     case Calibration::Kind::kTable:
       return {{"table", {{"volts", c.table_volts}, {"values", c.table_values}}}};
@@ -133,6 +135,7 @@ ChannelMap ChannelMapFromJson(const nlohmann::json& document, const std::string&
   root.ExpectOnlyKeys({"schema", "description", "sample_rate_hz", "channel_count",
                        "full_scale_volts", "sample_units", "csv", "rig", "channels"});
   ChannelMap map;
+  map.description = root.StringOr("description", "");
   if (const auto v = root.Find("sample_rate_hz"))
     map.sample_rate_hz = v->NumberInHalfOpen(0.0, 1e6);
   if (const auto v = root.Find("channel_count")) {
@@ -198,7 +201,7 @@ ChannelMap ChannelMapFromJson(const nlohmann::json& document, const std::string&
   std::set<Quantity> quantities;
   root.At("channels").ForEachElement([&](const JsonNode& node) {
     node.ExpectOnlyKeys({"index", "column", "quantity", "name", "unit", "calibration",
-                         "full_scale_volts", "minus_retention"});
+                         "full_scale_volts", "minus_retention", "comment"});
     ChannelSpec channel;
     if (const auto v = node.Find("index")) {
       const auto index = v->Integer();
@@ -227,10 +230,14 @@ ChannelMap ChannelMapFromJson(const nlohmann::json& document, const std::string&
     channel.name = node.StringOr("name", std::string(QuantityName(channel.quantity)));
     channel.unit = node.StringOr("unit", std::string(InternalUnit(channel.quantity)));
     if (!ConversionToInternal(channel.quantity, channel.unit)) {
-      node.At("unit").Fail("expected a unit convertible to " +
-                           std::string(InternalUnit(channel.quantity)) + ", got \"" + channel.unit +
-                           "\"");
+      const std::vector<std::string> accepted = AcceptedUnits(channel.quantity);
+      std::string list;
+      for (const std::string& unit : accepted) list += (list.empty() ? "" : ", ") + unit;
+      node.At("unit").Fail("expected a unit of " + std::string(QuantityName(channel.quantity)) +
+                           " (" + list + "), got \"" + channel.unit + "\"" +
+                           DidYouMean(channel.unit, accepted));
     }
+    channel.comment = node.StringOr("comment", "");
     if (const auto c = node.Find("calibration")) channel.calibration = ReadCalibration(*c);
     if (channel.calibration.kind == Calibration::Kind::kPulse &&
         channel.quantity != Quantity::kRotarySpeed &&
@@ -264,15 +271,20 @@ ChannelMap ReadChannelMap(const std::string& path) {
   return ChannelMapFromJson(ReadJsonFile(path), path);
 }
 
-nlohmann::json ChannelMapToJson(const ChannelMap& map) {
-  nlohmann::json out = {{"schema", "drillkit.channels/" + std::to_string(kMajorVersion)}};
+namespace {
+
+// The map as JSON of either kind: ordered (members as a user reads them, for files) or not.
+template <class Json>
+Json MapToJson(const ChannelMap& map) {
+  Json out = {{"schema", "drillkit.channels/" + std::to_string(kMajorVersion)}};
+  if (!map.description.empty()) out["description"] = map.description;
   if (map.sample_rate_hz) out["sample_rate_hz"] = *map.sample_rate_hz;
   if (map.channel_count) out["channel_count"] = *map.channel_count;
   out["full_scale_volts"] = map.full_scale_volts;
   out["sample_units"] = map.samples_are_counts ? "counts" : "normalized";
   {
     const CsvLayout& layout = map.csv;
-    nlohmann::json csv = {{"index_column", layout.index_column}, {"units_row", layout.units_row}};
+    Json csv = {{"index_column", layout.index_column}, {"units_row", layout.units_row}};
     if (layout.delimiter != '\0') csv["delimiter"] = std::string(1, layout.delimiter);
     if (!layout.header_after.empty()) csv["header_after"] = layout.header_after;
     if (!layout.data_after.empty()) csv["data_after"] = layout.data_after;
@@ -289,15 +301,16 @@ nlohmann::json ChannelMapToJson(const ChannelMap& map) {
                 {"longest_insert_in", map.rig.longest_insert_in},
                 {"retention_pressure_psi", map.rig.retention_pressure_psi},
                 {"initial_rods", map.rig.initial_rods}};
-  nlohmann::json channels = nlohmann::json::array();
+  Json channels = Json::array();
   for (const ChannelSpec& c : map.channels) {
-    nlohmann::json entry;
+    Json entry;
     if (c.index) entry["index"] = *c.index;
     if (c.column) entry["column"] = *c.column;
     entry["quantity"] = QuantityName(c.quantity);
     entry["name"] = c.name;
     entry["unit"] = c.unit;
-    entry["calibration"] = CalibrationToJson(c.calibration);
+    if (!c.comment.empty()) entry["comment"] = c.comment;
+    entry["calibration"] = CalibrationToJson<Json>(c.calibration);
     if (c.full_scale_volts) entry["full_scale_volts"] = *c.full_scale_volts;
     if (c.minus_retention) entry["minus_retention"] = true;
     channels.push_back(entry);
@@ -306,9 +319,19 @@ nlohmann::json ChannelMapToJson(const ChannelMap& map) {
   return out;
 }
 
+}  // namespace
+
+nlohmann::json ChannelMapToJson(const ChannelMap& map) {
+  return MapToJson<nlohmann::json>(map);
+}
+
+std::string ChannelMapText(const ChannelMap& map) {
+  return MapToJson<nlohmann::ordered_json>(map).dump(2) + "\n";
+}
+
 void WriteChannelMap(const std::string& path, const ChannelMap& map) {
-  const nlohmann::json document = ChannelMapToJson(map);
-  WriteFileAtomically(path, [&](std::ostream& out) { out << document.dump(2) << '\n'; });
+  const std::string text = ChannelMapText(map);
+  WriteFileAtomically(path, [&](std::ostream& out) { out << text; });
 }
 
 std::string ResolveChannelMap(const std::string& recording_path, const std::string& given) {
@@ -319,9 +342,11 @@ std::string ResolveChannelMap(const std::string& recording_path, const std::stri
   if (!given.empty()) return given;
   const std::string sidecar = SidecarMapPath(recording_path);
   if (!std::filesystem::exists(sidecar, error)) {
-    throw InputError(recording_path, "",
-                     "expected a channel map: pass --channels MAP or put " + sidecar +
-                         " beside the recording (docs/formats.md, \"Channel map\")");
+    throw InputError(
+        recording_path, "",
+        "expected a channel map: pass --channels MAP or put " + sidecar +
+            " beside the recording, or draft one from the file with \"drillkit map draft " +
+            recording_path + " -o MAP\" (docs/formats.md, \"Channel map\")");
   }
   return sidecar;
 }

@@ -41,6 +41,7 @@ struct ChannelSpec {
   Calibration calibration;
   std::optional<double> full_scale_volts;  // overrides the map's
   bool minus_retention = false;            // feed: W = P_a - retention pressure (eq. 4.5)
+  std::string comment;  // why the channel is mapped so (a drafted map says); not read further
 };
 
 // Facts of the rig that turn channels into drilling quantities (sections 4.2, 4.5).
@@ -74,6 +75,7 @@ struct CsvLayout {
 
 // `drillkit.channels/1` (docs/formats.md): how to read one recording.
 struct ChannelMap {
+  std::string description;               // free text, kept as it is
   std::optional<double> sample_rate_hz;  // when given, must match the recording
   std::optional<int> channel_count;      // when given, must match the recording
   double full_scale_volts = 1.0;         // a normalised sample of 1.0 is this many volts
@@ -95,6 +97,8 @@ struct ChannelMap {
 ChannelMap ChannelMapFromJson(const nlohmann::json& document, const std::string& file);
 ChannelMap ReadChannelMap(const std::string& path);
 nlohmann::json ChannelMapToJson(const ChannelMap& map);
+// The map as the text of a file, its members in the order a user reads them.
+std::string ChannelMapText(const ChannelMap& map);
 void WriteChannelMap(const std::string& path, const ChannelMap& map);
 
 // The sidecar map of a recording: NAME.channels.json beside NAME.ext.

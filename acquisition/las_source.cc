@@ -1,6 +1,7 @@
 // LAS 1.2 and 2.0 well logs (the CWLS Log ASCII Standard), read as a SampleSource.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -33,22 +34,53 @@ std::string Upper(std::string text) {
 // UTF-16LE (seen in the wild, with or without a byte-order mark) to 8-bit text: a LAS
 // header starts with '~' or '#', so a zero second byte gives the encoding away; characters
 // outside ASCII become '?'.
+void AppendUtf8(std::uint32_t code, std::string& out) {
+  if (code < 0x80) {
+    out += static_cast<char>(code);
+  } else if (code < 0x800) {
+    out += static_cast<char>(0xC0 | (code >> 6));
+    out += static_cast<char>(0x80 | (code & 0x3F));
+  } else if (code < 0x10000) {
+    out += static_cast<char>(0xE0 | (code >> 12));
+    out += static_cast<char>(0x80 | ((code >> 6) & 0x3F));
+    out += static_cast<char>(0x80 | (code & 0x3F));
+  } else {
+    out += static_cast<char>(0xF0 | (code >> 18));
+    out += static_cast<char>(0x80 | ((code >> 12) & 0x3F));
+    out += static_cast<char>(0x80 | ((code >> 6) & 0x3F));
+    out += static_cast<char>(0x80 | (code & 0x3F));
+  }
+}
+
+// UTF-16LE (with its byte order mark, or ASCII text with zero high bytes) as UTF-8, pairs of
+// surrogates joined and a lone one replaced by U+FFFD; UTF-8 without its byte order mark;
+// anything else as Latin-1 (cp1252 files), in UTF-8.
 std::string Decode(std::string raw) {
   const bool bom = raw.size() >= 2 && static_cast<unsigned char>(raw[0]) == 0xFF &&
                    static_cast<unsigned char>(raw[1]) == 0xFE;
   const bool zero_high = raw.size() >= 2 && raw[0] != 0 && raw[1] == 0;
   if (bom || zero_high) {
+    constexpr std::uint32_t kReplacement = 0xFFFD;
+    const auto unit = [&](std::size_t i) {
+      return static_cast<std::uint32_t>(static_cast<unsigned char>(raw[i])) |
+             static_cast<std::uint32_t>(static_cast<unsigned char>(raw[i + 1])) << 8;
+    };
     std::string text;
     for (std::size_t i = bom ? 2 : 0; i + 1 < raw.size(); i += 2) {
-      if (raw[i + 1] == 0)
-        text += raw[i];
-      else
-        text += '?';
+      std::uint32_t code = unit(i);
+      if (code >= 0xD800 && code < 0xDC00 && i + 3 < raw.size() && unit(i + 2) >= 0xDC00 &&
+          unit(i + 2) < 0xE000) {
+        code = 0x10000 + ((code - 0xD800) << 10) + (unit(i + 2) - 0xDC00);
+        i += 2;
+      } else if (code >= 0xD800 && code < 0xE000) {
+        code = kReplacement;
+      }
+      AppendUtf8(code, text);
     }
     return text;
   }
   if (raw.size() >= 3 && raw.compare(0, 3, "\xEF\xBB\xBF") == 0) raw.erase(0, 3);
-  return raw;
+  return AsUtf8(raw);
 }
 
 // One header line "MNEM.UNIT  VALUE : DESCRIPTION".
@@ -195,6 +227,8 @@ class LasSource final : public SampleSource {
     }
     info_.format += wrapped_ ? ", wrapped" : ", unwrapped";
     info_.format += info_.depth_indexed ? ", depth-indexed" : ", time-indexed";
+    info_.index_name = curves[0];
+    info_.index_unit = units[0];
     for (std::size_t i = 1; i < curves.size(); ++i) {
       info_.column_names.push_back(curves[i]);
       info_.column_units.push_back(units[i]);

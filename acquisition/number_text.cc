@@ -1,9 +1,13 @@
 #include "acquisition/number_text.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <string>
+
+#include "core/csv.h"
 
 namespace drillkit::acquisition {
 
@@ -32,6 +36,73 @@ std::optional<double> ParseDecimal(std::string_view text, bool decimal_comma) {
 bool IsMissingValue(std::string_view text) {
   return text.empty() || text == "nan" || text == "NaN" || text == "NAN" || text == "-nan" ||
          text == "NA" || text == "ERR" || text.find_first_not_of('-') == std::string_view::npos;
+}
+
+std::string_view TrimCell(std::string_view text) {
+  while (!text.empty() && (text.front() == ' ' || text.front() == '\r')) text.remove_prefix(1);
+  while (!text.empty() && (text.back() == ' ' || text.back() == '\r')) text.remove_suffix(1);
+  return text;
+}
+
+namespace {
+
+bool IsValidUtf8(std::string_view text) {
+  std::size_t i = 0;
+  while (i < text.size()) {
+    const auto byte = static_cast<unsigned char>(text[i]);
+    const std::size_t length = byte < 0x80           ? 1
+                               : (byte >> 5) == 0x6  ? 2
+                               : (byte >> 4) == 0xE  ? 3
+                               : (byte >> 3) == 0x1E ? 4
+                                                     : 0;
+    if (length == 0 || i + length > text.size()) return false;
+    for (std::size_t k = 1; k < length; ++k) {
+      if ((static_cast<unsigned char>(text[i + k]) >> 6) != 0x2) return false;
+    }
+    i += length;
+  }
+  return true;
+}
+
+}  // namespace
+
+std::string AsUtf8(std::string_view text) {
+  if (IsValidUtf8(text)) return std::string(text);
+  std::string out;
+  for (const char c : text) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (byte < 0x80) {
+      out += c;
+    } else {
+      out += static_cast<char>(0xC0 | (byte >> 6));
+      out += static_cast<char>(0x80 | (byte & 0x3F));
+    }
+  }
+  return out;
+}
+
+void StripByteOrderMark(std::string& line) {
+  if (line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);
+}
+
+char DetectDelimiter(std::string_view header) {
+  const auto count = [&](char c) { return std::count(header.begin(), header.end(), c); };
+  const long commas = count(','), semicolons = count(';'), tabs = count('\t');
+  if (tabs >= commas && tabs >= semicolons && tabs > 0) return '\t';
+  if (semicolons > commas) return ';';
+  return ',';
+}
+
+std::vector<std::string> SplitRow(std::string_view line, char delimiter) {
+  std::vector<std::string> cells;
+  SplitCsvLine(line, delimiter, cells);
+  for (auto& cell : cells) cell = std::string(TrimCell(cell));
+  return cells;
+}
+
+std::optional<double> ParseCell(const std::string& cell, char delimiter) {
+  if (IsMissingValue(cell)) return std::numeric_limits<double>::quiet_NaN();
+  return ParseDecimal(cell, delimiter != ',');
 }
 
 }  // namespace drillkit::acquisition

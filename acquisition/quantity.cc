@@ -1,6 +1,7 @@
 #include "acquisition/quantity.h"
 
 #include <array>
+#include <cctype>
 #include <utility>
 
 namespace drillkit::acquisition {
@@ -66,40 +67,79 @@ std::string_view InternalUnit(Quantity quantity) {
   return Find(quantity).unit;
 }
 
+namespace {
+
+struct UnitEntry {
+  std::string_view internal;
+  std::string_view unit;
+  double factor;
+};
+
+// Every unit drillkit converts, by the internal unit it converts to.
+constexpr std::array<UnitEntry, 25> kUnits = {{
+    {"psi", "kPa", 0.1450377377},
+    {"psi", "MPa", 145.0377377},
+    {"psi", "bar", 14.50377377},
+    {"psi", "Pa", 1.450377377e-4},
+    {"rpm", "rev/min", 1.0},
+    {"rpm", "Hz", 60.0},
+    {"rpm", "rev/s", 60.0},
+    {"ft", "in", 1.0 / 12.0},
+    {"ft", "m", 1.0 / 0.3048},
+    {"ft", "cm", 1.0 / 30.48},
+    {"ft", "mm", 1.0 / 304.8},
+    {"g", "m/s2", 1.0 / 9.80665},
+    {"g", "m/s^2", 1.0 / 9.80665},
+    {"klbf", "lbf", 1e-3},
+    {"klbf", "kN", 0.2248089431},
+    {"klbf", "kkgf", 2.2046226218},
+    {"klbf", "t", 2.2046226218},
+    {"ft_lbf", "kN.m", 737.5621493},
+    {"ft_lbf", "N.m", 0.7375621493},
+    {"ft/hr", "m/h", 1.0 / 0.3048},
+    {"ft/hr", "ft/min", 60.0},
+    {"ft/hr", "cm/min", 60.0 / 30.48},
+    {"ft/hr", "m/min", 60.0 / 0.3048},
+    {"ft/hr", "m/hr", 1.0 / 0.3048},
+    {"ft/hr", "ft/h", 1.0},
+}};
+
+bool SameLetters(std::string_view a, std::string_view b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (std::tolower(static_cast<unsigned char>(a[i])) !=
+        std::tolower(static_cast<unsigned char>(b[i]))) {
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
 std::optional<UnitConversion> ConversionToInternal(Quantity quantity, std::string_view unit) {
   const std::string_view internal = InternalUnit(quantity);
-  if (unit == internal) return UnitConversion{};
-  using Table = std::initializer_list<std::pair<std::string_view, double>>;
-  const auto lookup = [&](Table table) -> std::optional<UnitConversion> {
-    for (const auto& [name, factor] : table) {
-      if (name == unit) return UnitConversion{factor, 0.0};
-    }
-    return std::nullopt;
-  };
-  if (internal == "psi") {
-    return lookup({{"kPa", 0.1450377377},
-                   {"MPa", 145.0377377},
-                   {"bar", 14.50377377},
-                   {"Pa", 1.450377377e-4}});
+  if (unit == internal || internal.empty()) return UnitConversion{};
+  for (const UnitEntry& entry : kUnits) {
+    if (entry.internal == internal && entry.unit == unit) return UnitConversion{entry.factor, 0.0};
   }
-  if (internal == "rpm") return lookup({{"rev/min", 1.0}, {"Hz", 60.0}, {"rev/s", 60.0}});
-  if (internal == "ft") {
-    return lookup(
-        {{"in", 1.0 / 12.0}, {"m", 1.0 / 0.3048}, {"cm", 1.0 / 30.48}, {"mm", 1.0 / 304.8}});
+  return std::nullopt;
+}
+
+std::vector<std::string> AcceptedUnits(Quantity quantity) {
+  const std::string_view internal = InternalUnit(quantity);
+  if (internal.empty()) return {};
+  std::vector<std::string> units = {std::string(internal)};
+  for (const UnitEntry& entry : kUnits) {
+    if (entry.internal == internal) units.emplace_back(entry.unit);
   }
-  if (internal == "g") return lookup({{"m/s2", 1.0 / 9.80665}, {"m/s^2", 1.0 / 9.80665}});
-  if (internal == "klbf") {
-    return lookup(
-        {{"lbf", 1e-3}, {"kN", 0.2248089431}, {"kkgf", 2.2046226218}, {"t", 2.2046226218}});
+  return units;
+}
+
+std::optional<std::string> AcceptedSpelling(Quantity quantity, std::string_view unit) {
+  for (const std::string& accepted : AcceptedUnits(quantity)) {
+    if (SameLetters(accepted, unit)) return accepted;
   }
-  if (internal == "ft_lbf") return lookup({{"kN.m", 737.5621493}, {"N.m", 0.7375621493}});
-  if (internal == "ft/hr") {
-    return lookup({{"m/h", 1.0 / 0.3048},
-                   {"ft/min", 60.0},
-                   {"cm/min", 60.0 / 30.48},
-                   {"m/min", 60.0 / 0.3048}});
-  }
-  if (internal.empty()) return UnitConversion{};
   return std::nullopt;
 }
 

@@ -3,6 +3,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace drillkit::acquisition {
 
@@ -43,12 +44,18 @@ std::string_view InternalUnit(Quantity quantity);
 // Factor and offset from `unit` to the quantity's internal unit, value_internal =
 // factor * value + offset: psi from psi, kPa, MPa, bar; rpm from rpm, rev/min, Hz (rev/s);
 // ft from ft, in, m, cm, mm; g from g, m/s2; klbf from klbf, lbf, kN, kkgf, t; ft lbf from
-// ft lbf, kN.m, N.m; ft/hr from ft/hr, m/h, ft/min, cm/min, m/min. Empty when the unit is
-// unknown or does not fit the quantity.
+// ft lbf, kN.m, N.m; ft/hr from ft/hr, ft/h, m/h, m/hr, ft/min, cm/min, m/min. Empty when the unit
+// is unknown or does not fit the quantity.
 struct UnitConversion {
   double factor = 1.0;
   double offset = 0.0;
 };
 std::optional<UnitConversion> ConversionToInternal(Quantity quantity, std::string_view unit);
+// The units ConversionToInternal accepts for `quantity`, its internal unit first (empty for
+// voice and unused, which take any).
+std::vector<std::string> AcceptedUnits(Quantity quantity);
+// The accepted unit that `unit` spells in other letter case ("RPM" -> "rpm", "KPA" -> "kPa"),
+// or empty.
+std::optional<std::string> AcceptedSpelling(Quantity quantity, std::string_view unit);
 
 }  // namespace drillkit::acquisition

@@ -21,6 +21,9 @@ struct SourceInfo {
   // a units row (or empty). `channels` counts only the columns read.
   std::vector<std::string> column_names;
   std::vector<std::string> column_units;
+  // Text and LAS: the index column or curve and its unit as the file gives it.
+  std::string index_name;
+  std::string index_unit;
 };
 
 // A recording as raw frames: volts (normalised samples times nothing yet) or counts from

@@ -22,36 +22,6 @@ constexpr std::size_t kRowsForRate = 200;
 constexpr double kMinStepS = 1e-6;
 constexpr double kMaxGapS = 3600.0;
 
-std::string_view Trim(std::string_view text) {
-  while (!text.empty() && (text.front() == ' ' || text.front() == '\r')) text.remove_prefix(1);
-  while (!text.empty() && (text.back() == ' ' || text.back() == '\r')) text.remove_suffix(1);
-  return text;
-}
-
-// Splits one line per RFC 4180 (core/csv.h) and trims each cell. A quote left open at the
-// end of the line is taken as closed there: a logger's row is one line.
-std::vector<std::string> SplitRow(std::string_view line, char delimiter) {
-  std::vector<std::string> cells;
-  SplitCsvLine(line, delimiter, cells);
-  for (auto& cell : cells) cell = std::string(Trim(cell));
-  return cells;
-}
-
-char DetectDelimiter(std::string_view header) {
-  const auto count = [&](char c) { return std::count(header.begin(), header.end(), c); };
-  const long commas = count(','), semicolons = count(';'), tabs = count('\t');
-  if (tabs >= commas && tabs >= semicolons && tabs > 0) return '\t';
-  if (semicolons > commas) return ';';
-  return ',';
-}
-
-// A cell as a number, NaN for a missing value. Decimal commas are accepted where the
-// delimiter is not a comma.
-std::optional<double> ParseNumber(const std::string& cell, char delimiter) {
-  if (IsMissingValue(cell)) return kNaN;
-  return ParseDecimal(cell, delimiter != ',');
-}
-
 class TextExportSource final : public SampleSource {
  public:
   TextExportSource(const std::string& path,
@@ -66,14 +36,15 @@ class TextExportSource final : public SampleSource {
     if (!NextLine(line))
       throw InputError(path, "line 1", "expected a header row, got an empty file");
     const std::size_t header_line = line_number_;
+    if (header_line == 1) StripByteOrderMark(line);
     delimiter_ = layout_.delimiter != '\0' ? layout_.delimiter : DetectDelimiter(line);
-    const std::vector<std::string> header = SplitRow(line, delimiter_);
+    const std::vector<std::string> header = SplitRow(AsUtf8(line), delimiter_);
     width_ = header.size();
     std::vector<std::string> units;
     if (layout_.units_row) {
       if (!NextLine(line))
         throw InputError(path, "line " + std::to_string(line_number_ + 1), "expected a units row");
-      units = SplitRow(line, delimiter_);
+      units = SplitRow(AsUtf8(line), delimiter_);
     }
     const auto index_it = std::find(header.begin(), header.end(), layout_.index_column);
     if (index_it == header.end()) {
@@ -81,6 +52,10 @@ class TextExportSource final : public SampleSource {
                        "expected an index column \"" + layout_.index_column + "\" in the header");
     }
     index_column_ = static_cast<std::size_t>(index_it - header.begin());
+    info_.index_name = layout_.index_column;
+    info_.index_unit = layout_.index == CsvLayout::Index::kDepth ? layout_.index_unit
+                       : index_column_ < units.size()            ? units[index_column_]
+                                                                 : "";
     for (std::size_t i = 0; i < header.size(); ++i) {
       if (i == index_column_) continue;
       info_.column_names.push_back(header[i]);
@@ -207,7 +182,7 @@ class TextExportSource final : public SampleSource {
   bool NextLine(std::string& line) {
     while (!ended_ && ReadBoundedLine(in_, line, info_.path, line_number_ + 1)) {
       ++line_number_;
-      const std::string_view trimmed = Trim(line);
+      const std::string_view trimmed = TrimCell(line);
       if (trimmed.empty()) continue;
       if (!layout_.data_until.empty() && trimmed == layout_.data_until) break;
       return true;
@@ -220,7 +195,7 @@ class TextExportSource final : public SampleSource {
     std::string line;
     while (ReadBoundedLine(in_, line, info_.path, line_number_ + 1)) {
       ++line_number_;
-      if (Trim(line) == marker) return;
+      if (TrimCell(line) == marker) return;
     }
     throw InputError(info_.path, "line " + std::to_string(line_number_),
                      std::string("expected ") + what + " \"" + marker + "\", reached the end");
@@ -241,7 +216,7 @@ class TextExportSource final : public SampleSource {
       const std::size_t c = index_column_;
       const std::optional<double> index = layout_.index == CsvLayout::Index::kTimestamp
                                               ? ParseTimestamp(cells[c])
-                                              : ParseNumber(cells[c], delimiter_);
+                                              : ParseCell(cells[c], delimiter_);
       if (!index || !std::isfinite(*index)) {
         throw InputError(
             info_.path,
@@ -253,7 +228,7 @@ class TextExportSource final : public SampleSource {
       row.index = *index;
     }
     for (const std::size_t c : wanted_columns_) {
-      const std::optional<double> value = ParseNumber(cells[c], delimiter_);
+      const std::optional<double> value = ParseCell(cells[c], delimiter_);
       if (!value) {
         const std::size_t column = c < index_column_ ? c : c - 1;
         throw InputError(

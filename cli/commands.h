@@ -12,6 +12,7 @@ void AddStrataCommands(CLI::App& app);
 void AddSimulateCommand(CLI::App& app);
 void AddSynthCommand(CLI::App& app);
 void AddInspectCommand(CLI::App& app);
+void AddMapCommands(CLI::App& app);
 void AddFilterInfoCommand(CLI::App& app);
 void AddDeriveCommand(CLI::App& app);
 void AddObserveCommand(CLI::App& app);

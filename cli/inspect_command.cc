@@ -7,6 +7,7 @@
 #include <string>
 
 #include "acquisition/recording.h"
+#include "acquisition/survey.h"
 #include "cli/commands.h"
 #include "cli/table.h"
 #include "core/error.h"
@@ -39,7 +40,61 @@ std::string SpanText(const acquisition::InvalidSpan& span, bool depth_indexed) {
          Fixed(span.end_s, 2) + unit;
 }
 
+std::string IndexLine(const acquisition::FileSurvey& s) {
+  if (!s.has_index) return "none: no time or depth column";
+  const std::string name = "\"" + s.index_name + "\", ";
+  const std::string rows = std::to_string(s.rows) + " rows";
+  if (s.depth_indexed) {
+    return name + "depth in " + s.index_unit + ", " + rows + ", " + Significant(s.first_index) +
+           " to " + Significant(s.last_index) + " " + s.index_unit + ", median step " +
+           Significant(s.median_step) + " " + s.index_unit;
+  }
+  const bool stamps = s.layout.index == acquisition::CsvLayout::Index::kTimestamp &&
+                      s.kind == acquisition::FileSurvey::Kind::kText;
+  std::string line = name + (stamps ? "timestamps, " : "time in s, ") + rows + " over " +
+                     Significant(s.last_index - s.first_index) + " s";
+  if (s.sample_rate_hz > 0.0) {
+    line += ", median step " + Significant(1.0 / s.sample_rate_hz) + " s (" +
+            Significant(s.sample_rate_hz) + " Hz)";
+  }
+  return line;
+}
+
+// Without a map: what the file holds, each column with its unit, range and a guess.
+void PrintSurvey(const std::string& path) {
+  const acquisition::FileSurvey s = acquisition::SurveyRecording(path);
+  const bool is_sound = s.kind == acquisition::FileSurvey::Kind::kSound;
+  std::cout << path << "\n"
+            << "  format:   " << s.format << "\n"
+            << "  index:    " << IndexLine(s) << "\n"
+            << "  columns:  " << s.columns.size() + (is_sound || !s.has_index ? 0 : 1)
+            << (is_sound ? " channels" : " in the file") << "\n"
+            << "  map:      none; \"drillkit map draft " << path
+            << " -o MAP\" drafts one from the guesses below\n";
+  for (const std::string& note : s.notes) std::cout << "  note:     " << note << "\n";
+  std::cout << "\n";
+  TextTable table({"column", "unit", "unit from", "min", "mean", "max", "missing", "guess", "why"});
+  for (const acquisition::ColumnSurvey& c : s.columns) {
+    const bool any = c.numbers > 0;
+    table.AddRow({c.name.empty() ? "(no name)" : c.name, c.unit.empty() ? "-" : c.unit,
+                  c.unit_from.empty() ? "none given" : c.unit_from,
+                  any ? Significant(c.low, 5) : "-",
+                  any ? Significant(c.sum / static_cast<double>(c.numbers), 5) : "-",
+                  any ? Significant(c.high, 5) : "-", Fixed(100.0 * c.MissingShare(), 1) + "%",
+                  c.guess == acquisition::Quantity::kUnused
+                      ? "-"
+                      : std::string(acquisition::QuantityName(c.guess)),
+                  c.why});
+  }
+  table.Print(std::cout);
+}
+
 void RunInspect(const InspectOptions& o) {
+  if (o.map_path.empty() && std::filesystem::exists(o.recording_path) &&
+      !std::filesystem::exists(acquisition::SidecarMapPath(o.recording_path))) {
+    PrintSurvey(o.recording_path);
+    return;
+  }
   const std::string map_path = acquisition::ResolveChannelMap(o.recording_path, o.map_path);
   const acquisition::ChannelMap map = acquisition::ReadChannelMap(map_path);
   acquisition::RecordingReader reader(o.recording_path, map, map_path);
@@ -64,8 +119,10 @@ void RunInspect(const InspectOptions& o) {
   }
   std::cout << o.recording_path << "\n"
             << "  format:   " << info.format << "\n"
-            << "  channels: " << info.channels << " in the file, " << reader.channels().size()
-            << " mapped (" << map_path << ")\n";
+            << (info.column_names.empty() ? "  channels: " : "  columns:  ")
+            << (info.column_names.empty() ? info.channels
+                                          : static_cast<int>(info.column_names.size()) + 1)
+            << " in the file, " << reader.channels().size() << " mapped (" << map_path << ")\n";
   if (info.depth_indexed) {
     std::cout << "  index:    depth, " << reader.samples_read() << " rows, "
               << Fixed(first_index, 2) << " to " << Fixed(last_index, 2) << " ft\n";
@@ -118,11 +175,13 @@ void AddInspectCommand(CLI::App& app) {
   auto o = std::make_shared<InspectOptions>();
   CLI::App* inspect = app.add_subcommand(
       "inspect",
-      "Describe a recording: format, rate, channels and ranges, health, rod changes, depth");
+      "Describe a recording: format, rate, channels and ranges, health, rod changes, depth. "
+      "Without a channel map: every column with its unit, range and a guess at its quantity");
   inspect->add_option("FILE", o->recording_path, "Recording (sound file or text export)")
       ->required();
   inspect->add_option("--channels", o->map_path,
-                      "Channel map (drillkit.channels/1); default: NAME.channels.json beside FILE");
+                      "Channel map (drillkit.channels/1); default: NAME.channels.json beside FILE, "
+                      "and without one the file is surveyed");
   inspect->callback([o] { RunInspect(*o); });
 }
 

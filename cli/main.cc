@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   drillkit::cli::AddSimulateCommand(app);
   drillkit::cli::AddSynthCommand(app);
   drillkit::cli::AddInspectCommand(app);
+  drillkit::cli::AddMapCommands(app);
   drillkit::cli::AddFilterInfoCommand(app);
   drillkit::cli::AddDeriveCommand(app);
   drillkit::cli::AddObserveCommand(app);

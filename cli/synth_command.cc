@@ -113,9 +113,8 @@ void RunSynth(const SynthOptions& o) {
   const SynthRecording recording =
       WriteSyntheticRecording(model, strata, protocol, options, o.output_path, &outputs);
   const sim::SynthTruth& truth = recording.truth;
-  const nlohmann::json map = acquisition::ChannelMapToJson(recording.map);
-  outputs.Write(acquisition::SidecarMapPath(o.output_path),
-                [&](std::ostream& out) { out << map.dump(2) << '\n'; });
+  const std::string map = acquisition::ChannelMapText(recording.map);
+  outputs.Write(acquisition::SidecarMapPath(o.output_path), [&](std::ostream& out) { out << map; });
   std::filesystem::path truth_path(o.output_path);
   truth_path.replace_extension(".truth.json");
   const nlohmann::json document = TruthJson(o, protocol, truth, o.output_path);

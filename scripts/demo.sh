@@ -2,7 +2,8 @@
 # The main job on the shipped samples, as it stands: set up; check and print the Delta Mine
 # model (tables 5.1-5.4 of the thesis) and the strata; simulate thesis figure 8.3 with the
 # two-mode feed controller and draw its figure; write a synthetic field-test log with known
-# truth, inspect it and derive its 10 Hz analysis series; observe, fit, validate, report; the
+# truth, inspect it and derive its 10 Hz analysis series; survey a third-party log without a
+# map and draft its map; observe, fit, validate, report; the
 # loop's margins, and a gain-scheduled controller tuned on the re-fitted plant. Outputs go to
 # out/ (or $1).
 set -euo pipefail
@@ -30,6 +31,16 @@ echo "== A synthetic field-test log: feed steps in the five rocks, with its trut
 echo
 echo "== What the recording holds: channels, health, rod changes, depth"
 "$drillkit" inspect "$out/feed-steps.flac"
+echo
+echo "== A log drillkit did not write (Volve F-7): surveyed without a map, its map drafted, read"
+volve=../shared/data/public/volve-usrop/USROP_A1_F-7_depth.csv
+if [ -f "$volve" ]; then
+  "$drillkit" inspect "$volve"
+  "$drillkit" map draft "$volve" -o "$out/volve-f7.channels.json" --force
+  "$drillkit" inspect "$volve" --channels "$out/volve-f7.channels.json"
+else
+  echo "skipped: $volve is not here (the public data sit beside the checkout)"
+fi
 echo
 echo "== The 10 Hz analysis series of section 5.1 from that log"
 "$drillkit" derive "$out/feed-steps.flac" --model samples/models/delta-mine-1990.json \

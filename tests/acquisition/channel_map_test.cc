@@ -112,7 +112,16 @@ TEST_F(BadChannelMap, TableNotIncreasing) {
 TEST_F(BadChannelMap, UnitThatDoesNotFit) {
   auto doc = Base();
   doc["channels"][0]["unit"] = "rpm";
-  EXPECT_THAT(ErrorOf(doc), HasSubstr("channels[0].unit: expected a unit convertible to psi"));
+  EXPECT_THAT(ErrorOf(doc), HasSubstr("channels[0].unit: expected a unit of feed_pressure (psi, "
+                                      "kPa, MPa, bar, Pa), got \"rpm\""));
+  // A near miss is named with the accepted spelling.
+  doc = Base();
+  doc["channels"][0]["quantity"] = "torque";
+  doc["channels"][0].erase("minus_retention");
+  doc["channels"][0]["unit"] = "kNm";
+  EXPECT_EQ(ErrorOf(doc),
+            "m.json: channels[0].unit: expected a unit of torque (ft_lbf, kN.m, N.m), got \"kNm\"; "
+            "did you mean \"kN.m\"?");
 }
 
 TEST_F(BadChannelMap, HalfARotationPair) {

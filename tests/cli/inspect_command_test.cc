@@ -26,14 +26,21 @@ TEST(Inspect, SampleLogWithItsSidecarMap) {
   EXPECT_THAT(run.out, HasSubstr("101.97           4"));
 }
 
-TEST(Inspect, NoMapIsOneLineAndExitTwo) {
+TEST(Inspect, WithoutAMapTheFileIsSurveyed) {
   const testing::TempDir dir;
   const std::string copy = (dir.path() / "lonely.flac").string();
   std::filesystem::copy_file(SourcePath("samples/logs/actuator-steps.flac"), copy);
   const auto run = RunDrillkit({"inspect", copy});
-  EXPECT_EQ(run.exit_code, 2);
-  EXPECT_EQ(testing::LineCount(run.err), 1);
-  EXPECT_THAT(run.err, HasSubstr(copy + ": expected a channel map: pass --channels MAP"));
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_THAT(run.out, HasSubstr("FLAC"));
+  EXPECT_THAT(run.out, HasSubstr("channel 0"));
+  EXPECT_THAT(run.out, HasSubstr("drillkit map draft " + copy));
+  // A command that needs the map says how to draft one.
+  const auto observe = RunDrillkit({"derive", copy, "-o", (dir.path() / "o.csv").string()});
+  EXPECT_EQ(observe.exit_code, 2);
+  EXPECT_EQ(testing::LineCount(observe.err), 1);
+  EXPECT_THAT(observe.err, HasSubstr(copy + ": expected a channel map: pass --channels MAP"));
+  EXPECT_THAT(observe.err, HasSubstr("drillkit map draft " + copy + " -o MAP"));
 }
 
 TEST(Inspect, MapThatDisagreesIsOneLineAndExitTwo) {

@@ -300,9 +300,10 @@ std::vector<Case> Cases() {
          return std::vector<std::string>{"inspect", in.Path("gone.flac")};
        },
        2, "gone.flac: no such file"},
-      {"inspect: a recording without a map beside it",
+      {"derive: a recording without a map beside it",
        [](const Inputs& in) {
-         return std::vector<std::string>{"inspect", in.dir().Write("bare.csv", "time_s,W\n0,1\n")};
+         return std::vector<std::string>{"derive", in.dir().Write("bare.csv", "time_s,W\n0,1\n"),
+                                         "-o", in.Path("o.csv")};
        },
        2, "bare.csv: expected a channel map: pass --channels MAP or put"},
       {"fit: a foreign table without --columns",

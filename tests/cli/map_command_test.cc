@@ -1,0 +1,139 @@
+// First contact with third-party files: every log in ../shared/data/public is inspected
+// without a map, its map drafted, and the draft read back unedited by inspect --channels.
+// Files drillkit cannot read are listed here with the reason, so a file added to the folder
+// is either read or said not to be.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "acquisition/survey.h"
+#include "tests/test_support.h"
+
+namespace drillkit::cli {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::RunDrillkit;
+
+std::filesystem::path PublicData() {
+  return std::filesystem::path(DRILLKIT_SHARED_DIR) / "data/public";
+}
+
+// Files that are not logs at all: documentation, licences, and formats drillkit has no reader
+// for (netCDF, the LIM zip, DIGGS XML, JSON sidecars of the upstream project).
+bool NotALog(const std::filesystem::path& path) {
+  const std::string name = path.filename().string();
+  const std::string extension = path.extension().string();
+  return extension == ".md" || name.rfind("LICENSE", 0) == 0 || extension == ".json" ||
+         extension == ".xml" || extension == ".nc" || extension == ".bor";
+}
+
+// Logs drillkit refuses, with what its one-line error says.
+const std::map<std::string, std::string>& Refused() {
+  static const std::map<std::string, std::string> refused = {
+      {"3.0_las-30a-revised-2010.las", "LAS 3.0 is not supported"},
+      {"3.0_sample_3.0_tab_dlm.las", "LAS 3.0 is not supported"},
+      {"3.0_sample_3.0.las", "LAS 3.0 is not supported"},
+      {"3.0_sample_las3.0_spec.las", "LAS 3.0 is not supported"},
+      {"not_a_las_file.las", "expected a LAS file"},
+      {"excess_curves.las", "line 27: expected 6 values, one per curve of ~C, got 4"},
+      {"null_policy_runon.las", "line 33: expected 7 values, one per curve of ~C, got 6"},
+      {"data_characters.las", "expected the index curve in a length or time unit, got \"HHMMSS\""},
+  };
+  return refused;
+}
+
+// Tables whose rows are not a log: listed by inspect, no map drafted.
+const std::set<std::string>& Tables() {
+  static const std::set<std::string> tables = {"Description.csv", "ROP_data_Akhtarmanesh_SWG.csv"};
+  return tables;
+}
+
+// The line of the listing that starts with a column's name.
+std::string RowOf(const std::string& listing, const std::string& name) {
+  std::istringstream lines(listing);
+  std::string line;
+  while (std::getline(lines, line)) {
+    if (line.rfind(name + " ", 0) == 0) return line;
+  }
+  return "";
+}
+
+TEST(MapDraft, EveryPublicLogIsInspectedDraftedAndReadBack) {
+  const testing::TempDir dir;
+  int read = 0;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(PublicData())) {
+    if (!entry.is_regular_file() || NotALog(entry.path())) continue;
+    const std::string log = entry.path().string();
+    const std::string name = entry.path().filename().string();
+    SCOPED_TRACE(name);
+    const auto inspect = RunDrillkit({"inspect", log});
+    if (const auto it = Refused().find(name); it != Refused().end()) {
+      EXPECT_EQ(inspect.exit_code, 2);
+      EXPECT_EQ(testing::LineCount(inspect.err), 1);
+      EXPECT_THAT(inspect.err, HasSubstr(it->second));
+      continue;
+    }
+    ASSERT_EQ(inspect.exit_code, 0) << inspect.err;
+    // Every column is listed, with its unit where the file gives one.
+    const acquisition::FileSurvey survey = acquisition::SurveyRecording(log);
+    for (const acquisition::ColumnSurvey& column : survey.columns) {
+      const std::string row = RowOf(inspect.out, column.name.empty() ? "(no name)" : column.name);
+      ASSERT_FALSE(row.empty()) << column.name;
+      if (!column.unit.empty()) {
+        EXPECT_THAT(row, HasSubstr(" " + column.unit + " ")) << row;
+      }
+    }
+    const std::string map = (dir.path() / (name + ".channels.json")).string();
+    const auto draft = RunDrillkit({"map", "draft", log, "-o", map});
+    if (Tables().count(name)) {
+      EXPECT_EQ(draft.exit_code, 2);
+      EXPECT_THAT(draft.err, HasSubstr("fit --observations"));
+      EXPECT_FALSE(std::filesystem::exists(map));
+      continue;
+    }
+    ASSERT_EQ(draft.exit_code, 0) << draft.err;
+    EXPECT_THAT(draft.out, HasSubstr("Wrote " + map));
+    const auto again = RunDrillkit({"inspect", log, "--channels", map});
+    EXPECT_EQ(again.exit_code, 0) << again.err;
+    ++read;
+  }
+  // 4 Volve, 4 .guh, the LIM CSV, 3 actuator logs and 29 of the 37 LAS files.
+  EXPECT_EQ(read, 41);
+}
+
+TEST(MapDraft, ToStandardOutputAndNeverOverAMap) {
+  const testing::TempDir dir;
+  const std::string log = dir.Write("hole.csv", "time_s,WOB klbf\n0,1\n1,2\n");
+  const auto out = RunDrillkit({"map", "draft", log, "-o", "-"});
+  ASSERT_EQ(out.exit_code, 0) << out.err;
+  EXPECT_THAT(out.out, HasSubstr("\"schema\": \"drillkit.channels/1\""));
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "hole.channels.json"));
+  // Without -o the sidecar; a second time it is refused, and --force replaces it.
+  ASSERT_EQ(RunDrillkit({"map", "draft", log}).exit_code, 0);
+  EXPECT_TRUE(std::filesystem::exists(dir.path() / "hole.channels.json"));
+  const auto twice = RunDrillkit({"map", "draft", log});
+  EXPECT_EQ(twice.exit_code, 2);
+  EXPECT_EQ(testing::LineCount(twice.err), 1);
+  EXPECT_THAT(twice.err, HasSubstr("a channel map is already there"));
+  EXPECT_EQ(RunDrillkit({"map", "draft", log, "--force"}).exit_code, 0);
+  // The sidecar now lets inspect read the log through it.
+  const auto inspect = RunDrillkit({"inspect", log});
+  ASSERT_EQ(inspect.exit_code, 0) << inspect.err;
+  EXPECT_THAT(inspect.out, HasSubstr("weight_on_bit"));
+  EXPECT_THAT(inspect.out, HasSubstr("1 mapped"));
+}
+
+TEST(MapDraft, MissingFileIsOneLine) {
+  const auto run = RunDrillkit({"map", "draft", "/no/such/log.csv"});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(testing::LineCount(run.err), 1);
+  EXPECT_THAT(run.err, HasSubstr("/no/such/log.csv: no such file"));
+}
+
+}  // namespace
+}  // namespace drillkit::cli
