@@ -126,9 +126,22 @@ std::optional<double> ParseValue(const std::string& token, double null_value, bo
   return value;
 }
 
+// A LAS 3.0 section by its name, as the 1.2/2.0 letters: the log's definition is its curves
+// ('C'), the log's data its data ('A'); the other data sets (core, tops, ...) are skipped ('O').
+char Las3Section(const std::string& title) {
+  const std::string name = Upper(Trim(std::string_view(title).substr(1)));
+  const auto starts = [&](const char* prefix) { return name.rfind(prefix, 0) == 0; };
+  if (starts("VERSION") || name == "V") return 'V';
+  if (starts("WELL") || name == "W") return 'W';
+  if (starts("CURVE") || starts("LOG_DEFINITION") || name == "C") return 'C';
+  if (starts("ASCII") || starts("LOG_DATA") || name == "A" || starts("A ")) return 'A';
+  return 'O';
+}
+
 class LasSource final : public SampleSource {
  public:
-  LasSource(const std::string& path, const std::vector<std::string>& wanted) {
+  LasSource(const std::string& path, const std::vector<std::string>& wanted, bool text_as_missing)
+      : text_as_missing_(text_as_missing) {
     info_.path = path;
     std::ifstream in(path, std::ios::binary);
     if (!in) throw InputError(path, "", "cannot open the file for reading");
@@ -145,7 +158,8 @@ class LasSource final : public SampleSource {
       const std::string trimmed = Trim(line);
       if (trimmed.empty() || trimmed[0] == '#') continue;
       if (trimmed[0] == '~') {
-        section = trimmed.size() > 1
+        section = version3_ ? Las3Section(trimmed)
+                  : trimmed.size() > 1
                       ? static_cast<char>(std::toupper(static_cast<unsigned char>(trimmed[1])))
                       : '?';
         if (section == 'A') break;
@@ -162,25 +176,31 @@ class LasSource final : public SampleSource {
         if (mnemonic == "VERS") {
           saw_version = true;
           const double version = std::atof(header->value.c_str());
-          if (version >= 3.0) {
-            throw InputError(
-                path, Place(),
-                "LAS " + header->value + " is not supported (drillkit reads LAS 1.2 and 2.0)");
-          }
-          if (version != 1.2 && version != 2.0) {
+          if (version != 1.2 && version != 2.0 && version != 3.0) {
             throw InputError(path, Place(),
-                             "expected LAS version 1.2 or 2.0, got \"" + header->value + "\"");
+                             "expected LAS version 1.2, 2.0 or 3.0, got \"" + header->value + "\"");
           }
+          version3_ = version == 3.0;
           info_.format = "LAS " + header->value;
         } else if (mnemonic == "WRAP") {
           wrapped_ = Upper(header->value) == "YES";
+        } else if (mnemonic == "DLM") {
+          const std::string dlm = Upper(header->value);
+          if (dlm != "SPACE" && dlm != "COMMA" && dlm != "TAB") {
+            throw InputError(path, Place(),
+                             "expected DLM SPACE, COMMA or TAB, got \"" + header->value + "\"");
+          }
+          delimiter_ = dlm == "COMMA" ? ',' : dlm == "TAB" ? '\t' : ' ';
         }
-      } else if (section == 'W' && mnemonic == "NULL") {
-        const auto value = ParseValue(header->value, 0.0, false);
-        if (value && std::isfinite(*value)) {
-          null_ = *value;
-          has_null_ = true;
+      } else if (section == 'W' && mnemonic == "NULL" && !header->value.empty()) {
+        // A NULL that is not a number would leave the nulls to be averaged in as values.
+        const auto value = ParseDecimal(header->value, true);
+        if (!value) {
+          throw InputError(path, Place() + " (~W NULL)",
+                           "expected a number for the NULL value, got \"" + header->value + "\"");
         }
+        null_ = *value;
+        has_null_ = true;
       } else if (section == 'W' && mnemonic == "STEP") {
         const auto value = ParseValue(header->value, 0.0, false);
         if (value && std::isfinite(*value)) step_ = *value;
@@ -206,7 +226,9 @@ class LasSource final : public SampleSource {
     if (curves.empty()) throw InputError(path, "~C", "expected at least one curve");
     width_ = curves.size();
     const std::string index_unit = Upper(units[0]);
-    info_.depth_indexed = index_unit != "S" && index_unit != "SEC" && index_unit != "MS";
+    clock_index_ = index_unit == "HHMMSS" || index_unit == "HH:MM:SS" || index_unit == "HMS";
+    info_.depth_indexed =
+        index_unit != "S" && index_unit != "SEC" && index_unit != "MS" && !clock_index_;
     if (info_.depth_indexed) {
       const std::string lower = index_unit == "F" || index_unit == "FT" || index_unit == "FEET"
                                     ? "ft"
@@ -223,7 +245,9 @@ class LasSource final : public SampleSource {
       index_factor_ = ConversionToInternal(Quantity::kHoleDepth, lower)->factor;
     } else {
       index_factor_ = index_unit == "MS" ? 1e-3 : 1.0;
-      if (step_ != 0.0) info_.sample_rate_hz = 1.0 / std::abs(step_ * index_factor_);
+      if (step_ != 0.0 && !clock_index_) {
+        info_.sample_rate_hz = 1.0 / std::abs(step_ * index_factor_);
+      }
     }
     info_.format += wrapped_ ? ", wrapped" : ", unwrapped";
     info_.format += info_.depth_indexed ? ", depth-indexed" : ", time-indexed";
@@ -241,6 +265,9 @@ class LasSource final : public SampleSource {
       wanted_.push_back(static_cast<std::size_t>(it - curves.begin()));
     }
     info_.channels = static_cast<int>(wanted_.size());
+    text_cells_.assign(wanted_.size(), 0);
+    first_texts_.assign(wanted_.size(), "");
+    curves_ = std::move(curves);
     data_ = std::move(text);
   }
 
@@ -253,14 +280,23 @@ class LasSource final : public SampleSource {
     index.clear();
     std::vector<std::string> tokens;
     while (index.size() < frames && NextRow(tokens)) {
-      const auto idx = ParseValue(tokens[0], null_, has_null_);
-      if (!idx)
+      // The index is never the NULL value (lasio keeps 999.25 as a depth where NULL is 999.25).
+      const auto idx = clock_index_ ? ClockSeconds(tokens[0]) : ParseValue(tokens[0], 0.0, false);
+      if (!idx) {
         throw InputError(info_.path, Place(),
-                         "expected a number for the index, got \"" + tokens[0] + "\"");
+                         std::string("expected ") +
+                             (clock_index_ ? "a time of day hh:mm:ss" : "a number") +
+                             " for the index, got \"" + tokens[0] + "\"");
+      }
       if (std::isnan(*idx)) continue;  // a step without an index carries no position
       index.push_back(*idx * index_factor_);
-      for (const std::size_t c : wanted_) {
-        const auto value = ParseValue(tokens[c], null_, has_null_);
+      for (std::size_t k = 0; k < wanted_.size(); ++k) {
+        const std::size_t c = wanted_[k];
+        auto value = ParseValue(tokens[c], null_, has_null_);
+        if (!value && text_as_missing_) {
+          if (text_cells_[k]++ == 0) first_texts_[k] = tokens[c];
+          value = kNaN;
+        }
         if (!value) {
           throw InputError(info_.path, Place() + ", value " + std::to_string(c + 1),
                            "expected a number, got \"" + tokens[c] + "\"");
@@ -274,7 +310,66 @@ class LasSource final : public SampleSource {
  private:
   std::string Place() const { return "line " + std::to_string(line_number_); }
 
+  // A time of day, "hh:mm:ss[.s]" or "hhmmss[.s]", as seconds from the first row's midnight:
+  // a time earlier than the one before it is on the next day.
+  std::optional<double> ClockSeconds(const std::string& token) {
+    std::string digits;
+    for (const char c : token) {
+      if (c != ':') digits += c;
+    }
+    const auto value = ParseDecimal(digits, false);
+    if (!value || *value < 0.0 || digits.find('.') == 0 || digits.size() < 6) return std::nullopt;
+    const double hhmmss = *value;
+    const double hours = std::floor(hhmmss / 10000.0);
+    const double minutes = std::floor((hhmmss - 10000.0 * hours) / 100.0);
+    const double seconds = hhmmss - 10000.0 * hours - 100.0 * minutes;
+    if (hours >= 24.0 || minutes >= 60.0 || seconds >= 60.0) return std::nullopt;
+    double at = 3600.0 * hours + 60.0 * minutes + seconds + day_offset_s_;
+    if (have_clock_ && at < last_clock_s_) {
+      day_offset_s_ += 86400.0;
+      at += 86400.0;
+    }
+    have_clock_ = true;
+    last_clock_s_ = at;
+    return at;
+  }
+
+  // One data line's values as lasio's default read policy takes them: a '-' between two
+  // digits starts a new value ("7.330-19508.961" is 7.330 and -19508.961), and a value with
+  // two decimal points is two missing values ("7.020101130.188"). Said once.
+  void AppendValues(const std::string& line, std::vector<std::string>& tokens) {
+    std::istringstream words(line);
+    std::string word;
+    while (words >> word) {
+      std::vector<std::string> parts;
+      std::size_t start = 0;
+      for (std::size_t i = 1; i + 1 < word.size(); ++i) {
+        if (word[i] == '-' && std::isdigit(static_cast<unsigned char>(word[i - 1])) &&
+            std::isdigit(static_cast<unsigned char>(word[i + 1]))) {
+          parts.push_back(word.substr(start, i - start));
+          start = i;
+        }
+      }
+      parts.push_back(word.substr(start));
+      for (const std::string& part : parts) {
+        if (std::count(part.begin(), part.end(), '.') >= 2) {
+          tokens.insert(tokens.end(), {"NaN", "NaN"});
+        } else {
+          tokens.push_back(part);
+        }
+      }
+      if ((parts.size() > 1 || std::count(word.begin(), word.end(), '.') >= 2) && !said_run_on_) {
+        said_run_on_ = true;
+        warnings_.push_back(Place() + ": values run together (\"" + word +
+                            "\"): split as lasio does, a '-' between digits starting a value "
+                            "and a value with two decimal points read as two missing values");
+      }
+    }
+  }
+
   // The tokens of the next depth step: one line, or as many lines as it takes when wrapped.
+  // Unwrapped rows are as wide as the first data row: fewer values than ~C has curves leave the
+  // last curves missing, more are ignored (lasio reads both), each said once.
   bool NextRow(std::vector<std::string>& tokens) {
     tokens.clear();
     std::string line;
@@ -289,25 +384,55 @@ class LasSource final : public SampleSource {
       const std::string trimmed = Trim(line);
       if (trimmed.empty() || trimmed[0] == '#') continue;
       if (trimmed[0] == '~') return false;
-      std::istringstream words(trimmed);
-      std::string word;
-      std::size_t count = 0;
-      while (words >> word) {
-        tokens.push_back(word);
-        ++count;
+      const std::size_t before = tokens.size();
+      if (delimiter_ == ' ') {
+        AppendValues(trimmed, tokens);
+      } else {
+        std::istringstream cells(trimmed);
+        std::string cell;
+        while (std::getline(cells, cell, delimiter_)) tokens.push_back(Trim(cell));
       }
-      if (!wrapped_ && tokens.size() != width_) {
+      const std::size_t count = tokens.size() - before;
+      if (wrapped_) {
+        if (tokens.size() > width_) {
+          throw InputError(info_.path, Place(),
+                           "a wrapped depth step has more values than the " +
+                               std::to_string(width_) + " curves of ~C");
+        }
+        continue;
+      }
+      if (row_width_ == 0) {
+        row_width_ = count;
+        first_row_line_ = line_number_;
+        SayRowWidth();
+      }
+      if (count != row_width_) {
         throw InputError(info_.path, Place(),
-                         "expected " + std::to_string(width_) +
-                             " values, one per curve of ~C, got " + std::to_string(count));
+                         "expected " + std::to_string(row_width_) + " values as on line " +
+                             std::to_string(first_row_line_) + " (~C has " +
+                             std::to_string(width_) + " curves), got " + std::to_string(count));
       }
-      if (wrapped_ && tokens.size() > width_) {
-        throw InputError(info_.path, Place(),
-                         "a wrapped depth step has more values than the " + std::to_string(width_) +
-                             " curves of ~C");
-      }
+      tokens.resize(width_, "NaN");
     }
     return true;
+  }
+
+  void SayRowWidth() {
+    if (row_width_ < width_) {
+      std::string missing;
+      for (std::size_t c = row_width_; c < width_; ++c) {
+        missing += (missing.empty() ? "" : ", ") + curves_[c];
+      }
+      warnings_.push_back("~C lists " + std::to_string(width_) + " curves but the data rows hold " +
+                          std::to_string(row_width_) + " values (line " +
+                          std::to_string(first_row_line_) + "): " + missing +
+                          " have no data and read as missing, as lasio reads them");
+    } else if (row_width_ > width_) {
+      warnings_.push_back("the data rows hold " + std::to_string(row_width_) + " values (line " +
+                          std::to_string(first_row_line_) + ") but ~C lists " +
+                          std::to_string(width_) + " curves: the last " +
+                          std::to_string(row_width_ - width_) + " of each row are ignored");
+    }
   }
 
   SourceInfo info_;
@@ -320,13 +445,25 @@ class LasSource final : public SampleSource {
   double null_ = 0.0;
   double step_ = 0.0;
   double index_factor_ = 1.0;
+  bool text_as_missing_ = false;
+  bool version3_ = false;
+  char delimiter_ = ' ';  // LAS 3.0's DLM: ' ' (any white space), ',' or '\t'
+  std::vector<std::string> curves_;
+  std::size_t row_width_ = 0;  // values on each unwrapped row, from the first
+  std::size_t first_row_line_ = 0;
+  bool said_run_on_ = false;
+  bool clock_index_ = false;  // the index is a time of day (unit HHMMSS)
+  bool have_clock_ = false;
+  double last_clock_s_ = 0.0;
+  double day_offset_s_ = 0.0;
 };
 
 }  // namespace
 
 std::unique_ptr<SampleSource> OpenLas(const std::string& path,
-                                      const std::vector<std::string>& curves) {
-  return std::make_unique<LasSource>(path, curves);
+                                      const std::vector<std::string>& curves,
+                                      bool text_as_missing) {
+  return std::make_unique<LasSource>(path, curves, text_as_missing);
 }
 
 }  // namespace drillkit::acquisition

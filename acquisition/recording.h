@@ -67,6 +67,8 @@ class RecordingReader {
                   const ReaderOptions& options = {});
 
   const SourceInfo& info() const { return source_->info(); }
+  // The source's warnings so far (docs: SampleSource::warnings).
+  const std::vector<std::string>& warnings() const { return source_->warnings(); }
   const ChannelMap& map() const { return map_; }
   const std::vector<OutputChannel>& channels() const { return outputs_; }
   std::optional<std::size_t> ChannelOf(Quantity quantity) const;

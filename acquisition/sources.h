@@ -42,9 +42,19 @@ class SampleSource {
   // Index spans with no data (text rows further apart than twice the nominal interval);
   // frames inside them hold NaN.
   const std::vector<std::pair<double, double>>& gaps() const { return gaps_; }
+  // What the reader took in a way a user should know (a LAS file's excess curves, run-on
+  // values), each said once, as it was met.
+  const std::vector<std::string>& warnings() const { return warnings_; }
+  // A LAS source opened with text as missing: per parsed column, the cells that held text
+  // and the first of them.
+  const std::vector<std::int64_t>& text_cells() const { return text_cells_; }
+  const std::vector<std::string>& first_texts() const { return first_texts_; }
 
  protected:
   std::vector<std::pair<double, double>> gaps_;
+  std::vector<std::string> warnings_;
+  std::vector<std::int64_t> text_cells_;
+  std::vector<std::string> first_texts_;
 };
 
 // Any file libsndfile opens (WAV, W64, RF64, FLAC, CAF, AIFF, ...), up to 64 channels.
@@ -61,12 +71,17 @@ std::unique_ptr<SampleSource> OpenTextExport(const std::string& path,
                                              std::optional<double> rate_hz,
                                              const std::vector<std::string>& columns);
 
-// A LAS 1.2 or 2.0 well log: wrapped or not, whitespace delimited, the ~W NULL value (and
-// "-", "ERR") read as NaN, the first curve the index (depth in a length unit, kept in ft, or
-// time in s). Only `curves` (mnemonics, duplicates named "GR:1", "GR:2") are parsed. LAS 3.0
-// is refused. Depth steps are returned as they are.
+// A LAS 1.2, 2.0 or 3.0 well log (of 3.0, the log definition and data, delimited as its DLM
+// says): wrapped or not, the ~W NULL value (and
+// "-", "ERR") read as NaN (a NULL that is not a number is refused), the first curve the index
+// (depth in a length unit, kept in ft, or time in s, ms or a time of day HHMMSS). Values run
+// together and rows narrower or wider than ~C are read as lasio reads them, with a warning.
+// Only `curves` (mnemonics, duplicates named "GR:1", "GR:2") are parsed; a text value in one
+// is refused, or read as missing and counted when `text_as_missing`.
+// Depth steps are returned as they are.
 std::unique_ptr<SampleSource> OpenLas(const std::string& path,
-                                      const std::vector<std::string>& curves);
+                                      const std::vector<std::string>& curves,
+                                      bool text_as_missing = false);
 
 // By extension: .las is a LAS log; .csv, .txt, .tsv and .guh are text exports; anything else
 // a sound file.

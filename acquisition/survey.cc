@@ -751,7 +751,7 @@ void TallyFrames(FileSurvey& survey, SampleSource& source) {
 
 void SurveyLas(FileSurvey& survey) {
   const SourceInfo names = OpenLas(survey.path, {})->info();
-  const auto source = OpenLas(survey.path, names.column_names);
+  const auto source = OpenLas(survey.path, names.column_names, true);
   const SourceInfo& info = source->info();
   survey.format = info.format;
   survey.has_index = true;
@@ -766,6 +766,13 @@ void SurveyLas(FileSurvey& survey) {
     survey.columns.push_back(std::move(column));
   }
   TallyFrames(survey, *source);
+  for (std::size_t c = 0; c < survey.columns.size(); ++c) {
+    ColumnSurvey& column = survey.columns[c];
+    column.text = source->text_cells()[c];
+    column.missing -= column.text;  // read as NaN, counted as text instead
+    column.first_text = source->first_texts()[c];
+  }
+  survey.notes.insert(survey.notes.end(), source->warnings().begin(), source->warnings().end());
   if (!info.depth_indexed) {
     survey.sample_rate_hz = info.sample_rate_hz > 0.0  ? info.sample_rate_hz
                             : survey.median_step > 0.0 ? 1.0 / survey.median_step

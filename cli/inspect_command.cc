@@ -44,6 +44,7 @@ std::string IndexLine(const acquisition::FileSurvey& s) {
   if (!s.has_index) return "none: no time or depth column";
   const std::string name = "\"" + s.index_name + "\", ";
   const std::string rows = std::to_string(s.rows) + " rows";
+  if (s.rows == 0) return name + "no rows";
   if (s.depth_indexed) {
     return name + "depth in " + s.index_unit + ", " + rows + ", " + Significant(s.first_index) +
            " to " + Significant(s.last_index) + " " + s.index_unit + ", median step " +
@@ -131,6 +132,8 @@ void RunInspect(const InspectOptions& o) {
               << "  duration: " << Fixed(reader.samples_read() / info.sample_rate_hz, 2) << " s ("
               << reader.samples_read() << " samples)\n";
   }
+  for (const std::string& warning : reader.warnings())
+    std::cout << "  warning:  " << warning << "\n";
   std::cout << "\n";
   TextTable table({"channel", "quantity", "unit", "min", "mean", "max", "invalid"});
   for (std::size_t c = 0; c < ranges.size(); ++c) {

@@ -1,4 +1,4 @@
-// LAS 1.2/2.0: the CWLS specification examples and lasio's parser edge cases, in
+// LAS 1.2/2.0/3.0: the CWLS specification examples and lasio's parser edge cases, in
 // ../shared/data/public/lasio-las/. Expected values are read off the files themselves.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -8,6 +8,7 @@
 
 #include "acquisition/sources.h"
 #include "core/error.h"
+#include "tests/test_support.h"
 
 namespace drillkit::acquisition {
 namespace {
@@ -90,15 +91,31 @@ TEST(Las, TimeIndexedSample) {
   EXPECT_DOUBLE_EQ(log.values[0], 0.2125);
 }
 
-TEST(Las, Las3IsRefusedClearly) {
+// LAS 3.0: the log's definition and data sections, comma or tab delimited; the other data
+// sets (core, tops, ...) are skipped. The values are the spec's own rows.
+TEST(Las, Las3LogDataRead) {
   for (const std::string name :
-       {"standards_examples/3.0_sample_3.0.las", "standards_examples/3.0_sample_las3.0_spec.las",
-        "edge_cases/3.0_las-30a-revised-2010.las", "edge_cases/3.0_sample_3.0_tab_dlm.las"}) {
+       {"standards_examples/3.0_sample_las3.0_spec.las", "edge_cases/3.0_las-30a-revised-2010.las",
+        "edge_cases/3.0_sample_3.0_tab_dlm.las"}) {
     SCOPED_TRACE(name);
-    EXPECT_THAT([&] { OpenLas(Las(name), {}); },
+    const auto names = OpenLas(Las(name), {})->info().column_names;
+    ASSERT_EQ(names.size(), 14u);
+    EXPECT_EQ(names[8], "CDES");
+    EXPECT_EQ(names[9], "NMR[1]");
+    const Log log = ReadLas(Las(name), {"DT", "YME", "NMR[5]"});
+    ASSERT_EQ(log.index.size(), 3u);
+    EXPECT_NEAR(log.index[2], 1669.750 / 0.3048, 1e-9);
+    EXPECT_DOUBLE_EQ(log.values[0], 123.45);
+    EXPECT_DOUBLE_EQ(log.values[1], 1.45e12);
+    EXPECT_DOUBLE_EQ(log.values[2], 13.0);
+    EXPECT_DOUBLE_EQ(log.values[3 * 2 + 1], 2.85e12);
+    // The text curve is refused by name when asked for as a number.
+    EXPECT_THAT([&] { ReadLas(Las(name), {"CDES"}); },
                 ::testing::ThrowsMessage<InputError>(
-                    HasSubstr("is not supported (drillkit reads LAS 1.2 and 2.0)")));
+                    HasSubstr("expected a number, got \"DOLOMITE WI/VUGS\"")));
   }
+  // The 3.0 sample without a data section: its curves, no rows.
+  EXPECT_TRUE(ReadLas(Las("standards_examples/3.0_sample_3.0.las"), {"DT"}).index.empty());
 }
 
 // Edge cases that must read, with what each must give.
@@ -160,37 +177,83 @@ TEST(LasEdgeCases, ReadCorrectly) {
   EXPECT_DOUBLE_EQ(numeric.values[0], 2550.0);
 }
 
-// Edge cases that must fail, each with a message naming the file and the place.
-TEST(LasEdgeCases, FailClearly) {
-  struct Case {
-    const char* file;
-    const char* message;
-  };
-  const Case cases[] = {
-      {"not_a_las_file.las", "expected a LAS file"},
-      {"excess_curves.las", "expected 6 values, one per curve of ~C, got 4"},
-      // Run-on numbers ("7.020101130.188") merge two values: the line comes up short.
-      {"null_policy_runon.las", "line 33: expected 7 values, one per curve of ~C, got 6"},
-      // A TIME curve in HHMMSS as the index.
-      {"data_characters.las", "~C TIME: expected the index curve in a length or time unit"},
-      {"index_null.las", ""},
-  };
-  for (const Case& c : cases) {
-    SCOPED_TRACE(c.file);
-    const std::string path = Las(std::string("edge_cases/") + c.file);
-    if (std::string(c.message).empty()) {
-      // index_null: a step whose index is the NULL value is dropped, the rest read.
-      EXPECT_GT(ReadLas(path).index.size(), 0u);
-      continue;
-    }
-    try {
-      ReadLas(path);
-      ADD_FAILURE() << "read without error";
-    } catch (const InputError& error) {
-      EXPECT_THAT(error.what(), HasSubstr(path + ": "));
-      EXPECT_THAT(error.what(), HasSubstr(c.message));
-    }
+// The files lasio's own tests and documentation say how to read, read as lasio reads them
+// (its numbers); the one it refuses, refused. Each warning drillkit gives is where lasio warns.
+TEST(LasEdgeCases, AsLasioReadsThem) {
+  const auto nan = [](double v) { return std::isnan(v); };
+  {  // lasio test_excess_curves: 6 curves, ROP and TEMP without data, 2 rows.
+    auto source = OpenLas(Las("edge_cases/excess_curves.las"), {"Gamma", "ROP", "TEMP"});
+    std::vector<double> values, index;
+    ASSERT_EQ(source->Read(10, values, index), 2u);
+    EXPECT_DOUBLE_EQ(values[0], 57.011);
+    EXPECT_DOUBLE_EQ(values[3], 57.011);
+    EXPECT_TRUE(nan(values[1]) && nan(values[2]) && nan(values[4]) && nan(values[5]));
+    ASSERT_EQ(source->warnings().size(), 1u);
+    EXPECT_THAT(source->warnings()[0], HasSubstr("ROP, TEMP have no data"));
   }
+  {  // lasio's documentation, "Handling run-on numbers": C04 and C05 of null_policy_runon.las.
+    auto source = OpenLas(Las("edge_cases/null_policy_runon.las"), {"C04", "C05"});
+    std::vector<double> values, index;
+    ASSERT_EQ(source->Read(10, values, index), 5u);
+    const std::vector<double> c04 = {values[0], values[2], values[4], values[6], values[8]};
+    const std::vector<double> c05 = {values[1], values[3], values[5], values[7], values[9]};
+    EXPECT_DOUBLE_EQ(c04[0], 9.207);
+    EXPECT_TRUE(nan(c04[1]) && nan(c05[1]) && nan(c04[3]) && nan(c05[3]));
+    EXPECT_DOUBLE_EQ(c04[2], 7.33);
+    EXPECT_DOUBLE_EQ(c05[2], -19508.961);
+    EXPECT_DOUBLE_EQ(c05[4], 4182.679);
+    ASSERT_EQ(source->warnings().size(), 1u);
+    EXPECT_THAT(source->warnings()[0], HasSubstr("line 33: values run together"));
+  }
+  {  // lasio test_data_characters: the TIME index is a time of day, DEPT and the gamma numbers.
+    const Log log = ReadLas(Las("edge_cases/data_characters.las"), {"DEPT", "ARC_GR_UNC_RT"});
+    EXPECT_FALSE(log.info.depth_indexed);
+    EXPECT_EQ(log.index, (std::vector<double>{0.0, 1.0}));
+    EXPECT_EQ(log.values, (std::vector<double>{1500.2435, 126.56, 1500.3519, 126.56}));
+  }
+  {  // lasio test_index_null_issue227: the index is never the NULL value, DT[0] is.
+    const Log log = ReadLas(Las("edge_cases/index_null.las"), {"DT"});
+    ASSERT_EQ(log.index.size(), 3u);
+    EXPECT_NEAR(log.index[1], 999.25 / 0.3048, 1e-9);
+    EXPECT_TRUE(nan(log.values[0]));
+  }
+  {  // lasio test_comma_decimal_mark_data: SFLU[1] == 123.42.
+    const Log log = ReadLas(Las("edge_cases/comma_decimal_mark.las"), {"SFLU"});
+    EXPECT_DOUBLE_EQ(log.values[1], 123.42);
+  }
+  // lasio test_not_a_las_file: lasio raises (KeyError), drillkit names the file and line.
+  EXPECT_THAT([] { ReadLas(Las("edge_cases/not_a_las_file.las")); },
+              ::testing::ThrowsMessage<InputError>(
+                  HasSubstr("not_a_las_file.las: line 1: expected a LAS file")));
+}
+
+// Every LAS file of the folder is read (the refused one is above): a new file is noticed.
+TEST(LasEdgeCases, EveryFileReads) {
+  int read = 0;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(Las(""))) {
+    if (entry.path().extension() != ".las") continue;
+    if (entry.path().filename() == "not_a_las_file.las") continue;
+    SCOPED_TRACE(entry.path().string());
+    auto source = OpenLas(entry.path().string(),
+                          OpenLas(entry.path().string(), {})->info().column_names, true);
+    std::vector<double> values, index;
+    while (source->Read(100, values, index) > 0) {
+    }
+    ++read;
+  }
+  EXPECT_EQ(read, 36);
+}
+
+// A NULL value that is not a number would let the nulls be averaged in as values.
+TEST(LasEdgeCases, UnparsableNullIsRefusedWithItsLine) {
+  const testing::TempDir dir;
+  const std::string path = dir.Write("null.las",
+                                     "~V\nVERS. 2.0 :\nWRAP. NO :\n~W\nNULL. none : NULL VALUE\n"
+                                     "~C\nDEPT.M :\nROP.M/H :\n~A\n1 80\n2 -999.25\n");
+  EXPECT_THAT(
+      [&] { OpenLas(path, {"ROP"}); },
+      ::testing::ThrowsMessage<InputError>(HasSubstr(
+          "null.las: line 5 (~W NULL): expected a number for the NULL value, got \"none\"")));
 }
 
 }  // namespace

@@ -35,14 +35,7 @@ bool NotALog(const std::filesystem::path& path) {
 // Logs drillkit refuses, with what its one-line error says.
 const std::map<std::string, std::string>& Refused() {
   static const std::map<std::string, std::string> refused = {
-      {"3.0_las-30a-revised-2010.las", "LAS 3.0 is not supported"},
-      {"3.0_sample_3.0_tab_dlm.las", "LAS 3.0 is not supported"},
-      {"3.0_sample_3.0.las", "LAS 3.0 is not supported"},
-      {"3.0_sample_las3.0_spec.las", "LAS 3.0 is not supported"},
       {"not_a_las_file.las", "expected a LAS file"},
-      {"excess_curves.las", "line 27: expected 6 values, one per curve of ~C, got 4"},
-      {"null_policy_runon.las", "line 33: expected 7 values, one per curve of ~C, got 6"},
-      {"data_characters.las", "expected the index curve in a length or time unit, got \"HHMMSS\""},
   };
   return refused;
 }
@@ -102,8 +95,8 @@ TEST(MapDraft, EveryPublicLogIsInspectedDraftedAndReadBack) {
     EXPECT_EQ(again.exit_code, 0) << again.err;
     ++read;
   }
-  // 4 Volve, 4 .guh, the LIM CSV, 3 actuator logs and 29 of the 37 LAS files.
-  EXPECT_EQ(read, 41);
+  // 4 Volve, 4 .guh, the LIM CSV, 3 actuator logs and 36 of the 37 LAS files.
+  EXPECT_EQ(read, 48);
 }
 
 TEST(MapDraft, ToStandardOutputAndNeverOverAMap) {
