@@ -20,7 +20,8 @@ RecordingReader::RecordingReader(const std::string& recording_path,
       depth_(map.rig, source_->info().sample_rate_hz, options.depth) {
   for (const Quantity quantity : require) map_.Require(quantity, task, map_path);
   const SourceInfo& info = source_->info();
-  const bool text = IsTextExport(recording_path) || IsLas(recording_path);
+  const bool text =
+      IsTextExport(recording_path) || IsLas(recording_path) || IsDiggs(recording_path);
   prefetch_ = !text;
   if (!text && map_.channel_count && *map_.channel_count != info.channels) {
     throw InputError(map_path, "channel_count",

@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -83,11 +84,22 @@ std::unique_ptr<SampleSource> OpenLas(const std::string& path,
                                       const std::vector<std::string>& curves,
                                       bool text_as_missing = false);
 
-// By extension: .las is a LAS log; .csv, .txt, .tsv and .guh are text exports; anything else
-// a sound file.
-// A text export reads the columns `map` gives to quantities other than unused and voice.
+// The measurement-while-drilling result of a DIGGS 2.6 XML document: its time domain
+// (ISO 8601 positions or intervals in seconds) and its properties, each named by its
+// propertyName (a name given twice gets ":2") with its uom, a nullValue read as NaN.
+// Resampled onto a uniform grid as a text export's rows are, or `as_recorded` (one frame per
+// tuple, at its time from the first). Only `properties` are kept.
+std::unique_ptr<SampleSource> OpenDiggs(const std::string& path,
+                                        const std::vector<std::string>& properties,
+                                        std::optional<double> rate_hz,
+                                        bool as_recorded = false);
+
+// By extension: .xml is a DIGGS document; .las is a LAS log; .csv, .txt, .tsv and .guh are text
+// exports; anything else a sound file. A text export reads the columns `map` gives to quantities
+// other than unused and voice.
 std::unique_ptr<SampleSource> OpenRecording(const std::string& path, const ChannelMap& map);
 bool IsTextExport(const std::string& path);
 bool IsLas(const std::string& path);
+bool IsDiggs(const std::string& path);
 
 }  // namespace drillkit::acquisition

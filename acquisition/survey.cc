@@ -148,12 +148,14 @@ bool IsDepthName(const std::string& key) {
 }
 
 // How a column's name says what it measures. A name equal to one of `exact` scores 3, one
-// holding one of `contains` 2; one holding any of `exclude` never matches.
+// holding one of `contains` 2, and 1 when it also holds one of `weak` (taken only where no
+// better name is there); one holding any of `exclude` never matches.
 struct NameRule {
   Quantity quantity;
   std::vector<std::string_view> exact;
   std::vector<std::string_view> contains;
   std::vector<std::string_view> exclude;
+  std::vector<std::string_view> weak = {};
 };
 
 const std::vector<NameRule>& NameRules() {
@@ -175,8 +177,9 @@ const std::vector<NameRule>& NameRules() {
       {Quantity::kRotarySpeed,
        {"rpm", "rsp", "rpma", "surfrpm", "bitrpm", "rotaryspeed", "rotationspeed", "rotspeed",
         "rotationtool"},
-       {"rotaryspeed", "rotationspeed", "rotspeed", "rpm"},
-       {"tach", "shaft", "engine", "motor", "setpoint", "ref", "pump", "stroke"}},
+       {"rotaryspeed", "rotationspeed", "rotationalspeed", "rotspeed", "rpm"},
+       {"tach", "setpoint", "ref", "pump", "stroke"},
+       {"shaft", "engine", "motor"}},
       {Quantity::kPenetrationRate,
        {"rop", "as", "ropa", "ropavg", "ropi", "rateofpenetration", "penetrationrate",
         "advancespeed", "penetration"},
@@ -232,6 +235,7 @@ NameMatch MatchName(const std::string& key) {
         }
       }
     }
+    if (score > 0 && std::any_of(rule.weak.begin(), rule.weak.end(), holds)) score = 1;
     if (score > best.score) best = {rule.quantity, score, spelling};
   }
   return best;
@@ -749,10 +753,9 @@ void TallyFrames(FileSurvey& survey, SampleSource& source) {
   survey.median_step = Median(Steps(first_indexes));
 }
 
-void SurveyLas(FileSurvey& survey) {
-  const SourceInfo names = OpenLas(survey.path, {})->info();
-  const auto source = OpenLas(survey.path, names.column_names, true);
-  const SourceInfo& info = source->info();
+// A source whose columns carry names and units (LAS curves, DIGGS properties), every one read.
+void SurveyNamedColumns(FileSurvey& survey, SampleSource& source, const char* unit_from) {
+  const SourceInfo& info = source.info();
   survey.format = info.format;
   survey.has_index = true;
   survey.depth_indexed = info.depth_indexed;
@@ -762,10 +765,17 @@ void SurveyLas(FileSurvey& survey) {
     ColumnSurvey column;
     column.name = info.column_names[c];
     column.unit = info.column_units[c];
-    column.unit_from = column.unit.empty() ? "" : "~C";
+    column.unit_from = column.unit.empty() ? "" : unit_from;
     survey.columns.push_back(std::move(column));
   }
-  TallyFrames(survey, *source);
+  TallyFrames(survey, source);
+}
+
+void SurveyLas(FileSurvey& survey) {
+  const SourceInfo names = OpenLas(survey.path, {})->info();
+  const auto source = OpenLas(survey.path, names.column_names, true);
+  const SourceInfo& info = source->info();
+  SurveyNamedColumns(survey, *source, "~C");
   for (std::size_t c = 0; c < survey.columns.size(); ++c) {
     ColumnSurvey& column = survey.columns[c];
     column.text = source->text_cells()[c];
@@ -778,6 +788,13 @@ void SurveyLas(FileSurvey& survey) {
                             : survey.median_step > 0.0 ? 1.0 / survey.median_step
                                                        : 0.0;
   }
+}
+
+void SurveyDiggs(FileSurvey& survey) {
+  const SourceInfo names = OpenDiggs(survey.path, {}, std::nullopt)->info();
+  const auto source = OpenDiggs(survey.path, names.column_names, std::nullopt, true);
+  SurveyNamedColumns(survey, *source, "uom");
+  if (survey.median_step > 0.0) survey.sample_rate_hz = 1.0 / survey.median_step;
 }
 
 void SurveySound(FileSurvey& survey) {
@@ -823,7 +840,10 @@ double ColumnSurvey::MissingShare() const {
 FileSurvey SurveyRecording(const std::string& path) {
   FileSurvey survey;
   survey.path = path;
-  if (IsLas(path)) {
+  if (IsDiggs(path)) {
+    survey.kind = FileSurvey::Kind::kDiggs;
+    SurveyDiggs(survey);
+  } else if (IsLas(path)) {
     survey.kind = FileSurvey::Kind::kLas;
     SurveyLas(survey);
   } else if (IsTextExport(path)) {

@@ -37,7 +37,7 @@ struct ColumnSurvey {
 };
 
 struct FileSurvey {
-  enum class Kind { kSound, kText, kLas };
+  enum class Kind { kSound, kText, kLas, kDiggs };
   std::string path;
   Kind kind = Kind::kText;
   std::string format;

@@ -1,12 +1,12 @@
 #include <algorithm>
 #include <cmath>
-#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 
 #include "acquisition/number_text.h"
 #include "acquisition/quantity.h"
+#include "acquisition/row_resampler.h"
 #include "acquisition/sources.h"
 #include "acquisition/timestamp.h"
 #include "core/csv.h"
@@ -16,11 +16,6 @@
 
 namespace drillkit::acquisition {
 namespace {
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr std::size_t kRowsForRate = 200;
-constexpr double kMinStepS = 1e-6;
-constexpr double kMaxGapS = 3600.0;
 
 class TextExportSource final : public SampleSource {
  public:
@@ -81,37 +76,12 @@ class TextExportSource final : public SampleSource {
       depth_factor_ = ConversionToInternal(Quantity::kHoleDepth, layout_.index_unit)->factor;
       return;
     }
-    // Rate: given, or the median interval of the first rows.
-    while (pending_.size() < kRowsForRate) {
-      Row row;
-      if (!ParseRow(row)) break;
-      pending_.push_back(std::move(row));
-    }
-    if (pending_.empty()) {
-      throw InputError(path, "line " + std::to_string(line_number_), "expected data rows");
-    }
-    if (rate_hz) {
-      step_s_ = 1.0 / *rate_hz;
-    } else {
-      std::vector<double> intervals;
-      for (std::size_t i = 1; i < pending_.size(); ++i) {
-        intervals.push_back(pending_[i].index - pending_[i - 1].index);
-      }
-      if (intervals.empty()) {
-        throw InputError(path, "line " + std::to_string(line_number_),
-                         "expected at least two rows to find the sample interval");
-      }
-      std::nth_element(intervals.begin(), intervals.begin() + intervals.size() / 2,
-                       intervals.end());
-      step_s_ = intervals[intervals.size() / 2];
-    }
-    if (!(step_s_ >= kMinStepS && step_s_ <= kMaxGapS)) {
-      throw InputError(path, "line " + std::to_string(line_number_),
-                       "expected a sample interval from 1e-6 s to 3600 s, got " +
-                           std::to_string(step_s_) + " s");
-    }
-    info_.sample_rate_hz = 1.0 / step_s_;
-    origin_ = pending_.front().index;
+    resampler_.emplace([this](IndexedRow& row) { return ParseRow(row); }, rate_hz, path,
+                       [this] {
+                         return "line " + std::to_string(line_number_) + ", column " +
+                                std::to_string(index_column_ + 1);
+                       });
+    info_.sample_rate_hz = 1.0 / resampler_->step_s();
   }
 
   const SourceInfo& info() const override { return info_; }
@@ -119,66 +89,21 @@ class TextExportSource final : public SampleSource {
   std::size_t Read(std::size_t frames,
                    std::vector<double>& values,
                    std::vector<double>& index) override {
-    values.clear();
-    index.clear();
     const std::size_t width = static_cast<std::size_t>(info_.channels);
     if (info_.depth_indexed) {
-      Row row;
+      values.clear();
+      index.clear();
+      IndexedRow row;
       while (index.size() < frames && ParseRow(row)) {
         index.push_back(row.index * depth_factor_);
         values.insert(values.end(), row.values.begin(), row.values.end());
       }
       return index.size();
     }
-    // Resample onto t_k = k step: interpolate between the rows around t_k.
-    while (index.size() < frames) {
-      const double t = origin_ + static_cast<double>(grid_) * step_s_;
-      if (!EnsureBracket()) {
-        // The last row itself is a grid point when it falls on one.
-        if (pending_.size() != 1 || std::abs(t - pending_[0].index) > 1e-6 * step_s_) break;
-        values.insert(values.end(), pending_[0].values.begin(), pending_[0].values.end());
-        index.push_back(t - origin_);
-        ++grid_;
-        pending_.clear();
-        continue;
-      }
-      const Row& a = pending_[0];
-      const Row& b = pending_[1];
-      const bool gap = b.index - a.index > 2.0 * step_s_ * (1.0 + 1e-9);
-      if (gap && (gaps_.empty() || gaps_.back().second != b.index - origin_)) {
-        gaps_.emplace_back(a.index - origin_, b.index - origin_);
-      }
-      const double w = (t - a.index) / (b.index - a.index);
-      for (std::size_t c = 0; c < width; ++c) {
-        values.push_back(gap ? kNaN : a.values[c] + w * (b.values[c] - a.values[c]));
-      }
-      index.push_back(t - origin_);
-      ++grid_;
-    }
-    return index.size();
+    return resampler_->Read(frames, width, values, index, gaps_);
   }
 
  private:
-  struct Row {
-    double index = 0.0;
-    std::vector<double> values;
-  };
-
-  // Makes pending_[0].index <= t_grid < pending_[1].index (or == at the very end).
-  bool EnsureBracket() {
-    const double t = origin_ + static_cast<double>(grid_) * step_s_;
-    while (true) {
-      while (pending_.size() < 2) {
-        Row row;
-        if (!ParseRow(row)) break;
-        pending_.push_back(std::move(row));
-      }
-      if (pending_.size() < 2) return false;
-      if (t < pending_[1].index) return t >= pending_[0].index;
-      pending_.pop_front();
-    }
-  }
-
   bool NextLine(std::string& line) {
     while (!ended_ && ReadBoundedLine(in_, line, info_.path, line_number_ + 1)) {
       ++line_number_;
@@ -201,7 +126,8 @@ class TextExportSource final : public SampleSource {
                      std::string("expected ") + what + " \"" + marker + "\", reached the end");
   }
 
-  bool ParseRow(Row& row) {
+  // The next row: its index (time in s, or depth in the index unit) and the wanted values.
+  bool ParseRow(IndexedRow& row) {
     std::string line;
     if (!NextLine(line)) return false;
     const std::vector<std::string> cells = SplitRow(line, delimiter_);
@@ -238,27 +164,6 @@ class TextExportSource final : public SampleSource {
       }
       row.values.push_back(*value);
     }
-    if (have_previous_ && !(row.index > previous_index_) && !info_.depth_indexed) {
-      throw InputError(info_.path, place + ", column " + std::to_string(index_column_ + 1),
-                       "expected time to increase, but it goes from " +
-                           std::to_string(previous_index_) + " to " + std::to_string(row.index));
-    }
-    // A break longer than an hour is two logs; resampling across it would make up samples
-    // for all of it (a time of 1e308 would never end).
-    if (have_previous_ && !info_.depth_indexed && row.index - previous_index_ > kMaxGapS) {
-      throw InputError(
-          info_.path, place + ", column " + std::to_string(index_column_ + 1),
-          "expected rows at most 3600 s apart (drillkit's limit), but time jumps from " +
-              std::to_string(previous_index_) + " s to " + std::to_string(row.index) + " s");
-    }
-    if (step_s_ > 0.0 && !info_.depth_indexed &&
-        (row.index - origin_) / step_s_ > static_cast<double>(kMaxSamplesPerChannel)) {
-      throw InputError(info_.path, place + ", column " + std::to_string(index_column_ + 1),
-                       "expected at most " + std::to_string(kMaxSamplesPerChannel) +
-                           " samples per channel (drillkit's limit), the log runs past them");
-    }
-    have_previous_ = true;
-    previous_index_ = row.index;
     return true;
   }
 
@@ -271,13 +176,8 @@ class TextExportSource final : public SampleSource {
   std::vector<std::size_t> wanted_columns_;  // file columns parsed, in the caller's order
   std::size_t line_number_ = 0;
   double depth_factor_ = 1.0;
-  double step_s_ = 0.0;
-  double origin_ = 0.0;
-  std::int64_t grid_ = 0;
-  std::deque<Row> pending_;
-  bool ended_ = false;  // the end marker or the end of the file was reached
-  bool have_previous_ = false;
-  double previous_index_ = 0.0;
+  std::optional<RowResampler> resampler_;  // time-indexed logs
+  bool ended_ = false;                     // the end marker or the end of the file was reached
 };
 
 }  // namespace
@@ -307,8 +207,12 @@ bool IsLas(const std::string& path) {
   return LowerExtension(path) == ".las";
 }
 
+bool IsDiggs(const std::string& path) {
+  return LowerExtension(path) == ".xml";
+}
+
 std::unique_ptr<SampleSource> OpenRecording(const std::string& path, const ChannelMap& map) {
-  if (IsTextExport(path) || IsLas(path)) {
+  if (IsTextExport(path) || IsLas(path) || IsDiggs(path)) {
     std::vector<std::string> columns;
     for (const ChannelSpec& channel : map.channels) {
       if (channel.column && channel.quantity != Quantity::kUnused &&
@@ -317,6 +221,7 @@ std::unique_ptr<SampleSource> OpenRecording(const std::string& path, const Chann
       }
     }
     if (IsLas(path)) return OpenLas(path, columns);
+    if (IsDiggs(path)) return OpenDiggs(path, columns, map.sample_rate_hz);
     return OpenTextExport(path, map.csv, map.sample_rate_hz, columns);
   }
   return OpenSoundFile(path, map.samples_are_counts);

@@ -4,9 +4,11 @@
 #include <memory>
 #include <string>
 
+#include "acquisition/quantity.h"
 #include "cli/commands.h"
 #include "cli/table.h"
 #include "core/atomic_file.h"
+#include "core/csv.h"
 #include "core/error.h"
 #include "model/model_file.h"
 #include "regression/analysis_series.h"
@@ -23,7 +25,18 @@ struct DeriveOptions {
 
 void WriteSeriesCsv(const regression::AnalysisSeries& series, std::ostream& out) {
   out << "time_s,depth_ft,feed_psi,rpm,rot_psi,dist_psi,rate_ft_per_hr,rn_in_per_rev,on_bottom";
-  for (const std::string& name : series.other_names) out << ',' << name;
+  // Every column names its unit: the channel's name and drillkit's unit for its quantity.
+  for (std::size_t c = 0; c < series.other_names.size(); ++c) {
+    const std::string& name = series.other_names[c];
+    std::string unit(acquisition::InternalUnit(series.other_quantities[c]));
+    if (const auto slash = unit.find('/'); slash != std::string::npos) {
+      unit.replace(slash, 1, "_per_");  // ft/hr as rate_ft_per_hr is
+    }
+    const bool named =
+        unit.empty() || (name.size() > unit.size() &&
+                         name.compare(name.size() - unit.size(), unit.size(), unit) == 0);
+    out << ',' << CsvField(named ? name : name + "_" + unit);
+  }
   out << '\n' << std::setprecision(8);
   const auto cell = [&](double v) -> std::ostream& {
     if (std::isfinite(v)) {

@@ -21,6 +21,7 @@ fuzz_one() {
   case $target in
     las) [ -d "$shared/lasio-las/standards_examples" ] && seeds+=("$shared/lasio-las/standards_examples") ;;
     text_export) [ -d "$shared/lab-pdc-rop" ] && seeds+=("$shared/lab-pdc-rop") ;;
+    diggs) [ -d "$shared/diggs-geotech-mwd" ] && seeds+=("$shared/diggs-geotech-mwd") ;;
   esac
   local status=0
   build-fuzz/tests/fuzz/${target}_fuzz -max_total_time="$seconds" -max_len=8192 -timeout=10 \
@@ -37,5 +38,6 @@ fuzz_one() {
 }
 export -f fuzz_one
 
-printf '%s\n' channel_map strata model text_export las scenario protocol observations simulate |
+printf '%s\n' channel_map strata model text_export las diggs survey scenario protocol observations \
+  simulate |
   xargs -P "$jobs" -I{} bash -c 'fuzz_one "$1" "$2"' _ {} "$seconds"

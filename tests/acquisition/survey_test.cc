@@ -225,3 +225,25 @@ TEST(Survey, TableWithoutAnIndexIsListedButNotDrafted) {
 
 }  // namespace
 }  // namespace drillkit::acquisition
+
+namespace drillkit::acquisition {
+namespace {
+
+// The DIGGS conversion of the same .guh hole drafts the same map but for the depth's sign
+// (positive downward in DIGGS); the LIM hole's shaft speed is taken for want of another.
+TEST(Survey, DiggsDraftsAsItsGuhExport) {
+  const auto d = Mapped(
+      DraftChannelMap(SurveyRecording(Shared("diggs-geotech-mwd/orginal_3_11_B-2_diggs.xml"))));
+  EXPECT_EQ(d.at(Quantity::kHoleDepth), std::make_tuple("Depth", "m", 1.0));
+  EXPECT_EQ(d.at(Quantity::kRotarySpeed), std::make_tuple("RotationTool", "rpm", 1.0));
+  EXPECT_EQ(d.at(Quantity::kFeedPressure), std::make_tuple("PressurePulldown", "bar", 1.0));
+  EXPECT_EQ(d.at(Quantity::kPenetrationRate), std::make_tuple("RateOfPenetration", "cm/min", 1.0));
+  const auto lim = Mapped(DraftChannelMap(
+      SurveyRecording(Shared("diggs-geotech-mwd/LIM_59650240611100849D_diggs.xml"))));
+  EXPECT_EQ(std::get<0>(lim.at(Quantity::kRotarySpeed)), "Shaft Rotational Speed");
+  EXPECT_EQ(std::get<0>(lim.at(Quantity::kFeedPressure)), "Hydraulic Crowd Pressure");
+  EXPECT_EQ(std::get<0>(lim.at(Quantity::kRotationPressure)), "Hydraulic Torque Pressure");
+}
+
+}  // namespace
+}  // namespace drillkit::acquisition

@@ -113,6 +113,10 @@ TEST(Derive, WritesTheTenHertzSeries) {
       header,
       ::testing::StartsWith(
           "time_s,depth_ft,feed_psi,rpm,rot_psi,dist_psi,rate_ft_per_hr,rn_in_per_rev,on_bottom"));
+  // Every other channel of the field layout names its unit.
+  EXPECT_THAT(header, ::testing::EndsWith(",head_position_ft,rotary_speed_setpoint_rpm,"
+                                          "vibration_axial_rms_g,vibration_transverse_rms_g,"
+                                          "bailing_air_pressure_psi"));
 }
 
 TEST(Derive, MissingChannelIsOneLineExitTwoAndNothingWritten) {

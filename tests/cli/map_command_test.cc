@@ -24,18 +24,20 @@ std::filesystem::path PublicData() {
 }
 
 // Files that are not logs at all: documentation, licences, and formats drillkit has no reader
-// for (netCDF, the LIM zip, DIGGS XML, JSON sidecars of the upstream project).
+// for (netCDF, the LIM zip, JSON sidecars of the upstream project).
 bool NotALog(const std::filesystem::path& path) {
   const std::string name = path.filename().string();
   const std::string extension = path.extension().string();
   return extension == ".md" || name.rfind("LICENSE", 0) == 0 || extension == ".json" ||
-         extension == ".xml" || extension == ".nc" || extension == ".bor";
+         extension == ".nc" || extension == ".bor";
 }
 
 // Logs drillkit refuses, with what its one-line error says.
 const std::map<std::string, std::string>& Refused() {
   static const std::map<std::string, std::string> refused = {
       {"not_a_las_file.las", "expected a LAS file"},
+      // LIM's own description of the hole, not a DIGGS document (its data are the netCDF).
+      {"LIM_59650240611100849D_description.xml", "expected a DIGGS document (root element Diggs)"},
   };
   return refused;
 }
@@ -95,8 +97,8 @@ TEST(MapDraft, EveryPublicLogIsInspectedDraftedAndReadBack) {
     EXPECT_EQ(again.exit_code, 0) << again.err;
     ++read;
   }
-  // 4 Volve, 4 .guh, the LIM CSV, 3 actuator logs and 36 of the 37 LAS files.
-  EXPECT_EQ(read, 48);
+  // 4 Volve, 4 .guh, 2 DIGGS XML, the LIM CSV, 3 actuator logs and 36 of the 37 LAS files.
+  EXPECT_EQ(read, 50);
 }
 
 TEST(MapDraft, ToStandardOutputAndNeverOverAMap) {
