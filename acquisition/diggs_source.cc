@@ -184,7 +184,7 @@ class DiggsSource final : public SampleSource {
     for (const pugi::xml_node& node : properties.children()) {
       if (node.type() != pugi::node_element || LocalName(node) != "Property") continue;
       Property property;
-      property.name = Text(Child(node, "propertyName"));
+      property.name = AsUtf8(Text(Child(node, "propertyName")));
       const std::string place = "Property " + std::to_string(properties_.size() + 1);
       if (property.name.empty()) throw InputError(info_.path, place, "expected a propertyName");
       // A name given twice gets ":2", ":3" as LAS mnemonics do.

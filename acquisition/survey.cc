@@ -503,7 +503,7 @@ void SurveyText(FileSurvey& survey) {
   std::optional<std::size_t> section;  // the marker the header follows
   std::vector<std::string> sections;
   for (const Line& line : held) {
-    if (IsMarker(line.text)) sections.push_back(line.text);
+    if (IsMarker(line.text)) sections.push_back(AsUtf8(line.text));
   }
   if (data_marker) {
     for (std::size_t i = *data_marker; i-- > 0;) {
@@ -547,15 +547,16 @@ void SurveyText(FileSurvey& survey) {
                      "cells followed by rows of as many");
   }
   if (section) {
-    layout.header_after = held[*section].text;
-    const bool first = std::none_of(held.begin(), held.begin() + static_cast<long>(*section),
-                                    [&](const Line& l) { return l.text == layout.header_after; });
+    layout.header_after = AsUtf8(held[*section].text);
+    const bool first =
+        std::none_of(held.begin(), held.begin() + static_cast<long>(*section),
+                     [&](const Line& l) { return AsUtf8(l.text) == layout.header_after; });
     if (!first) {
       survey.notes.push_back("the line before the header (\"" + layout.header_after +
                              "\") also comes earlier: the reader takes the first");
     }
   }
-  if (data_marker && *data_marker > *header) layout.data_after = held[*data_marker].text;
+  if (data_marker && *data_marker > *header) layout.data_after = AsUtf8(held[*data_marker].text);
   layout.delimiter = DetectDelimiter(held[*header].text);
   const char delimiter = layout.delimiter;
   const std::vector<std::string> names = SplitRow(AsUtf8(held[*header].text), delimiter);
@@ -601,7 +602,7 @@ void SurveyText(FileSurvey& survey) {
     while (!ended && lines.Next(line)) {
       if (line.text.empty()) continue;
       if (IsMarker(line.text) && !layout.data_after.empty()) {
-        layout.data_until = line.text;
+        layout.data_until = AsUtf8(line.text);
         ended = true;
         break;
       }
@@ -899,7 +900,7 @@ ChannelMap DraftChannelMap(const FileSurvey& survey) {
     }
     map.channels.push_back(std::move(channel));
   }
-  std::string description = "Drafted by drillkit map draft from " + survey.path + " (" +
+  std::string description = "Drafted by drillkit map draft from " + AsUtf8(survey.path) + " (" +
                             survey.format + "), indexed by " +
                             (survey.index_name.empty() ? "time" : "\"" + survey.index_name + "\"");
   description += mapped.empty() ? ". Nothing mapped" : ". Mapped: ";

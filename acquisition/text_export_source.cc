@@ -109,7 +109,8 @@ class TextExportSource final : public SampleSource {
       ++line_number_;
       const std::string_view trimmed = TrimCell(line);
       if (trimmed.empty()) continue;
-      if (!layout_.data_until.empty() && trimmed == layout_.data_until) break;
+      // Markers compare as text, the line read as UTF-8 as the map's JSON holds it.
+      if (!layout_.data_until.empty() && AsUtf8(trimmed) == layout_.data_until) break;
       return true;
     }
     ended_ = true;
@@ -120,7 +121,7 @@ class TextExportSource final : public SampleSource {
     std::string line;
     while (ReadBoundedLine(in_, line, info_.path, line_number_ + 1)) {
       ++line_number_;
-      if (TrimCell(line) == marker) return;
+      if (AsUtf8(TrimCell(line)) == marker) return;
     }
     throw InputError(info_.path, "line " + std::to_string(line_number_),
                      std::string("expected ") + what + " \"" + marker + "\", reached the end");

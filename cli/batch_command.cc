@@ -19,6 +19,7 @@
 #include "core/csv.h"
 #include "core/error.h"
 #include "core/json_reader.h"
+#include "core/standard_io.h"
 #include "core/sha256.h"
 #include "regression/observation_table.h"
 
@@ -438,7 +439,7 @@ void RunMerge(const std::vector<std::string>& tables, const std::string& output)
   }
   WriteFileAtomically(output,
                       [&](std::ostream& out) { regression::WriteObservationsCsv(merged, out); });
-  std::cout << "Wrote " << output << ": " << merged.rows.size() << " observations from "
+  std::cout << "Wrote " << DisplayPath(output) << ": " << merged.rows.size() << " observations from "
             << tables.size() << " tables\n";
 }
 

@@ -10,6 +10,7 @@
 #include "core/atomic_file.h"
 #include "core/csv.h"
 #include "core/error.h"
+#include "core/standard_io.h"
 #include "model/model_file.h"
 #include "regression/analysis_series.h"
 
@@ -68,7 +69,7 @@ void RunDerive(const DeriveOptions& o) {
   const regression::AnalysisSeries series =
       regression::DeriveSeriesOfFile(o.recording_path, o.map_path, settings);
   WriteFileAtomically(o.output_path, [&](std::ostream& out) { WriteSeriesCsv(series, out); });
-  std::cout << "Wrote " << o.output_path << ": " << series.rows.size() << " rows at "
+  std::cout << "Wrote " << DisplayPath(o.output_path) << ": " << series.rows.size() << " rows at "
             << Significant(series.rate_hz) << " Hz"
             << (settings.friction ? "" : " (no --model: dist_psi left empty)") << "\n";
 }

@@ -17,6 +17,7 @@
 #include "cli/table.h"
 #include "core/csv.h"
 #include "core/error.h"
+#include "core/standard_io.h"
 #include "core/output_set.h"
 #include "core/sha256.h"
 #include "core/version.h"
@@ -385,7 +386,7 @@ model::DrillModel BuildModel(const FitOptions& o,
   for (const std::string* p : {&o.observations_path, &o.columns_path, &o.strata_path, &o.base_path})
     if (!p->empty()) inputs.push_back(*p);
   for (const std::string& path : inputs)
-    m.provenance.inputs.push_back(path + " sha256:" + Sha256OfFile(path));
+    m.provenance.inputs.push_back(DisplayPath(path) + " sha256:" + Sha256OfFile(path));
   std::string from;
   for (const std::string& f : from_base) from += (from.empty() ? "" : ", ") + f;
   m.provenance.notes = "Settings: outlier rule " + Significant(o.outlier_sigma) +
@@ -465,7 +466,7 @@ void RunFit(const FitOptions& o) {
     for (const std::string& item : items) text += (text.empty() ? "" : separator) + item;
     return text;
   };
-  std::cout << "\nWrote " << o.output_path << " with " << m.rocks.size()
+  std::cout << "\nWrote " << DisplayPath(o.output_path) << " with " << m.rocks.size()
             << " rocks; from the base model: " << list(from_base, ", ") << "\n";
   if (!outcome.rate_only.empty()) {
     std::cout << "Written with the penetration-rate law alone (rate_only; simulate, validate, "

@@ -2,15 +2,54 @@
 #include <algorithm>
 #include <exception>
 #include <iostream>
+#include <string>
+#include <vector>
 
 #include "cli/commands.h"
 #include "core/cleanup.h"
 #include "core/exit_code.h"
+#include "core/standard_io.h"
 #include "core/suggest.h"
 #include "core/version.h"
 
 // Exit codes (DESIGN.md): 0 success, 1 internal error, 2 bad usage or bad input, 3 ran but
 // produced no result; core/exit_code.h maps every failure to one of them.
+namespace {
+
+// The options whose value "-" means standard output; any other "-" is standard input.
+bool TakesAnOutput(const std::string& option) {
+  return option == "-o" || option == "--output" || option == "--discards" || option == "--report" ||
+         option == "--plot" || option == "--table";
+}
+
+// The arguments with "-" as an input replaced by the copy of standard input (its path in
+// `standard_input`), the reports moved to standard error when "-" is an output.
+std::vector<std::string> WithStandardStreams(int argc, char** argv, std::string& standard_input) {
+  std::vector<std::string> args(argv, argv + argc);
+  for (std::size_t i = 1; i < args.size(); ++i) {
+    if (args[i] != "-") continue;
+    if (TakesAnOutput(args[i - 1])) {
+      drillkit::RouteReportsToStandardError();
+    } else {
+      standard_input = drillkit::StandardInputPath();
+      args[i] = standard_input;
+    }
+  }
+  return args;
+}
+
+// A message about the copy of standard input names it as standard input.
+std::string NamingStandardInput(std::string line, const std::string& standard_input) {
+  if (standard_input.empty()) return line;
+  for (std::size_t at = line.find(standard_input); at != std::string::npos;
+       at = line.find(standard_input, at)) {
+    line.replace(at, standard_input.size(), "standard input");
+  }
+  return line;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   drillkit::InstallCleanupHandlers();
   CLI::App app("drillkit: models of rotary blasthole drills from field data", "drillkit");
@@ -32,8 +71,12 @@ int main(int argc, char** argv) {
   drillkit::cli::AddReportCommand(app);
   drillkit::cli::AddMarginsCommand(app);
   drillkit::cli::AddTuneCommand(app);
+  std::string standard_input;
   try {
-    app.parse(argc, argv);
+    std::vector<std::string> args = WithStandardStreams(argc, argv, standard_input);
+    std::vector<char*> pointers;
+    for (std::string& arg : args) pointers.push_back(arg.data());
+    app.parse(static_cast<int>(pointers.size()), pointers.data());
   } catch (const CLI::Success& done) {
     return app.exit(done);
   } catch (const CLI::ParseError& usage) {
@@ -54,7 +97,7 @@ int main(int argc, char** argv) {
     return 2;
   } catch (...) {
     const drillkit::Failure failure = drillkit::DescribeCurrentException();
-    std::cerr << "drillkit: " << failure.line << '\n';
+    std::cerr << "drillkit: " << NamingStandardInput(failure.line, standard_input) << '\n';
     return failure.exit_code;
   }
   return 0;

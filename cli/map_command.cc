@@ -8,6 +8,7 @@
 #include "cli/commands.h"
 #include "cli/table.h"
 #include "core/error.h"
+#include "core/standard_io.h"
 
 namespace drillkit::cli {
 namespace {
@@ -31,11 +32,7 @@ void RunDraft(const DraftOptions& o) {
   }
   const acquisition::FileSurvey survey = acquisition::SurveyRecording(o.recording_path);
   const acquisition::ChannelMap map = acquisition::DraftChannelMap(survey);
-  if (output == "-") {
-    std::cout << acquisition::ChannelMapText(map);
-    return;
-  }
-  acquisition::WriteChannelMap(output, map);
+  acquisition::WriteChannelMap(output, map);  // "-": standard output, this report to standard error
   TextTable table({"column", "quantity", "unit", "why"});
   int mapped = 0;
   for (const acquisition::ChannelSpec& c : map.channels) {
@@ -47,12 +44,12 @@ void RunDraft(const DraftOptions& o) {
   }
   table.Print(std::cout);
   for (const std::string& note : survey.notes) std::cout << "note: " << note << "\n";
-  std::cout << "Wrote " << output << ": " << mapped << " of " << survey.columns.size()
+  std::cout << "Wrote " << DisplayPath(output) << ": " << mapped << " of " << survey.columns.size()
             << (survey.kind == acquisition::FileSurvey::Kind::kSound ? " channels"
                                                                      : " columns besides the index")
             << " mapped, indexed by \"" << survey.index_name
-            << "\". It is a draft: check every entry, then read the log with --channels " << output
-            << "\n";
+            << "\". It is a draft: check every entry, then read the log with --channels "
+            << (IsStandardStream(output) ? "MAP" : output) << "\n";
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include "cli/table.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/standard_io.h"
 #include "model/model_file.h"
 #include "model/strata.h"
 #include "regression/depth_intervals.h"
@@ -39,7 +40,7 @@ void RunObserve(const ObserveOptions& o) {
   WriteFileAtomically(o.output_path, [&](std::ostream& out) {
     regression::WriteObservationsCsv(observed.table, out);
   });
-  std::cout << "Wrote " << o.output_path << "\n";
+  std::cout << "Wrote " << DisplayPath(o.output_path) << "\n";
 }
 
 }  // namespace

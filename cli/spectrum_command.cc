@@ -10,6 +10,7 @@
 #include "cli/table.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/standard_io.h"
 #include "filters/spectrum.h"
 
 namespace drillkit::cli {
@@ -146,7 +147,7 @@ void RunSpectrum(const SpectrumOptions& o) {
       out << '\n';
     }
   });
-  std::cout << "Wrote " << o.output_path << "\n";
+  std::cout << "Wrote " << DisplayPath(o.output_path) << "\n";
 }
 
 }  // namespace

@@ -16,6 +16,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/json_reader.h"
+#include "core/standard_io.h"
 #include "model/model_file.h"
 #include "sim/scenario_file.h"
 
@@ -236,7 +237,7 @@ void RunTune(const TuneOptions& options) {
             << margins.gain_margin_at << "), phase " << Fixed(margins.phase_margin_deg, 1)
             << " deg (" << margins.phase_margin_at << ")\n";
   PrintEvaluation(best, std::cout);
-  if (!options.output_path.empty()) std::cout << "Wrote " << options.output_path << '\n';
+  if (!options.output_path.empty()) std::cout << "Wrote " << DisplayPath(options.output_path) << '\n';
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <functional>
 #include <ostream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -13,7 +14,8 @@ namespace drillkit {
 // files at the final paths are left as they were, and destroying the set uncommitted (an
 // exception, say) removes the temporaries. Every write, flush and close is checked: a full
 // disk is an InputError naming the file. Adding an output first sweeps the stale
-// temporaries of dead processes from its folder.
+// temporaries of dead processes from its folder. An output named "-" is held in memory and
+// written to standard output (DataOutput) on Commit.
 class OutputSet {
  public:
   OutputSet() = default;
@@ -35,8 +37,9 @@ class OutputSet {
  private:
   struct Entry {
     std::string path;
-    std::string temporary;
+    std::string temporary;  // empty for standard output
     int slot = -1;
+    std::string content;  // standard output's, until Commit
   };
   void Discard();
 

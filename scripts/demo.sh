@@ -54,6 +54,12 @@ echo "== The friction line fitted from the actuator log's rotary steps in air, t
 "$drillkit" observe samples/logs/actuator-steps.flac "$out/feed-steps.flac" \
   --strata samples/strata/synthetic-test-bench.json -o "$out/fitted-friction.observations.csv"
 echo
+echo "== Observe and fit chained through a pipe (- is standard output, then standard input)"
+"$drillkit" observe "$out/feed-steps.flac" --strata samples/strata/synthetic-test-bench.json \
+  --model samples/models/delta-mine-1990.json -o - |
+  "$drillkit" fit --observations - --base samples/models/delta-mine-1990.json -o - \
+    >"$out/feed-steps.piped-model.json"
+echo
 echo "== The same log observed as a production log: 1 ft depth intervals"
 "$drillkit" observe "$out/feed-steps.flac" --by depth --interval-ft 1 \
   --strata samples/strata/synthetic-test-bench.json -o "$out/feed-steps.by-depth.csv"

@@ -68,14 +68,14 @@ std::vector<std::string> TempDir::Entries() const {
   return names;
 }
 
-RunResult RunDrillkit(const std::vector<std::string>& args) {
+RunResult RunDrillkit(const std::vector<std::string>& args, const std::string& input_path) {
   const TempDir capture;
   const auto out_path = capture.path() / "out";
   const auto err_path = capture.path() / "err";
   std::string command = ShellQuote(DRILLKIT_BINARY);
   for (const auto& arg : args) command += " " + ShellQuote(arg);
-  command +=
-      " >" + ShellQuote(out_path.string()) + " 2>" + ShellQuote(err_path.string()) + " </dev/null";
+  command += " >" + ShellQuote(out_path.string()) + " 2>" + ShellQuote(err_path.string()) + " <" +
+             ShellQuote(input_path);
   const int status = std::system(command.c_str());
   RunResult result;
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;

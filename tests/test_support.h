@@ -33,8 +33,10 @@ struct RunResult {
   std::string err;
 };
 
-// Runs the built `drillkit` with `args` (each shell-quoted), capturing stdout and stderr.
-RunResult RunDrillkit(const std::vector<std::string>& args);
+// Runs the built `drillkit` with `args` (each shell-quoted), capturing stdout and stderr,
+// standard input read from `input_path`.
+RunResult RunDrillkit(const std::vector<std::string>& args,
+                      const std::string& input_path = "/dev/null");
 
 // Starts the built `drillkit` with `args` without waiting for it: standard input from
 // /dev/null, output and error to the given files (or /dev/null where ""). Returns its pid.

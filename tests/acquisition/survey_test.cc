@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <map>
 
+#include "acquisition/number_text.h"
 #include "acquisition/recording.h"
 #include "core/error.h"
 #include "tests/test_support.h"
@@ -206,6 +207,15 @@ TEST(Survey, Latin1HeaderSurvivesIntoTheMapAndIsReadBack) {
   const std::string map_path = dir.Write("latin1.channels.json", text);
   RecordingReader reader(log, ReadChannelMap(map_path), map_path);
   EXPECT_EQ(reader.info().column_names[0], "Temp \u00B0C");
+}
+
+// Text that a JSON writer would refuse (an overlong form, a surrogate, past U+10FFFF) is not
+// UTF-8: it is read as Latin-1. Well-formed UTF-8 is kept as it is.
+TEST(Survey, OnlyWellFormedUtf8IsKept) {
+  EXPECT_EQ(AsUtf8("\xC0\xBF"), "\xC3\x80\xC2\xBF");
+  EXPECT_EQ(AsUtf8("\xED\xA0\x80"), "\xC3\xAD\xC2\xA0\xC2\x80");
+  EXPECT_EQ(AsUtf8("\xF4\x90\x80\x80"), "\xC3\xB4\xC2\x90\xC2\x80\xC2\x80");
+  EXPECT_EQ(AsUtf8("Temp \u00B0C \u20AC \U0001F600"), "Temp \u00B0C \u20AC \U0001F600");
 }
 
 TEST(Survey, TableWithoutAnIndexIsListedButNotDrafted) {

@@ -132,3 +132,59 @@ TEST(MapDraft, MissingFileIsOneLine) {
 
 }  // namespace
 }  // namespace drillkit::cli
+
+namespace drillkit::cli {
+namespace {
+
+// observe ... -o - | fit --observations - -o -: the data on standard output, the reports on
+// standard error, and the model the same as from the files.
+TEST(StandardStreams, ObserveIntoFitThroughAPipe) {
+  const testing::TempDir dir;
+  const std::string model = testing::SourcePath("samples/models/delta-mine-1990.json");
+  const auto observe =
+      RunDrillkit({"observe", testing::SourcePath("samples/logs/feed-steps-five-rocks.flac"),
+                   "--strata", testing::SourcePath("samples/strata/synthetic-test-bench.json"),
+                   "--model", model, "-o", "-"});
+  ASSERT_EQ(observe.exit_code, 0) << observe.err;
+  EXPECT_EQ(observe.out.rfind("log,state,", 0), 0u) << observe.out.substr(0, 80);
+  EXPECT_THAT(observe.err, HasSubstr("Wrote standard output"));
+  const std::string table = dir.Write("obs.csv", observe.out);
+  const auto piped = RunDrillkit({"fit", "--observations", "-", "--base", model, "-o", "-"}, table);
+  ASSERT_EQ(piped.exit_code, 0) << piped.err;
+  const std::string fitted = dir.Write("piped.json", piped.out);
+  EXPECT_EQ(RunDrillkit({"model", "check", fitted}).exit_code, 0);
+  EXPECT_THAT(piped.out, HasSubstr("\"standard input sha256:"));
+  const std::string file_model = (dir.path() / "file.json").string();
+  ASSERT_EQ(
+      RunDrillkit({"fit", "--observations", table, "--base", model, "-o", file_model}).exit_code,
+      0);
+  const auto rocks_of = [](const std::string& text) {
+    return nlohmann::json::parse(text).at("rocks");
+  };
+  EXPECT_EQ(rocks_of(piped.out), rocks_of(testing::ReadText(file_model)));
+}
+
+TEST(StandardStreams, ErrorsNameStandardInputAndItIsReadOnce) {
+  const testing::TempDir dir;
+  const std::string junk = dir.Write("junk.csv", "junk\n");
+  const auto fit = RunDrillkit({"fit", "--observations", "-"}, junk);
+  EXPECT_EQ(fit.exit_code, 2);
+  EXPECT_EQ(testing::LineCount(fit.err), 1);
+  EXPECT_THAT(fit.err, HasSubstr("drillkit: standard input: header: expected a column"));
+  const auto twice = RunDrillkit({"fit", "--observations", "-", "--base", "-"}, junk);
+  EXPECT_EQ(twice.exit_code, 2);
+  EXPECT_THAT(twice.err, HasSubstr("expected standard input once"));
+  // A model from standard input is checked as a file would be.
+  const auto check = RunDrillkit({"model", "check", "-"},
+                                 testing::SourcePath("samples/models/delta-mine-1990.json"));
+  EXPECT_EQ(check.exit_code, 0) << check.err;
+  EXPECT_THAT(check.out, HasSubstr("table 5.1"));
+  // An output that is not a text format cannot go to standard output.
+  const auto plot = RunDrillkit(
+      {"simulate", "--model", testing::SourcePath("samples/models/delta-mine-1990.json"),
+       "--scenario", testing::SourcePath("samples/scenarios/fig8-3.json"), "--plot", "-"});
+  EXPECT_EQ(plot.exit_code, 2);
+}
+
+}  // namespace
+}  // namespace drillkit::cli
