@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "cli/commands.h"
+#include "cli/help.h"
 #include "core/cleanup.h"
 #include "core/exit_code.h"
 #include "core/standard_io.h"
@@ -71,6 +72,7 @@ int main(int argc, char** argv) {
   drillkit::cli::AddReportCommand(app);
   drillkit::cli::AddMarginsCommand(app);
   drillkit::cli::AddTuneCommand(app);
+  drillkit::cli::AddHelpCommands(app);
   std::string standard_input;
   try {
     std::vector<std::string> args = WithStandardStreams(argc, argv, standard_input);

@@ -188,3 +188,47 @@ TEST(StandardStreams, ErrorsNameStandardInputAndItIsReadOnce) {
 
 }  // namespace
 }  // namespace drillkit::cli
+
+namespace drillkit::cli {
+namespace {
+
+// Every command's --help ends with an example and the exit codes; the manual page and the
+// completion are generated from the same commands.
+TEST(Help, EveryCommandHasAnExampleAndTheExitCodes) {
+  for (const std::string command :
+       {"model check", "strata check", "simulate", "synth", "inspect", "map draft", "filter-info",
+        "derive", "observe", "spectrum", "fit", "validate", "batch", "merge", "report", "margins",
+        "tune", "completion", "man"}) {
+    SCOPED_TRACE(command);
+    std::vector<std::string> args;
+    std::istringstream words(command);
+    for (std::string word; words >> word;) args.push_back(word);
+    args.push_back("--help");
+    const auto run = RunDrillkit(args);
+    ASSERT_EQ(run.exit_code, 0) << run.err;
+    EXPECT_THAT(run.out, HasSubstr("Example:\n  drillkit " + command));
+    EXPECT_THAT(run.out, HasSubstr("Exit codes: 0 success; 1 internal error"));
+  }
+  const auto man = RunDrillkit({"man"});
+  ASSERT_EQ(man.exit_code, 0);
+  EXPECT_THAT(man.out, HasSubstr(".SS drillkit map draft"));
+  EXPECT_THAT(man.out, HasSubstr(".SH EXIT STATUS"));
+}
+
+TEST(Help, BashCompletionCompletesCommandsAndOptions) {
+  const testing::TempDir dir;
+  const std::string script = (dir.path() / "drillkit.bash").string();
+  ASSERT_EQ(RunDrillkit({"completion", "bash", "-o", script}).exit_code, 0);
+  const std::string probe = dir.Write(
+      "probe.sh",
+      "source " + script +
+          "\nCOMP_WORDS=(drillkit ma); COMP_CWORD=1; _drillkit; echo \"${COMPREPLY[*]}\"\n"
+          "COMP_WORDS=(drillkit fit --obs); COMP_CWORD=2; _drillkit; echo \"${COMPREPLY[*]}\"\n");
+  const std::string out = (dir.path() / "out").string();
+  ASSERT_EQ(std::system(("bash " + probe + " >" + out).c_str()), 0);
+  EXPECT_EQ(testing::ReadText(out), "map margins man\n--observations\n");
+  EXPECT_EQ(RunDrillkit({"completion", "fish"}).exit_code, 2);
+}
+
+}  // namespace
+}  // namespace drillkit::cli
