@@ -9,9 +9,11 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${FUZZ_SECONDS:-15}
 jobs=${FUZZ_JOBS:-$(nproc)}
+targets=(channel_map strata model text_export las diggs survey scenario protocol observations simulate)
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDRILLKIT_FUZZ=ON \
   -DDRILLKIT_BUILD_BENCH=OFF >/dev/null
-cmake --build build-fuzz -j "$(nproc)"
+# Only the fuzz targets and the libraries they link: the CLI is not fuzzed.
+cmake --build build-fuzz -j "$(nproc)" --target "${targets[@]/%/_fuzz}"
 
 fuzz_one() {
   local target=$1 seconds=$2 shared=../shared/data/public
@@ -38,6 +40,5 @@ fuzz_one() {
 }
 export -f fuzz_one
 
-printf '%s\n' channel_map strata model text_export las diggs survey scenario protocol observations \
-  simulate |
+printf '%s\n' "${targets[@]}" |
   xargs -P "$jobs" -I{} bash -c 'fuzz_one "$1" "$2"' _ {} "$seconds"
