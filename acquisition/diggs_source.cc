@@ -12,6 +12,7 @@
 #include "acquisition/sources.h"
 #include "acquisition/timestamp.h"
 #include "core/error.h"
+#include "core/suggest.h"
 
 namespace drillkit::acquisition {
 namespace {
@@ -75,6 +76,7 @@ class DiggsSource final : public SampleSource {
               bool as_recorded)
       : as_recorded_(as_recorded) {
     info_.path = path;
+    RequireAtMostWholeFileBytes(path);
     pugi::xml_document document;
     const pugi::xml_parse_result parsed = document.load_file(path.c_str());
     if (!parsed) {
@@ -214,7 +216,9 @@ class DiggsSource final : public SampleSource {
     for (const std::string& name : wanted) {
       const auto it = std::find(info_.column_names.begin(), info_.column_names.end(), name);
       if (it == info_.column_names.end()) {
-        throw InputError(info_.path, "<properties>", "expected a property \"" + name + "\"");
+        throw InputError(
+            info_.path, "<properties>",
+            "expected a property \"" + name + "\"" + DidYouMean(name, info_.column_names));
       }
       wanted_.push_back(static_cast<std::size_t>(it - info_.column_names.begin()));
     }

@@ -11,6 +11,8 @@
 #include "acquisition/sources.h"
 #include "core/csv.h"
 #include "core/error.h"
+#include "core/limits.h"
+#include "core/suggest.h"
 
 namespace drillkit::acquisition {
 namespace {
@@ -143,6 +145,7 @@ class LasSource final : public SampleSource {
   LasSource(const std::string& path, const std::vector<std::string>& wanted, bool text_as_missing)
       : text_as_missing_(text_as_missing) {
     info_.path = path;
+    RequireAtMostWholeFileBytes(path);
     std::ifstream in(path, std::ios::binary);
     if (!in) throw InputError(path, "", "cannot open the file for reading");
     std::ostringstream raw;
@@ -260,7 +263,10 @@ class LasSource final : public SampleSource {
     for (const std::string& name : wanted) {
       const auto it = std::find(curves.begin() + 1, curves.end(), name);
       if (it == curves.end()) {
-        throw InputError(path, "~C", "expected a curve \"" + name + "\"");
+        throw InputError(
+            path, "~C",
+            "expected a curve \"" + name + "\"" +
+                DidYouMean(name, std::vector<std::string>(curves.begin() + 1, curves.end())));
       }
       wanted_.push_back(static_cast<std::size_t>(it - curves.begin()));
     }

@@ -206,8 +206,8 @@ bool RecordingReader::Next(Block& block, std::size_t frames) {
   for (std::size_t c = 0; c < outputs_.size(); ++c) {
     if (!minus_inputs_[c] && inputs_[c].affine) affine_.push_back(c);
   }
-  for (std::size_t k = 0; k < got; ++k) {
-    const double* frame = &raw_[k * width];
+  for (std::size_t k = 0; k < got && !affine_.empty(); ++k) {
+    const double* frame = raw_.data() + k * width;  // no channel parsed: no frame to index
     for (const std::size_t c : affine_) {
       const Input& input = inputs_[c];
       const double raw = frame[input.source_column];

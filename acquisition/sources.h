@@ -94,6 +94,10 @@ std::unique_ptr<SampleSource> OpenDiggs(const std::string& path,
                                         std::optional<double> rate_hz,
                                         bool as_recorded = false);
 
+// Throws an InputError when `path` is a file larger than kMaxWholeFileBytes (the readers
+// that hold a file whole, LAS and DIGGS, call it first).
+void RequireAtMostWholeFileBytes(const std::string& path);
+
 // By extension: .xml is a DIGGS document; .las is a LAS log; .csv, .txt, .tsv and .guh are text
 // exports; anything else a sound file. A text export reads the columns `map` gives to quantities
 // other than unused and voice.

@@ -199,6 +199,17 @@ std::string LowerExtension(const std::string& path) {
 }
 }  // namespace
 
+void RequireAtMostWholeFileBytes(const std::string& path) {
+  std::error_code error;
+  const std::uintmax_t bytes = std::filesystem::file_size(path, error);
+  if (!error && bytes > kMaxWholeFileBytes) {
+    throw InputError(path, "",
+                     "expected a file of at most " + std::to_string(kMaxWholeFileBytes >> 20) +
+                         " MiB (drillkit's limit for a file read whole), got " +
+                         std::to_string(bytes >> 20) + " MiB");
+  }
+}
+
 bool IsTextExport(const std::string& path) {
   const std::string extension = LowerExtension(path);
   return extension == ".csv" || extension == ".txt" || extension == ".tsv" || extension == ".guh";

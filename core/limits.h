@@ -22,4 +22,8 @@ inline constexpr double kMaxRunSeconds = 1e5;
 // Samples one actuator delay line holds (delay_s / plant.step_s): 1e7 is 10 s at 1 us.
 inline constexpr double kMaxDelayLineSamples = 1e7;
 
+// A LAS or DIGGS XML file, which are read whole (a LAS file's wrapped steps, an XML tree):
+// 512 MiB is years of 1 Hz MWD and a DOM of a few GB.
+inline constexpr std::uintmax_t kMaxWholeFileBytes = std::uintmax_t{512} << 20;
+
 }  // namespace drillkit

@@ -244,6 +244,13 @@ TEST(LasEdgeCases, EveryFileReads) {
   EXPECT_EQ(read, 36);
 }
 
+// A curve the log lacks is named with the nearest mnemonic.
+TEST(LasEdgeCases, MissingCurveSuggestsTheNearest) {
+  EXPECT_THAT([] { OpenLas(Las("standards_examples/2.0_sample_2.0.las"), {"ILDD"}); },
+              ::testing::ThrowsMessage<InputError>(
+                  HasSubstr("~C: expected a curve \"ILDD\"; did you mean \"ILD\"")));
+}
+
 // A NULL value that is not a number would let the nulls be averaged in as values.
 TEST(LasEdgeCases, UnparsableNullIsRefusedWithItsLine) {
   const testing::TempDir dir;

@@ -174,8 +174,9 @@ TEST(ThirdParty, DiggsErrorsNameThePlace) {
     }
     return std::string();
   };
-  EXPECT_THAT(error_of("<Diggs><unclosed></Diggs>"),
-              ::testing::HasSubstr("d.xml: byte 19: expected an XML document: Start-end tags mismatch"));
+  EXPECT_THAT(
+      error_of("<Diggs><unclosed></Diggs>"),
+      ::testing::HasSubstr("d.xml: byte 19: expected an XML document: Start-end tags mismatch"));
   EXPECT_THAT(error_of("<description/>"),
               ::testing::HasSubstr("expected a DIGGS document (root element Diggs)"));
   const std::string head =
@@ -189,6 +190,12 @@ TEST(ThirdParty, DiggsErrorsNameThePlace) {
   EXPECT_THAT(
       error_of(head + "<dataValues>1 2,3 4</dataValues></MWDResult></Diggs>"),
       ::testing::HasSubstr("dataValues tuple 2: expected 1 values, one per Property, got 2"));
+  EXPECT_THAT(
+      [&] {
+        OpenDiggs(Shared("diggs-geotech-mwd/orginal_3_11_B-2_diggs.xml"), {"Dept"}, std::nullopt);
+      },
+      ::testing::ThrowsMessage<InputError>(::testing::HasSubstr(
+          "<properties>: expected a property \"Dept\"; did you mean \"Depth\"")));
   // The null value reads as missing.
   const std::string path =
       dir.Write("ok.xml", head + "<dataValues>1 9999 3</dataValues></MWDResult></Diggs>");

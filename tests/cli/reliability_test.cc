@@ -222,6 +222,22 @@ std::vector<Case> Cases() {
          return std::vector<std::string>{"inspect", in.Huge("wide.csv", "", ',', 200, "")};
        },
        2, "wide.csv: line 1: expected a line of at most 1048576 bytes"},
+      {"inspect: a 600 MiB LAS file (sparse)",
+       [](const Inputs& in) {
+         const std::string path = in.Path("huge.las");
+         { std::ofstream(path) << "~V\n"; }
+         std::filesystem::resize_file(path, std::uintmax_t{600} << 20);
+         return std::vector<std::string>{"inspect", path};
+       },
+       2, "huge.las: expected a file of at most 512 MiB (drillkit's limit for a file read whole)"},
+      {"inspect: a 600 MiB DIGGS file (sparse)",
+       [](const Inputs& in) {
+         const std::string path = in.Path("huge.xml");
+         { std::ofstream(path) << "<Diggs>"; }
+         std::filesystem::resize_file(path, std::uintmax_t{600} << 20);
+         return std::vector<std::string>{"inspect", path};
+       },
+       2, "huge.xml: expected a file of at most 512 MiB"},
       {"model check: a 100 MB JSON document",
        [](const Inputs& in) {
          return std::vector<std::string>{"model", "check",
