@@ -17,9 +17,9 @@
 #include "cli/table.h"
 #include "core/csv.h"
 #include "core/error.h"
-#include "core/standard_io.h"
 #include "core/output_set.h"
 #include "core/sha256.h"
+#include "core/standard_io.h"
 #include "core/version.h"
 #include "identification/dynamics.h"
 #include "model/model_file.h"
@@ -414,7 +414,8 @@ void RunFit(const FitOptions& o) {
             ? regression::ReadObservationsCsv(o.observations_path)
             : regression::ReadObservationsCsv(o.observations_path,
                                               regression::ReadObservationColumnMap(o.columns_path));
-    std::cout << o.observations_path << ": " << observed.table.rows.size() << " observations\n";
+    std::cout << DisplayPath(o.observations_path) << ": " << observed.table.rows.size()
+              << " observations\n";
   }
   if (!o.output_path.empty() && o.base_path.empty()) {
     throw InputError("fit", "--base",

@@ -59,7 +59,8 @@ std::string StandardInputPath() {
   const char c = first == std::string::npos ? '\0' : head[first];
   const std::string extension = c == '{' ? ".json" : c == '~' ? ".las" : c == '<' ? ".xml" : ".csv";
   const std::filesystem::path target =
-      std::filesystem::temp_directory_path() / ("drillkit-standard-input" + extension);
+      std::filesystem::temp_directory_path() /
+      ("drillkit-standard-input-" + std::to_string(::getpid()) + extension);
   auto copy = std::make_unique<InputCopy>(target.string());
   std::ofstream out(copy->path(), std::ios::binary | std::ios::trunc);
   out << head;

@@ -24,6 +24,7 @@ fuzz_one() {
     las) [ -d "$shared/lasio-las/standards_examples" ] && seeds+=("$shared/lasio-las/standards_examples") ;;
     text_export) [ -d "$shared/lab-pdc-rop" ] && seeds+=("$shared/lab-pdc-rop") ;;
     diggs) [ -d "$shared/diggs-geotech-mwd" ] && seeds+=("$shared/diggs-geotech-mwd") ;;
+    survey) [ -d "$shared/volve-usrop" ] && seeds+=("$shared/volve-usrop" "$shared/diggs-geotech-mwd") ;;
   esac
   local status=0
   build-fuzz/tests/fuzz/${target}_fuzz -max_total_time="$seconds" -max_len=8192 -timeout=10 \

@@ -154,6 +154,9 @@ TEST(StandardStreams, ObserveIntoFitThroughAPipe) {
   const std::string fitted = dir.Write("piped.json", piped.out);
   EXPECT_EQ(RunDrillkit({"model", "check", fitted}).exit_code, 0);
   EXPECT_THAT(piped.out, HasSubstr("\"standard input sha256:"));
+  // The report names the copy of standard input as standard input, never its scratch path.
+  EXPECT_THAT(piped.err, HasSubstr("standard input: "));
+  EXPECT_THAT(piped.err, ::testing::Not(HasSubstr("drillkit-standard-input")));
   const std::string file_model = (dir.path() / "file.json").string();
   ASSERT_EQ(
       RunDrillkit({"fit", "--observations", table, "--base", model, "-o", file_model}).exit_code,
