@@ -4,6 +4,7 @@
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <array>
@@ -27,19 +28,42 @@ std::array<std::array<char, kPathBytes>, kSlots> g_temporaries;
 std::array<std::atomic<bool>, kSlots> g_temporary_used;
 std::array<std::atomic<pid_t>, kSlots> g_children;
 std::mutex g_registry;
+// Threads between a fork and the child's registration: the handler waits for them, so that
+// no child it does not know of is left to create a file after the sweep below.
+std::atomic<int> g_forking{0};
 
+// Children are stopped and reaped before the temporaries are removed: a child (gnuplot, a
+// batch step) opens its output files itself, and would otherwise create one after its
+// removal.
 void OnStopSignal(int signal_number) {
-  for (int i = 0; i < kSlots; ++i) {
-    if (g_temporary_used[static_cast<std::size_t>(i)].load(std::memory_order_acquire)) {
-      ::unlink(g_temporaries[static_cast<std::size_t>(i)].data());
-    }
+  for (int spins = 0; spins < 1000 && g_forking.load(std::memory_order_acquire) > 0; ++spins) {
+    const timespec pause{0, 1000000};
+    ::nanosleep(&pause, nullptr);
   }
   for (auto& child : g_children) {
     const pid_t pid = child.load(std::memory_order_acquire);
     if (pid > 0) ::kill(pid, SIGTERM);
   }
+  for (auto& child : g_children) {
+    const pid_t pid = child.load(std::memory_order_acquire);
+    if (pid <= 0) continue;
+    while (::waitpid(pid, nullptr, 0) < 0 && errno == EINTR) {
+    }
+  }
+  for (int i = 0; i < kSlots; ++i) {
+    if (g_temporary_used[static_cast<std::size_t>(i)].load(std::memory_order_acquire)) {
+      ::unlink(g_temporaries[static_cast<std::size_t>(i)].data());
+    }
+  }
   ::signal(signal_number, SIG_DFL);
   ::raise(signal_number);
+}
+
+sigset_t StopSignals() {
+  sigset_t signals;
+  sigemptyset(&signals);
+  for (const int signal_number : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&signals, signal_number);
+  return signals;
 }
 
 bool ProcessAlive(pid_t pid) {
@@ -136,14 +160,24 @@ int RunChildProcess(const std::vector<std::string>& argv,
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
   const pid_t parent = ::getpid();
-  // A signal between the fork and RegisterChild still reaches the child: it dies with this
-  // process (PR_SET_PDEATHSIG).
+  // Until the child is registered, this thread holds the stop signals and the handler (in
+  // another thread) waits on g_forking. Should this process be killed outright, the child
+  // dies with it (PR_SET_PDEATHSIG).
+  const sigset_t stop_signals = StopSignals();
+  sigset_t previous_mask;
+  ::pthread_sigmask(SIG_BLOCK, &stop_signals, &previous_mask);
+  g_forking.fetch_add(1, std::memory_order_acq_rel);
   const pid_t pid = ::fork();
-  if (pid < 0) return 127;
+  if (pid < 0) {
+    g_forking.fetch_sub(1, std::memory_order_acq_rel);
+    ::pthread_sigmask(SIG_SETMASK, &previous_mask, nullptr);
+    return 127;
+  }
   if (pid == 0) {
     ::prctl(PR_SET_PDEATHSIG, SIGTERM);
     if (::getppid() != parent) ::_exit(128 + SIGTERM);
     for (const int signal_number : {SIGINT, SIGTERM, SIGHUP}) ::signal(signal_number, SIG_DFL);
+    ::pthread_sigmask(SIG_SETMASK, &previous_mask, nullptr);
     const auto redirect = [](const std::string& path, int fd, int flags) {
       if (path.empty()) return;
       const int opened = ::open(path.c_str(), flags, 0644);
@@ -166,6 +200,8 @@ int RunChildProcess(const std::vector<std::string>& argv,
     ::_exit(127);
   }
   RegisterChild(pid);
+  g_forking.fetch_sub(1, std::memory_order_acq_rel);
+  ::pthread_sigmask(SIG_SETMASK, &previous_mask, nullptr);
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
