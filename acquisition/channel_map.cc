@@ -230,12 +230,9 @@ ChannelMap ChannelMapFromJson(const nlohmann::json& document, const std::string&
     channel.name = node.StringOr("name", std::string(QuantityName(channel.quantity)));
     channel.unit = node.StringOr("unit", std::string(InternalUnit(channel.quantity)));
     if (!ConversionToInternal(channel.quantity, channel.unit)) {
-      const std::vector<std::string> accepted = AcceptedUnits(channel.quantity);
-      std::string list;
-      for (const std::string& unit : accepted) list += (list.empty() ? "" : ", ") + unit;
       node.At("unit").Fail("expected a unit of " + std::string(QuantityName(channel.quantity)) +
-                           " (" + list + "), got \"" + channel.unit + "\"" +
-                           DidYouMean(channel.unit, accepted));
+                           " (" + AcceptedUnitList(channel.quantity) + "), got \"" + channel.unit +
+                           "\"" + DidYouMean(channel.unit, AcceptedUnits(channel.quantity)));
     }
     channel.comment = node.StringOr("comment", "");
     if (const auto c = node.Find("calibration")) channel.calibration = ReadCalibration(*c);

@@ -76,4 +76,43 @@ DepthSample DepthTracker::Add(double raw_travel_ft, double index) {
   return out;
 }
 
+std::string DepthSourceText(DepthSource source) {
+  switch (source) {
+    case DepthSource::kHeadPosition:
+      return "depth from the head position (rod changes and pull-backs told)";
+    case DepthSource::kLoggedDepth:
+      return "depth from the logger's own depth (pull-backs told; on bottom where it is at its "
+             "deepest)";
+    case DepthSource::kPenetrationRate:
+      return "depth integrated from the logger's penetration rate (pull-backs cannot be told: "
+             "on bottom wherever the rate is above zero)";
+    case DepthSource::kNone:
+      break;
+  }
+  return "no depth (no head position, bit depth, hole depth or penetration rate mapped)";
+}
+
+LoggedDepthTracker::LoggedDepthTracker(DepthSource source, DepthSettings settings)
+    : source_(source), settings_(settings) {}
+
+DepthSample LoggedDepthTracker::Add(double value, double index, double rpm) {
+  DepthSample out;
+  if (source_ == DepthSource::kPenetrationRate) {
+    const double dt_s = started_ ? index - last_index_ : 0.0;
+    const bool drilling = std::isfinite(value) && value > 0.0;
+    if (drilling && dt_s > 0.0) hole_depth_ft_ += value * dt_s / 3600.0;
+    bit_depth_ft_ = hole_depth_ft_;
+    out.on_bottom = drilling;
+  } else if (std::isfinite(value)) {
+    bit_depth_ft_ = value;
+    if (!(rpm < settings_.min_rpm)) hole_depth_ft_ = std::max(hole_depth_ft_, value);
+    out.on_bottom = value >= 0.0 && value >= hole_depth_ft_ - settings_.on_bottom_tolerance_ft;
+  }
+  started_ = started_ || std::isfinite(index);
+  last_index_ = index;
+  out.bit_depth_ft = bit_depth_ft_;
+  out.hole_depth_ft = hole_depth_ft_;
+  return out;
+}
+
 }  // namespace drillkit::acquisition

@@ -2,6 +2,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "acquisition/channel_map.h"
@@ -36,6 +37,8 @@ struct DepthSettings {
   // that is the hole depth. It delays the depth by half of it (0.25 s x R, 0.007 ft at
   // 100 ft/hr) and passes under a sixth of a 4 Hz ripple. 0 turns it off.
   double smoothing_s = 0.5;
+  // A logged depth advances the hole bottom only with the bit turning at least this fast.
+  double min_rpm = 5.0;
 };
 
 // Hole depth from the head position (section 4.2, Depth): the string potentiometer gives the
@@ -70,6 +73,38 @@ class DepthTracker {
   double hole_depth_ft_ = 0.0;
   double rest_depth_ft_ = 0.0;  // where the bit rests during a rod change
   std::vector<RodChange> rod_changes_;
+};
+
+// Where a reader's depth comes from, best first: the head position (DepthTracker), a
+// logger's own bit or hole depth, its penetration rate integrated over time, or nothing.
+enum class DepthSource { kNone, kHeadPosition, kLoggedDepth, kPenetrationRate };
+
+// What a user is told about a depth source: where the depth comes from and what of the
+// bit's movement can and cannot be told from it.
+std::string DepthSourceText(DepthSource source);
+
+// Hole depth from what another rig's logger wrote, one sample at a time. A logged depth
+// (calibrated to ft below the collar, positive downward) is the bit's: the hole depth is its
+// running maximum and the bit is on bottom within the tolerance of it, so pull-backs are
+// told; a rod change leaves the bit where it is and needs no telling. The bottom advances
+// only while the bit turns (rpm at least min_rpm, or rpm unknown): a sampler driven below the
+// bit without rotation (a standard penetration test) is not the hole the bit drills, which
+// is then drilled through. A penetration rate (ft/hr) is integrated over the time index
+// where it is above zero, which is where the bit is taken to be on bottom: pull-backs cannot
+// be told from it.
+class LoggedDepthTracker {
+ public:
+  LoggedDepthTracker(DepthSource source, DepthSettings settings = {});
+
+  DepthSample Add(double value, double index, double rpm);
+
+ private:
+  DepthSource source_;
+  DepthSettings settings_;
+  bool started_ = false;
+  double last_index_ = 0.0;
+  double bit_depth_ft_ = 0.0;
+  double hole_depth_ft_ = 0.0;
 };
 
 }  // namespace drillkit::acquisition

@@ -13,7 +13,7 @@ struct Entry {
   std::string_view unit;
 };
 
-constexpr std::array<Entry, 18> kQuantities = {{
+constexpr std::array<Entry, 19> kQuantities = {{
     {Quantity::kFeedPressure, "feed_pressure", "psi"},
     {Quantity::kRotationPressure, "rotation_pressure", "psi"},
     {Quantity::kRotationPressureInlet, "rotation_pressure_inlet", "psi"},
@@ -30,6 +30,7 @@ constexpr std::array<Entry, 18> kQuantities = {{
     {Quantity::kTorque, "torque", "ft_lbf"},
     {Quantity::kPenetrationRate, "penetration_rate", "ft/hr"},
     {Quantity::kHoleDepth, "hole_depth", "ft"},
+    {Quantity::kBitDepth, "bit_depth", "ft"},
     {Quantity::kVoice, "voice", ""},
     {Quantity::kUnused, "unused", ""},
 }};
@@ -134,6 +135,12 @@ std::vector<std::string> AcceptedUnits(Quantity quantity) {
     if (entry.internal == internal) units.emplace_back(entry.unit);
   }
   return units;
+}
+
+std::string AcceptedUnitList(Quantity quantity) {
+  std::string list;
+  for (const std::string& unit : AcceptedUnits(quantity)) list += (list.empty() ? "" : ", ") + unit;
+  return list;
 }
 
 std::optional<std::string> AcceptedSpelling(Quantity quantity, std::string_view unit) {

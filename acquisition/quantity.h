@@ -28,6 +28,7 @@ enum class Quantity {
   kTorque,           // ft lbf
   kPenetrationRate,  // ft/hr, when the logger derives it
   kHoleDepth,        // ft, when the logger derives it
+  kBitDepth,         // ft below the collar, when the logger derives it
   kVoice,            // the operator's spoken comments (section 4.3.1)
   kUnused,
 };
@@ -54,6 +55,8 @@ std::optional<UnitConversion> ConversionToInternal(Quantity quantity, std::strin
 // The units ConversionToInternal accepts for `quantity`, its internal unit first (empty for
 // voice and unused, which take any).
 std::vector<std::string> AcceptedUnits(Quantity quantity);
+// The same as one line for messages: "ft, in, m, cm, mm".
+std::string AcceptedUnitList(Quantity quantity);
 // The accepted unit that `unit` spells in other letter case ("RPM" -> "rpm", "KPA" -> "kPa"),
 // or empty.
 std::optional<std::string> AcceptedSpelling(Quantity quantity, std::string_view unit);

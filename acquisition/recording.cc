@@ -2,11 +2,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 #include "core/error.h"
 
 namespace drillkit::acquisition {
+namespace {
+
+constexpr double kUnknownRpm = std::numeric_limits<double>::quiet_NaN();
+
+}  // namespace
 
 RecordingReader::RecordingReader(const std::string& recording_path,
                                  const ChannelMap& map,
@@ -17,7 +23,8 @@ RecordingReader::RecordingReader(const std::string& recording_path,
     : map_(map),
       source_(OpenRecording(recording_path, map)),
       watch_health_(options.watch_health),
-      depth_(map.rig, source_->info().sample_rate_hz, options.depth) {
+      depth_(map.rig, source_->info().sample_rate_hz, options.depth),
+      logged_depth_(DepthSource::kNone) {
   for (const Quantity quantity : require) map_.Require(quantity, task, map_path);
   const SourceInfo& info = source_->info();
   const bool text =
@@ -99,7 +106,6 @@ RecordingReader::RecordingReader(const std::string& recording_path,
       const auto position = static_cast<std::size_t>(outlet - map_.channels.data());
       minus = make_input(*outlet, position);
     }
-    if (spec.quantity == Quantity::kHeadPosition) head_ = static_cast<int>(outputs_.size());
     outputs_.push_back(out);
     inputs_.push_back(input);
     minus_inputs_.push_back(minus);
@@ -113,6 +119,34 @@ RecordingReader::RecordingReader(const std::string& recording_path,
     }
     health_.emplace_back(settings, !setpoint);
   }
+  const auto output_of = [&](Quantity quantity) {
+    for (std::size_t c = 0; c < outputs_.size(); ++c) {
+      if (outputs_[c].quantity == quantity) return static_cast<int>(c);
+    }
+    return -1;
+  };
+  const std::pair<Quantity, DepthSource> sources[] = {
+      {Quantity::kHeadPosition, DepthSource::kHeadPosition},
+      {Quantity::kBitDepth, DepthSource::kLoggedDepth},
+      {Quantity::kHoleDepth, DepthSource::kLoggedDepth},
+      {Quantity::kPenetrationRate, DepthSource::kPenetrationRate}};
+  speed_channel_ = output_of(Quantity::kRotarySpeed);
+  for (const auto& [quantity, source] : sources) {
+    // A depth-indexed log's index is its depth: only a head position is rebuilt there.
+    if (info.depth_indexed && source != DepthSource::kHeadPosition) break;
+    depth_channel_ = output_of(quantity);
+    if (depth_channel_ < 0) continue;
+    depth_source_ = source;
+    if (source != DepthSource::kHeadPosition) {
+      logged_depth_ = LoggedDepthTracker(source, options.depth);
+    }
+    break;
+  }
+}
+
+std::optional<std::size_t> RecordingReader::depth_channel() const {
+  if (depth_channel_ < 0) return std::nullopt;
+  return static_cast<std::size_t>(depth_channel_);
 }
 
 RecordingReader::~RecordingReader() {
@@ -243,13 +277,18 @@ bool RecordingReader::Next(Block& block, std::size_t frames) {
       health.Mark(Problem::kGap, -1, -1, gaps[gaps_marked_].first, gaps[gaps_marked_].second);
     }
   }
-  if (head_ >= 0) {
+  if (depth_channel_ >= 0) {
     block.bit_depth_ft.resize(got);
     block.hole_depth_ft.resize(got);
     block.on_bottom.resize(got);
-    const std::vector<double>& head = block.channels[static_cast<std::size_t>(head_)];
+    const std::vector<double>& from = block.channels[static_cast<std::size_t>(depth_channel_)];
+    const bool head = depth_source_ == DepthSource::kHeadPosition;
+    const std::vector<double>* rpm =
+        speed_channel_ >= 0 ? &block.channels[static_cast<std::size_t>(speed_channel_)] : nullptr;
     for (std::size_t k = 0; k < got; ++k) {
-      const DepthSample d = depth_.Add(head[k], block.index[k]);
+      const DepthSample d =
+          head ? depth_.Add(from[k], block.index[k])
+               : logged_depth_.Add(from[k], block.index[k], rpm ? (*rpm)[k] : kUnknownRpm);
       block.bit_depth_ft[k] = d.bit_depth_ft;
       block.hole_depth_ft[k] = d.hole_depth_ft;
       block.on_bottom[k] = d.on_bottom;

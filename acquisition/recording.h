@@ -24,8 +24,8 @@ struct OutputChannel {
 };
 
 // A block of calibrated samples: index[k] is the time (s from the start) or the depth (ft)
-// of sample k; channels[c][k] the value of output channel c. When the map has a head
-// position, bit_depth_ft, hole_depth_ft and on_bottom carry the rebuilt depth.
+// of sample k; channels[c][k] the value of output channel c. When the reader has a depth
+// source, bit_depth_ft, hole_depth_ft and on_bottom carry the rebuilt depth.
 struct Block {
   std::int64_t first_sample = 0;
   std::vector<double> index;
@@ -48,7 +48,8 @@ struct ReaderOptions {
 // full scale; counts and text values as they are), through each channel's calibration, to
 // the quantity's internal unit (eq. 4.5's retention subtracted where the map says), the
 // inlet and outlet pressures subtracted into P_rot; the hole depth rebuilt from the head
-// position; every channel's health watched. Streams in blocks: memory is bounded by the
+// position (or, in a time-indexed log without one, from the logger's bit depth, hole depth or
+// penetration rate); every channel's health watched. Streams in blocks: memory is bounded by the
 // block size whatever the recording's length.
 class RecordingReader {
  public:
@@ -72,7 +73,11 @@ class RecordingReader {
   const ChannelMap& map() const { return map_; }
   const std::vector<OutputChannel>& channels() const { return outputs_; }
   std::optional<std::size_t> ChannelOf(Quantity quantity) const;
-  bool has_depth() const { return head_ >= 0; }
+  // Where the blocks' bit_depth_ft, hole_depth_ft and on_bottom come from (for a
+  // time-indexed recording), and the channel they are made from.
+  DepthSource depth_source() const { return depth_source_; }
+  bool has_depth() const { return depth_source_ != DepthSource::kNone; }
+  std::optional<std::size_t> depth_channel() const;
 
   // The next block of up to `frames` samples; false at the end.
   bool Next(Block& block, std::size_t frames = 16384);
@@ -106,8 +111,11 @@ class RecordingReader {
   std::vector<std::optional<Input>> minus_inputs_;  // the outlet subtracted, per output
   std::vector<ChannelHealth> health_;
   bool watch_health_ = true;
-  int head_ = -1;  // output index of the head position
+  DepthSource depth_source_ = DepthSource::kNone;
+  int depth_channel_ = -1;  // output index of the channel the depth is made from
+  int speed_channel_ = -1;  // and of the rotary speed, which a logged depth needs
   DepthTracker depth_;
+  LoggedDepthTracker logged_depth_;
   std::int64_t samples_read_ = 0;
   std::size_t gaps_marked_ = 0;
   std::vector<double> raw_;

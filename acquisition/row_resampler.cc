@@ -113,9 +113,15 @@ std::size_t RowResampler::Read(std::size_t frames,
     if (gap && (gaps.empty() || gaps.back().second != b.index - origin_)) {
       gaps.emplace_back(a.index - origin_, b.index - origin_);
     }
+    // A grid point on a row takes the row's value, so that an unknown (NaN) neighbour does
+    // not make it unknown too.
     const double w = (t - a.index) / (b.index - a.index);
+    const bool on_a = w <= 1e-6, on_b = w >= 1.0 - 1e-6;
     for (std::size_t c = 0; c < width; ++c) {
-      values.push_back(gap ? kNaN : a.values[c] + w * (b.values[c] - a.values[c]));
+      const double value = on_a   ? a.values[c]
+                           : on_b ? b.values[c]
+                                  : a.values[c] + w * (b.values[c] - a.values[c]);
+      values.push_back(gap ? kNaN : value);
     }
     index.push_back(t - origin_);
     ++grid_;

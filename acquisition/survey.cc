@@ -14,6 +14,7 @@
 #include "acquisition/timestamp.h"
 #include "core/csv.h"
 #include "core/error.h"
+#include "core/number_format.h"
 
 namespace drillkit::acquisition {
 namespace {
@@ -41,7 +42,7 @@ bool SameLetters(std::string_view a, std::string_view b) {
          });
 }
 
-constexpr std::array<Quantity, 17> kAllQuantities = {Quantity::kFeedPressure,
+constexpr std::array<Quantity, 18> kAllQuantities = {Quantity::kFeedPressure,
                                                      Quantity::kRotationPressure,
                                                      Quantity::kRotationPressureInlet,
                                                      Quantity::kRotationPressureOutlet,
@@ -57,6 +58,7 @@ constexpr std::array<Quantity, 17> kAllQuantities = {Quantity::kFeedPressure,
                                                      Quantity::kTorque,
                                                      Quantity::kPenetrationRate,
                                                      Quantity::kHoleDepth,
+                                                     Quantity::kBitDepth,
                                                      Quantity::kVoice};
 
 // Units loggers write that drillkit does not convert, so that a header's last word is still
@@ -189,6 +191,10 @@ const std::vector<NameRule>& NameRules() {
        {"depth", "dept", "md", "holedepth", "measureddepth", "totaldepth", "depthmd"},
        {"holedepth", "measureddepth", "depth"},
        {"stop", "offset", "bit"}},
+      {Quantity::kBitDepth,
+       {"bitdepth", "dbtm", "bitpos", "bitposition", "bdep"},
+       {"bitdepth", "bitposition", "depthbit"},
+       {"stop", "offset"}},
       {Quantity::kFeedPressure,
        {"fp", "tp", "pd", "feed", "pulldown", "thrust", "crowd"},
        {"pulldown", "feedpressure", "thrust", "crowd", "feed"},
@@ -244,19 +250,6 @@ NameMatch MatchName(const std::string& key) {
 // A bit bigger than drillkit's rig limit is not a bit size.
 constexpr double kMaxBitDiameterIn = 60.0;
 
-std::string Number(double value) {
-  std::ostringstream text;
-  text.precision(6);
-  text << value;
-  return text.str();
-}
-
-std::string UnitList(Quantity quantity) {
-  std::string list;
-  for (const std::string& unit : AcceptedUnits(quantity)) list += (list.empty() ? "" : ", ") + unit;
-  return list;
-}
-
 // The guess for one named column: its quantity from the name, checked against its unit.
 void GuessColumn(ColumnSurvey& column, int& score) {
   score = 0;
@@ -310,14 +303,15 @@ void GuessColumn(ColumnSurvey& column, int& score) {
         "calibration.gain to the full-scale pressure in psi / 100";
   } else {
     column.why = "named like " + std::string(QuantityName(quantity)) + " (\"" + match.spelling +
-                 "\") but in \"" + unit + "\", not one of its units (" + UnitList(quantity) + ")";
+                 "\") but in \"" + unit + "\", not one of its units (" +
+                 AcceptedUnitList(quantity) + ")";
     return;
   }
-  if (quantity == Quantity::kHoleDepth && column.low < 0.0 &&
+  if ((quantity == Quantity::kHoleDepth || quantity == Quantity::kBitDepth) && column.low < 0.0 &&
       column.high <= 0.05 * std::abs(column.low)) {
     column.gain = -1.0;
-    why += "; runs negative downward (" + Number(column.low) + " to " + Number(column.high) +
-           "): calibration gain -1";
+    why += "; runs negative downward (" + Significant(column.low) + " to " +
+           Significant(column.high) + "): calibration gain -1";
   }
   column.guess = quantity;
   column.map_unit = *map_unit;
@@ -356,13 +350,13 @@ void GuessQuantities(FileSurvey& survey) {
         12.0 * ConversionToInternal(Quantity::kHoleDepth, *length_unit)->factor;
     if (column.low != column.high) {
       survey.notes.push_back("\"" + column.name + "\" (a bit size) varies from " +
-                             Number(column.low) + " to " + Number(column.high) + " " + column.unit +
-                             ": rig.bit_diameter_in is left at its default");
+                             Significant(column.low) + " to " + Significant(column.high) + " " +
+                             column.unit + ": rig.bit_diameter_in is left at its default");
     } else if (column.low * inches_per_unit > 0.0 &&
                column.low * inches_per_unit <= kMaxBitDiameterIn) {
       survey.bit_diameter_in = column.low * inches_per_unit;
       column.why = "the bit size: the map's rig.bit_diameter_in is " +
-                   Number(*survey.bit_diameter_in) + " in";
+                   Significant(*survey.bit_diameter_in) + " in";
     }
     break;
   }

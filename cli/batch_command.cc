@@ -19,8 +19,8 @@
 #include "core/csv.h"
 #include "core/error.h"
 #include "core/json_reader.h"
-#include "core/standard_io.h"
 #include "core/sha256.h"
+#include "core/standard_io.h"
 #include "regression/observation_table.h"
 
 namespace drillkit::cli {
@@ -439,8 +439,8 @@ void RunMerge(const std::vector<std::string>& tables, const std::string& output)
   }
   WriteFileAtomically(output,
                       [&](std::ostream& out) { regression::WriteObservationsCsv(merged, out); });
-  std::cout << "Wrote " << DisplayPath(output) << ": " << merged.rows.size() << " observations from "
-            << tables.size() << " tables\n";
+  std::cout << "Wrote " << DisplayPath(output) << ": " << merged.rows.size()
+            << " observations from " << tables.size() << " tables\n";
 }
 
 }  // namespace

@@ -3,6 +3,8 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
+#include "cli/observe_logs.h"
+
 namespace drillkit::cli {
 
 // Each adds one group of subcommands to the `drillkit` application. A subcommand's callback
@@ -27,7 +29,6 @@ void AddTuneCommand(CLI::App& app);
 // An option check: a finite number above zero, its message one short line.
 CLI::Validator Positive();
 
-// --by state|depth and --interval-ft, as observe and fit take them.
-void AddObservingOptions(CLI::App& command, std::string& by, double& interval_ft);
+void AddObservingOptions(CLI::App& command, ObservingChoice& choice);
 
 }  // namespace drillkit::cli

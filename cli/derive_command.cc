@@ -4,6 +4,7 @@
 #include <memory>
 #include <string>
 
+#include "acquisition/depth.h"
 #include "acquisition/quantity.h"
 #include "cli/commands.h"
 #include "cli/table.h"
@@ -71,7 +72,10 @@ void RunDerive(const DeriveOptions& o) {
   WriteFileAtomically(o.output_path, [&](std::ostream& out) { WriteSeriesCsv(series, out); });
   std::cout << "Wrote " << DisplayPath(o.output_path) << ": " << series.rows.size() << " rows at "
             << Significant(series.rate_hz) << " Hz"
-            << (settings.friction ? "" : " (no --model: dist_psi left empty)") << "\n";
+            << (settings.friction ? "" : " (no --model: dist_psi left empty)") << "\n"
+            << "  anti-alias -3 dB at " << Significant(series.anti_alias_minus3db_hz, 4)
+            << " Hz, depth FIR -3 dB at " << Significant(series.depth_fir_minus3db_hz, 4) << " Hz; "
+            << acquisition::DepthSourceText(series.depth_source) << "\n";
 }
 
 }  // namespace

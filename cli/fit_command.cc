@@ -41,8 +41,7 @@ struct FitOptions {
   bool smearing = false;
   bool discard_buried_inserts = false;
   double outlier_sigma = 3.0;
-  std::string by = "state";
-  double interval_ft = 1.0;
+  ObservingChoice observing;
 };
 
 std::string Estimate(const regression::LawFit& f, const std::string& name, int digits = 4) {
@@ -406,7 +405,7 @@ void RunFit(const FitOptions& o) {
   if (!o.logs.empty()) {
     if (o.strata_path.empty()) throw InputError("fit", "options", "expected --strata S with logs");
     const model::Strata strata = model::ReadStrataFile(o.strata_path);
-    observed = ObserveLogs({o.logs, o.map_path, "", o.by == "depth", o.interval_ft}, strata);
+    observed = ObserveLogs({o.logs, o.map_path, "", o.observing}, strata);
     for (const model::Layer& layer : strata.layers()) strata_rocks.insert(layer.rock_id);
   } else {
     observed.table =
@@ -489,7 +488,7 @@ void AddFitCommand(CLI::App& app) {
   fit->add_option("LOG", o->logs, "Test logs (recordings, exports, depth-indexed logs)");
   fit->add_option("--channels", o->map_path, "Channel map for every LOG; default each sidecar");
   fit->add_option("--strata", o->strata_path, "Strata file giving the rock by depth (with LOGs)");
-  AddObservingOptions(*fit, o->by, o->interval_ft);
+  AddObservingOptions(*fit, o->observing);
   fit->add_option("--observations", o->observations_path,
                   "An observation table instead of logs (drillkit observe's, or your own)");
   fit->add_option("--columns", o->columns_path,

@@ -149,9 +149,13 @@ void RunInspect(const InspectOptions& o) {
   }
   table.Print(std::cout);
   if (reader.has_depth()) {
-    std::cout << "\nDepth (from head position, rod " << Significant(map.rig.rod_length_ft)
-              << " ft, deck " << Significant(map.rig.deck_height_ft) << " ft, "
-              << map.rig.initial_rods << " rod(s) at the start)\n"
+    std::cout << "\nDepth (" << acquisition::DepthSourceText(reader.depth_source());
+    if (reader.depth_source() == acquisition::DepthSource::kHeadPosition) {
+      std::cout << "; rod " << Significant(map.rig.rod_length_ft) << " ft, deck "
+                << Significant(map.rig.deck_height_ft) << " ft, " << map.rig.initial_rods
+                << " rod(s) at the start";
+    }
+    std::cout << ")\n"
               << "  bit depth " << Fixed(bit_depth.low, 2) << " to " << Fixed(bit_depth.high, 2)
               << " ft; hole depth " << Fixed(hole_depth.low, 2) << " to "
               << Fixed(hole_depth.high, 2) << " ft; on bottom "

@@ -1,3 +1,4 @@
+#include <cmath>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -7,6 +8,7 @@
 #include <vector>
 
 #include "acquisition/channel_map.h"
+#include "acquisition/quantity.h"
 #include "cli/commands.h"
 #include "cli/observe_logs.h"
 #include "cli/table.h"
@@ -29,14 +31,13 @@ struct ObserveOptions {
   std::string strata_path;
   std::string model_path;
   std::string output_path;
-  std::string by = "state";
-  double interval_ft = 1.0;
+  ObservingChoice observing;
 };
 
 void RunObserve(const ObserveOptions& o) {
   const model::Strata strata = model::ReadStrataFile(o.strata_path);
   const LoggedObservations observed =
-      ObserveLogs({o.logs, o.map_path, o.model_path, o.by == "depth", o.interval_ft}, strata);
+      ObserveLogs({o.logs, o.map_path, o.model_path, o.observing}, strata);
   WriteFileAtomically(o.output_path, [&](std::ostream& out) {
     regression::WriteObservationsCsv(observed.table, out);
   });
@@ -59,16 +60,64 @@ CLI::Validator Positive() {
       "POSITIVE");
 }
 
-void AddObservingOptions(CLI::App& command, std::string& by, double& interval_ft) {
+// "0.25 m", "0.25m", "3" (ft): a depth interval in any length unit drillkit converts.
+std::string ParseInterval(const std::vector<std::string>& tokens, ObservingChoice& choice) {
+  std::string text = tokens.front();
+  std::string unit = tokens.size() > 1 ? tokens[1] : "";
+  std::size_t used = 0;
+  double value = 0.0;
+  try {
+    value = std::stod(text, &used);
+  } catch (const std::exception&) {
+    return "expected a positive length such as 0.25 m or 1 ft, not " + text;
+  }
+  if (unit.empty())
+    unit = text.substr(used);
+  else if (used != text.size())
+    return "expected a number before the unit, not " + text;
+  if (unit.empty()) unit = "ft";
+  const auto to_ft = acquisition::ConversionToInternal(acquisition::Quantity::kHoleDepth, unit);
+  if (!to_ft) {
+    return "expected a length unit (" +
+           acquisition::AcceptedUnitList(acquisition::Quantity::kHoleDepth) + "), not " + unit;
+  }
+  if (!std::isfinite(value) || !(value > 0.0)) {
+    return "expected a positive length, not " + tokens.front();
+  }
+  choice.interval_ft = value * to_ft->factor;
+  choice.interval_text = Significant(value) + " " + unit;
+  return "";
+}
+
+void AddObservingOptions(CLI::App& command, ObservingChoice& choice) {
   command
-      .add_option("--by", by,
-                  "state: the states of test logs; depth: depth intervals of on-bottom "
-                  "samples, for production logs (depth-indexed logs always)")
-      ->capture_default_str()
+      .add_option_function<std::string>(
+          "--by", [&choice](const std::string& by) { choice.by_depth = by == "depth"; },
+          "state: the states of test logs; depth: depth intervals of on-bottom "
+          "samples, for production logs (depth-indexed logs always)")
+      ->default_str("state")
       ->check(CLI::IsMember({"state", "depth"}));
-  command.add_option("--interval-ft", interval_ft, "Depth interval for --by depth")
-      ->capture_default_str()
-      ->check(Positive());
+  CLI::Option* interval =
+      command
+          .add_option_function<std::vector<std::string>>(
+              "--interval",
+              [&choice](const std::vector<std::string>& tokens) {
+                const std::string problem = ParseInterval(tokens, choice);
+                if (!problem.empty()) throw CLI::ValidationError("--interval", problem);
+              },
+              "Depth interval for --by depth, a length and its unit (0.25 m; ft when none)")
+          ->expected(1, 2)
+          ->default_str("1 ft");
+  command
+      .add_option_function<double>(
+          "--interval-ft",
+          [&choice](double interval_ft) {
+            choice.interval_ft = interval_ft;
+            choice.interval_text = Significant(interval_ft) + " ft";
+          },
+          "Depth interval for --by depth in ft (the same as --interval N ft)")
+      ->check(Positive())
+      ->excludes(interval);
 }
 
 void AddObserveCommand(CLI::App& app) {
@@ -84,7 +133,7 @@ void AddObserveCommand(CLI::App& app) {
   observe->add_option("--model", o->model_path,
                       "Model whose friction line gives P_dist (eq 5.9); default: fitted from the "
                       "logs' states with the bit turning in air");
-  AddObservingOptions(*observe, o->by, o->interval_ft);
+  AddObservingOptions(*observe, o->observing);
   observe->add_option("-o,--output", o->output_path, "Observations CSV to write")->required();
   observe->callback([o] { RunObserve(*o); });
 }

@@ -61,7 +61,7 @@ std::optional<model::RotationFriction> FrictionLine(
 }  // namespace
 
 LoggedObservations ObserveLogs(const LogObservationRequest& r, const model::Strata& strata) {
-  const regression::DepthIntervalSettings intervals{r.interval_ft, 1};
+  const regression::DepthIntervalSettings intervals{r.observing.interval_ft, 1};
   // Time-indexed logs through the signal chain first: the friction line may come from all
   // of them.
   std::vector<regression::AnalysisSeries> series;
@@ -95,18 +95,18 @@ LoggedObservations ObserveLogs(const LogObservationRequest& r, const model::Stra
       these = d.quantities;
       const std::size_t count = d.observations.size();
       add(log, std::move(d.observations));
-      std::cout << log << ": " << count << " depth intervals of " << Significant(r.interval_ft)
-                << " ft (a depth-indexed log)\n";
+      std::cout << log << ": " << count << " depth intervals of " << r.observing.interval_text
+                << " (a depth-indexed log)\n";
     } else {
       regression::AnalysisSeries& s = series[next_series++];
       if (friction) regression::ApplyFriction(s, *friction);
-      if (r.by_depth) {
+      if (r.observing.by_depth) {
         std::vector<regression::Observation> rows =
             regression::ObserveByDepth(s, strata, intervals);
         const std::size_t count = rows.size();
         add(log, std::move(rows));
-        std::cout << log << ": " << count << " depth intervals of " << Significant(r.interval_ft)
-                  << " ft (on-bottom samples)\n";
+        std::cout << log << ": " << count << " depth intervals of " << r.observing.interval_text
+                  << " (on-bottom samples, " << DepthSourceText(s.depth_source) << ")\n";
       } else {
         const regression::SegmentationReport report = regression::FindStates(s);
         add(log, regression::Observe(s, report.states, strata));

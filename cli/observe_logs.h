@@ -16,12 +16,18 @@ namespace drillkit::cli {
 // depth-indexed logs by depth interval; P_dist from the friction line of
 // `friction_model_path`, or fitted to the logs' states with the bit turning in air. Says
 // what it found on stdout.
+// --by state|depth and --interval LENGTH [UNIT], as observe and fit take them.
+struct ObservingChoice {
+  bool by_depth = false;
+  double interval_ft = 1.0;
+  std::string interval_text = "1 ft";  // as the user gave it, for what is printed
+};
+
 struct LogObservationRequest {
   std::vector<std::string> logs;
   std::string map_path;             // empty: each log's sidecar
   std::string friction_model_path;  // empty: fit the friction line from the logs
-  bool by_depth = false;
-  double interval_ft = 1.0;
+  ObservingChoice observing;
 };
 
 struct LoggedObservations {

@@ -35,12 +35,6 @@ void TextTable::Print(std::ostream& out) const {
   }
 }
 
-std::string Significant(double value, int significant) {
-  std::ostringstream text;
-  text << std::setprecision(significant) << value;
-  return text.str();
-}
-
 std::string Fixed(double value, int decimals) {
   std::ostringstream text;
   text << std::fixed << std::setprecision(decimals) << value;

@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "core/number_format.h"
+
 namespace drillkit::cli {
 
 // A plain-text table with a header row, columns padded to their widest cell.
@@ -17,8 +19,7 @@ class TextTable {
   std::vector<std::vector<std::string>> rows_;
 };
 
-// `value` with `significant` significant digits, without trailing zeros ("0.001178").
-std::string Significant(double value, int significant = 6);
+using drillkit::Significant;
 // `value` with exactly `decimals` decimals ("0.950").
 std::string Fixed(double value, int decimals);
 

@@ -237,7 +237,8 @@ void RunTune(const TuneOptions& options) {
             << margins.gain_margin_at << "), phase " << Fixed(margins.phase_margin_deg, 1)
             << " deg (" << margins.phase_margin_at << ")\n";
   PrintEvaluation(best, std::cout);
-  if (!options.output_path.empty()) std::cout << "Wrote " << DisplayPath(options.output_path) << '\n';
+  if (!options.output_path.empty())
+    std::cout << "Wrote " << DisplayPath(options.output_path) << '\n';
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "model/strata.h"
 
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 
 #include "core/error.h"
@@ -10,6 +11,7 @@ namespace drillkit::model {
 namespace {
 
 constexpr int kMajorVersion = 1;
+constexpr double kMetresPerFoot = 0.3048;
 
 std::string Feet(double depth_ft) {
   std::ostringstream text;
@@ -76,11 +78,25 @@ Strata StrataFromJson(const JsonNode& root) {
   std::vector<Layer> layers;
   const JsonNode list = root.At("layers");
   list.ForEachElement([&](const JsonNode& node) {
-    node.ExpectOnlyKeys({"top_ft", "bottom_ft", "rock", "note"});
+    node.ExpectOnlyKeys({"top_ft", "bottom_ft", "top_m", "bottom_m", "rock", "note"});
     Layer layer;
-    // Blastholes are tens of feet deep; 1e5 ft is deeper than any well drilled.
-    layer.top_ft = node.At("top_ft").NumberIn(-1e5, 1e5);
-    layer.bottom_ft = node.At("bottom_ft").NumberIn(-1e5, 1e5);
+    // Depths in ft or, as a layer's pair, in m. Blastholes are tens of feet deep; 1e5 ft is
+    // deeper than any well drilled.
+    const bool metres = node.Has("top_m") || node.Has("bottom_m");
+    if (metres && (node.Has("top_ft") || node.Has("bottom_ft"))) {
+      node.Fail("expected top_ft and bottom_ft or top_m and bottom_m, not both");
+    }
+    const double ft_per_unit = metres ? 1.0 / kMetresPerFoot : 1.0;
+    const double limit = 1e5 / ft_per_unit;
+    layer.top_ft = node.At(metres ? "top_m" : "top_ft").NumberIn(-limit, limit) * ft_per_unit;
+    layer.bottom_ft =
+        node.At(metres ? "bottom_m" : "bottom_ft").NumberIn(-limit, limit) * ft_per_unit;
+    // A layer's top in one unit meets the bottom above in the other only to rounding
+    // (3.048 m is 10.000000000000002 ft): within that, it is the same depth.
+    if (!layers.empty() && std::abs(layer.top_ft - layers.back().bottom_ft) <=
+                               1e-12 * std::max(1.0, std::abs(layer.top_ft))) {
+      layer.top_ft = layers.back().bottom_ft;
+    }
     layer.rock_id = node.At("rock").String();
     if (layer.rock_id.empty()) node.At("rock").Fail("expected a rock id, got an empty string");
     layers.push_back(layer);

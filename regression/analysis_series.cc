@@ -6,14 +6,21 @@
 #include <memory>
 
 #include "core/error.h"
+#include "core/number_format.h"
 #include "filters/decimator.h"
 #include "filters/fir.h"
+#include "filters/response.h"
 #include "filters/zero_phase.h"
 
 namespace drillkit::regression {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// A 30 s state holds six samples at this rate: fewer cannot be averaged into one.
+constexpr double kLowestRateHz = 0.2;
+// The 2-pole Butterworth anti-alias filter's step response stays within 1 % of its level
+// after 4.6 / (zeta omega_c) = 1.04 periods of its cut-off; this many are allowed.
+constexpr double kSettleCycles = 2.0;
 
 }  // namespace
 
@@ -27,13 +34,22 @@ AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
                      "expected a time-indexed recording for the 10 Hz series (depth-indexed logs "
                      "are observed by depth)");
   }
-  const double ratio = info.sample_rate_hz / settings.analysis_rate_hz;
+  if (!(info.sample_rate_hz >= kLowestRateHz)) {
+    throw InputError(info.path, "sample rate",
+                     "expected a rate of at least " + Significant(kLowestRateHz) +
+                         " Hz for the analysis series, got " + Significant(info.sample_rate_hz) +
+                         " Hz");
+  }
+  // Below the analysis rate the series is at the log's own rate, its filters designed for
+  // that rate at the same fractions of it as section 5.1's at 10 Hz.
+  const double analysis_rate_hz = std::min(settings.analysis_rate_hz, info.sample_rate_hz);
+  const double design_scale = analysis_rate_hz / settings.analysis_rate_hz;
+  const double ratio = info.sample_rate_hz / analysis_rate_hz;
   const int factor = static_cast<int>(std::lround(ratio));
   if (factor < 1 || std::abs(ratio - factor) > 1e-9 * ratio) {
     throw InputError(info.path, "sample rate",
-                     "expected a whole multiple of the " +
-                         std::to_string(settings.analysis_rate_hz) + " Hz analysis rate, got " +
-                         std::to_string(info.sample_rate_hz) + " Hz");
+                     "expected a whole multiple of the " + Significant(analysis_rate_hz) +
+                         " Hz analysis rate, got " + Significant(info.sample_rate_hz) + " Hz");
   }
   const auto require = [&](Quantity q) {
     const auto channel = reader.ChannelOf(q);
@@ -47,18 +63,24 @@ AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
   const std::size_t feed = require(Quantity::kFeedPressure);
   const std::size_t speed = require(Quantity::kRotarySpeed);
   const std::size_t rot = require(Quantity::kRotationPressure);
-  if (!reader.has_depth()) require(Quantity::kHeadPosition);
+  if (!reader.has_depth()) {
+    throw InputError(map_path, "channels",
+                     "expected a head_position, bit_depth, hole_depth or penetration_rate "
+                     "channel, from which the analysis series takes the depth");
+  }
 
   const std::size_t channels = reader.channels().size();
-  const auto anti_alias = filters::ButterworthLowPass(settings.anti_alias_order,
-                                                      settings.anti_alias_hz, info.sample_rate_hz);
+  const auto anti_alias = filters::ButterworthLowPass(
+      settings.anti_alias_order, settings.anti_alias_hz * design_scale, info.sample_rate_hz);
   std::vector<std::unique_ptr<filters::Decimator>> decimators;
   for (std::size_t c = 0; c < channels; ++c) {
     decimators.push_back(
         std::make_unique<filters::Decimator>(factor, anti_alias, info.sample_rate_hz));
   }
   AnalysisSeries series;
-  series.rate_hz = settings.analysis_rate_hz;
+  series.rate_hz = analysis_rate_hz;
+  series.depth_source = reader.depth_source();
+  series.anti_alias_minus3db_hz = filters::Summarize(anti_alias, info.sample_rate_hz).minus3db_hz;
   for (std::size_t c = 0; c < channels; ++c) {
     if (c == feed || c == speed || c == rot) continue;
     const Quantity q = reader.channels()[c].quantity;
@@ -80,6 +102,17 @@ AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
   }
   std::vector<double> hole;     // hole depth at each analysis instant
   std::vector<bool> on_bottom;  // all samples of the decimation window on bottom
+  // A sample that is unknown (a gap in the log, an empty cell) would stay in the recursive
+  // filter's state for ever: the filter is given the last known value instead, and every
+  // analysis instant whose window holds an unknown sample, or follows one by less than the
+  // filter's settling time, is unknown itself.
+  const auto settle_samples = static_cast<int>(
+      std::ceil(kSettleCycles / (settings.anti_alias_hz * design_scale) * info.sample_rate_hz));
+  std::vector<double> held(channels, 0.0);
+  std::vector<int> settle_left(channels, 0);
+  std::vector<bool> window_unknown(channels, false);
+  std::vector<std::vector<bool>> unknown(channels);
+  std::vector<double> filter_input;
   bool started = false;
   int phase = 0;
   bool window_on_bottom = true;
@@ -87,23 +120,39 @@ AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
   while (reader.Next(block)) {
     if (!started) {
       for (std::size_t c = 0; c < channels; ++c) {
-        const double first = block.channels[c].front();
-        decimators[c]->SetSteadyState(std::isfinite(first) ? first : 0.0);
+        const auto first = std::find_if(block.channels[c].begin(), block.channels[c].end(),
+                                        [](double v) { return std::isfinite(v); });
+        held[c] = first == block.channels[c].end() ? 0.0 : *first;
+        decimators[c]->SetSteadyState(held[c]);
       }
       started = true;
     }
     for (std::size_t c = 0; c < channels; ++c) {
-      if (!vibration[c]) decimators[c]->ProcessBlock(block.channels[c], decimated[c]);
+      if (vibration[c]) continue;
+      filter_input.assign(block.channels[c].begin(), block.channels[c].end());
+      for (double& v : filter_input) {
+        if (std::isfinite(v))
+          held[c] = v;
+        else
+          v = held[c];
+      }
+      decimators[c]->ProcessBlock(filter_input, decimated[c]);
     }
     for (std::size_t k = 0; k < block.index.size(); ++k) {
       window_on_bottom = window_on_bottom && block.on_bottom[k];
       for (std::size_t c = 0; c < channels; ++c) {
-        if (vibration[c]) squares[c] += block.channels[c][k] * block.channels[c][k];
+        const double v = block.channels[c][k];
+        if (vibration[c]) squares[c] += v * v;
+        if (!std::isfinite(v)) settle_left[c] = settle_samples + 1;
+        window_unknown[c] = window_unknown[c] || settle_left[c] > 0;
+        if (settle_left[c] > 0) --settle_left[c];
       }
       if (++phase == factor) {
         hole.push_back(block.hole_depth_ft[k]);
         on_bottom.push_back(window_on_bottom);
         for (std::size_t c = 0; c < channels; ++c) {
+          unknown[c].push_back(window_unknown[c]);
+          window_unknown[c] = false;
           if (!vibration[c]) continue;
           decimated[c].push_back(std::sqrt(squares[c] / factor));
           squares[c] = 0.0;
@@ -113,23 +162,29 @@ AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
       }
     }
   }
+  for (std::size_t c = 0; c < channels; ++c) {
+    for (std::size_t m = 0; m < unknown[c].size() && m < decimated[c].size(); ++m) {
+      if (unknown[c][m]) decimated[c][m] = kNaN;
+    }
+  }
   const std::size_t n = hole.size();
   if (n == 0) return series;
-  // R needs a depth: a head position that is unknown, or invalid, from end to end gives none.
-  const auto head = reader.ChannelOf(Quantity::kHeadPosition);
+  // R needs a depth: a depth channel that is unknown, or invalid, from end to end gives none.
+  const std::size_t depth_channel = *reader.depth_channel();
   std::int64_t invalid = 0;
-  if (head) {
-    for (const acquisition::InvalidSpan& span : reader.health()[*head].spans())
-      invalid += span.last_sample - span.first_sample + 1;
-  }
+  for (const acquisition::InvalidSpan& span : reader.health()[depth_channel].spans())
+    invalid += span.last_sample - span.first_sample + 1;
   const bool dead = invalid >= reader.samples_read();
   if (dead || std::none_of(hole.begin(), hole.end(), [](double d) { return std::isfinite(d); })) {
-    throw InputError(info.path, "head position",
-                     "expected a head position that gives a valid hole depth; the whole log has "
-                     "none (a dead or missing transducer)");
+    const std::string name(acquisition::QuantityName(reader.channels()[depth_channel].quantity));
+    throw InputError(info.path, name,
+                     "expected a " + name +
+                         " that gives a hole depth; it is invalid over the whole log (a dead "
+                         "transducer, or a hole not drilled)");
   }
-  const auto taps = filters::FirLowPass(settings.depth_fir_order, settings.depth_fir_cutoff_hz,
-                                        settings.analysis_rate_hz);
+  const auto taps = filters::FirLowPass(
+      settings.depth_fir_order, settings.depth_fir_cutoff_hz * design_scale, analysis_rate_hz);
+  series.depth_fir_minus3db_hz = filters::Summarize(taps, analysis_rate_hz).minus3db_hz;
   const std::vector<double> depth = filters::FilterDelayCompensated(taps, hole);
   // R is unknown where the depth FIR reaches an off-bottom sample.
   const long reach = static_cast<long>(taps.size() / 2);
@@ -142,12 +197,13 @@ AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
                      : off_prefix[static_cast<std::size_t>(to) + 1] -
                            off_prefix[static_cast<std::size_t>(from)];
   };
-  const double per_hour = settings.analysis_rate_hz * 3600.0;
+  const double per_hour = analysis_rate_hz * 3600.0;
   series.rows.reserve(n);
   for (std::size_t m = 0; m < n; ++m) {
     SeriesRow row;
     row.time_s = (static_cast<double>(m) * factor + factor - 1) / info.sample_rate_hz;
     row.depth_ft = depth[m];
+    row.hole_depth_ft = hole[m];
     row.feed_psi = decimated[feed][m];
     row.rpm = decimated[speed][m];
     row.rot_psi = decimated[rot][m];
@@ -218,11 +274,10 @@ AnalysisSeries DeriveSeriesOfFile(const std::string& recording_path,
                                   const SeriesSettings& settings) {
   using acquisition::Quantity;
   const std::string map_file = acquisition::ResolveChannelMap(recording_path, map_path);
-  acquisition::RecordingReader reader(recording_path, acquisition::ReadChannelMap(map_file),
-                                      map_file,
-                                      {Quantity::kFeedPressure, Quantity::kRotarySpeed,
-                                       Quantity::kRotationPressure, Quantity::kHeadPosition},
-                                      "the analysis series");
+  acquisition::RecordingReader reader(
+      recording_path, acquisition::ReadChannelMap(map_file), map_file,
+      {Quantity::kFeedPressure, Quantity::kRotarySpeed, Quantity::kRotationPressure},
+      "the analysis series");
   return DeriveSeries(reader, map_file, settings);
 }
 

@@ -12,8 +12,10 @@ namespace drillkit::regression {
 
 // The signal chain of section 5.1 that turns a recording into the 10 Hz analysis series.
 struct SeriesSettings {
-  double analysis_rate_hz = 10.0;  // the recording's rate must be a whole multiple of it
-  int anti_alias_order = 2;        // the 2-pole filter at 3.6 Hz of section 5.1
+  // The recording's rate must be a whole multiple of it, or below it (down to 0.2 Hz): the
+  // series is then at the recording's rate, the filter cut-offs scaled by the same ratio.
+  double analysis_rate_hz = 10.0;
+  int anti_alias_order = 2;  // the 2-pole filter at 3.6 Hz of section 5.1
   double anti_alias_hz = 3.6;
   int depth_fir_order = 32;  // the depth FIR, fir1(32, 0.1) reading (docs/filters.md)
   double depth_fir_cutoff_hz = 0.5;
@@ -26,7 +28,8 @@ struct SeriesSettings {
 // bottom within the depth FIR's reach (16 samples each side) and across rod changes.
 struct SeriesRow {
   double time_s = 0.0;
-  double depth_ft = 0.0;  // hole depth through the depth FIR, delay removed
+  double depth_ft = 0.0;       // hole depth through the depth FIR, delay removed
+  double hole_depth_ft = 0.0;  // hole depth at the instant, unfiltered (for depth intervals)
   double feed_psi = 0.0;
   double rpm = 0.0;
   double rot_psi = 0.0;
@@ -39,6 +42,10 @@ struct SeriesRow {
 
 struct AnalysisSeries {
   double rate_hz = 10.0;
+  acquisition::DepthSource depth_source = acquisition::DepthSource::kNone;
+  // The achieved -3 dB points of the anti-alias filter and the depth FIR as designed.
+  double anti_alias_minus3db_hz = 0.0;
+  double depth_fir_minus3db_hz = 0.0;
   std::vector<std::string> other_names;                 // names of SeriesRow::others, in order
   std::vector<acquisition::Quantity> other_quantities;  // and what each measures; the
                                                         // vibration axes hold window RMS
@@ -61,9 +68,10 @@ class SeriesSampler {
 // Reads `reader` to the end: every channel through the anti-alias filter and decimated to
 // the analysis rate (filters started in steady state at the first sample); hole depth
 // through the delay-compensated depth FIR; R by first difference. Needs feed pressure,
-// rotary speed and rotation pressure channels, and head position for R; throws
-// drillkit::InputError naming the map when they are missing, drillkit::Error when the rate
-// is not a whole multiple of the analysis rate.
+// rotary speed and rotation pressure channels, and a depth source for R (the reader's:
+// head position, bit or hole depth, penetration rate); throws drillkit::InputError naming
+// the map when they are missing, and naming the recording when its rate is below 0.2 Hz or
+// above the analysis rate and not a whole multiple of it.
 AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
                             const std::string& map_path,
                             const SeriesSettings& settings = {});

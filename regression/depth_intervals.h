@@ -17,9 +17,14 @@ namespace drillkit::regression {
 struct DepthIntervalSettings {
   double interval_ft = 1.0;
   int min_samples = 1;  // an interval with fewer samples is left out
+  // In a time-indexed log, samples with the bit turning slower than this are not drilling
+  // (a bit resting on bottom between runs, a penetration test) and are left out of the
+  // averages; the fits' own screen on N is the same 5 rev/min.
+  double min_rpm = 5.0;
 };
 
-// From a time-indexed analysis series: its on-bottom rows with a known depth. Each
+// From a time-indexed analysis series: its on-bottom rows below the collar with a known
+// depth and the bit turning at least min_rpm. Each
 // observation's state has stepped "depth", start_s / end_s the first and last time in the
 // interval. Throws drillkit::Error for an interval not positive.
 std::vector<Observation> ObserveByDepth(const AnalysisSeries& series,

@@ -42,6 +42,20 @@ else
   echo "skipped: $volve is not here (the public data sit beside the checkout)"
 fi
 echo
+echo "== A 1 Hz auger log (CME 550X .guh): no head position, depth in m negative downward;"
+echo "   drafted, observed per 0.25 m from the logger's own depth, fitted"
+guh=../shared/data/public/diggs-geotech-mwd/BHID_B_8.guh
+if [ -f "$guh" ]; then
+  "$drillkit" map draft "$guh" -o "$out/guh.channels.json" --force >/dev/null
+  printf '%s\n' '{"schema": "drillkit.strata/1",' \
+    ' "layers": [{"top_m": 0, "bottom_m": 20, "rock": "soil"}]}' >"$out/guh.strata.json"
+  "$drillkit" observe "$guh" --channels "$out/guh.channels.json" --strata "$out/guh.strata.json" \
+    --by depth --interval 0.25 m -o "$out/guh.observations.csv"
+  "$drillkit" fit --observations "$out/guh.observations.csv"
+else
+  echo "skipped: $guh is not here (the public data sit beside the checkout)"
+fi
+echo
 echo "== The 10 Hz analysis series of section 5.1 from that log"
 "$drillkit" derive "$out/feed-steps.flac" --model samples/models/delta-mine-1990.json \
   -o "$out/feed-steps.series.csv"

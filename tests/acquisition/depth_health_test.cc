@@ -56,6 +56,43 @@ TEST(DepthTracker, InitialRodsAndDeckSetTheOffset) {
   EXPECT_EQ(tracker.Add(std::numeric_limits<double>::quiet_NaN(), 0.1).rods, 3);
 }
 
+// A logger's bit depth at 1 Hz: down 1 ft in 10 s, lifted 0.5 ft and lowered again, then a
+// sampler driven 1 ft below the bit without rotation, which the auger then drills through.
+TEST(LoggedDepthTracker, PullBacksToldAndOnlyATurningBitDeepensTheHole) {
+  LoggedDepthTracker tracker(DepthSource::kLoggedDepth);
+  double t = 0.0;
+  const auto add = [&](double depth_ft, double rpm) { return tracker.Add(depth_ft, t++, rpm); };
+  for (int k = 0; k <= 10; ++k) {
+    const DepthSample s = add(0.1 * k, 60.0);
+    EXPECT_TRUE(s.on_bottom) << k;
+    EXPECT_NEAR(s.hole_depth_ft, 0.1 * k, 1e-12);
+  }
+  const DepthSample lifted = add(0.5, 60.0);
+  EXPECT_FALSE(lifted.on_bottom);
+  EXPECT_NEAR(lifted.bit_depth_ft, 0.5, 1e-12);
+  EXPECT_NEAR(lifted.hole_depth_ft, 1.0, 1e-12);
+  EXPECT_TRUE(add(0.97, 60.0).on_bottom);    // within the 0.05 ft tolerance
+  const DepthSample pushed = add(2.0, 0.0);  // the sampler, not turning
+  EXPECT_NEAR(pushed.hole_depth_ft, 1.0, 1e-12);
+  EXPECT_NEAR(add(1.5, 60.0).hole_depth_ft, 1.5, 1e-12);  // drilled through with rotation
+  // Unknown speed (no rotary speed channel) does not stop the hole deepening.
+  EXPECT_NEAR(add(2.5, std::numeric_limits<double>::quiet_NaN()).hole_depth_ft, 2.5, 1e-12);
+}
+
+// 36 ft/hr for 100 s is exactly 1 ft; a zero rate is off bottom and adds nothing.
+TEST(LoggedDepthTracker, PenetrationRateIntegratedOverTime) {
+  LoggedDepthTracker tracker(DepthSource::kPenetrationRate);
+  DepthSample s;
+  for (int k = 0; k <= 100; ++k) s = tracker.Add(36.0, k, 60.0);
+  EXPECT_NEAR(s.hole_depth_ft, 1.0, 1e-12);
+  EXPECT_TRUE(s.on_bottom);
+  s = tracker.Add(0.0, 101.0, 60.0);
+  EXPECT_FALSE(s.on_bottom);
+  EXPECT_NEAR(s.hole_depth_ft, 1.0, 1e-12);
+  s = tracker.Add(72.0, 111.0, 60.0);  // 10 s at 72 ft/hr: 0.2 ft
+  EXPECT_NEAR(s.hole_depth_ft, 1.2, 1e-12);
+}
+
 TEST(ChannelHealth, FlatNonFiniteClippedAndSpikes) {
   ChannelHealth health;
   double t = 0.0;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 
 #include "core/json_reader.h"
@@ -156,6 +157,61 @@ TEST(Fit, VolveDepthLog) {
   run = RunDrillkit({"model", "check", out});
   EXPECT_EQ(run.exit_code, 0) << run.err;
   EXPECT_THAT(run.out, HasSubstr("not fitted (rate_only)"));
+}
+
+// The CME 550X .guh logs (1 Hz, depth in m negative downward, hole depth and penetration-rate
+// channels, no head position) as a new user meets them: drafted into a map, observed by
+// 0.25 m intervals of a strata file in metres, fitted. The truth is the log itself, read here
+// without drillkit: every 0.25 m interval holding a row with the auger turning (5 rev/min or
+// more) is one observation, and no other. (B_8's 11.25-11.50 m has no row: the depth reading
+// jumps across it.)
+TEST(Fit, DiggsGuhLogsObservedByMetreIntervalsAndFitted) {
+  const testing::TempDir dir;
+  const std::string strata = dir.Write("soil.strata.json", R"({"schema": "drillkit.strata/1",
+      "layers": [{"top_m": 0, "bottom_m": 20, "rock": "soil"}]})");
+  for (const std::string name : {"BHID_B_8", "BHID_B-02"}) {
+    SCOPED_TRACE(name);
+    const std::string log =
+        std::string(DRILLKIT_SHARED_DIR) + "/data/public/diggs-geotech-mwd/" + name + ".guh";
+    const std::string map = (dir.path() / (name + ".channels.json")).string();
+    ASSERT_EQ(RunDrillkit({"map", "draft", log, "-o", map}).exit_code, 0);
+    std::set<long> turning;
+    std::istringstream rows(testing::ReadText(log));
+    bool data = false;
+    for (std::string line; std::getline(rows, line);) {
+      if (line.rfind("[DATA]", 0) == 0 || line.rfind("[FOOTER]", 0) == 0) {
+        data = line[1] == 'D';
+        continue;
+      }
+      std::vector<std::string> cells;
+      std::istringstream row(line);
+      for (std::string cell; std::getline(row, cell, ';');) cells.push_back(cell);
+      if (!data || cells.size() < 5) continue;
+      const double depth_m = -std::stod(cells[1]), tool_rpm = std::stod(cells[4]);
+      if (tool_rpm >= 5.0 && depth_m >= 0.0) {
+        turning.insert(static_cast<long>(std::floor(depth_m / 0.25 + 1e-9)));
+      }
+    }
+    const std::string csv = (dir.path() / (name + ".csv")).string();
+    auto run = RunDrillkit({"observe", log, "--channels", map, "--strata", strata, "--by", "depth",
+                            "--interval", "0.25", "m", "-o", csv});
+    ASSERT_EQ(run.exit_code, 0) << run.err;
+    EXPECT_THAT(run.out, HasSubstr(std::to_string(turning.size()) +
+                                   " depth intervals of 0.25 m (on-bottom samples, depth from "
+                                   "the logger's own depth"));
+    std::set<long> observed;
+    for (const auto& o : regression::ReadObservationsCsv(csv).rows) {
+      observed.insert(std::lround(o.depth_from_ft * 0.3048 / 0.25));
+      EXPECT_EQ(o.rock, "soil");
+    }
+    EXPECT_EQ(observed, turning);
+    run = RunDrillkit(
+        {"fit", log, "--channels", map, "--strata", strata, "--by", "depth", "--interval", "25cm"});
+    EXPECT_EQ(run.exit_code, 0) << run.err;
+    const std::size_t table = run.out.find("Penetration rate, R = K W^x N^y");
+    ASSERT_NE(table, std::string::npos) << run.out;
+    EXPECT_NE(run.out.find("\nsoil ", table), std::string::npos) << run.out;
+  }
 }
 
 // Rock names as a strata file or a user's table gives them become valid model ids (the name

@@ -155,7 +155,9 @@ TEST(Derive, NoValidDepthIsOneLineExitTwoAndNothingWritten) {
     const auto run = RunDrillkit({"derive", log, "-o", csv});
     EXPECT_EQ(run.exit_code, 2);
     EXPECT_EQ(testing::LineCount(run.err), 1) << run.err;
-    EXPECT_THAT(run.err, HasSubstr("log.csv: head position: expected a head position that gives"));
+    EXPECT_THAT(
+        run.err,
+        HasSubstr("log.csv: head_position: expected a head_position that gives a hole depth"));
     EXPECT_EQ(dir.Entries(), (std::vector<std::string>{"log.channels.json", "log.csv"}));
   }
 }
@@ -211,7 +213,9 @@ TEST(Observe, ByDepthAndDepthIndexedLogs) {
                           "depth", "--interval-ft", "5", "--strata", strata, "-o", csv});
   ASSERT_EQ(run.exit_code, 0) << run.err;
   // 1.0 to 105.2 ft drilled: intervals of 5 ft from 0 to 105 ft.
-  EXPECT_THAT(run.out, HasSubstr("22 depth intervals of 5 ft (on-bottom samples)"));
+  EXPECT_THAT(
+      run.out,
+      HasSubstr("22 depth intervals of 5 ft (on-bottom samples, depth from the head position"));
   std::ifstream rows(csv);
   const std::string text{std::istreambuf_iterator<char>(rows), {}};
   EXPECT_EQ(testing::LineCount(text), 1 + 22);

@@ -70,6 +70,22 @@ std::string StrataErrorOf(const std::string& layers_json) {
   return "";
 }
 
+// A layer in metres is the same layer in ft (0.3048 m to the foot, exact by definition);
+// metres and feet mix between layers but not within one.
+TEST(Strata, LayersInMetres) {
+  const Strata strata = StrataFromJson(nlohmann::json::parse(R"({"schema": "drillkit.strata/1",
+      "layers": [{"top_m": 0, "bottom_m": 3.048, "rock": "till"},
+                 {"top_ft": 10, "bottom_ft": 20, "rock": "shale"}]})"),
+                                       "s.json");
+  EXPECT_DOUBLE_EQ(strata.layers()[0].bottom_ft, 10.0);
+  EXPECT_EQ(strata.LayerAt(9.99).rock_id, "till");
+  EXPECT_THAT(StrataErrorOf(R"([{"top_m": 0, "bottom_ft": 1, "rock": "a"}])"),
+              HasSubstr("s.json: layers[0]: expected top_ft and bottom_ft or top_m and "
+                        "bottom_m, not both"));
+  EXPECT_THAT(StrataErrorOf(R"([{"top_m": 0, "rock": "a"}])"),
+              HasSubstr("s.json: layers[0].bottom_m"));
+}
+
 TEST(BadStrata, Overlapping) {
   EXPECT_EQ(StrataErrorOf(R"([{"top_ft": 0, "bottom_ft": 2, "rock": "a"},
                               {"top_ft": 1.5, "bottom_ft": 3, "rock": "b"}])"),

@@ -10,6 +10,9 @@
 
 #include "core/error.h"
 #include "core/json_reader.h"
+#include "filters/fir.h"
+#include "filters/iir.h"
+#include "filters/response.h"
 #include "model/model_file.h"
 #include "tests/test_support.h"
 
@@ -79,6 +82,89 @@ TEST(AnalysisSeries, RateMustBeAWholeMultipleOfTheAnalysisRate) {
   EXPECT_THAT(
       [&] { DeriveSeries(reader, map_path, settings); },
       ::testing::ThrowsMessage<InputError>(::testing::HasSubstr("expected a whole multiple")));
+}
+
+// A 1 Hz logger export with its own hole depth, written negative downward in m (so the map
+// flips it), drilling 0.01 m/s (118.1 ft/hr) at constant W, N and P_rot, its cells empty for
+// rows 200-209 (a dropout) and the depth column unknown there too.
+std::string OneHertzLog(const testing::TempDir& dir) {
+  std::string text = "time_s,feed_bar,rpm,rot_bar,depth_m\n";
+  for (int k = 0; k < 600; ++k) {
+    const bool gap = k >= 200 && k < 210;
+    const std::string depth = std::to_string(-0.01 * k);
+    text += std::to_string(k) + (gap ? ",,,," : ",70,60,35," + depth) + "\n";
+  }
+  dir.Write("slow.channels.json", R"({"schema": "drillkit.channels/1",
+      "csv": {"index_column": "time_s", "index": "seconds"},
+      "channels": [{"column": "feed_bar", "quantity": "feed_pressure", "unit": "bar"},
+                   {"column": "rpm", "quantity": "rotary_speed", "unit": "rpm"},
+                   {"column": "rot_bar", "quantity": "rotation_pressure", "unit": "bar"},
+                   {"column": "depth_m", "quantity": "hole_depth", "unit": "m",
+                    "calibration": {"gain": -1, "offset": 0}}]})");
+  return dir.Write("slow.csv", text);
+}
+
+// Below 10 Hz the series is at the log's own rate, its filters designed at the same fractions
+// of it: as fractions of the rate, their -3 dB points are those of section 5.1's 3.6 Hz
+// anti-alias filter on a 10 Hz input and of its depth FIR at 10 Hz. A dropout leaves the filters
+// unpoisoned: the rows before it and from two cut-off periods after it hold the constant levels to
+// rounding, and R is the true 0.01 m/s wherever the depth FIR (16 samples each side) reaches
+// neither the log's start nor the gap.
+TEST(AnalysisSeries, OneHertzLogWithALoggedDepthAndADropout) {
+  const testing::TempDir dir;
+  const AnalysisSeries s = DeriveSeriesOfFile(OneHertzLog(dir), "");
+  EXPECT_DOUBLE_EQ(s.rate_hz, 1.0);
+  EXPECT_EQ(s.depth_source, acquisition::DepthSource::kLoggedDepth);
+  const SeriesSettings thesis;
+  const double anti_alias_fraction =
+      filters::Summarize(filters::ButterworthLowPass(2, thesis.anti_alias_hz, 10.0), 10.0)
+          .minus3db_hz /
+      10.0;
+  const double fir_fraction =
+      filters::Summarize(filters::FirLowPass(thesis.depth_fir_order, thesis.depth_fir_cutoff_hz,
+                                             thesis.analysis_rate_hz),
+                         thesis.analysis_rate_hz)
+          .minus3db_hz /
+      thesis.analysis_rate_hz;
+  EXPECT_NEAR(s.anti_alias_minus3db_hz, anti_alias_fraction * 1.0, 1e-9);
+  EXPECT_NEAR(s.depth_fir_minus3db_hz, fir_fraction * 1.0, 1e-9);
+  ASSERT_EQ(s.rows.size(), 600u);
+  const double feed_psi = 70.0 * 14.50377377, rate_ft_per_hr = 0.01 * 3600.0 / 0.3048;
+  int unknown = 0, rates = 0;
+  for (const SeriesRow& r : s.rows) {
+    SCOPED_TRACE(r.time_s);
+    if (std::isnan(r.feed_psi)) {
+      ++unknown;
+      EXPECT_GE(r.time_s, 200.0);
+      EXPECT_LT(r.time_s, 210.0 + 2.0 / 0.36 + 1.0);
+      continue;
+    }
+    EXPECT_NEAR(r.feed_psi, feed_psi, 1e-6 * feed_psi);
+    EXPECT_NEAR(r.rpm, 60.0, 1e-6 * 60.0);
+    if (std::isfinite(r.rate_ft_per_hr) && r.time_s > 16.0 && r.time_s < 583.0) {
+      ++rates;
+      EXPECT_NEAR(r.rate_ft_per_hr, rate_ft_per_hr, 1e-6 * rate_ft_per_hr);
+    }
+  }
+  EXPECT_GE(unknown, 10);
+  EXPECT_LE(unknown, 10 + 7);
+  EXPECT_GT(rates, 400);
+}
+
+TEST(AnalysisSeries, RateBelowAFifthOfAHertzIsRefused) {
+  const testing::TempDir dir;
+  std::string text = "time_s,feed,rpm,rot,rop\n";
+  for (int k = 0; k < 100; ++k) text += std::to_string(10 * k) + ",1000,60,1500,30\n";
+  const std::string log = dir.Write("sparse.csv", text);
+  dir.Write("sparse.channels.json", R"({"schema": "drillkit.channels/1",
+      "csv": {"index_column": "time_s", "index": "seconds"},
+      "channels": [{"column": "feed", "quantity": "feed_pressure"},
+                   {"column": "rpm", "quantity": "rotary_speed"},
+                   {"column": "rot", "quantity": "rotation_pressure"},
+                   {"column": "rop", "quantity": "penetration_rate"}]})");
+  EXPECT_THAT([&] { DeriveSeriesOfFile(log, ""); },
+              ::testing::ThrowsMessage<InputError>(::testing::HasSubstr(
+                  "sparse.csv: sample rate: expected a rate of at least 0.2 Hz")));
 }
 
 }  // namespace

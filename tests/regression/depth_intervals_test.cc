@@ -31,6 +31,7 @@ AnalysisSeries Drilling() {
     SeriesRow row;
     row.time_s = 0.1 * k;
     row.depth_ft = depth_ft;
+    row.hole_depth_ft = depth_ft;
     row.feed_psi = on_bottom ? 1000.0 + 100.0 * depth_ft : 0.0;
     row.rpm = 60.0;
     row.rot_psi = 2000.0;

@@ -1,0 +1,14 @@
+#include "core/number_format.h"
+
+#include <iomanip>
+#include <sstream>
+
+namespace drillkit {
+
+std::string Significant(double value, int significant) {
+  std::ostringstream text;
+  text << std::setprecision(significant) << value;
+  return text.str();
+}
+
+}  // namespace drillkit
