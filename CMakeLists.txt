@@ -94,9 +94,11 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/drillkitConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/drillkitConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/drillkit)
 
+# One sanitized clang tree builds both the tests and the fuzz targets (scripts/test.sh).
 if(DRILLKIT_FUZZ)
   add_subdirectory(tests/fuzz)
-elseif(DRILLKIT_BUILD_TESTS)
+endif()
+if(DRILLKIT_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()

@@ -179,6 +179,10 @@ double DiscardedFraction(const LawFit& fit, std::size_t rows) {
   return rows ? static_cast<double>(fit.discarded.size()) / static_cast<double>(rows) : 0.0;
 }
 
+constexpr const char* kNoDist =
+    "no observation has P_dist (eq 5.9: the rotation load less a friction line, and no line was "
+    "known: no states with the bit turning in air to fit one from)";
+
 bool TooFew(LawFit& fit, std::size_t n, std::size_t parameters) {
   if (n >= parameters + 2) return false;
   fit.skipped = std::to_string(n) + " usable observations; a " + std::to_string(parameters) +
@@ -548,8 +552,14 @@ RockFits FitRock(const ObservationTable& t,
   }
   std::vector<double> dist_w;
   for (const std::size_t i : with_dist) dist_w.push_back(t.rows[i].w);
+  // Say why when no observation has P_dist at all: it is the rotation load less the
+  // friction line, and there was none to subtract.
+  const bool no_dist = std::none_of(rows.begin(), rows.end(),
+                                    [&](std::size_t i) { return std::isfinite(t.rows[i].dist); });
   if (!TooFew(dist, with_dist.size(), 2) && !Varies(dist_w, 0.02)) {
     dist.skipped = "every W is the same: b cannot be fitted";
+  } else if (no_dist && !rows.empty()) {
+    dist.skipped = kNoDist;
   }
   if (dist.ok()) {
     Design d;
@@ -598,7 +608,8 @@ RockFits FitRock(const ObservationTable& t,
       both.push_back(i);
     }
   }
-  if (!TooFew(warren, both.size(), 2)) {
+  if (TooFew(warren, both.size(), 2) && no_dist && !rows.empty()) warren.skipped = kNoDist;
+  if (warren.ok()) {
     Eigen::MatrixXd x(static_cast<Eigen::Index>(both.size()), 2);
     Eigen::VectorXd y(static_cast<Eigen::Index>(both.size()));
     std::vector<double> ys;

@@ -10,6 +10,7 @@ packages=(
   libeigen3-dev libceres-dev libsndfile1-dev libfftw3-dev
   libgtest-dev libgmock-dev libcli11-dev nlohmann-json3-dev libpugixml-dev
   gnuplot-nox
+  python3-numpy python3-scipy
   chromium
   clang libclang-rt-14-dev
 )

@@ -32,8 +32,12 @@ add_subdirectory(identification)
 add_subdirectory(validation)
 add_subdirectory(cli)
 
-# `cmake --install` gives a package another project can find_package() and link.
+# `cmake --install` gives a package another project can find_package() and link; the fits are
+# held to NumPy on the same numbers (Debian's python3-numpy, for /usr/bin/python3).
 if(NOT DRILLKIT_SANITIZE)
+  add_test(NAME numpy.VolveRateLawEqualsLstsq
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/numpy/volve_rate_law_lstsq.py
+                   $<TARGET_FILE:drillkit> ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/../shared)
   add_test(NAME install.FindPackageConsumer
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.sh ${PROJECT_BINARY_DIR}
                    ${PROJECT_SOURCE_DIR})

@@ -326,8 +326,12 @@ TEST(FitSteadyState, FitsThatCannotBeMadeSayWhy) {
   EXPECT_THAT(FitSteadyState(t).rocks.at(0).rate.skipped, HasSubstr("every W is the same"));
   t = Exact();
   for (Observation& o : t.rows) o.dist = std::nan("");
-  EXPECT_THAT(FitSteadyState(t).rocks.at(0).disturbance.skipped,
-              HasSubstr("0 usable observations"));
+  const RockFits no_dist = FitSteadyState(t).rocks.at(0);
+  EXPECT_THAT(no_dist.disturbance.skipped,
+              HasSubstr("no observation has P_dist (eq 5.9: the rotation load less a friction "
+                        "line, and no line was known"));
+  EXPECT_EQ(no_dist.warren_torque.skipped, no_dist.disturbance.skipped);
+  EXPECT_TRUE(no_dist.rate.ok());
   // One speed: the reduced law, y reported as not determined.
   t = Exact();
   t.rows.resize(4);
