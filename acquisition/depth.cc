@@ -5,31 +5,43 @@
 
 namespace drillkit::acquisition {
 
+namespace {
+
+std::size_t SmoothingSamples(const DepthSettings& settings, double sample_rate_hz) {
+  return std::max<std::size_t>(
+      1, static_cast<std::size_t>(std::lround(settings.smoothing_s * sample_rate_hz)));
+}
+
+}  // namespace
+
+RunningMean::RunningMean(std::size_t samples) : window_(std::max<std::size_t>(1, samples)) {}
+
+double RunningMean::Add(double value) {
+  if (!std::isfinite(value) || window_.size() == 1) return value;
+  // The sum is recomputed whenever the window wraps so rounding does not accumulate over
+  // hours.
+  if (filled_ == window_.size()) sum_ -= window_[next_];
+  window_[next_] = value;
+  sum_ += value;
+  filled_ = std::min(filled_ + 1, window_.size());
+  if (++next_ == window_.size()) next_ = 0;
+  if (next_ == 0) {
+    sum_ = 0.0;
+    for (const double v : window_) sum_ += v;
+  }
+  return sum_ / static_cast<double>(filled_);
+}
+
 DepthTracker::DepthTracker(const RigFacts& rig, double sample_rate_hz, DepthSettings settings)
     : rig_(rig),
       settings_(settings),
-      window_(std::max<std::size_t>(
-          1, static_cast<std::size_t>(std::lround(settings.smoothing_s * sample_rate_hz)))),
+      smoothing_(SmoothingSamples(settings, sample_rate_hz)),
       offset_ft_((rig.initial_rods - 1) * rig.rod_length_ft - rig.deck_height_ft),
       rods_(rig.initial_rods) {}
 
 DepthSample DepthTracker::Add(double raw_travel_ft, double index) {
   DepthSample out;
-  double travel_ft = raw_travel_ft;
-  if (std::isfinite(raw_travel_ft) && window_.size() > 1) {
-    // Boxcar average; the sum is recomputed whenever the window wraps so rounding does not
-    // accumulate over hours.
-    if (window_filled_ == window_.size()) window_sum_ -= window_[window_next_];
-    window_[window_next_] = raw_travel_ft;
-    window_sum_ += raw_travel_ft;
-    window_filled_ = std::min(window_filled_ + 1, window_.size());
-    if (++window_next_ == window_.size()) window_next_ = 0;
-    if (window_next_ == 0) {
-      window_sum_ = 0.0;
-      for (const double v : window_) window_sum_ += v;
-    }
-    travel_ft = window_sum_ / static_cast<double>(window_filled_);
-  }
+  const double travel_ft = smoothing_.Add(raw_travel_ft);
   if (!std::isfinite(travel_ft)) {
     // No head position: hold what is known.
     out.bit_depth_ft = changing_rod_ ? rest_depth_ft_ : deepest_travel_ft_ + offset_ft_;
@@ -92,11 +104,17 @@ std::string DepthSourceText(DepthSource source) {
   return "no depth (no head position, bit depth, hole depth or penetration rate mapped)";
 }
 
-LoggedDepthTracker::LoggedDepthTracker(DepthSource source, DepthSettings settings)
-    : source_(source), settings_(settings) {}
+LoggedDepthTracker::LoggedDepthTracker(DepthSource source,
+                                       double sample_rate_hz,
+                                       DepthSettings settings)
+    : source_(source),
+      settings_(settings),
+      smoothing_(source == DepthSource::kLoggedDepth ? SmoothingSamples(settings, sample_rate_hz)
+                                                     : 1) {}
 
-DepthSample LoggedDepthTracker::Add(double value, double index, double rpm) {
+DepthSample LoggedDepthTracker::Add(double raw_value, double index, double rpm) {
   DepthSample out;
+  const double value = smoothing_.Add(raw_value);
   if (source_ == DepthSource::kPenetrationRate) {
     const double dt_s = started_ ? index - last_index_ : 0.0;
     const bool drilling = std::isfinite(value) && value > 0.0;

@@ -41,6 +41,21 @@ struct DepthSettings {
   double min_rpm = 5.0;
 };
 
+// The running mean of the last `samples` finite values (a boxcar), as the depth trackers
+// smooth their input before taking its running maximum.
+class RunningMean {
+ public:
+  explicit RunningMean(std::size_t samples);
+  // The mean including `value`; a non-finite value is returned as it is and not added.
+  double Add(double value);
+
+ private:
+  std::vector<double> window_;  // ring buffer of the last values
+  std::size_t next_ = 0;
+  std::size_t filled_ = 0;
+  double sum_ = 0.0;
+};
+
 // Hole depth from the head position (section 4.2, Depth): the string potentiometer gives the
 // head's travel down the mast; bit depth = travel + offset, where the offset starts at
 // (initial rods - 1) rod length - deck height and is re-anchored at every rod change, so bit
@@ -59,10 +74,7 @@ class DepthTracker {
  private:
   RigFacts rig_;
   DepthSettings settings_;
-  std::vector<double> window_;  // ring buffer of the last head positions
-  std::size_t window_next_ = 0;
-  std::size_t window_filled_ = 0;
-  double window_sum_ = 0.0;
+  RunningMean smoothing_;
   double offset_ft_;
   int rods_;
   bool started_ = false;
@@ -86,7 +98,8 @@ std::string DepthSourceText(DepthSource source);
 // Hole depth from what another rig's logger wrote, one sample at a time. A logged depth
 // (calibrated to ft below the collar, positive downward) is the bit's: the hole depth is its
 // running maximum and the bit is on bottom within the tolerance of it, so pull-backs are
-// told; a rod change leaves the bit where it is and needs no telling. The bottom advances
+// told; a rod change leaves the bit where it is and needs no telling. It is smoothed as the
+// head position is before its running maximum is taken. The bottom advances
 // only while the bit turns (rpm at least min_rpm, or rpm unknown): a sampler driven below the
 // bit without rotation (a standard penetration test) is not the hole the bit drills, which
 // is then drilled through. A penetration rate (ft/hr) is integrated over the time index
@@ -94,13 +107,15 @@ std::string DepthSourceText(DepthSource source);
 // be told from it.
 class LoggedDepthTracker {
  public:
-  LoggedDepthTracker(DepthSource source, DepthSettings settings = {});
+  // `sample_rate_hz` sizes the smoothing of a logged depth, as DepthTracker's.
+  LoggedDepthTracker(DepthSource source, double sample_rate_hz, DepthSettings settings = {});
 
   DepthSample Add(double value, double index, double rpm);
 
  private:
   DepthSource source_;
   DepthSettings settings_;
+  RunningMean smoothing_;
   bool started_ = false;
   double last_index_ = 0.0;
   double bit_depth_ft_ = 0.0;

@@ -24,7 +24,7 @@ RecordingReader::RecordingReader(const std::string& recording_path,
       source_(OpenRecording(recording_path, map)),
       watch_health_(options.watch_health),
       depth_(map.rig, source_->info().sample_rate_hz, options.depth),
-      logged_depth_(DepthSource::kNone) {
+      logged_depth_(DepthSource::kNone, source_->info().sample_rate_hz) {
   for (const Quantity quantity : require) map_.Require(quantity, task, map_path);
   const SourceInfo& info = source_->info();
   const bool text =
@@ -138,7 +138,7 @@ RecordingReader::RecordingReader(const std::string& recording_path,
     if (depth_channel_ < 0) continue;
     depth_source_ = source;
     if (source != DepthSource::kHeadPosition) {
-      logged_depth_ = LoggedDepthTracker(source, options.depth);
+      logged_depth_ = LoggedDepthTracker(source, info.sample_rate_hz, options.depth);
     }
     break;
   }

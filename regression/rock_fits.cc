@@ -316,16 +316,18 @@ LawFit RSpaceFit(const std::string& form,
 }
 
 // The physical and data screens of a rate observation; the reason it is unusable, or empty.
+// The physical screens come first, so that the feed test's N of 0.02 rev/min and R of zero
+// or less is named as the bit not rotating rather than as a number out of range.
 std::string RateScreen(const Observation& o, const FitSettings& s) {
-  if (!(o.w > 0.0) || !(o.rpm > 0.0) || !(o.rate_ft_per_hr > 0.0)) {
-    return "not positive: W, N or R (the log fit of eq 5.3 needs all three)";
-  }
   if (o.rpm < s.min_rpm) {
     return "bit not rotating: N " + Number(o.rpm) + " rev/min, below " + Number(s.min_rpm);
   }
   if (o.rate_ft_per_hr < s.min_rate_ft_per_hr) {
     return "not drilling: R " + Number(o.rate_ft_per_hr) + " ft/hr, below " +
            Number(s.min_rate_ft_per_hr);
+  }
+  if (!(o.w > 0.0) || !(o.rpm > 0.0) || !(o.rate_ft_per_hr > 0.0)) {
+    return "not positive: W, N or R (the log fit of eq 5.3 needs all three)";
   }
   const double window_s = o.state.steady_to_s - o.state.steady_from_s;
   // A window of no length is one the table does not know (a user's table has no time).

@@ -33,11 +33,16 @@ add_subdirectory(validation)
 add_subdirectory(cli)
 
 # `cmake --install` gives a package another project can find_package() and link; the fits are
-# held to NumPy on the same numbers (Debian's python3-numpy, for /usr/bin/python3).
+# held to NumPy on the same numbers and to logs a NumPy/SciPy program made (Debian's
+# python3-numpy and python3-scipy, for /usr/bin/python3). Release only: the sanitizers would
+# check the same code paths again at ten times the cost.
 if(NOT DRILLKIT_SANITIZE)
   add_test(NAME numpy.VolveRateLawEqualsLstsq
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/numpy/volve_rate_law_lstsq.py
                    $<TARGET_FILE:drillkit> ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/../shared)
+  add_test(NAME fixtures.IndependentLogsFitToTheirTruthFor20Seeds
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/check_independent_fits.py
+                   $<TARGET_FILE:drillkit> ${PROJECT_SOURCE_DIR})
   add_test(NAME install.FindPackageConsumer
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.sh ${PROJECT_BINARY_DIR}
                    ${PROJECT_SOURCE_DIR})

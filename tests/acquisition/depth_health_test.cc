@@ -59,7 +59,7 @@ TEST(DepthTracker, InitialRodsAndDeckSetTheOffset) {
 // A logger's bit depth at 1 Hz: down 1 ft in 10 s, lifted 0.5 ft and lowered again, then a
 // sampler driven 1 ft below the bit without rotation, which the auger then drills through.
 TEST(LoggedDepthTracker, PullBacksToldAndOnlyATurningBitDeepensTheHole) {
-  LoggedDepthTracker tracker(DepthSource::kLoggedDepth);
+  LoggedDepthTracker tracker(DepthSource::kLoggedDepth, 1.0);  // 1 Hz: no smoothing
   double t = 0.0;
   const auto add = [&](double depth_ft, double rpm) { return tracker.Add(depth_ft, t++, rpm); };
   for (int k = 0; k <= 10; ++k) {
@@ -81,7 +81,7 @@ TEST(LoggedDepthTracker, PullBacksToldAndOnlyATurningBitDeepensTheHole) {
 
 // 36 ft/hr for 100 s is exactly 1 ft; a zero rate is off bottom and adds nothing.
 TEST(LoggedDepthTracker, PenetrationRateIntegratedOverTime) {
-  LoggedDepthTracker tracker(DepthSource::kPenetrationRate);
+  LoggedDepthTracker tracker(DepthSource::kPenetrationRate, 1.0);
   DepthSample s;
   for (int k = 0; k <= 100; ++k) s = tracker.Add(36.0, k, 60.0);
   EXPECT_NEAR(s.hole_depth_ft, 1.0, 1e-12);

@@ -223,11 +223,6 @@ TEST(FitSteadyState, CorruptedObservationsAreDiscardedWithTheirReasons) {
   EXPECT_NEAR(r.rate.Value("y"), 1.1, 1e-10);
 }
 
-// The feed test of table 4.1 B1 drills with the bit not rotating: a state at N = 0.02 rev/min
-// and R = 0.04 ft/hr passes "W, N and R positive", and at ln N = -4 it would decide y (an
-// independent program's log once fitted y = 0.85 against a true 1.12 so). The physical
-// screens keep every such state out of both fits, each with its own reason, and the law
-// stays exact.
 // One state far out in ln W with a wrong R would decide x alone; its Cook's distance is far
 // above 1 and it is discarded, the exact law recovered from the rest, and the largest
 // leverage left reported.
@@ -249,14 +244,19 @@ TEST(FitSteadyState, AnInfluentialStateIsScreenedByCooksDistance) {
   EXPECT_LT(r.rate.max_leverage, 1.0);
 }
 
+// The feed test of table 4.1 B1 drills with the bit not rotating: a state at N = 0.02 rev/min
+// and R = 0.04 ft/hr passes "W, N and R positive", and at ln N = -4 it would decide y (an
+// independent program's log once fitted y = 0.85 against a true 1.12 so). The physical
+// screens keep every such state out of both fits, each with its own reason (the bit not rotating
+// even where noise makes R zero or negative), and the law stays exact.
 TEST(FitSteadyState, PhysicalScreensKeepTheNonRotatingFeedTestOut) {
   ObservationTable t = Exact();
   const std::size_t exact_rows = t.rows.size();
-  for (const double w : {1000.0, 1500.0, 2000.0}) {
+  for (const auto& [w, rate] : {std::pair{1000.0, 0.04}, {1500.0, 0.0}, {2000.0, -0.01}}) {
     Observation o = t.rows.front();
     o.w = w;
     o.rpm = 0.02;
-    o.rate_ft_per_hr = 0.04;
+    o.rate_ft_per_hr = rate;
     o.dist = 50.0;
     t.rows.push_back(o);
     t.logs.push_back(t.logs.front());
