@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets (the readers of user files, and the simulator on a fuzzed
-# model and scenario) with clang in build-fuzz/ and runs each for a bounded time
+# model and scenario) in the sanitized clang tree build-asan/ (which scripts/test.sh shares
+# with the sanitized tests) and runs each for a bounded time
 # (FUZZ_SECONDS, default 15), FUZZ_JOBS at once (default one per core), on its seed corpus in
 # tests/fuzz/corpus/<target>/ (plus the matching third-party files in ../shared/data/public
 # when present). A crash, a sanitizer report or an exception other than drillkit::InputError
@@ -10,10 +11,9 @@ cd "$(dirname "$0")/.."
 seconds=${FUZZ_SECONDS:-15}
 jobs=${FUZZ_JOBS:-$(nproc)}
 targets=(channel_map strata model text_export las diggs survey scenario protocol observations simulate)
-CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDRILLKIT_FUZZ=ON \
-  -DDRILLKIT_BUILD_BENCH=OFF >/dev/null
+scripts/configure-sanitized.sh
 # Only the fuzz targets and the libraries they link: the CLI is not fuzzed.
-cmake --build build-fuzz -j "$(nproc)" --target "${targets[@]/%/_fuzz}"
+cmake --build build-asan -j "$(nproc)" --target "${targets[@]/%/_fuzz}"
 
 fuzz_one() {
   local target=$1 seconds=$2 shared=../shared/data/public
@@ -27,7 +27,7 @@ fuzz_one() {
     survey) [ -d "$shared/volve-usrop" ] && seeds+=("$shared/volve-usrop" "$shared/diggs-geotech-mwd") ;;
   esac
   local status=0
-  build-fuzz/tests/fuzz/${target}_fuzz -max_total_time="$seconds" -max_len=8192 -timeout=10 \
+  build-asan/tests/fuzz/${target}_fuzz -max_total_time="$seconds" -max_len=8192 -timeout=10 \
     -artifact_prefix="$work/" -print_final_stats=1 "$work" "${seeds[@]}" >"$work.log" 2>&1 || status=$?
   # One block a target, printed whole, so parallel targets do not interleave their lines.
   printf '== fuzz %s for %ss\n%s\n' "$target" "$seconds" \
