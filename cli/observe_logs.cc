@@ -4,8 +4,10 @@
 #include <iostream>
 
 #include "acquisition/channel_map.h"
+#include "acquisition/sources.h"
 #include "cli/table.h"
 #include "core/error.h"
+#include "core/standard_io.h"
 #include "model/model_file.h"
 #include "regression/depth_intervals.h"
 #include "regression/segmentation.h"
@@ -17,9 +19,12 @@ std::string MapOf(const std::string& log, const std::string& map_path) {
   return acquisition::ResolveChannelMap(log, map_path);
 }
 
+// A text export's map says how it is indexed; a LAS file says so itself (its index curve's
+// unit), whatever a map drafted from it holds in its csv section.
 bool IsDepthIndexed(const std::string& log, const std::string& map_path) {
-  const std::string map = MapOf(log, map_path);
-  return acquisition::ReadChannelMap(map).csv.index == acquisition::CsvLayout::Index::kDepth;
+  const acquisition::ChannelMap map = acquisition::ReadChannelMap(MapOf(log, map_path));
+  if (acquisition::IsLas(log)) return acquisition::OpenRecording(log, map)->info().depth_indexed;
+  return map.csv.index == acquisition::CsvLayout::Index::kDepth;
 }
 
 // The friction line of eq 5.9: the model's, or fitted from the in-air states of every
@@ -58,6 +63,14 @@ std::optional<model::RotationFriction> FrictionLine(
   }
 }
 
+// What the reader took in a way the user should know (a LAS file's excess curves, run-on
+// values), so that no value is changed in silence.
+void PrintWarnings(const std::string& log, const std::vector<std::string>& warnings) {
+  for (const std::string& warning : warnings) {
+    std::cout << DisplayPath(log) << ": warning: " << warning << "\n";
+  }
+}
+
 }  // namespace
 
 LoggedObservations ObserveLogs(const LogObservationRequest& r, const model::Strata& strata) {
@@ -93,12 +106,14 @@ LoggedObservations ObserveLogs(const LogObservationRequest& r, const model::Stra
       regression::DepthLogObservations d = regression::ObserveDepthIndexedLog(
           log, MapOf(log, r.map_path), strata, intervals, friction);
       these = d.quantities;
+      PrintWarnings(log, d.warnings);
       const std::size_t count = d.observations.size();
       add(log, std::move(d.observations));
       std::cout << log << ": " << count << " depth intervals of " << r.observing.interval_text
                 << " (a depth-indexed log)\n";
     } else {
       regression::AnalysisSeries& s = series[next_series++];
+      PrintWarnings(log, s.warnings);
       if (friction) regression::ApplyFriction(s, *friction);
       if (r.observing.by_depth) {
         std::vector<regression::Observation> rows =

@@ -167,6 +167,7 @@ AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
       if (unknown[c][m]) decimated[c][m] = kNaN;
     }
   }
+  series.warnings = reader.warnings();
   const std::size_t n = hole.size();
   if (n == 0) return series;
   // R needs a depth: a depth channel that is unknown, or invalid, from end to end gives none.

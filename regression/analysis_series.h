@@ -46,7 +46,8 @@ struct AnalysisSeries {
   // The achieved -3 dB points of the anti-alias filter and the depth FIR as designed.
   double anti_alias_minus3db_hz = 0.0;
   double depth_fir_minus3db_hz = 0.0;
-  std::vector<std::string> other_names;                 // names of SeriesRow::others, in order
+  std::vector<std::string> warnings;     // the reader's (RecordingReader::warnings), for the user
+  std::vector<std::string> other_names;  // names of SeriesRow::others, in order
   std::vector<acquisition::Quantity> other_quantities;  // and what each measures; the
                                                         // vibration axes hold window RMS
   std::vector<SeriesRow> rows;

@@ -132,6 +132,7 @@ DepthLogObservations ObserveDepthIndexedLog(
     }
   }
   result.observations = Finish(intervals, strata, settings);
+  result.warnings = reader.warnings();
   return result;
 }
 

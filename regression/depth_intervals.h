@@ -34,6 +34,7 @@ std::vector<Observation> ObserveByDepth(const AnalysisSeries& series,
 struct DepthLogObservations {
   ObservedQuantities quantities;
   std::vector<Observation> observations;
+  std::vector<std::string> warnings;  // the reader's, for the user
 };
 
 // From a depth-indexed log (LAS, a depth CSV): its rows averaged per interval of the index

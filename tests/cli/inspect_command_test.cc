@@ -238,6 +238,34 @@ TEST(Observe, ByDepthAndDepthIndexedLogs) {
   EXPECT_EQ(run.exit_code, 2);
 }
 
+// What a reader took in a way the user should know reaches observe's output, not only
+// inspect's: a LAS file whose rows hold one value more than ~C lists curves. The map is the
+// unedited draft, and the file's own depth index decides that it is observed by depth (the
+// draft's csv section, which a LAS file does not use, once made observe take it for a time
+// log).
+TEST(Observe, ReaderWarningsArePrinted) {
+  const testing::TempDir dir;
+  std::string las =
+      "~V\nVERS. 2.0 :\nWRAP. NO :\n~W\nNULL. -999.25 :\n~C\nDEPT.FT :\nWOB.KLBF :\n"
+      "RPM.RPM :\nROP.FT/HR :\n~A\n";
+  for (int k = 0; k < 40; ++k) {
+    las += std::to_string(100 + 0.5 * k) + " " + std::to_string(20 + k % 5) + " 120 " +
+           std::to_string(50 + k % 7) + " 7\n";
+  }
+  const std::string log = dir.Write("well.las", las);
+  const std::string map = (dir.path() / "well.channels.json").string();
+  ASSERT_EQ(RunDrillkit({"map", "draft", log, "-o", map}).exit_code, 0);
+  const std::string strata = dir.Write(
+      "s.json", R"({"schema": "drillkit.strata/1", "layers": [{"top_ft": 0, "bottom_ft": 500,
+      "rock": "unit"}]})");
+  const auto run = RunDrillkit({"observe", log, "--channels", map, "--strata", strata, "--interval",
+                                "5", "-o", (dir.path() / "obs.csv").string()});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_THAT(run.out, HasSubstr("well.las: warning: the data rows hold 5 values (line 12) but "
+                                 "~C lists 4 curves: the last 1 of each row are ignored"));
+  EXPECT_THAT(run.out, HasSubstr("4 depth intervals of 5 ft (a depth-indexed log)"));
+}
+
 TEST(Observe, BadOptionsExitTwoAndNothingWritten) {
   const testing::TempDir dir;
   const std::string csv = (dir.path() / "obs.csv").string();
