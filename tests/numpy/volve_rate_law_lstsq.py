@@ -1,8 +1,10 @@
 #!/usr/bin/python3
 """drillkit's penetration-rate law on the Volve USROP depth logs against numpy.linalg.lstsq.
 
-For each of F-7, F-9 and F-9A this script reads the log itself (csv module, no drillkit code),
-averages it per 10 ft interval of measured depth ([k 10, (k + 1) 10) ft, weight on bit in klbf,
+For each of F-7, F-9 and F-9A this script reads the log itself (csv module, no drillkit code;
+the data stay in ../shared, and the columns are found by the quantities of the channel map
+drillkit is given, whose units this script converts on its own), averages it per 10 ft
+interval of measured depth ([k 10, (k + 1) 10) ft, weight on bit in klbf,
 rotary speed in rev/min, rate of penetration in ft/hr, from the file's kkgf, rpm and m/h),
 leaves out the intervals that drillkit's `fit --discards` names for the rate fit (its screens
 are drillkit's own rules; the arithmetic after them is what is checked), and solves
@@ -28,14 +30,31 @@ INTERVAL_FT = 10.0
 LOGS = ["USROP_A1_F-7_depth.csv", "USROP_A6_F-9_depth.csv", "USROP_A0_F-9A_depth.csv"]
 
 
-def interval_means(path):
+def columns_of(map_path):
+    """The log's column for each quantity, from the map, with the unit this script expects."""
+    with open(map_path) as f:
+        channel_map = json.load(f)
+    expected = {"weight_on_bit": "kkgf", "rotary_speed": "rpm", "penetration_rate": "m/h"}
+    columns = {"depth": channel_map["csv"]["index_column"]}
+    if channel_map["csv"]["index_unit"] != "m":
+        sys.exit(f"{map_path}: the index is converted from m here")
+    for channel in channel_map["channels"]:
+        unit = expected.get(channel["quantity"])
+        if unit is not None:
+            if channel["unit"] != unit:
+                sys.exit(f"{map_path}: {channel['column']} is converted from {unit} here")
+            columns[channel["quantity"]] = channel["column"]
+    return columns
+
+
+def interval_means(path, columns):
     sums = {}
     with open(path, newline="") as f:
         for row in csv.DictReader(f):
-            depth_ft = float(row["Measured Depth m"]) * FT_PER_M
-            values = (float(row["Weight on Bit kkgf"]) * KLBF_PER_KKGF,
-                      float(row["Average Rotary Speed rpm"]),
-                      float(row["Rate of Penetration m/h"]) * FT_PER_M, depth_ft)
+            depth_ft = float(row[columns["depth"]]) * FT_PER_M
+            values = (float(row[columns["weight_on_bit"]]) * KLBF_PER_KKGF,
+                      float(row[columns["rotary_speed"]]),
+                      float(row[columns["penetration_rate"]]) * FT_PER_M, depth_ft)
             if not all(math.isfinite(v) for v in values):
                 continue
             k = math.floor(depth_ft / INTERVAL_FT)
@@ -48,6 +67,8 @@ def interval_means(path):
 
 def main():
     drillkit, source, shared = sys.argv[1:4]
+    map_path = os.path.join(source, "tests/acquisition/maps/equinor-depth-log.channels.json")
+    columns = columns_of(map_path)
     failures = 0
     with tempfile.TemporaryDirectory() as work:
         for log in LOGS:
@@ -55,9 +76,7 @@ def main():
             model_path = os.path.join(work, log + ".model.json")
             discards_path = os.path.join(work, log + ".discards.csv")
             run = subprocess.run(
-                [drillkit, "fit", path, "--channels",
-                 os.path.join(source, "tests/acquisition/maps/equinor-depth-log.channels.json"),
-                 "--strata", os.path.join(source, "tests/regression/maps/one-unit-well.strata.json"),
+                [drillkit, "fit", path, "--channels", map_path, "--strata", os.path.join(source, "tests/regression/maps/one-unit-well.strata.json"),
                  "--interval", "10", "ft", "--base",
                  os.path.join(source, "samples/models/delta-mine-1990.json"), "-o", model_path,
                  "--discards", discards_path], capture_output=True, text=True)
@@ -68,7 +87,7 @@ def main():
             with open(discards_path, newline="") as f:
                 dropped = [float(r["depth_ft"]) for r in csv.DictReader(f)
                            if r["fit"] == "R = K W^x N^y"]
-            kept = [m for m in interval_means(path)
+            kept = [m for m in interval_means(path, columns)
                     if not any(abs(m[3] - d) < 1e-3 for d in dropped)]
             a = np.array([[1.0, math.log(w), math.log(n)] for w, n, _, _ in kept])
             b = np.array([math.log(r) for _, _, r, _ in kept])
