@@ -8,6 +8,7 @@
 #include "core/error.h"
 #include "core/json_reader.h"
 #include "core/suggest.h"
+#include "model/model_file.h"
 
 namespace drillkit::acquisition {
 namespace {
@@ -175,7 +176,7 @@ ChannelMap ChannelMapFromJson(const nlohmann::json& document, const std::string&
   }
   if (const auto rig = root.Find("rig")) {
     rig->ExpectOnlyKeys({"rod_length_ft", "deck_height_ft", "bit_diameter_in", "longest_insert_in",
-                         "retention_pressure_psi", "initial_rods"});
+                         "retention_pressure_psi", "initial_rods", "hydraulics"});
     if (const auto v = rig->Find("rod_length_ft")) {
       map.rig.rod_length_ft = v->NumberInHalfOpen(0.0, 200.0);
     }
@@ -195,6 +196,7 @@ ChannelMap ChannelMapFromJson(const nlohmann::json& document, const std::string&
       if (rods < 1 || rods > 100) v->Fail("expected 1 to 100 rods");
       map.rig.initial_rods = static_cast<int>(rods);
     }
+    if (const auto v = rig->Find("hydraulics")) map.rig.hydraulics = model::ReadHydraulics(*v);
   }
   std::set<int> indices;
   std::set<std::string> columns;
@@ -298,6 +300,7 @@ Json MapToJson(const ChannelMap& map) {
                 {"longest_insert_in", map.rig.longest_insert_in},
                 {"retention_pressure_psi", map.rig.retention_pressure_psi},
                 {"initial_rods", map.rig.initial_rods}};
+  if (map.rig.hydraulics) out["rig"]["hydraulics"] = model::HydraulicsToJson(*map.rig.hydraulics);
   Json channels = Json::array();
   for (const ChannelSpec& c : map.channels) {
     Json entry;

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "acquisition/quantity.h"
+#include "model/drill_model.h"
 
 namespace drillkit::acquisition {
 
@@ -54,6 +55,10 @@ struct RigFacts {
   double longest_insert_in = 0.5;
   double retention_pressure_psi = 200.0;  // eq. 4.5
   int initial_rods = 1;
+  // How feed and rotation pressures become weight on bit and torque (eqs 4.9, 4.12): a
+  // torque channel is read as rotation pressure through it, and a weight-on-bit model
+  // fitted from the log carries it so that the simulator can run the model.
+  std::optional<model::Hydraulics> hydraulics;
 };
 
 // How a CSV (or other delimited text) export is laid out.

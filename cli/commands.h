@@ -31,4 +31,8 @@ CLI::Validator Positive();
 
 void AddObservingOptions(CLI::App& command, ObservingChoice& choice);
 
+// The model file at `path` with its laws in feed pressure for `task` (model::InFeedPressure),
+// saying on stderr when a weight-on-bit model is run through its rig hydraulics.
+model::DrillModel ReadModelInFeedPressure(const std::string& path, const std::string& task);
+
 }  // namespace drillkit::cli

@@ -117,7 +117,8 @@ void PrintTables(const regression::SteadyStateFits& fits,
     }
   }
   forms.Print(std::cout);
-  std::cout << "\nDisturbance pressure, P_dist = a W^b (like table 5.4)\n";
+  std::cout << "\nDisturbance pressure, P_dist = a W^b (like table 5.4; P_dist psi, W " << w
+            << ")\n";
   TextTable dist({"rock", "a", "b", "R^2", "used", "% discarded"});
   for (const auto& r : fits.rocks) {
     if (!r.disturbance.ok()) {
@@ -130,7 +131,9 @@ void PrintTables(const regression::SteadyStateFits& fits,
                  Fixed(100.0 * r.disturbance.discarded_fraction, 2)});
   }
   dist.Print(std::cout);
-  std::cout << "\nWarren's torque model, P_dist = [K1 + K2 sqrt(R/N)] W (eq 5.7; like table 5.3)\n";
+  std::cout << "\nWarren's torque model, P_dist = [K1 + K2 sqrt(R/N)] W (eq 5.7; like table 5.3; "
+               "P_dist psi, W "
+            << w << ", R/N in/rev)\n";
   TextTable warren({"rock", "K1", "K2", "R^2"});
   for (const auto& r : fits.rocks) {
     if (!r.warren_torque.ok()) {
@@ -376,7 +379,12 @@ model::DrillModel BuildModel(const FitOptions& o,
   } else {
     from_base.push_back("feed actuator");
   }
-  from_base.push_back("rig");
+  if (observed.hydraulics) {
+    m.rig.hydraulics = observed.hydraulics;
+    from_base.push_back("rig (its hydraulics from the channel map)");
+  } else {
+    from_base.push_back("rig");
+  }
   m.provenance.source = "drillkit fit";
   m.provenance.created = Now();
   m.provenance.drillkit_version = kVersion;
@@ -405,7 +413,7 @@ void RunFit(const FitOptions& o) {
   if (!o.logs.empty()) {
     if (o.strata_path.empty()) throw InputError("fit", "options", "expected --strata S with logs");
     const model::Strata strata = model::ReadStrataFile(o.strata_path);
-    observed = ObserveLogs({o.logs, o.map_path, "", o.observing}, strata);
+    observed = ObserveLogs({o.logs, o.map_path, "", o.observing, o.base_path}, strata);
     for (const model::Layer& layer : strata.layers()) strata_rocks.insert(layer.rock_id);
   } else {
     observed.table =
@@ -472,6 +480,11 @@ void RunFit(const FitOptions& o) {
     std::cout << "Written with the penetration-rate law alone (rate_only; simulate, validate, "
                  "margins and tune refuse them): "
               << list(outcome.rate_only, "; ") << "\n";
+  }
+  if (m.w_quantity == model::WQuantity::kWeightOnBit && !m.rig.hydraulics) {
+    std::cout << "Its W is weight on bit and it has no rig.hydraulics (feed_area_in2, "
+                 "torque_ft_lbf_per_psi; give them in the channel map's rig): simulate, "
+                 "validate, margins and tune refuse it until it has\n";
   }
   if (!outcome.not_written.empty()) {
     throw NoResultError(o.output_path + " holds " + std::to_string(m.rocks.size()) +

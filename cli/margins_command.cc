@@ -100,8 +100,7 @@ std::string HeatMapSvg(const std::vector<Case>& cases,
 
 void RunMargins(const MarginsOptions& options) {
   if (!options.plot_path.empty()) CheckPlotPath(options.plot_path);
-  const model::DrillModel model = model::ReadModelFile(options.model_path);
-  model::RequireFeedPressureW(model, options.model_path, "the margins");
+  const model::DrillModel model = ReadModelInFeedPressure(options.model_path, "the margins");
   const sim::Scenario scenario = sim::ReadScenarioForModel(options.scenario_path, model);
   const std::vector<std::string> rocks = RocksOf(scenario.strata);
   std::vector<Case> cases;

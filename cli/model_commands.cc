@@ -23,7 +23,10 @@ std::string Signed(double value) {
 }
 
 void PrintModel(const model::DrillModel& model, std::ostream& out) {
-  out << "Penetration rate, R = K W^x N^y (R ft/hr, W psi, N rev/min; table 5.1)\n";
+  const bool wob = model.w_quantity == model::WQuantity::kWeightOnBit;
+  const std::string w_unit = wob ? "klbf" : "psi";
+  if (wob) out << "W is weight on bit (klbf); P_rot and P_dist are rotation pressures (psi)\n";
+  out << "Penetration rate, R = K W^x N^y (R ft/hr, W " << w_unit << ", N rev/min; table 5.1)\n";
   TextTable rate({"Rock type", "R fit", "R^2", "% data discarded"});
   for (const auto& [id, rock] : model.rocks) {
     const auto& law = rock.penetration_rate;
@@ -40,13 +43,13 @@ void PrintModel(const model::DrillModel& model, std::ostream& out) {
     const auto& law = rock.penetration_rate;
     // R/N [in/rev] = R [ft/hr] / (5 N [rev/min]); solve R/N = longest insert for W.
     const double speed_rpm = 120.0;
-    const double feed_psi =
+    const double w =
         std::pow(model.rig.longest_insert_in * 5.0 / (law.K * std::pow(speed_rpm, law.y - 1.0)),
                  1.0 / law.x);
     rn.AddRow({model::DisplayName(id, rock),
                "R/N = " + Significant(law.K / 5.0, 4) + " W^" + Significant(law.x) + " N^" +
                    Significant(law.y - 1.0, 4),
-               Fixed(feed_psi, 0) + " psi"});
+               (wob ? Significant(w, 4) : Fixed(w, 0)) + " " + w_unit});
   }
   rn.Print(out);
 
@@ -64,7 +67,7 @@ void PrintModel(const model::DrillModel& model, std::ostream& out) {
   }
   warren.Print(out);
 
-  out << "\nDisturbance pressure, P_dist = a W^b (psi; table 5.4)\n";
+  out << "\nDisturbance pressure, P_dist = a W^b (P_dist psi, W " << w_unit << "; table 5.4)\n";
   TextTable dist({"Rock type", "P_dist", "R^2", "% data discarded"});
   for (const auto& [id, rock] : model.rocks) {
     if (!rock.disturbance_pressure) {
@@ -96,6 +99,15 @@ void PrintModel(const model::DrillModel& model, std::ostream& out) {
       << " ft, rotary limit " << Significant(rig.rotary_speed_limit_rpm) << " rev/min, feed limit "
       << Significant(rig.max_feed_psi) << " psi, relief valve " << Significant(rig.relief_valve_psi)
       << " psi\n";
+  if (const auto& h = rig.hydraulics) {
+    out << "Rig hydraulics: W_bit = " << Significant(h->WobKlbf(1.0))
+        << " klbf per psi of feed (eq 4.9, feed area " << Significant(h->feed_area_in2)
+        << " in^2), T = " << Significant(h->torque_ft_lbf_per_psi)
+        << " ft-lbf per psi of rotation (K_p, eq 4.12)\n";
+  } else if (wob) {
+    out << "Rig hydraulics: none (simulate, validate, margins and tune need them to run a "
+           "weight-on-bit model)\n";
+  }
   if (!model.provenance.source.empty()) {
     out << "Provenance: " << model.provenance.source << "\n";
   }
@@ -112,6 +124,16 @@ void PrintStrata(const model::Strata& strata, std::ostream& out) {
 }
 
 }  // namespace
+
+model::DrillModel ReadModelInFeedPressure(const std::string& path, const std::string& task) {
+  const model::DrillModel model = model::ReadModelFile(path);
+  if (model.w_quantity == model::WQuantity::kWeightOnBit && model.rig.hydraulics) {
+    std::cerr << "drillkit: " << path
+              << ": W is weight on bit; run as feed pressure through rig.hydraulics, W_bit = "
+              << Significant(model.rig.hydraulics->WobKlbf(1.0)) << " klbf per psi (eq 4.9)\n";
+  }
+  return model::InFeedPressure(model, path, task);
+}
 
 void AddModelCommands(CLI::App& app) {
   CLI::App* model = app.add_subcommand("model", "Drill model (coefficient) files");

@@ -37,7 +37,7 @@ struct ObserveOptions {
 void RunObserve(const ObserveOptions& o) {
   const model::Strata strata = model::ReadStrataFile(o.strata_path);
   const LoggedObservations observed =
-      ObserveLogs({o.logs, o.map_path, o.model_path, o.observing}, strata);
+      ObserveLogs({o.logs, o.map_path, o.model_path, o.observing, ""}, strata);
   WriteFileAtomically(o.output_path, [&](std::ostream& out) {
     regression::WriteObservationsCsv(observed.table, out);
   });

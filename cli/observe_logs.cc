@@ -27,26 +27,30 @@ bool IsDepthIndexed(const std::string& log, const std::string& map_path) {
   return map.csv.index == acquisition::CsvLayout::Index::kDepth;
 }
 
+model::RotationFriction ModelFrictionLine(const std::string& model_path, const std::string& why) {
+  const model::RotationFriction line = model::ReadModelFile(model_path).rotation_friction;
+  std::cout << "Friction line from " << model_path << why
+            << ": P_rot = " << Significant(line.offset_psi, 5) << " + "
+            << Significant(line.per_rpm_psi, 5) << " N psi\n";
+  return line;
+}
+
 // The friction line of eq 5.9: the model's, or fitted from the in-air states of every
-// time-indexed log; none (dist left empty) when neither is to be had.
+// time-indexed log, or else the fallback model's; none (dist left empty) when none is to be
+// had.
 std::optional<model::RotationFriction> FrictionLine(
-    const std::string& model_path,
+    const LogObservationRequest& r,
     const std::vector<regression::AnalysisSeries>& series,
     const model::Strata& strata,
     std::optional<regression::FrictionFit>& fitted) {
-  if (!model_path.empty()) {
-    const model::RotationFriction line = model::ReadModelFile(model_path).rotation_friction;
-    std::cout << "Friction line from " << model_path
-              << ": P_rot = " << Significant(line.offset_psi, 5) << " + "
-              << Significant(line.per_rpm_psi, 5) << " N psi\n";
-    return line;
-  }
+  if (!r.friction_model_path.empty()) return ModelFrictionLine(r.friction_model_path, "");
   std::vector<regression::Observation> in_air;
   for (const regression::AnalysisSeries& s : series) {
     const regression::SegmentationReport report = regression::FindAirStates(s);
     for (const auto& o : regression::Observe(s, report.states, strata)) in_air.push_back(o);
   }
   try {
+    if (series.empty()) throw NoResultError("no time-indexed log, so no state in air");
     const regression::FrictionFit fit = regression::FitFrictionLine(in_air);
     fitted = fit;
     std::cout << "Friction line fitted to " << in_air.size()
@@ -57,6 +61,10 @@ std::optional<model::RotationFriction> FrictionLine(
               << "\n";
     return fit.line;
   } catch (const NoResultError& e) {
+    if (!r.fallback_friction_model_path.empty()) {
+      return ModelFrictionLine(r.fallback_friction_model_path,
+                               std::string(" (none fitted from the logs: ") + e.what() + ")");
+    }
     std::cout << "No friction line (" << e.what()
               << "; give --model for one): dist_psi left empty\n";
     return std::nullopt;
@@ -86,8 +94,10 @@ LoggedObservations ObserveLogs(const LogObservationRequest& r, const model::Stra
     }
   }
   LoggedObservations out;
-  if (!series.empty() || !r.friction_model_path.empty())
-    out.friction = FrictionLine(r.friction_model_path, series, strata, out.friction_fit);
+  if (!series.empty() || !r.friction_model_path.empty() ||
+      !r.fallback_friction_model_path.empty()) {
+    out.friction = FrictionLine(r, series, strata, out.friction_fit);
+  }
   const std::optional<model::RotationFriction>& friction = out.friction;
   regression::ObservationTable& table = out.table;
   std::optional<regression::ObservedQuantities> quantities;
@@ -107,6 +117,15 @@ LoggedObservations ObserveLogs(const LogObservationRequest& r, const model::Stra
           log, MapOf(log, r.map_path), strata, intervals, friction);
       these = d.quantities;
       PrintWarnings(log, d.warnings);
+      if (d.hydraulics) {
+        if (out.hydraulics &&
+            (out.hydraulics->feed_area_in2 != d.hydraulics->feed_area_in2 ||
+             out.hydraulics->torque_ft_lbf_per_psi != d.hydraulics->torque_ft_lbf_per_psi)) {
+          throw InputError(MapOf(log, r.map_path), "rig.hydraulics",
+                           "expected the same hydraulics as the maps of the logs before it");
+        }
+        out.hydraulics = d.hydraulics;
+      }
       const std::size_t count = d.observations.size();
       add(log, std::move(d.observations));
       std::cout << log << ": " << count << " depth intervals of " << r.observing.interval_text

@@ -28,12 +28,16 @@ struct LogObservationRequest {
   std::string map_path;             // empty: each log's sidecar
   std::string friction_model_path;  // empty: fit the friction line from the logs
   ObservingChoice observing;
+  // Where no line can be fitted from the logs (no state with the bit turning in air): this
+  // model's, said so; empty: none.
+  std::string fallback_friction_model_path;
 };
 
 struct LoggedObservations {
   regression::ObservationTable table;
   std::optional<model::RotationFriction> friction;      // the line used, if any
   std::optional<regression::FrictionFit> friction_fit;  // when fitted from the logs
+  std::optional<model::Hydraulics> hydraulics;          // the depth logs' maps' rig hydraulics
 };
 
 // Throws drillkit::InputError when logs of different W quantities are mixed.

@@ -73,8 +73,7 @@ void PrintSummary(const sim::Scenario& scenario,
 
 void RunSimulate(const SimulateOptions& options) {
   if (!options.plot_path.empty()) CheckPlotPath(options.plot_path);
-  const model::DrillModel model = model::ReadModelFile(options.model_path);
-  model::RequireFeedPressureW(model, options.model_path, "the simulator");
+  const model::DrillModel model = ReadModelInFeedPressure(options.model_path, "the simulator");
   const sim::Scenario scenario = sim::ReadScenarioForModel(options.scenario_path, model);
   const sim::SimulationResult result = sim::Simulate(model, scenario);
   const sim::RunSummary summary = sim::Summarize(result, scenario.strata);

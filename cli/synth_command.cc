@@ -94,8 +94,7 @@ nlohmann::json TruthJson(const SynthOptions& o,
 }
 
 void RunSynth(const SynthOptions& o) {
-  const model::DrillModel model = model::ReadModelFile(o.model_path);
-  model::RequireFeedPressureW(model, o.model_path, "the synth");
+  const model::DrillModel model = ReadModelInFeedPressure(o.model_path, "the synth");
   const model::Strata strata = model::ReadStrataFile(o.strata_path);
   const sim::Protocol protocol = sim::ReadProtocolFile(o.protocol_path);
   for (const model::Layer& layer : strata.layers()) {

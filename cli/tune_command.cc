@@ -179,8 +179,7 @@ void PrintEvaluation(const control::Evaluation& e, std::ostream& out) {
 }
 
 void RunTune(const TuneOptions& options) {
-  const model::DrillModel model = model::ReadModelFile(options.model_path);
-  model::RequireFeedPressureW(model, options.model_path, "tune");
+  const model::DrillModel model = ReadModelInFeedPressure(options.model_path, "tune");
   const sim::ControllerKind kind = options.kind == "thesis"     ? sim::ControllerKind::kThesis
                                    : options.kind == "adaptive" ? sim::ControllerKind::kAdaptive
                                                                 : sim::ControllerKind::kScheduled;

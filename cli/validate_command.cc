@@ -50,8 +50,8 @@ void WriteOverlay(const validation::Replay& r, std::ostream& out) {
 }
 
 void RunValidate(const ValidateOptions& o) {
-  const model::DrillModel model = model::ReadModelFile(o.model_path);
-  model::RequireFeedPressureW(model, o.model_path, "validation, which runs the simulator");
+  const model::DrillModel model =
+      ReadModelInFeedPressure(o.model_path, "validation, which runs the simulator");
   const model::Strata strata = model::ReadStrataFile(o.strata_path);
   for (const auto& layer : strata.layers()) {
     if (!model.rocks.count(layer.rock_id)) {

@@ -35,13 +35,31 @@ const DisturbancePressureLaw& DrillModel::DisturbanceLaw(const std::string& rock
   return *rock.disturbance_pressure;
 }
 
-void RequireFeedPressureW(const DrillModel& model,
+DrillModel InFeedPressure(const DrillModel& model,
                           const std::string& file,
                           const std::string& task) {
-  if (model.w_quantity == WQuantity::kFeedPressure) return;
-  throw InputError(file, "w_quantity",
-                   "expected feed_pressure for " + task +
-                       ", which drives the feed actuator in psi; this model's W is weight on bit");
+  if (model.w_quantity == WQuantity::kFeedPressure) return model;
+  if (!model.rig.hydraulics) {
+    throw InputError(file, "rig.hydraulics",
+                     "expected feed_area_in2 and torque_ft_lbf_per_psi for " + task +
+                         ", which drives the feed actuator in psi; this model's W is weight on "
+                         "bit in klbf");
+  }
+  const double beta_klbf_per_psi = model.rig.hydraulics->WobKlbf(1.0);  // eq 4.9
+  DrillModel in_psi = model;
+  in_psi.w_quantity = WQuantity::kFeedPressure;
+  for (auto& [id, rock] : in_psi.rocks) {
+    PenetrationRateLaw& rate = rock.penetration_rate;
+    rate.K *= std::pow(beta_klbf_per_psi, rate.x);
+    if (rock.disturbance_pressure) {
+      rock.disturbance_pressure->a *= std::pow(beta_klbf_per_psi, rock.disturbance_pressure->b);
+    }
+    if (rock.warren) {
+      rock.warren->K1 *= beta_klbf_per_psi;
+      rock.warren->K2 *= beta_klbf_per_psi;
+    }
+  }
+  return in_psi;
 }
 
 bool IsRockId(const std::string& id) {

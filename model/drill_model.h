@@ -88,14 +88,28 @@ struct FeedActuator {
   double gain = 1.0;
 };
 
+// How the rig's hydraulic pressures become the forces of a weight-on-bit model: the weight on
+// bit is proportional to the feed pressure W (eqs 4.6-4.9, W already less the retention
+// pressure of eq 4.5), W_bit = feed_area_in2 W, and the rotary motors' torque to the rotation
+// pressure, T = K_p P_rot (eq 4.12). For an electric top drive K_p defines the rotation
+// pressure the controller's psi limits are read in.
+struct Hydraulics {
+  double feed_area_in2 = 0.0;          // beta of eq 4.9 in lbf/psi: the feed cylinders' piston
+                                       // area A_a together, times the chain's force ratio; > 0
+  double torque_ft_lbf_per_psi = 0.0;  // K_p of eq 4.12, > 0
+
+  double WobKlbf(double feed_psi) const { return feed_area_in2 * feed_psi / 1000.0; }
+};
+
 // Facts of the rig and bit the model belongs to (sections 4.2, 4.5, 5.1, 5.4).
 struct Rig {
-  double bit_diameter_in = 0.0;         // 12.25 in for the Smith Q2J of the field tests
-  double longest_insert_in = 0.0;       // R/N above this buries the inserts (section 5.4)
-  double rod_length_ft = 0.0;           // one steel rod, 35 ft on the D75K
-  double rotary_speed_limit_rpm = 0.0;  // the rotary motors reach 120-125 rev/min (4.5)
-  double max_feed_psi = 0.0;            // largest feed pressure the feed actuator delivers
-  double relief_valve_psi = 0.0;        // the rotation circuit's relief valve opens here (5.1)
+  double bit_diameter_in = 0.0;          // 12.25 in for the Smith Q2J of the field tests
+  double longest_insert_in = 0.0;        // R/N above this buries the inserts (section 5.4)
+  double rod_length_ft = 0.0;            // one steel rod, 35 ft on the D75K
+  double rotary_speed_limit_rpm = 0.0;   // the rotary motors reach 120-125 rev/min (4.5)
+  double max_feed_psi = 0.0;             // largest feed pressure the feed actuator delivers
+  double relief_valve_psi = 0.0;         // the rotation circuit's relief valve opens here (5.1)
+  std::optional<Hydraulics> hydraulics;  // needed to run a weight-on-bit model
 };
 
 // Where a model came from.
@@ -108,8 +122,10 @@ struct Provenance {
 };
 
 // What W is in the laws: the thesis's rig logs feed pressure (psi); rigs with a load cell
-// log weight on bit (klbf). The simulator drives the feed actuator in psi, so it runs only
-// feed-pressure models.
+// log weight on bit (klbf). The rotation side (the friction line, P_dist) is in psi of
+// rotation pressure in both: a torque log is read through the rig's K_p. The simulator drives
+// the feed actuator in psi, so it runs a weight-on-bit model through the rig's hydraulics
+// (InFeedPressure).
 enum class WQuantity { kFeedPressure, kWeightOnBit };
 
 // The identified drill and rock: everything the simulator needs to run the plant.
@@ -130,9 +146,12 @@ struct DrillModel {
   const DisturbancePressureLaw& DisturbanceLaw(const std::string& rock_id) const;
 };
 
-// Throws drillkit::InputError naming `file` when the model's W is not feed pressure, for
-// `task` (the simulator, the synth).
-void RequireFeedPressureW(const DrillModel& model,
+// The model with its laws in feed pressure, for `task` (the simulator, the synth, the
+// margins), which drive the feed actuator in psi. A weight-on-bit model's laws are rewritten
+// through rig.hydraulics exactly, W_bit = beta W (eq 4.9): K beta^x, a beta^b, K1 beta and
+// K2 beta. Throws drillkit::InputError naming `file` when a weight-on-bit model has no
+// hydraulics.
+DrillModel InFeedPressure(const DrillModel& model,
                           const std::string& file,
                           const std::string& task);
 

@@ -111,6 +111,17 @@ Provenance ReadProvenance(const JsonNode& node) {
 
 }  // namespace
 
+Hydraulics ReadHydraulics(const JsonNode& node) {
+  node.ExpectOnlyKeys({"feed_area_in2", "torque_ft_lbf_per_psi"});
+  return {node.At("feed_area_in2").NumberInHalfOpen(0.0, 1e4),
+          node.At("torque_ft_lbf_per_psi").NumberInHalfOpen(0.0, 1e4)};
+}
+
+nlohmann::json HydraulicsToJson(const Hydraulics& hydraulics) {
+  return {{"feed_area_in2", hydraulics.feed_area_in2},
+          {"torque_ft_lbf_per_psi", hydraulics.torque_ft_lbf_per_psi}};
+}
+
 DrillModel ModelFromJson(const nlohmann::json& document, const std::string& file) {
   const JsonNode root(document, file);
   root.CheckSchema("model", kMajorVersion);
@@ -158,13 +169,15 @@ DrillModel ModelFromJson(const nlohmann::json& document, const std::string& file
 
   const JsonNode rig = root.At("rig");
   rig.ExpectOnlyKeys({"bit_diameter_in", "longest_insert_in", "rod_length_ft",
-                      "rotary_speed_limit_rpm", "max_feed_psi", "relief_valve_psi"});
+                      "rotary_speed_limit_rpm", "max_feed_psi", "relief_valve_psi", "hydraulics"});
   model.rig.bit_diameter_in = rig.At("bit_diameter_in").NumberInHalfOpen(0.0, 60.0);
   model.rig.longest_insert_in = rig.At("longest_insert_in").NumberInHalfOpen(0.0, 10.0);
   model.rig.rod_length_ft = rig.At("rod_length_ft").NumberInHalfOpen(0.0, 200.0);
   model.rig.rotary_speed_limit_rpm = rig.At("rotary_speed_limit_rpm").NumberInHalfOpen(0.0, 1e3);
   model.rig.max_feed_psi = rig.At("max_feed_psi").NumberInHalfOpen(0.0, kMaxPressurePsi);
   model.rig.relief_valve_psi = rig.At("relief_valve_psi").NumberInHalfOpen(0.0, kMaxPressurePsi);
+  if (const auto hydraulics = rig.Find("hydraulics"))
+    model.rig.hydraulics = ReadHydraulics(*hydraulics);
 
   if (const auto provenance = root.Find("provenance")) {
     model.provenance = ReadProvenance(*provenance);
@@ -225,6 +238,7 @@ nlohmann::json ModelToJson(const DrillModel& model) {
                 {"rotary_speed_limit_rpm", model.rig.rotary_speed_limit_rpm},
                 {"max_feed_psi", model.rig.max_feed_psi},
                 {"relief_valve_psi", model.rig.relief_valve_psi}};
+  if (model.rig.hydraulics) out["rig"]["hydraulics"] = HydraulicsToJson(*model.rig.hydraulics);
   const Provenance& p = model.provenance;
   out["provenance"] = {
       {"source", p.source},

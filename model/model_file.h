@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "core/json_reader.h"
 #include "model/drill_model.h"
 
 namespace drillkit::model {
@@ -14,6 +15,10 @@ namespace drillkit::model {
 // outside (0, 5], an unknown key.
 DrillModel ModelFromJson(const nlohmann::json& document, const std::string& file);
 DrillModel ReadModelFile(const std::string& path);
+// A rig's `hydraulics` object (a model's rig, a channel map's rig): feed_area_in2 and
+// torque_ft_lbf_per_psi, both > 0.
+Hydraulics ReadHydraulics(const JsonNode& node);
+nlohmann::json HydraulicsToJson(const Hydraulics& hydraulics);
 
 // Writes every field, so ModelFromJson(ModelToJson(m)) == m.
 nlohmann::json ModelToJson(const DrillModel& model);

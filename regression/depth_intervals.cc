@@ -74,7 +74,8 @@ DepthLogObservations ObserveDepthIndexedLog(
     const std::optional<model::RotationFriction>& friction) {
   using acquisition::Quantity;
   CheckInterval(settings);
-  acquisition::RecordingReader reader(log_path, acquisition::ReadChannelMap(map_path), map_path,
+  const acquisition::ChannelMap map = acquisition::ReadChannelMap(map_path);
+  acquisition::RecordingReader reader(log_path, map, map_path,
                                       {Quantity::kRotarySpeed, Quantity::kPenetrationRate},
                                       "observations by depth");
   if (!reader.info().depth_indexed) {
@@ -93,8 +94,14 @@ DepthLogObservations ObserveDepthIndexedLog(
   const auto pressure = reader.ChannelOf(Quantity::kRotationPressure);
   const auto torque = reader.ChannelOf(Quantity::kTorque);
   const std::optional<std::size_t> rotation = pressure ? pressure : torque;
+  // A torque is the rotation pressure the rig's K_p makes of it (eq 4.12), where the map
+  // gives K_p; otherwise it stays torque, and has no P_dist.
+  const double psi_per_load = pressure || !torque  ? 1.0
+                              : map.rig.hydraulics ? 1.0 / map.rig.hydraulics->torque_ft_lbf_per_psi
+                                                   : kNaN;
   result.quantities.rotation =
-      pressure || !torque ? Quantity::kRotationPressure : Quantity::kTorque;
+      std::isfinite(psi_per_load) ? Quantity::kRotationPressure : Quantity::kTorque;
+  result.hydraulics = map.rig.hydraulics;
   const std::size_t speed = *reader.ChannelOf(Quantity::kRotarySpeed);
   const std::size_t rate = *reader.ChannelOf(Quantity::kPenetrationRate);
   const auto optional_channel = [&](Quantity q) { return reader.ChannelOf(q); };
@@ -114,9 +121,10 @@ DepthLogObservations ObserveDepthIndexedLog(
         return c ? block.channels[*c][k] : kNaN;
       };
       const double rpm = block.channels[speed][k];
-      const double load = value(rotation);
       const double r = block.channels[rate][k];
-      const double dist = friction && pressure ? load - friction->RotPsi(rpm) : kNaN;  // eq 5.9
+      const bool in_psi = std::isfinite(psi_per_load);
+      const double load = value(rotation) * (in_psi ? psi_per_load : 1.0);
+      const double dist = friction && in_psi ? load - friction->RotPsi(rpm) : kNaN;  // eq 5.9
       const double rn = rpm >= 1.0 ? r / (5.0 * rpm) : kNaN;  // as SeriesSettings::min_rpm_for_rn
       intervals[IntervalOf(depth_ft, settings)].accumulator.Add(
           {depth_ft,

@@ -34,13 +34,15 @@ std::vector<Observation> ObserveByDepth(const AnalysisSeries& series,
 struct DepthLogObservations {
   ObservedQuantities quantities;
   std::vector<Observation> observations;
-  std::vector<std::string> warnings;  // the reader's, for the user
+  std::vector<std::string> warnings;            // the reader's, for the user
+  std::optional<model::Hydraulics> hydraulics;  // the map's rig hydraulics, where it gives them
 };
 
 // From a depth-indexed log (LAS, a depth CSV): its rows averaged per interval of the index
 // depth, start_s / end_s NaN (no time). Needs rotary speed, penetration rate, and W as feed
-// pressure or weight on bit; the rotation load is rotation pressure or torque where mapped.
-// `friction` (psi) gives dist where the log has rotation pressure. Throws
+// pressure or weight on bit; the rotation load is rotation pressure or torque where mapped,
+// a torque read as rotation pressure through the map's rig.hydraulics (K_p, eq 4.12) where
+// it has them. `friction` (psi) gives dist where the load is in psi. Throws
 // drillkit::InputError naming the map when a needed channel is missing, and when the log
 // is time-indexed.
 DepthLogObservations ObserveDepthIndexedLog(

@@ -159,6 +159,90 @@ TEST(Fit, VolveDepthLog) {
   EXPECT_THAT(run.out, HasSubstr("not fitted (rate_only)"));
 }
 
+// The Volve USROP logs of F-7, F-9 and F-9A with the rig's hydraulics in the channel map
+// (a K_p of 2.5 ft-lbf per psi, a feed area of 20 in^2: the user's reading of a top drive as
+// the thesis's hydraulic rig). The torque is read as rotation pressure T / K_p (eq 4.12), the
+// friction line comes from the base (a depth log has no state in air) and says so, P_dist is
+// fitted, and the model written is complete: model check accepts it, and simulate runs it on
+// a scenario in its one unit. The truth for the run is the model file's own weight-on-bit law
+// evaluated at the simulated feed pressure through eq 4.9, W_bit = 0.02 W: the plant's R
+// equals K (0.02 W)^x N^y to the CSV's 8 significant digits (1e-6 relative).
+TEST(Fit, VolveLogsWithRigHydraulicsMakeModelsThatSimulate) {
+  const testing::TempDir dir;
+  nlohmann::json map = nlohmann::json::parse(
+      testing::ReadText(SourcePath("tests/acquisition/maps/equinor-depth-log.channels.json")));
+  map["rig"]["hydraulics"] = {{"feed_area_in2", 20.0}, {"torque_ft_lbf_per_psi", 2.5}};
+  const std::string map_path = dir.Write("volve.channels.json", map.dump());
+  const std::string scenario =
+      dir.Write("volve.scenario.json",
+                R"({"schema": "drillkit.scenario/1",
+      "name": "volve", "strata": ")" +
+                    SourcePath("tests/regression/maps/one-unit-well.strata.json") + R"(",
+      "operator": {"rpm_setpoint": 100},
+      "controller": {"period_s": 0.1, "rn_preset_in_per_rev": 0.2, "rn_hysteresis_in_per_rev": 0.05,
+        "rot_max_psi": 3200, "rot_preset_psi": 2800, "feed_max_psi": 3000,
+        "rn_loop": {"kp": 4000, "ki": 500, "kv": 50}, "rot_loop": {"kp": 0.05, "ki": 0.1, "kv": 0}},
+      "start_depth_ft": 1000.0, "stop": {"depth_ft": 1001.0, "time_s": 120}})");
+  for (const std::string well : {"USROP_A1_F-7", "USROP_A6_F-9", "USROP_A0_F-9A"}) {
+    SCOPED_TRACE(well);
+    const std::string out = (dir.path() / (well + ".json")).string();
+    auto run = RunDrillkit(
+        {"fit",
+         std::string(DRILLKIT_SHARED_DIR) + "/data/public/volve-usrop/" + well + "_depth.csv",
+         "--channels", map_path, "--strata",
+         SourcePath("tests/regression/maps/one-unit-well.strata.json"), "--interval", "10", "ft",
+         "--base", SourcePath("samples/models/delta-mine-1990.json"), "-o", out});
+    ASSERT_EQ(run.exit_code, 0) << run.err;
+    EXPECT_THAT(run.out, HasSubstr("Friction line from " +
+                                   SourcePath("samples/models/delta-mine-1990.json") +
+                                   " (none fitted from the logs: no time-indexed log"));
+    EXPECT_THAT(run.out, HasSubstr("P_dist = a W^b (like table 5.4; P_dist psi, W klbf)"));
+    EXPECT_THAT(run.out, HasSubstr("rig (its hydraulics from the channel map)"));
+    EXPECT_THAT(run.out, ::testing::Not(HasSubstr("rate_only")));
+    const model::DrillModel model = model::ReadModelFile(out);
+    ASSERT_EQ(model.rocks.size(), 1u);
+    const model::Rock& rock = model.rocks.at("volve_well");
+    ASSERT_TRUE(rock.disturbance_pressure.has_value());
+    ASSERT_TRUE(model.rig.hydraulics.has_value());
+    EXPECT_EQ(model.rig.hydraulics->torque_ft_lbf_per_psi, 2.5);
+
+    run = RunDrillkit({"model", "check", out});
+    EXPECT_EQ(run.exit_code, 0) << run.err;
+    EXPECT_THAT(run.out, HasSubstr("W is weight on bit (klbf)"));
+    EXPECT_THAT(run.out, HasSubstr("W_bit = 0.02 klbf per psi of feed"));
+
+    const std::string csv = (dir.path() / (well + ".csv")).string();
+    run = RunDrillkit({"simulate", "--model", out, "--scenario", scenario, "-o", csv});
+    ASSERT_EQ(run.exit_code, 0) << run.err;
+    EXPECT_THAT(run.err,
+                HasSubstr("W is weight on bit; run as feed pressure through rig.hydraulics"));
+    EXPECT_THAT(run.out, HasSubstr("volve: reached 1001."));
+    std::ifstream in(csv);
+    std::string line;
+    std::getline(in, line);
+    ASSERT_EQ(line,
+              "time_s,depth_ft,rock,rpm_setpoint,rpm,feed_demand_psi,feed_psi,rot_psi,"
+              "dist_psi,rate_ft_per_hr,rn_in_per_rev,mode");
+    int rows = 0;
+    while (std::getline(in, line)) {
+      std::vector<std::string> cells;
+      std::stringstream cells_in(line);
+      for (std::string cell; std::getline(cells_in, cell, ',');) cells.push_back(cell);
+      ASSERT_EQ(cells.size(), 12u) << line;
+      EXPECT_EQ(cells[2], "volve_well");
+      const double rpm = std::stod(cells[4]);
+      const double w_klbf = 0.02 * std::max(std::stod(cells[6]), 1.0);  // the 1 psi floor of 8.1
+      const auto& law = rock.penetration_rate;
+      const double rate = law.K * std::pow(w_klbf, law.x) * std::pow(rpm, law.y);
+      ASSERT_NEAR(std::stod(cells[9]), rate, 1e-6 * rate + 1e-6) << line;
+      const double dist = rock.disturbance_pressure->DistPsi(w_klbf);
+      ASSERT_NEAR(std::stod(cells[8]), dist, 1e-6 * dist + 1e-6) << line;
+      ++rows;
+    }
+    EXPECT_GT(rows, 10);
+  }
+}
+
 // The CME 550X .guh logs (1 Hz, depth in m negative downward, hole depth and penetration-rate
 // channels, no head position) as a new user meets them: drafted into a map, observed by
 // 0.25 m intervals of a strata file in metres, fitted. The truth is the log itself, read here
@@ -216,7 +300,9 @@ TEST(Fit, DiggsGuhLogsObservedByMetreIntervalsAndFitted) {
 
 // Rock names as a strata file or a user's table gives them become valid model ids (the name
 // kept for display), so a model fit writes is one model check accepts; a rock of the strata
-// the logs never reached is named as not written, and the exit is 3.
+// the logs never reached is named as not written, and the exit is 3. These logs have no state
+// in air: the friction line is the base's, said so, and P_dist is fitted with it (the logs
+// were made from the base's own laws, so b comes back to table 5.4's 0.664 within 0.002).
 TEST(Fit, AwkwardRockNamesBecomeValidIdsAndNothingIsLostInSilence) {
   const testing::TempDir dir;
   nlohmann::json strata = nlohmann::json::parse(
@@ -226,21 +312,28 @@ TEST(Fit, AwkwardRockNamesBecomeValidIdsAndNothingIsLostInSilence) {
   strata["layers"].push_back({{"top_ft", 125.0}, {"bottom_ft", 150.0}, {"rock", "granite"}});
   const std::string strata_path = dir.Write("strata.json", strata.dump());
   const std::string out = (dir.path() / "fitted.json").string();
-  auto run = RunDrillkit({"fit", SourcePath("samples/logs/feed-steps-five-rocks.flac"),
-                          SourcePath("samples/logs/speed-steps-five-rocks.flac"), "--strata",
-                          strata_path, "--base", SourcePath("samples/models/delta-mine-1990.json"),
-                          "-o", out, "--discards", (dir.path() / "discards.csv").string()});
+  const std::vector<std::string> logs = {SourcePath("samples/logs/feed-steps-five-rocks.flac"),
+                                         SourcePath("samples/logs/speed-steps-five-rocks.flac")};
+  auto run = RunDrillkit({"fit", logs[0], logs[1], "--strata", strata_path, "--base",
+                          SourcePath("samples/models/delta-mine-1990.json"), "-o", out});
   EXPECT_EQ(run.exit_code, 3) << run.err;
   EXPECT_THAT(run.err, HasSubstr("fitted.json holds 7 rocks; not written: granite (no observation "
                                  "of it in the logs, none in the base)"));
+  EXPECT_THAT(run.out,
+              HasSubstr("Friction line from " + SourcePath("samples/models/delta-mine-1990.json") +
+                        " (none fitted from the logs: the friction line needs at least "
+                        "3 states with the bit turning in air; 0 found)"));
   const nlohmann::json model = nlohmann::json::parse(testing::ReadText(out));
   EXPECT_EQ(model["rocks"]["bankston_fork_ls_1"]["name"], "Bankston Fork/LS-1");
   EXPECT_EQ(model["rocks"]["swg_4"]["name"], "SWG/4");
-  // Without a friction line (no log in air, no --model) no P_dist is known: every
-  // observation's P_dist discard is in the file with its row and depth, and the rocks the base
-  // lacks are written rate_only.
-  EXPECT_EQ(model["rocks"]["swg_4"]["rate_only"], true);
-  const std::string discards = testing::ReadText(dir.path() / "discards.csv");
+  EXPECT_NEAR(model["rocks"]["swg_4"]["disturbance_pressure"]["b"].get<double>(), 0.664, 0.002);
+  // Without a friction line (no log in air, no --model, no base) no P_dist is known: every
+  // observation's P_dist discard is in the file with its row and depth.
+  const std::string discards_path = (dir.path() / "discards.csv").string();
+  run =
+      RunDrillkit({"fit", logs[0], logs[1], "--strata", strata_path, "--discards", discards_path});
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  const std::string discards = testing::ReadText(discards_path);
   EXPECT_EQ(testing::LineCount(discards), 1 + 75);
   EXPECT_THAT(discards, HasSubstr("SWG/4,P_dist = a W^b,"));
   EXPECT_THAT(discards, HasSubstr(",not positive,not positive: W or P_dist"));
@@ -283,8 +376,9 @@ TEST(Fit, BadInputIsOneLineAndNothingWritten) {
   EXPECT_EQ(dir.Entries(), (std::vector<std::string>{"c.json", "few.csv"}));
 }
 
-// A weight-on-bit model is refused by the simulator, which drives feed pressure.
-TEST(Fit, SimulatorRefusesAWeightOnBitModel) {
+// A weight-on-bit model without the rig's hydraulics is refused by the simulator, which
+// drives feed pressure and cannot tell what W_bit a psi makes.
+TEST(Fit, SimulatorRefusesAWeightOnBitModelWithoutHydraulics) {
   const testing::TempDir dir;
   std::ifstream in(SourcePath("samples/models/delta-mine-1990.json"));
   std::stringstream text;
@@ -296,7 +390,9 @@ TEST(Fit, SimulatorRefusesAWeightOnBitModel) {
                                 SourcePath("samples/scenarios/fig8-3.json"), "-o",
                                 (dir.path() / "run.csv").string()});
   EXPECT_EQ(run.exit_code, 2);
-  EXPECT_THAT(run.err, HasSubstr("wob.json: w_quantity: expected feed_pressure for the simulator"));
+  EXPECT_THAT(run.err, HasSubstr("wob.json: rig.hydraulics: expected feed_area_in2 and "
+                                 "torque_ft_lbf_per_psi for the simulator"));
+  EXPECT_EQ(dir.Entries(), std::vector<std::string>{"wob.json"});
 }
 
 }  // namespace

@@ -351,7 +351,66 @@ TEST(ModelFile, WQuantityRoundTrip) {
   const std::string path = (dir.path() / "wob.json").string();
   WriteModelFile(path, m);
   EXPECT_EQ(ReadModelFile(path).w_quantity, WQuantity::kWeightOnBit);
-  EXPECT_THROW(RequireFeedPressureW(ReadModelFile(path), path, "the simulator"), InputError);
+  try {
+    InFeedPressure(ReadModelFile(path), path, "the simulator");
+    ADD_FAILURE() << "a weight-on-bit model without hydraulics was run";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr(path + ": rig.hydraulics: expected feed_area_in2 and "
+                                           "torque_ft_lbf_per_psi for the simulator"));
+  }
+}
+
+// The rig's hydraulics survive a write and a read, and a bad one is refused by its place.
+TEST_F(BadModel, HydraulicsRoundTripAndBadValues) {
+  DrillModel m = ReadModelFile(kSampleModel);
+  EXPECT_FALSE(m.rig.hydraulics.has_value());
+  EXPECT_FALSE(ModelToJson(m)["rig"].contains("hydraulics"));
+  m.rig.hydraulics = Hydraulics{24.5, 3.25};
+  const DrillModel back = ModelFromJson(ModelToJson(m), "m.json");
+  ASSERT_TRUE(back.rig.hydraulics.has_value());
+  EXPECT_EQ(back.rig.hydraulics->feed_area_in2, 24.5);
+  EXPECT_EQ(back.rig.hydraulics->torque_ft_lbf_per_psi, 3.25);
+  nlohmann::json doc = ModelToJson(m);
+  doc["rig"]["hydraulics"]["feed_area_in2"] = 0.0;
+  EXPECT_THAT(ErrorOf(doc), HasSubstr("rig.hydraulics.feed_area_in2"));
+  doc = ModelToJson(m);
+  doc["rig"]["hydraulics"].erase("torque_ft_lbf_per_psi");
+  EXPECT_THAT(ErrorOf(doc), HasSubstr("rig.hydraulics.torque_ft_lbf_per_psi"));
+  doc = ModelToJson(m);
+  doc["rig"]["hydraulics"]["cylinders"] = 2;
+  EXPECT_THAT(ErrorOf(doc), HasSubstr("rig.hydraulics.cylinders"));
+}
+
+// Eq 4.9 makes a weight-on-bit model a feed-pressure one exactly: with W_bit = beta W, every
+// law of the converted model at W psi equals the weight-on-bit law at beta W klbf (closed
+// form, to rounding), and the rest of the model is untouched.
+TEST(ModelFile, WeightOnBitModelInFeedPressureIsExact) {
+  DrillModel wob = ReadModelFile(kSampleModel);
+  wob.w_quantity = WQuantity::kWeightOnBit;
+  wob.rig.hydraulics = Hydraulics{30.0, 4.0};  // beta 0.03 klbf/psi
+  const double beta = 0.03;
+  const DrillModel psi = InFeedPressure(wob, "wob.json", "the simulator");
+  EXPECT_EQ(psi.w_quantity, WQuantity::kFeedPressure);
+  for (const auto& [id, rock] : wob.rocks) {
+    SCOPED_TRACE(id);
+    const Rock& converted = psi.rocks.at(id);
+    for (const double feed_psi : {150.0, 800.0, 2600.0}) {
+      const double w_klbf = beta * feed_psi;
+      const double rate = rock.penetration_rate.RateFtPerHr(w_klbf, 90.0);
+      EXPECT_NEAR(converted.penetration_rate.RateFtPerHr(feed_psi, 90.0), rate, 1e-12 * rate);
+      const double dist = rock.disturbance_pressure->DistPsi(w_klbf);
+      EXPECT_NEAR(converted.disturbance_pressure->DistPsi(feed_psi), dist, 1e-12 * dist);
+      const double warren = rock.warren->DistPsi(w_klbf, 0.3);
+      EXPECT_NEAR(converted.warren->DistPsi(feed_psi, 0.3), warren, 1e-12 * std::abs(warren));
+    }
+    EXPECT_EQ(converted.penetration_rate.x, rock.penetration_rate.x);
+    EXPECT_EQ(converted.disturbance_pressure->b, rock.disturbance_pressure->b);
+  }
+  EXPECT_EQ(psi.rotation_friction.offset_psi, wob.rotation_friction.offset_psi);
+  EXPECT_EQ(psi.rig.max_feed_psi, wob.rig.max_feed_psi);
+  const DrillModel same = InFeedPressure(psi, "psi.json", "the simulator");
+  EXPECT_EQ(same.rocks.at("sandy_shale").penetration_rate.K,
+            psi.rocks.at("sandy_shale").penetration_rate.K);
 }
 
 }  // namespace
