@@ -137,6 +137,27 @@ TEST_F(BadChannelMap, ChannelCountOutOfRange) {
   EXPECT_THAT(ErrorOf(doc), HasSubstr("channel_count: expected 1 to 64 channels"));
 }
 
+// The rig's hydraulics (eqs 4.9, 4.12) survive a write and a read; a bad one is refused by
+// its place in the map.
+TEST_F(BadChannelMap, RigHydraulics) {
+  RigFacts rig;
+  rig.hydraulics = model::Hydraulics{22.0, 3.5};
+  const ChannelMap copy = ChannelMapFromJson(
+      ChannelMapToJson(FieldTestChannelMap(FieldLayout::kField, 100.0, rig)), "mem");
+  ASSERT_TRUE(copy.rig.hydraulics.has_value());
+  EXPECT_EQ(copy.rig.hydraulics->feed_area_in2, 22.0);
+  EXPECT_EQ(copy.rig.hydraulics->torque_ft_lbf_per_psi, 3.5);
+  EXPECT_FALSE(
+      ChannelMapToJson(FieldTestChannelMap(FieldLayout::kField, 100.0, RigFacts{}))["rig"].contains(
+          "hydraulics"));
+  auto doc = Base();
+  doc["rig"]["hydraulics"] = {{"feed_area_in2", -22.0}, {"torque_ft_lbf_per_psi", 3.5}};
+  EXPECT_THAT(ErrorOf(doc), HasSubstr("m.json: rig.hydraulics.feed_area_in2: expected a number"));
+  doc["rig"]["hydraulics"] = {{"feed_area_in2", 22.0}};
+  EXPECT_THAT(ErrorOf(doc),
+              HasSubstr("m.json: rig.hydraulics.torque_ft_lbf_per_psi: required key is missing"));
+}
+
 TEST(ChannelMap, RequireNamesTheTask) {
   ChannelMap map = FieldTestChannelMap(FieldLayout::kField, 100.0, RigFacts{});
   EXPECT_NO_THROW(map.Require(Quantity::kHeadPosition, "hole depth", "m.json"));

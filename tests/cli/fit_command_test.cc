@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -240,7 +241,38 @@ TEST(Fit, VolveLogsWithRigHydraulicsMakeModelsThatSimulate) {
       ++rows;
     }
     EXPECT_GT(rows, 10);
+    // The margins linearise the same converted plant.
+    run = RunDrillkit({"margins", "--model", out, "--scenario", scenario, "--rpm", "100"});
+    EXPECT_EQ(run.exit_code, 0) << run.err;
+    EXPECT_THAT(run.out, HasSubstr("volve_well  100"));
   }
+}
+
+// Two depth logs whose maps give different rig hydraulics cannot make one model: refused,
+// naming the second map, before anything is written.
+TEST(Fit, LogsWithDifferentRigHydraulicsAreRefused) {
+  const testing::TempDir dir;
+  const std::string log =
+      std::string(DRILLKIT_SHARED_DIR) + "/data/public/volve-usrop/USROP_A1_F-7_depth.csv";
+  nlohmann::json map = nlohmann::json::parse(
+      testing::ReadText(SourcePath("tests/acquisition/maps/equinor-depth-log.channels.json")));
+  std::vector<std::string> logs;
+  for (const double k_p : {2.5, 3.0}) {
+    const std::string name = "f7-" + std::to_string(logs.size());
+    std::filesystem::copy_file(log, dir.path() / (name + ".csv"));
+    map["rig"]["hydraulics"] = {{"feed_area_in2", 20.0}, {"torque_ft_lbf_per_psi", k_p}};
+    dir.Write(name + ".channels.json", map.dump());
+    logs.push_back((dir.path() / (name + ".csv")).string());
+  }
+  const std::string out = (dir.path() / "m.json").string();
+  const auto run =
+      RunDrillkit({"fit", logs[0], logs[1], "--strata",
+                   SourcePath("tests/regression/maps/one-unit-well.strata.json"), "--base",
+                   SourcePath("samples/models/delta-mine-1990.json"), "-o", out});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_THAT(run.err, HasSubstr("f7-1.channels.json: rig.hydraulics: expected the same "
+                                 "hydraulics as the maps of the logs before it"));
+  EXPECT_FALSE(std::filesystem::exists(out));
 }
 
 // The CME 550X .guh logs (1 Hz, depth in m negative downward, hole depth and penetration-rate
