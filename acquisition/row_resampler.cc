@@ -38,8 +38,20 @@ RowResampler::RowResampler(NextRow next,
     if (intervals.empty()) {
       throw InputError(path_, place_(), "expected at least two rows to find the sample interval");
     }
-    std::nth_element(intervals.begin(), intervals.begin() + intervals.size() / 2, intervals.end());
-    step_s_ = intervals[intervals.size() / 2];
+    std::vector<double> sorted = intervals;
+    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+    const double median_s = sorted[sorted.size() / 2];
+    // The mean of the regular intervals (within 1 % of the median): times rounded to the
+    // microsecond make a 48 Hz median 48.0008 Hz, their mean 48.0000 Hz.
+    double sum_s = 0.0;
+    int regular = 0;
+    for (const double interval : intervals) {
+      if (std::abs(interval - median_s) <= 0.01 * median_s) {
+        sum_s += interval;
+        ++regular;
+      }
+    }
+    step_s_ = regular > 0 ? sum_s / regular : median_s;
   }
   if (!(step_s_ >= kMinStepS && step_s_ <= kMaxGapS)) {
     throw InputError(

@@ -17,7 +17,8 @@ struct IndexedRow {
 };
 
 // Rows at uneven times as a uniform series: linearly interpolated onto t_k = t_0 + k step,
-// the step given or the median interval of the first 200 rows; rows more than two steps
+// the step given or the mean of the first 200 rows' regular intervals (those within 1 % of
+// their median); rows more than two steps
 // apart leave a gap of NaN frames. Checks every row as it comes: time increasing, rows at
 // most 3600 s apart, at most kMaxSamplesPerChannel samples. Errors name `path` and the place
 // `place()` gives for the row last read.

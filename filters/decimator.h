@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "filters/iir.h"
+#include "filters/resampler.h"
 
 namespace drillkit::filters {
 
@@ -19,7 +20,7 @@ namespace drillkit::filters {
 // 1e-15 relative) with no sample-to-sample dependency chain: the inputs' share of a block is
 // n + 1 independent dot products, and only the n-state recurrence from block to block is
 // sequential, so it runs about twice as fast as filtering every sample and keeping one in M.
-class Decimator {
+class Decimator final : public Resampler {
  public:
   // Throws drillkit::Error for a factor below 1, or when the anti-alias filter's -3 dB
   // point lies at or above the new Nyquist frequency (fs / (2 factor)).
@@ -27,9 +28,11 @@ class Decimator {
 
   void Reset();
   // Starts the filter in its steady state for `level`.
-  void SetSteadyState(double level);
+  void SetSteadyState(double level) override;
   // Appends the decimated outputs of `in` to `out`.
-  void ProcessBlock(std::span<const double> in, std::vector<double>& out);
+  void ProcessBlock(std::span<const double> in, std::vector<double>& out) override;
+  // Nothing is held back: an output comes with the last input of its block.
+  void Flush(std::vector<double>&) override {}
 
   int factor() const { return factor_; }
 

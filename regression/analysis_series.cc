@@ -7,8 +7,8 @@
 
 #include "core/error.h"
 #include "core/number_format.h"
-#include "filters/decimator.h"
 #include "filters/fir.h"
+#include "filters/resampler.h"
 #include "filters/response.h"
 #include "filters/zero_phase.h"
 
@@ -44,13 +44,12 @@ AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
   // that rate at the same fractions of it as section 5.1's at 10 Hz.
   const double analysis_rate_hz = std::min(settings.analysis_rate_hz, info.sample_rate_hz);
   const double design_scale = analysis_rate_hz / settings.analysis_rate_hz;
-  const double ratio = info.sample_rate_hz / analysis_rate_hz;
-  const int factor = static_cast<int>(std::lround(ratio));
-  if (factor < 1 || std::abs(ratio - factor) > 1e-9 * ratio) {
-    throw InputError(info.path, "sample rate",
-                     "expected a whole multiple of the " + Significant(analysis_rate_hz) +
-                         " Hz analysis rate, got " + Significant(info.sample_rate_hz) + " Hz");
-  }
+  // Input samples per analysis instant: a whole number for the thesis's 1 kHz (decimated), any
+  // other ratio for a logger's own rate (25 Hz: 2.5, resampled by band-limited
+  // interpolation).
+  const double ratio = filters::IsWholeRatio(info.sample_rate_hz / analysis_rate_hz)
+                           ? std::round(info.sample_rate_hz / analysis_rate_hz)
+                           : info.sample_rate_hz / analysis_rate_hz;
   const auto require = [&](Quantity q) {
     const auto channel = reader.ChannelOf(q);
     if (!channel) {
@@ -72,10 +71,9 @@ AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
   const std::size_t channels = reader.channels().size();
   const auto anti_alias = filters::ButterworthLowPass(
       settings.anti_alias_order, settings.anti_alias_hz * design_scale, info.sample_rate_hz);
-  std::vector<std::unique_ptr<filters::Decimator>> decimators;
+  std::vector<std::unique_ptr<filters::Resampler>> decimators;
   for (std::size_t c = 0; c < channels; ++c) {
-    decimators.push_back(
-        std::make_unique<filters::Decimator>(factor, anti_alias, info.sample_rate_hz));
+    decimators.push_back(filters::MakeResampler(ratio, info.sample_rate_hz, anti_alias));
   }
   AnalysisSeries series;
   series.rate_hz = analysis_rate_hz;
@@ -114,7 +112,13 @@ AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
   std::vector<std::vector<bool>> unknown(channels);
   std::vector<double> filter_input;
   bool started = false;
-  int phase = 0;
+  // Instant m is at input position t_m = (m + 1) r - 1; it closes its window at the first
+  // input k >= t_m, and the hole depth is interpolated there between inputs k - 1 and k (for
+  // a whole ratio t_m is an input, and it is that input's).
+  std::int64_t input = 0;
+  std::int64_t window_samples = 0;
+  double previous_hole_ft = kNaN;
+  const auto position = [&](std::size_t m) { return static_cast<double>(m + 1) * ratio - 1.0; };
   bool window_on_bottom = true;
   acquisition::Block block;
   while (reader.Next(block)) {
@@ -138,8 +142,9 @@ AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
       }
       decimators[c]->ProcessBlock(filter_input, decimated[c]);
     }
-    for (std::size_t k = 0; k < block.index.size(); ++k) {
+    for (std::size_t k = 0; k < block.index.size(); ++k, ++input) {
       window_on_bottom = window_on_bottom && block.on_bottom[k];
+      ++window_samples;
       for (std::size_t c = 0; c < channels; ++c) {
         const double v = block.channels[c][k];
         if (vibration[c]) squares[c] += v * v;
@@ -147,20 +152,29 @@ AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
         window_unknown[c] = window_unknown[c] || settle_left[c] > 0;
         if (settle_left[c] > 0) --settle_left[c];
       }
-      if (++phase == factor) {
-        hole.push_back(block.hole_depth_ft[k]);
+      const double hole_ft = block.hole_depth_ft[k];
+      const double t = position(hole.size());
+      if (static_cast<double>(input) >= t - 1e-9) {
+        const double after = t - static_cast<double>(input - 1);  // (0, 1]
+        hole.push_back(after >= 1.0 - 1e-9 || !std::isfinite(previous_hole_ft)
+                           ? hole_ft
+                           : previous_hole_ft + after * (hole_ft - previous_hole_ft));
         on_bottom.push_back(window_on_bottom);
         for (std::size_t c = 0; c < channels; ++c) {
           unknown[c].push_back(window_unknown[c]);
           window_unknown[c] = false;
           if (!vibration[c]) continue;
-          decimated[c].push_back(std::sqrt(squares[c] / factor));
+          decimated[c].push_back(std::sqrt(squares[c] / static_cast<double>(window_samples)));
           squares[c] = 0.0;
         }
-        phase = 0;
+        window_samples = 0;
         window_on_bottom = true;
       }
+      previous_hole_ft = hole_ft;
     }
+  }
+  for (std::size_t c = 0; c < channels; ++c) {
+    if (!vibration[c]) decimators[c]->Flush(decimated[c]);
   }
   for (std::size_t c = 0; c < channels; ++c) {
     for (std::size_t m = 0; m < unknown[c].size() && m < decimated[c].size(); ++m) {
@@ -202,7 +216,7 @@ AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
   series.rows.reserve(n);
   for (std::size_t m = 0; m < n; ++m) {
     SeriesRow row;
-    row.time_s = (static_cast<double>(m) * factor + factor - 1) / info.sample_rate_hz;
+    row.time_s = position(m) / info.sample_rate_hz;
     row.depth_ft = depth[m];
     row.hole_depth_ft = hole[m];
     row.feed_psi = decimated[feed][m];

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "core/error.h"
 #include "core/json_reader.h"
@@ -73,15 +74,48 @@ TEST(AnalysisSeries, SteadyValuesMatchTheSynthTruth) {
   }
 }
 
-TEST(AnalysisSeries, RateMustBeAWholeMultipleOfTheAnalysisRate) {
-  const std::string log = testing::SourcePath("samples/logs/actuator-steps.flac");
-  const std::string map_path = acquisition::SidecarMapPath(log);
-  acquisition::RecordingReader reader(log, acquisition::ReadChannelMap(map_path), map_path);
-  SeriesSettings settings;
-  settings.analysis_rate_hz = 3.0;
-  EXPECT_THAT(
-      [&] { DeriveSeries(reader, map_path, settings); },
-      ::testing::ThrowsMessage<InputError>(::testing::HasSubstr("expected a whole multiple")));
+// A 25 Hz logger export (2.5 inputs an analysis instant: resampled by interpolation), drilling
+// 0.01 ft/s at constant W, N and P_rot with its times rounded to the microsecond: instant m
+// is at ((m + 1) 5 - 2) / 50 s, the constants pass exactly (the resampler's taps sum to 1),
+// the hole depth follows the ramp at that instant (interpolated between the rows either side),
+// and R is the ramp's 36 ft/hr wherever the depth FIR is clear of the log's ends.
+TEST(AnalysisSeries, TwentyFiveHertzLogIsResampledToTenHertz) {
+  const testing::TempDir dir;
+  std::string text = "time_s,feed_psi,rpm,rot_psi,depth_ft\n";
+  char row[128];
+  for (int k = 0; k < 2500; ++k) {
+    std::snprintf(row, sizeof row, "%.6f,1200,80,900,%.6f\n", k / 25.0, 0.01 * k / 25.0);
+    text += row;
+  }
+  dir.Write("log25.channels.json", R"({"schema": "drillkit.channels/1",
+      "csv": {"index_column": "time_s", "index": "seconds"},
+      "channels": [{"column": "feed_psi", "quantity": "feed_pressure", "unit": "psi"},
+                   {"column": "rpm", "quantity": "rotary_speed", "unit": "rpm"},
+                   {"column": "rot_psi", "quantity": "rotation_pressure", "unit": "psi"},
+                   {"column": "depth_ft", "quantity": "hole_depth", "unit": "ft"}]})");
+  const AnalysisSeries s = DeriveSeriesOfFile(dir.Write("log25.csv", text), "");
+  EXPECT_DOUBLE_EQ(s.rate_hz, 10.0);
+  ASSERT_EQ(s.rows.size(), 1000u);  // t_m <= 2499 inputs for m < 1000
+  int rates = 0;
+  for (std::size_t m = 0; m < s.rows.size(); ++m) {
+    const SeriesRow& r = s.rows[m];
+    SCOPED_TRACE(m);
+    EXPECT_NEAR(r.time_s, (static_cast<double>(m + 1) * 5.0 - 2.0) / 50.0, 1e-12);
+    EXPECT_NEAR(r.feed_psi, 1200.0, 1e-9);
+    EXPECT_NEAR(r.rpm, 80.0, 1e-9);
+    EXPECT_NEAR(r.rot_psi, 900.0, 1e-9);
+    // The logged depth's 0.5 s running mean delays it, but every 0.1 s adds 0.001 ft: taken
+    // at the nearest row instead, the steps would be 0.0008 and 0.0012 ft in turn.
+    if (m > 20) {
+      EXPECT_NEAR(r.hole_depth_ft - s.rows[m - 1].hole_depth_ft, 0.001, 2e-6);  // 6 decimals
+    }
+    if (m > 40 && m + 40 < s.rows.size()) {
+      ASSERT_TRUE(std::isfinite(r.rate_ft_per_hr));
+      EXPECT_NEAR(r.rate_ft_per_hr, 36.0, 0.05);
+      ++rates;
+    }
+  }
+  EXPECT_GT(rates, 900);
 }
 
 // A 1 Hz logger export with its own hole depth, written negative downward in m (so the map
