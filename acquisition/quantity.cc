@@ -4,6 +4,8 @@
 #include <cctype>
 #include <utility>
 
+#include "core/units.h"
+
 namespace drillkit::acquisition {
 namespace {
 
@@ -78,30 +80,30 @@ struct UnitEntry {
 
 // Every unit drillkit converts, by the internal unit it converts to.
 constexpr std::array<UnitEntry, 25> kUnits = {{
-    {"psi", "kPa", 0.1450377377},
-    {"psi", "MPa", 145.0377377},
-    {"psi", "bar", 14.50377377},
-    {"psi", "Pa", 1.450377377e-4},
+    {"psi", "kPa", 1.0 / kKilopascalsPerPsi},
+    {"psi", "MPa", 1000.0 / kKilopascalsPerPsi},
+    {"psi", "bar", 100.0 / kKilopascalsPerPsi},
+    {"psi", "Pa", 1e-3 / kKilopascalsPerPsi},
     {"rpm", "rev/min", 1.0},
     {"rpm", "Hz", 60.0},
     {"rpm", "rev/s", 60.0},
     {"ft", "in", 1.0 / 12.0},
-    {"ft", "m", 1.0 / 0.3048},
-    {"ft", "cm", 1.0 / 30.48},
-    {"ft", "mm", 1.0 / 304.8},
+    {"ft", "m", 1.0 / kMetresPerFoot},
+    {"ft", "cm", 0.01 / kMetresPerFoot},
+    {"ft", "mm", 0.001 / kMetresPerFoot},
     {"g", "m/s2", 1.0 / 9.80665},
     {"g", "m/s^2", 1.0 / 9.80665},
     {"klbf", "lbf", 1e-3},
-    {"klbf", "kN", 0.2248089431},
+    {"klbf", "kN", 1.0 / kNewtonsPerPoundForce},
     {"klbf", "kkgf", 2.2046226218},
     {"klbf", "t", 2.2046226218},
-    {"ft_lbf", "kN.m", 737.5621493},
-    {"ft_lbf", "N.m", 0.7375621493},
-    {"ft/hr", "m/h", 1.0 / 0.3048},
+    {"ft_lbf", "kN.m", 1000.0 / kNewtonMetresPerFootPoundForce},
+    {"ft_lbf", "N.m", 1.0 / kNewtonMetresPerFootPoundForce},
+    {"ft/hr", "m/h", 1.0 / kMetresPerFoot},
     {"ft/hr", "ft/min", 60.0},
-    {"ft/hr", "cm/min", 60.0 / 30.48},
-    {"ft/hr", "m/min", 60.0 / 0.3048},
-    {"ft/hr", "m/hr", 1.0 / 0.3048},
+    {"ft/hr", "cm/min", 0.6 / kMetresPerFoot},
+    {"ft/hr", "m/min", 60.0 / kMetresPerFoot},
+    {"ft/hr", "m/hr", 1.0 / kMetresPerFoot},
     {"ft/hr", "ft/h", 1.0},
 }};
 

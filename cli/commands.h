@@ -4,6 +4,7 @@
 #include <string>
 
 #include "cli/observe_logs.h"
+#include "core/units.h"
 
 namespace drillkit::cli {
 
@@ -30,6 +31,8 @@ void AddTuneCommand(CLI::App& app);
 CLI::Validator Positive();
 
 void AddObservingOptions(CLI::App& command, ObservingChoice& choice);
+// --units drillkit|si: the units a command's CSVs are written in (core/units.h).
+void AddUnitsOption(CLI::App& command, UnitSystem& units);
 
 // The model file at `path` with its laws in feed pressure for `task` (model::InFeedPressure),
 // saying on stderr when a weight-on-bit model is run through its rig hydraulics.

@@ -23,6 +23,7 @@ struct DeriveOptions {
   std::string map_path;
   std::string model_path;
   std::string output_path;
+  UnitSystem units = UnitSystem::kDrillkit;
 };
 
 void WriteSeriesCsv(const regression::AnalysisSeries& series, std::ostream& out) {
@@ -69,7 +70,9 @@ void RunDerive(const DeriveOptions& o) {
     settings.friction = model::ReadModelFile(o.model_path).rotation_friction;
   const regression::AnalysisSeries series =
       regression::DeriveSeriesOfFile(o.recording_path, o.map_path, settings);
-  WriteFileAtomically(o.output_path, [&](std::ostream& out) { WriteSeriesCsv(series, out); });
+  WriteFileAtomically(o.output_path, [&](std::ostream& out) {
+    WriteCsvIn(o.units, out, [&](std::ostream& csv) { WriteSeriesCsv(series, csv); });
+  });
   std::cout << "Wrote " << DisplayPath(o.output_path) << ": " << series.rows.size() << " rows at "
             << Significant(series.rate_hz) << " Hz"
             << (settings.friction ? "" : " (no --model: dist_psi left empty)") << "\n"
@@ -90,6 +93,7 @@ void AddDeriveCommand(CLI::App& app) {
                      "Channel map; default NAME.channels.json beside LOG");
   derive->add_option("--model", o->model_path, "Model whose friction line gives P_dist (eq 5.9)");
   derive->add_option("-o,--output", o->output_path, "CSV to write")->required();
+  AddUnitsOption(*derive, o->units);
   derive->callback([o] { RunDerive(*o); });
 }
 

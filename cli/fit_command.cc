@@ -13,6 +13,7 @@
 
 #include "acquisition/channel_map.h"
 #include "cli/commands.h"
+#include "cli/law_units.h"
 #include "cli/observe_logs.h"
 #include "cli/table.h"
 #include "core/csv.h"
@@ -42,11 +43,17 @@ struct FitOptions {
   bool discard_buried_inserts = false;
   double outlier_sigma = 3.0;
   ObservingChoice observing;
+  UnitSystem units = UnitSystem::kDrillkit;  // of the printed tables and the --discards CSV
 };
 
-std::string Estimate(const regression::LawFit& f, const std::string& name, int digits = 4) {
+std::string Estimate(const regression::LawFit& f,
+                     const std::string& name,
+                     int digits = 4,
+                     double scale = 1.0) {
   for (const auto& e : f.parameters) {
-    if (e.name == name) return Significant(e.value, digits) + " +- " + Significant(e.se, 2);
+    if (e.name == name) {
+      return Significant(scale * e.value, digits) + " +- " + Significant(std::abs(scale) * e.se, 2);
+    }
   }
   return "-";
 }
@@ -58,10 +65,14 @@ double RateK(const regression::LawFit& rate, bool smearing) {
 
 // Where an observation came from, as a user finds it again: its log, its row in the table,
 // and its depth or time where known (never "nan").
-std::string WhereIs(const regression::ObservationTable& table, std::size_t row) {
+std::string WhereIs(const regression::ObservationTable& table,
+                    std::size_t row,
+                    const LawUnits& units) {
   const regression::Observation& o = table.rows[row];
   std::string where = table.logs[row] + " row " + std::to_string(row + 1);
-  if (std::isfinite(o.depth_ft)) where += " at " + Fixed(o.depth_ft, 2) + " ft";
+  if (std::isfinite(o.depth_ft)) {
+    where += " at " + Fixed(units.c_depth * o.depth_ft, 2) + " " + units.depth;
+  }
   if (std::isfinite(o.state.start_s)) {
     where += ", " + Fixed(o.state.start_s, 1) + " to " + Fixed(o.state.end_s, 1) + " s";
   }
@@ -88,10 +99,11 @@ void WriteDiscards(const regression::SteadyStateFits& fits,
 
 void PrintTables(const regression::SteadyStateFits& fits,
                  const regression::ObservationTable& table,
-                 bool smearing) {
-  const std::string w = table.quantities.w == acquisition::Quantity::kFeedPressure ? "psi" : "klbf";
-  std::cout << "\nPenetration rate, R = K W^x N^y (eqs 5.2-5.5; like table 5.1; R ft/hr, W " << w
-            << ", N rev/min; +- one standard error)\n";
+                 bool smearing,
+                 const LawUnits& u) {
+  const std::string& w = u.w;
+  std::cout << "\nPenetration rate, R = K W^x N^y (eqs 5.2-5.5; like table 5.1; R " << u.r << ", W "
+            << w << ", N rev/min; +- one standard error)\n";
   // max h: the largest leverage (hat value) of one observation in the fit; p / n on average.
   TextTable rate({"rock", "K", "x", "y", "R^2", "used", "% discarded", "smearing", "max h"});
   for (const auto& r : fits.rocks) {
@@ -99,8 +111,11 @@ void PrintTables(const regression::SteadyStateFits& fits,
       rate.AddRow({r.rock, "skipped: " + r.rate.skipped, "", "", "", "", "", "", ""});
       continue;
     }
-    rate.AddRow({r.rock, Significant(RateK(r.rate, smearing), 4), Estimate(r.rate, "x"),
-                 Estimate(r.rate, "y"), Fixed(r.rate.r2, 3), std::to_string(r.rate.observations),
+    double x = 0.0;  // the W exponent, 0 where the fit held W fixed
+    for (const auto& e : r.rate.parameters) x = e.name == "x" ? e.value : x;
+    const double k = u.c_r * RateK(r.rate, smearing) * std::pow(u.c_w, -x);
+    rate.AddRow({r.rock, Significant(k, 4), Estimate(r.rate, "x"), Estimate(r.rate, "y"),
+                 Fixed(r.rate.r2, 3), std::to_string(r.rate.observations),
                  Fixed(100.0 * r.rate.discarded_fraction, 2), Fixed(r.rate.smearing, 4),
                  Fixed(r.rate.max_leverage, 2)});
   }
@@ -117,37 +132,39 @@ void PrintTables(const regression::SteadyStateFits& fits,
     }
   }
   forms.Print(std::cout);
-  std::cout << "\nDisturbance pressure, P_dist = a W^b (like table 5.4; P_dist psi, W " << w
-            << ")\n";
+  std::cout << "\nDisturbance pressure, P_dist = a W^b (like table 5.4; P_dist " << u.p << ", W "
+            << w << ")\n";
   TextTable dist({"rock", "a", "b", "R^2", "used", "% discarded"});
   for (const auto& r : fits.rocks) {
     if (!r.disturbance.ok()) {
       dist.AddRow({r.rock, "skipped: " + r.disturbance.skipped, "", "", "", ""});
       continue;
     }
-    dist.AddRow({r.rock, Significant(std::exp(r.disturbance.Value("ln_a")), 4),
-                 Estimate(r.disturbance, "b"), Fixed(r.disturbance.r2, 3),
-                 std::to_string(r.disturbance.observations),
+    const double a =
+        u.c_p * std::exp(r.disturbance.Value("ln_a")) * std::pow(u.c_w, -r.disturbance.Value("b"));
+    dist.AddRow({r.rock, Significant(a, 4), Estimate(r.disturbance, "b"),
+                 Fixed(r.disturbance.r2, 3), std::to_string(r.disturbance.observations),
                  Fixed(100.0 * r.disturbance.discarded_fraction, 2)});
   }
   dist.Print(std::cout);
   std::cout << "\nWarren's torque model, P_dist = [K1 + K2 sqrt(R/N)] W (eq 5.7; like table 5.3; "
-               "P_dist psi, W "
-            << w << ", R/N in/rev)\n";
+               "P_dist "
+            << u.p << ", W " << w << ", R/N " << u.rn << ")\n";
   TextTable warren({"rock", "K1", "K2", "R^2"});
   for (const auto& r : fits.rocks) {
     if (!r.warren_torque.ok()) {
       warren.AddRow({r.rock, "skipped: " + r.warren_torque.skipped, "", ""});
       continue;
     }
-    warren.AddRow({r.rock, Estimate(r.warren_torque, "K1"), Estimate(r.warren_torque, "K2"),
+    warren.AddRow({r.rock, Estimate(r.warren_torque, "K1", 4, u.c_p / u.c_w),
+                   Estimate(r.warren_torque, "K2", 4, u.c_p / (u.c_w * std::sqrt(u.c_rn))),
                    Fixed(r.warren_torque.r2, 3)});
   }
   warren.Print(std::cout);
   if (fits.droop.ok()) {
-    std::cout << "\nRotary droop (eq 6.3): N = N_no_load - " << Estimate(fits.droop, "k", 4)
-              << " P_rot, from " << fits.droop.observations
-              << " states with the rotary set-point\n";
+    std::cout << "\nRotary droop (eq 6.3): N = N_no_load - "
+              << Estimate(fits.droop, "k", 4, 1.0 / u.c_p) << " P_rot (rev/min, P_rot " << u.p
+              << "), from " << fits.droop.observations << " states with the rotary set-point\n";
   } else {
     std::cout << "\nRotary droop (eq 6.3): not fitted (" << fits.droop.skipped << ")\n";
   }
@@ -172,7 +189,7 @@ void PrintTables(const regression::SteadyStateFits& fits,
                 << "\n";
       for (std::size_t k = 0; k < f->discarded.size() && k < 3; ++k) {
         const auto& d = f->discarded[k];
-        std::cout << "    " << WhereIs(table, d.row) << ": " << d.reason << "\n";
+        std::cout << "    " << WhereIs(table, d.row, u) << ": " << d.reason << "\n";
       }
       if (f->discarded.size() > 3) {
         std::cout << "    and " << f->discarded.size() - 3 << " more\n";
@@ -436,12 +453,14 @@ void RunFit(const FitOptions& o) {
     settings.longest_insert_in = model::ReadModelFile(o.base_path).rig.longest_insert_in;
   }
   const regression::SteadyStateFits fits = regression::FitSteadyState(observed.table, settings);
-  PrintTables(fits, observed.table, o.smearing);
+  PrintTables(fits, observed.table, o.smearing, LawUnits(o.units, observed.table.quantities));
   // The discards and the model appear together, or neither.
   OutputSet outputs;
   if (!o.discards_path.empty()) {
-    outputs.Write(o.discards_path,
-                  [&](std::ostream& out) { WriteDiscards(fits, observed.table, out); });
+    outputs.Write(o.discards_path, [&](std::ostream& out) {
+      WriteCsvIn(o.units, out,
+                 [&](std::ostream& csv) { WriteDiscards(fits, observed.table, csv); });
+    });
   }
   const double assumed_feed_delay_s =
       o.base_path.empty() ? std::nan("") : model::ReadModelFile(o.base_path).feed_actuator.delay_s;
@@ -511,6 +530,7 @@ void AddFitCommand(CLI::App& app) {
   fit->add_option("-o,--output", o->output_path, "Model file to write (needs --base)");
   fit->add_option("--discards", o->discards_path,
                   "Write every discarded observation with its row, depth or time and reason (CSV)");
+  AddUnitsOption(*fit, o->units);
   fit->add_flag("--smearing", o->smearing,
                 "Apply Duan's smearing factor to K (mean, not median, R)");
   fit->add_flag("--discard-buried-inserts", o->discard_buried_inserts,

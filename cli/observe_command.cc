@@ -32,6 +32,7 @@ struct ObserveOptions {
   std::string model_path;
   std::string output_path;
   ObservingChoice observing;
+  UnitSystem units = UnitSystem::kDrillkit;
 };
 
 void RunObserve(const ObserveOptions& o) {
@@ -39,7 +40,8 @@ void RunObserve(const ObserveOptions& o) {
   const LoggedObservations observed =
       ObserveLogs({o.logs, o.map_path, o.model_path, o.observing, ""}, strata);
   WriteFileAtomically(o.output_path, [&](std::ostream& out) {
-    regression::WriteObservationsCsv(observed.table, out);
+    WriteCsvIn(o.units, out,
+               [&](std::ostream& csv) { regression::WriteObservationsCsv(observed.table, csv); });
   });
   std::cout << "Wrote " << DisplayPath(o.output_path) << "\n";
 }
@@ -120,6 +122,16 @@ void AddObservingOptions(CLI::App& command, ObservingChoice& choice) {
       ->excludes(interval);
 }
 
+void AddUnitsOption(CLI::App& command, UnitSystem& units) {
+  command
+      .add_option_function<std::string>(
+          "--units", [&units](const std::string& name) { units = *UnitSystemFromName(name); },
+          "Units of the CSV written: drillkit (psi, ft, ft/hr, in/rev, klbf, ft-lbf) or si "
+          "(kPa, m, m/hr, mm/rev, kN, kN-m); columns are named with theirs")
+      ->default_str("drillkit")
+      ->check(CLI::IsMember({"drillkit", "si"}));
+}
+
 void AddObserveCommand(CLI::App& app) {
   auto o = std::make_shared<ObserveOptions>();
   CLI::App* observe = app.add_subcommand(
@@ -135,6 +147,7 @@ void AddObserveCommand(CLI::App& app) {
                       "logs' states with the bit turning in air");
   AddObservingOptions(*observe, o->observing);
   observe->add_option("-o,--output", o->output_path, "Observations CSV to write")->required();
+  AddUnitsOption(*observe, o->units);
   observe->callback([o] { RunObserve(*o); });
 }
 

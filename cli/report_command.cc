@@ -12,6 +12,7 @@
 
 #include "acquisition/channel_map.h"
 #include "cli/commands.h"
+#include "cli/law_units.h"
 #include "cli/plot.h"
 #include "cli/table.h"
 #include "core/atomic_file.h"
@@ -30,6 +31,7 @@ struct ReportOptions {
   std::vector<std::string> validation_paths;
   std::string actuator_log;
   std::string output_path;
+  UnitSystem units = UnitSystem::kDrillkit;  // of the figures' axes
 };
 
 std::string Html(const std::string& text) {
@@ -83,10 +85,13 @@ std::string Figure(const std::string& svg, const std::string& caption) {
   return "<figure>" + svg + "<figcaption>" + Html(caption) + "</figcaption></figure>\n";
 }
 
-// The five figures of chapter 5 for one rock (figures 5.4-5.14).
+// The five figures of chapter 5 for one rock (figures 5.4-5.14), their axes in `u`'s units:
+// the points scaled by its factors, the fitted curves' coefficients converted as LawUnits
+// says.
 std::string RockFigures(const regression::RockFits& r,
                         const regression::ObservationTable& t,
-                        double longest_insert_in) {
+                        double longest_insert_in,
+                        const LawUnits& u) {
   std::set<std::size_t> discarded;
   for (const auto* f : {&r.rate, &r.disturbance})
     for (const auto& d : f->discarded) discarded.insert(d.row);
@@ -104,17 +109,18 @@ std::string RockFigures(const regression::RockFits& r,
     std::vector<std::pair<double, double>> out;
     for (const std::size_t i : rows) {
       const auto& o = t.rows[i];
-      const double held = against_w ? o.rpm : o.w;
-      const double x_value = against_w ? o.w : o.rpm;
-      if (!std::isfinite(o.rate_ft_per_hr) || !std::isfinite(x_value)) continue;
+      const double held = against_w ? o.rpm : u.c_w * o.w;
+      const double x_value = against_w ? u.c_w * o.w : o.rpm;
+      const double r_value = u.c_r * o.rate_ft_per_hr;
+      if (!std::isfinite(r_value) || !std::isfinite(x_value)) continue;
       if (discarded.count(i)) {
-        out.emplace_back(x_value, o.rate_ft_per_hr);
+        out.emplace_back(x_value, r_value);
       } else {
-        groups[std::lround(std::log(held) / std::log(1.2))].emplace_back(x_value, o.rate_ft_per_hr);
+        groups[std::lround(std::log(held) / std::log(1.2))].emplace_back(x_value, r_value);
       }
     }
     std::string script = Head(r.rock + (against_w ? ": R against W" : ": R against N"),
-                              against_w ? "W" : "N (rev/min)", "R (ft/hr)");
+                              against_w ? "W (" + u.w + ")" : "N (rev/min)", "R (" + u.r + ")");
     std::string plot = "plot ";
     int k = 0;
     std::vector<std::pair<double, double>> others;  // states in groups of fewer than 3
@@ -127,9 +133,11 @@ std::string RockFigures(const regression::RockFits& r,
       script += DataBlock("g" + std::to_string(k), points);
       plot += std::string(k ? ", " : "") + "$g" + std::to_string(k) + " with points pt 7 lc " +
               std::to_string(k + 1) + " title '" + (against_w ? "N ~ " : "W ~ ") +
-              Significant(held, 3) + "'";
+              Significant(held, 3) + (against_w ? " rev/min" : " " + u.w) + "'";
       if (rate) {
-        const double c = std::exp(ln_k) * std::pow(held, against_w ? y : x);
+        // R_u = c_R K (W_u / c_W)^x N^y, at the group's N or W.
+        const double c =
+            u.c_r * std::exp(ln_k) * std::pow(u.c_w, -x) * std::pow(held, against_w ? y : x);
         plot += ", " + Significant(c, 8) + " * x**" + Significant(against_w ? x : y, 8) +
                 " with lines lc " + std::to_string(k + 1) + " notitle";
       }
@@ -157,11 +165,11 @@ std::string RockFigures(const regression::RockFits& r,
   for (const std::size_t i : rows) {
     const auto& o = t.rows[i];
     const bool gone = discarded.count(i) > 0;
-    if (std::isfinite(o.rn_in_per_rev)) (gone ? rn_out : rn).emplace_back(o.w, o.rn_in_per_rev);
-    if (std::isfinite(o.dist) && o.w > 0 && std::isfinite(o.rn_in_per_rev) &&
-        o.rn_in_per_rev >= 0) {
-      (gone ? warren_out : warren).emplace_back(std::sqrt(o.rn_in_per_rev), o.dist / o.w);
-      (gone ? dist_out : dist).emplace_back(o.w, o.dist);
+    const double w = u.c_w * o.w, rn_value = u.c_rn * o.rn_in_per_rev, p = u.c_p * o.dist;
+    if (std::isfinite(rn_value)) (gone ? rn_out : rn).emplace_back(w, rn_value);
+    if (std::isfinite(p) && w > 0 && std::isfinite(rn_value) && rn_value >= 0) {
+      (gone ? warren_out : warren).emplace_back(std::sqrt(rn_value), p / w);
+      (gone ? dist_out : dist).emplace_back(w, p);
     }
   }
   const auto scatter = [&](const std::string& title, const std::string& xl, const std::string& yl,
@@ -180,16 +188,24 @@ std::string RockFigures(const regression::RockFits& r,
       plot += ", " + curve + " with lines lw 2 lc rgb '#a0301e' title '" + curve_title + "'";
     html += Figure(GnuplotSvg(script + plot + "\n"), caption);
   };
-  scatter("R/N against W", "W", "R/N (in/rev)", rn, rn_out, Significant(longest_insert_in, 6),
-          "longest insert", "R/N against W with the longest insert (figures 5.7-5.9)");
-  scatter("P_dist / W against sqrt(R/N)", "sqrt(R/N)", "P_dist / W", warren, warren_out,
-          r.warren_torque.ok() ? Significant(r.warren_torque.Value("K1"), 8) + " + " +
-                                     Significant(r.warren_torque.Value("K2"), 8) + " * x"
-                               : "",
-          "K1 + K2 sqrt(R/N)", "Warren's torque model (figures 5.10-5.11)");
-  scatter("P_dist against W", "W", "P_dist", dist, dist_out,
-          r.disturbance.ok() ? Significant(std::exp(r.disturbance.Value("ln_a")), 8) + " * x**" +
-                                   Significant(r.disturbance.Value("b"), 8)
+  const std::string w_axis = "W (" + u.w + ")";
+  scatter("R/N against W", w_axis, "R/N (" + u.rn + ")", rn, rn_out,
+          Significant(u.c_rn * longest_insert_in, 6), "longest insert",
+          "R/N against W with the longest insert (figures 5.7-5.9)");
+  scatter(
+      "P_dist / W against sqrt(R/N)", "sqrt(R/N) (sqrt(" + u.rn + "))",
+      "P_dist / W (" + u.p + " per " + u.w + ")", warren, warren_out,
+      r.warren_torque.ok()
+          ? Significant(r.warren_torque.Value("K1") * u.c_p / u.c_w, 8) + " + " +
+                Significant(r.warren_torque.Value("K2") * u.c_p / (u.c_w * std::sqrt(u.c_rn)), 8) +
+                " * x"
+          : "",
+      "K1 + K2 sqrt(R/N)", "Warren's torque model (figures 5.10-5.11)");
+  scatter("P_dist against W", w_axis, "P_dist (" + u.p + ")", dist, dist_out,
+          r.disturbance.ok() ? Significant(u.c_p * std::exp(r.disturbance.Value("ln_a")) *
+                                               std::pow(u.c_w, -r.disturbance.Value("b")),
+                                           8) +
+                                   " * x**" + Significant(r.disturbance.Value("b"), 8)
                              : "",
           "a W^b", "P_dist against W with the fitted law (figures 5.12-5.14)");
   return html;
@@ -305,11 +321,17 @@ void RunReport(const ReportOptions& o) {
             {id, Significant(rock.warren->K1, 4), Significant(rock.warren->K2, 4), "-"});
     }
   }
-  html << "<h2>Penetration rate, R = K W^x N^y (like table 5.1; 95 % intervals)</h2>\n"
+  // The tables hold the model's (or the re-fit's) coefficients in drillkit's units.
+  const std::string w_unit = model.w_quantity == model::WQuantity::kWeightOnBit ? "klbf" : "psi";
+  html << "<h2>Penetration rate, R = K W^x N^y (like table 5.1; R ft/hr, W " << w_unit
+       << ", N rev/min; 95 % intervals)</h2>\n"
        << Table({"rock", "K", "x", "y", "R^2", "% discarded", "best chapter 3 form"}, rate)
-       << "<h2>Disturbance pressure, P_dist = a W^b (like table 5.4)</h2>\n"
+       << "<h2>Disturbance pressure, P_dist = a W^b (like table 5.4; P_dist psi, W " << w_unit
+       << ")</h2>\n"
        << Table({"rock", "a", "b", "R^2", "% discarded"}, dist)
-       << "<h2>Warren's torque model, P_dist = [K1 + K2 sqrt(R/N)] W (like table 5.3)</h2>\n"
+       << "<h2>Warren's torque model, P_dist = [K1 + K2 sqrt(R/N)] W (like table 5.3; P_dist psi, "
+          "W "
+       << w_unit << ", R/N in/rev)</h2>\n"
        << Table({"rock", "K1", "K2", "R^2"}, warren);
   if (!forms.empty()) {
     html << "<h2>Penetration-rate forms in R space (chapter 3)</h2>\n"
@@ -320,7 +342,7 @@ void RunReport(const ReportOptions& o) {
          << Html(model::DisplayName(
                 r.rock, model.rocks.count(r.rock) ? model.rocks.at(r.rock) : model::Rock{}))
          << "</h2>\n"
-         << RockFigures(r, table, model.rig.longest_insert_in);
+         << RockFigures(r, table, model.rig.longest_insert_in, LawUnits(o.units, table.quantities));
     std::vector<std::vector<std::string>> gone;
     for (const auto* f : {&r.rate, &r.disturbance})
       for (const auto& d : f->discarded)
@@ -357,6 +379,7 @@ void AddReportCommand(CLI::App& app) {
   report->add_option("--actuator-log", o->actuator_log,
                      "A 1 kHz log with step tests, for the actuator fits (section 6.2)");
   report->add_option("-o,--output", o->output_path, "HTML file to write")->required();
+  AddUnitsOption(*report, o->units);
   report->callback([o] { RunReport(*o); });
 }
 

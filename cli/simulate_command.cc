@@ -22,6 +22,7 @@ struct SimulateOptions {
   std::string scenario_path;
   std::string csv_path;
   std::string plot_path;
+  UnitSystem units = UnitSystem::kDrillkit;
 };
 
 void WriteRunCsv(const sim::SimulationResult& result,
@@ -79,8 +80,10 @@ void RunSimulate(const SimulateOptions& options) {
   const sim::RunSummary summary = sim::Summarize(result, scenario.strata);
   OutputSet outputs;
   if (!options.csv_path.empty()) {
-    outputs.Write(options.csv_path,
-                  [&](std::ostream& out) { WriteRunCsv(result, scenario.strata, out); });
+    outputs.Write(options.csv_path, [&](std::ostream& out) {
+      WriteCsvIn(options.units, out,
+                 [&](std::ostream& csv) { WriteRunCsv(result, scenario.strata, csv); });
+    });
   }
   if (!options.plot_path.empty()) PlotRun(result, scenario, model, options.plot_path, outputs);
   outputs.Commit();
@@ -98,6 +101,7 @@ void AddSimulateCommand(CLI::App& app) {
       ->required();
   simulate->add_option("-o,--output", options->csv_path,
                        "Write the 10 Hz time series as CSV to this file");
+  AddUnitsOption(*simulate, options->units);
   simulate->add_option("--plot", options->plot_path,
                        "Draw the thesis-style figure to this .svg or .png file (gnuplot)");
   simulate->callback([options] { RunSimulate(*options); });

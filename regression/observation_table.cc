@@ -14,6 +14,7 @@
 #include "core/error.h"
 #include "core/json_reader.h"
 #include "core/suggest.h"
+#include "core/units.h"
 
 namespace drillkit::regression {
 namespace {
@@ -83,6 +84,18 @@ class Csv {
     return it->second;
   }
   bool Has(const std::string& name) const { return columns_.count(name) > 0; }
+  // A table written with --units si: its columns renamed as drillkit names them, and their
+  // numbers brought back to drillkit's units.
+  void FromSi() {
+    columns_.clear();
+    scale_.assign(header_.size(), 1.0);
+    for (std::size_t c = 0; c < header_.size(); ++c) {
+      const ConvertedColumn column = ColumnFromSi(header_[c]);
+      header_[c] = column.name;
+      scale_[c] = column.factor;
+      columns_.emplace(header_[c], c);
+    }
+  }
   std::size_t size() const { return rows_.size(); }
   const std::string& Text(std::size_t row, std::size_t column) const { return rows_[row][column]; }
   // A number, NaN for an empty or missing-value cell.
@@ -94,7 +107,7 @@ class Csv {
       throw InputError(path_, "line " + std::to_string(lines_[row]) + ", column " + header_[column],
                        "expected a number, got \"" + text + "\"");
     }
-    return *v;
+    return scale_.empty() ? *v : *v * scale_[column];
   }
   // A whole number from 0 to 1e9 (a test or a sample count), 0 for an empty cell.
   int Count(std::size_t row, std::size_t column) const {
@@ -111,6 +124,7 @@ class Csv {
   std::string path_;
   std::vector<std::string> header_;
   std::map<std::string, std::size_t> columns_;
+  std::vector<double> scale_;  // per column, after FromSi; empty: every number as written
   std::vector<std::vector<std::string>> rows_;
   std::vector<std::size_t> lines_;
 };
@@ -152,7 +166,10 @@ void WriteObservationsCsv(const ObservationTable& table, std::ostream& out) {
 }
 
 ObservationTable ReadObservationsCsv(const std::string& path) {
-  const Csv csv(path);
+  Csv csv(path);
+  if ((csv.Has("feed_kpa") || csv.Has("wob_kn")) && !csv.Has("feed_psi") && !csv.Has("wob_klbf")) {
+    csv.FromSi();
+  }
   ObservationTable table;
   if (csv.Has("wob_klbf")) table.quantities.w = acquisition::Quantity::kWeightOnBit;
   if (csv.Has("torque_ft_lbf")) table.quantities.rotation = acquisition::Quantity::kTorque;

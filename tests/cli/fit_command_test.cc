@@ -408,6 +408,62 @@ TEST(Fit, BadInputIsOneLineAndNothingWritten) {
   EXPECT_EQ(dir.Entries(), (std::vector<std::string>{"c.json", "few.csv"}));
 }
 
+// --units si: an observation table written in SI (kPa, m, m/hr, mm/rev) reads back into the
+// same fit as drillkit's own; the fit's tables in SI hold K_SI = 0.3048 K 6.894757^-x (R in
+// m/hr, W in kPa: the law rewritten, closed form) and a_SI = 6.894757 a 6.894757^-b, to
+// their 4 printed digits; an unknown system is refused.
+TEST(Fit, SiUnitsRoundTripAndConvertTheLaws) {
+  const testing::TempDir dir;
+  const std::string strata = SourcePath("samples/strata/synthetic-test-bench.json");
+  const std::string log = SourcePath("samples/logs/feed-steps-five-rocks.flac");
+  const std::string own = (dir.path() / "own.csv").string();
+  const std::string si = (dir.path() / "si.csv").string();
+  const std::string model = SourcePath("samples/models/delta-mine-1990.json");
+  ASSERT_EQ(
+      RunDrillkit({"observe", log, "--strata", strata, "--model", model, "-o", own}).exit_code, 0);
+  ASSERT_EQ(
+      RunDrillkit({"observe", log, "--strata", strata, "--model", model, "-o", si, "--units", "si"})
+          .exit_code,
+      0);
+  EXPECT_THAT(testing::ReadText(si), HasSubstr(",feed_kpa,feed_sd_kpa,rpm,"));
+  const auto row_of = [](const std::string& out, const std::string& heading,
+                         const std::string& rock) {
+    const std::size_t table = out.find(heading);
+    EXPECT_NE(table, std::string::npos) << out;
+    const std::size_t at = out.find("\n" + rock + " ", table);
+    std::istringstream row(out.substr(at + 1, out.find('\n', at + 1) - at - 1));
+    std::vector<std::string> cells;
+    for (std::string cell; row >> cell;) cells.push_back(cell);
+    return cells;
+  };
+  const auto own_fit = RunDrillkit({"fit", "--observations", own});
+  const auto si_read = RunDrillkit({"fit", "--observations", si});
+  ASSERT_EQ(own_fit.exit_code, 0) << own_fit.err;
+  ASSERT_EQ(si_read.exit_code, 0) << si_read.err;
+  const std::string rate = "R = K W^x N^y (eqs";
+  EXPECT_EQ(row_of(own_fit.out, rate, "sandy_shale"), row_of(si_read.out, rate, "sandy_shale"));
+  const auto si_fit = RunDrillkit({"fit", "--observations", own, "--units", "si"});
+  ASSERT_EQ(si_fit.exit_code, 0) << si_fit.err;
+  EXPECT_THAT(si_fit.out, HasSubstr("R m/hr, W kPa, N rev/min"));
+  EXPECT_THAT(si_fit.out, HasSubstr("P_dist = a W^b (like table 5.4; P_dist kPa, W kPa)"));
+  const double kpa_per_psi = 6.894757293168361;
+  const auto own_rate = row_of(own_fit.out, rate, "sandy_shale");
+  const auto si_rate = row_of(si_fit.out, rate, "sandy_shale");
+  const double k = std::stod(own_rate[1]), x = std::stod(own_rate[2]);
+  EXPECT_NEAR(std::stod(si_rate[1]), 0.3048 * k * std::pow(kpa_per_psi, -x),
+              1e-3 * 0.3048 * k * std::pow(kpa_per_psi, -x));
+  EXPECT_EQ(si_rate[2], own_rate[2]);  // x, and its standard error, are the same in any units
+  const std::string dist = "P_dist = a W^b (like";
+  const auto own_dist = row_of(own_fit.out, dist, "sandy_shale");
+  const auto si_dist = row_of(si_fit.out, dist, "sandy_shale");
+  const double a = std::stod(own_dist[1]), b = std::stod(own_dist[2]);
+  const double a_si = kpa_per_psi * a * std::pow(kpa_per_psi, -b);
+  EXPECT_NEAR(std::stod(si_dist[1]), a_si, 1e-3 * a_si);
+  const auto bad = RunDrillkit({"fit", "--observations", own, "--units", "metric"});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("--units: metric not in {drillkit,si}"));
+}
+
 // A weight-on-bit model without the rig's hydraulics is refused by the simulator, which
 // drives feed pressure and cannot tell what W_bit a psi makes.
 TEST(Fit, SimulatorRefusesAWeightOnBitModelWithoutHydraulics) {
