@@ -540,7 +540,11 @@ RockFits FitRock(const ObservationTable& t,
     const Observation& o = t.rows[i];
     if (!(o.w > 0.0) || !(o.dist > 0.0)) {
       dist.discarded.push_back(
-          {i, "not positive: W or P_dist (or P_dist unknown: no friction line)"});
+          {i, std::isnan(o.dist) ? std::string("not positive: P_dist unknown (no friction line, "
+                                               "or a channel it needs unknown)")
+              : !(o.w > 0.0)     ? "not positive: W " + Number(o.w)
+                                 : "not positive: P_dist " + Number(o.dist) +
+                                   " (the rotation load at or below the friction line)"});
     } else if (o.valid_fraction < s.min_valid_fraction) {
       dist.discarded.push_back(
           {i, "dead channel span: only " + Percent(o.valid_fraction) + " of its window valid"});

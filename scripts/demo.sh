@@ -3,7 +3,8 @@
 # model (tables 5.1-5.4 of the thesis) and the strata; simulate thesis figure 8.3 with the
 # two-mode feed controller and draw its figure; write a synthetic field-test log with known
 # truth, inspect it and derive its 10 Hz analysis series; survey a third-party log without a
-# map and draft its map; observe, fit, validate, report; the
+# map and draft its map, fit it as a weight-on-bit model and simulate it; a 1 Hz auger log in
+# SI; observe, fit, validate, report; the
 # loop's margins, and a gain-scheduled controller tuned on the re-fitted plant. Outputs go to
 # out/ (or $1).
 set -euo pipefail
@@ -38,20 +39,42 @@ if [ -f "$volve" ]; then
   "$drillkit" inspect "$volve"
   "$drillkit" map draft "$volve" -o "$out/volve-f7.channels.json" --force
   "$drillkit" inspect "$volve" --channels "$out/volve-f7.channels.json"
+  echo
+  echo "== Volve F-7 fitted as a weight-on-bit model: the rig's hydraulics (eqs 4.9, 4.12) read"
+  echo "   its torque as rotation pressure; the friction line from the base; then simulated"
+  /usr/bin/python3 -c 'import json, sys
+m = json.load(open(sys.argv[1]))
+m["rig"]["hydraulics"] = {"feed_area_in2": 20.0, "torque_ft_lbf_per_psi": 2.5}
+json.dump(m, open(sys.argv[2], "w"), indent=1)' "$out/volve-f7.channels.json" "$out/volve-f7-rig.channels.json"
+  printf '%s\n' '{"schema": "drillkit.strata/1",' \
+    ' "layers": [{"top_m": 0, "bottom_m": 4000, "rock": "volve_well"}]}' >"$out/volve.strata.json"
+  "$drillkit" fit "$volve" --channels "$out/volve-f7-rig.channels.json" \
+    --strata "$out/volve.strata.json" --interval 3 m --base samples/models/delta-mine-1990.json \
+    -o "$out/volve-f7.model.json" | tail -n 4
+  printf '%s\n' '{"schema": "drillkit.scenario/1", "name": "volve-f7",' \
+    ' "strata": "volve.strata.json", "operator": {"rpm_setpoint": 100},' \
+    ' "controller": {"period_s": 0.1, "rn_preset_in_per_rev": 0.2,' \
+    '   "rn_hysteresis_in_per_rev": 0.05, "rot_max_psi": 3200, "rot_preset_psi": 2800,' \
+    '   "feed_max_psi": 3000, "rn_loop": {"kp": 4000, "ki": 500, "kv": 50},' \
+    '   "rot_loop": {"kp": 0.05, "ki": 0.1, "kv": 0}},' \
+    ' "start_depth_ft": 1000, "stop": {"depth_ft": 1002, "time_s": 120}}' >"$out/volve.scenario.json"
+  "$drillkit" simulate --model "$out/volve-f7.model.json" --scenario "$out/volve.scenario.json" \
+    -o "$out/volve-f7.run.csv"
 else
   echo "skipped: $volve is not here (the public data sit beside the checkout)"
 fi
 echo
 echo "== A 1 Hz auger log (CME 550X .guh): no head position, depth in m negative downward;"
-echo "   drafted, observed per 0.25 m from the logger's own depth, fitted"
+echo "   drafted, observed per 0.25 m from the logger's own depth, written and fitted in SI"
 guh=../shared/data/public/diggs-geotech-mwd/BHID_B_8.guh
 if [ -f "$guh" ]; then
   "$drillkit" map draft "$guh" -o "$out/guh.channels.json" --force >/dev/null
   printf '%s\n' '{"schema": "drillkit.strata/1",' \
     ' "layers": [{"top_m": 0, "bottom_m": 20, "rock": "soil"}]}' >"$out/guh.strata.json"
   "$drillkit" observe "$guh" --channels "$out/guh.channels.json" --strata "$out/guh.strata.json" \
-    --by depth --interval 0.25 m -o "$out/guh.observations.csv"
-  "$drillkit" fit --observations "$out/guh.observations.csv"
+    --by depth --interval 0.25 m -o "$out/guh.observations.csv" --units si
+  head -c 160 "$out/guh.observations.csv" && echo " ..."
+  "$drillkit" fit --observations "$out/guh.observations.csv" --units si
 else
   echo "skipped: $guh is not here (the public data sit beside the checkout)"
 fi

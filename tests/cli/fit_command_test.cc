@@ -368,7 +368,8 @@ TEST(Fit, AwkwardRockNamesBecomeValidIdsAndNothingIsLostInSilence) {
   const std::string discards = testing::ReadText(discards_path);
   EXPECT_EQ(testing::LineCount(discards), 1 + 75);
   EXPECT_THAT(discards, HasSubstr("SWG/4,P_dist = a W^b,"));
-  EXPECT_THAT(discards, HasSubstr(",not positive,not positive: W or P_dist"));
+  EXPECT_THAT(discards,
+              HasSubstr(",not positive,\"not positive: P_dist unknown (no friction line"));
   EXPECT_THAT(discards, ::testing::Not(HasSubstr("nan")));
   run = RunDrillkit({"model", "check", out});
   EXPECT_EQ(run.exit_code, 0) << run.err;
