@@ -251,8 +251,15 @@ double Controller::Update(ControllerState& state, const ControllerInputs& inputs
     active.integral_psi = state.demand_psi - proportional + minor;
   } else if (rn_active && scale != previous_scale) {
     // Bumpless gain change: the integral takes up the change of the proportional and
-    // minor-loop terms, so the demand moves only by the integral's own step.
-    active.integral_psi += (previous_scale - scale) / scale * (proportional - minor);
+    // minor-loop terms, so the demand moves only by the integral's own step. Not past a
+    // limit, though: with the demand held at 0 (R/N far above its preset in a soft rock)
+    // and the gain scale falling, taking up the change drove the integral thousands of psi
+    // below 0, and the demand stayed at 0 for up to 28 s after R/N fell back (issue 16). The
+    // change is conditional like the integral's own step: none of it further past a limit.
+    const double change = (previous_scale - scale) / scale * (proportional - minor);
+    const double before = proportional + active.integral_psi - minor;
+    active.integral_psi += change < 0.0 ? std::max(change, std::min(0.0, s.feed_min_psi - before))
+                                        : std::min(change, std::max(0.0, s.feed_max_psi - before));
   }
   const double unsaturated = proportional + active.integral_psi - minor;
   double demand = std::clamp(unsaturated, s.feed_min_psi, s.feed_max_psi);

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -7,6 +8,7 @@
 #include "sim/controller.h"
 #include "sim/feed_forward.h"
 #include "sim/scenario_file.h"
+#include "sim/simulation.h"
 #include "tests/test_support.h"
 
 namespace drillkit::sim {
@@ -227,6 +229,40 @@ TEST(KnownStrata, ScheduleUsesTheBelievedRock) {
   ASSERT_NEAR(wrong.samples.back().rn_in_per_rev, 0.5, 1e-4);
   EXPECT_NEAR(wrong.samples.back().gain_scale / right.samples.back().gain_scale, 0.4889 / 1.08,
               1e-3);
+}
+
+// Issue 16's stall, driven: a plant the tuning never saw, Sandy Shale 3x faster than its
+// model (K x 3) under Bankston Fork Limestone, and a 0.3 s feed delay, through the five layers
+// of section 8.2 with the tuned scheduled loop. Entering the shale, R/N leaps far above its
+// preset and the demand goes to 0 while the feed decays, as it must; once R/N is below the
+// preset again the loop has to feed. A stall is a stretch of zero demand on bottom while the
+// plant's R/N is below its preset. Before the fix the gain change's integral take-up wound
+// the integral thousands of psi below 0 while the demand was held there: 26.6 s of stall at
+// 20 rev/min, 4.1 s at 50, 1.4 s at 80. The bound is the issue's 1 s; none is left.
+TEST(Scheduling, NoStallEnteringARockThreeTimesFasterWithASlowFeed) {
+  model::DrillModel model =
+      model::ReadModelFile(testing::SourcePath("samples/models/delta-mine-1990.json"));
+  model.rocks.at("sandy_shale").penetration_rate.K *= 3.0;
+  model.feed_actuator.delay_s = 0.3;
+  Scenario scenario =
+      ReadScenarioForModel(testing::SourcePath("samples/scenarios/fig8-3-scheduled.json"), model);
+  for (const double rpm : {20.0, 50.0, 80.0, 130.0}) {
+    SCOPED_TRACE(rpm);
+    scenario.schedule = OperatorSchedule(rpm);
+    const SimulationResult run = Simulate(model, scenario);
+    ASSERT_GT(run.end_depth_ft, 2.0);  // through the Sandy Shale (at 20 rev/min not to 5 ft)
+    double longest_s = 0.0, since_s = -1.0;
+    for (const Sample& sample : run.samples) {
+      const bool stalled = sample.feed_demand_psi <= 0.0 &&
+                           sample.rn_in_per_rev < scenario.controller.rn_preset_in_per_rev;
+      if (stalled && since_s < 0.0) since_s = sample.time_s;
+      if (!stalled && since_s >= 0.0) {
+        longest_s = std::max(longest_s, sample.time_s - since_s);
+        since_s = -1.0;
+      }
+    }
+    EXPECT_LT(longest_s, 1.0);
+  }
 }
 
 }  // namespace
