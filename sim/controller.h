@@ -64,8 +64,13 @@ struct ScheduleSettings {
   double fallback_exponent = 0.75;  // x when the rock at the bit is unknown, > 0
   // ln g passes a first-order lag of this time constant (> 0), so the gains move smoothly.
   double estimate_lag_s = 1.0;
-  // The multiplier is held within [min_scale, max_scale] (0 < min <= 1 <= max).
-  double min_scale = 0.1;
+  // The multiplier is held within [min_scale, max_scale] (0 < min <= 1 <= max). The range
+  // covers the plants a re-fit from a short log can give: over the Delta Mine rocks with K
+  // x0.3 to x3, x and y +-0.15, at 20-130 rev/min, the multiplier an operating point with W*
+  // in 100-3000 psi needs runs 0.058 (Anvil Rock Sandstone, x + 0.15, y + 0.15, 130 rev/min)
+  // to 3.3 (Lawson Shale, x - 0.15, y + 0.15); the bounds leave a factor 3 either side for
+  // the estimate's transients. The nominal model needs 0.24-1.6.
+  double min_scale = 0.02;
   double max_scale = 10.0;
   // W below this is not used to estimate g (the bit barely loaded), psi > 0.
   double min_feed_psi = 100.0;

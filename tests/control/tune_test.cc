@@ -156,6 +156,41 @@ TEST(RobustGrid, ScheduledMarginsAreUniform) {
   EXPECT_LT(highest - lowest, 3.0);
 }
 
+// The schedule's range covers the plants a re-fit can give (issue 16): with one rock both
+// 3x faster and 0.15 steeper in W than the Delta Mine model (and known so), the scheduled
+// loop needs a multiplier below the old 0.1 floor; held there it was unstable in that rock at
+// every speed (gain margins -10.8 to -0.8 dB in Sandy Shale, -8.9 to -0.7 dB in Lawson
+// Shale). Within the [0.02, 10] range every such plant's loop is stable with at least 3 dB
+// of gain margin at 20-130 rev/min (3.2 dB measured, Sandy Shale at 20 rev/min, at the floor).
+TEST(RobustGrid, ScheduleCoversARockFasterAndSteeperThanItsModel) {
+  for (const char* rock : {"sandy_shale", "lawson_shale", "anvil_rock_sandstone",
+                           "bankston_fork_limestone", "brereton_limestone"}) {
+    model::DrillModel model = DeltaMine();
+    model.rocks.at(rock).penetration_rate.K *= 3.0;
+    model.rocks.at(rock).penetration_rate.x += 0.15;
+    const sim::Scenario scenario = Sample(model, "fig8-3-scheduled");
+    for (double rpm = 20.0; rpm <= 130.0; rpm += 10.0) {
+      const OperatingPoint point =
+          FindOperatingPoint(model, rock, rpm, scenario.controller, scenario.plant);
+      if (point.mode != OperatingMode::kPenetrationPerRev) continue;
+      const Margins m =
+          LinearLoop(model, point, scenario.controller, scenario.plant).ComputeMargins();
+      EXPECT_TRUE(m.stable) << rock << ' ' << rpm;
+      EXPECT_GT(m.gain_margin_db, 3.0) << rock << ' ' << rpm;
+    }
+  }
+  // The old floor, for the record of why it moved.
+  model::DrillModel model = DeltaMine();
+  model.rocks.at("sandy_shale").penetration_rate.K *= 3.0;
+  model.rocks.at("sandy_shale").penetration_rate.x += 0.15;
+  sim::Scenario scenario = Sample(model, "fig8-3-scheduled");
+  scenario.controller.schedule.min_scale = 0.1;
+  const OperatingPoint point =
+      FindOperatingPoint(model, "sandy_shale", 20.0, scenario.controller, scenario.plant);
+  EXPECT_FALSE(
+      LinearLoop(model, point, scenario.controller, scenario.plant).ComputeMargins().stable);
+}
+
 // Strata feed-forward: the R/N peak after the Bankston Fork to Sandy Shale interface falls to
 // 0.6 in/rev or below (feedback alone about 0.7), and the five layers take no more than 2 %
 // longer.

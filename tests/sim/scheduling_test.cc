@@ -50,11 +50,11 @@ TEST(Scheduling, UnknownRockUsesTheFallbackExponent) {
 TEST(Scheduling, MultiplierIsBounded) {
   const ControllerSettings s = Scheduled();
   const Controller controller(s);
-  // g = 1.2 * 0.9 / 150 = 7.2e-3: 2e-4 / g = 0.028, below the 0.1 floor.
-  ControllerInputs steep{0.9, 2000.0, 150.0, 1.2};
+  // g = 1.2 * 1.8 / 150 = 1.44e-2: 2e-4 / g = 0.0139, below the 0.02 floor.
+  ControllerInputs steep{1.8, 2000.0, 150.0, 1.2};
   ControllerState state = controller.Initial(150.0, steep);
   controller.Update(state, steep);
-  EXPECT_DOUBLE_EQ(state.gain.scale, 0.1);
+  EXPECT_DOUBLE_EQ(state.gain.scale, 0.02);
   // g = 0.3 * 0.05 / 2900 = 5.2e-6: 39x, above the ceiling of 10.
   ControllerInputs flat{0.05, 2000.0, 2900.0, 0.3};
   state = controller.Initial(2900.0, flat);
