@@ -214,6 +214,28 @@ TEST(FeedForward, CutsTheHardToSoftPeakWithoutLosingRate) {
   }
 }
 
+// A longer lead lowers the peak and costs rate (docs/control.md): with the scheduled loop,
+// leads of 0.5, 0.8 and 1.2 s give peaks of 0.615, 0.530 and 0.504 in/rev and lose 0.5, 0.8
+// and 1.2 % of the average rate (the run's time through the five layers against feedback
+// alone's). The summary prints the peak to 3 decimals and the times to 0.1 s, so 0.002 in/rev
+// and 0.15 % are allowed.
+TEST(FeedForward, ALongerLeadLowersThePeakAndCostsRate) {
+  const model::DrillModel model = DeltaMine();
+  const double feedback_s = sim::Simulate(model, Sample(model, "fig8-3-scheduled")).end_time_s;
+  const struct {
+    double lead_s, peak_in_per_rev, rate_lost_percent;
+  } cases[] = {{0.5, 0.615, 0.5}, {0.8, 0.530, 0.8}, {1.2, 0.504, 1.2}};
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.lead_s);
+    sim::Scenario ahead = Sample(model, "fig8-3-feed-forward");
+    ahead.controller.feed_forward.lead_s = c.lead_s;
+    const sim::SimulationResult run = sim::Simulate(model, ahead);
+    const sim::RunSummary summary = sim::Summarize(run, ahead.strata);
+    EXPECT_NEAR(summary.layers.at(1).peak_rn_in_per_rev, c.peak_in_per_rev, 0.002);
+    EXPECT_NEAR(100.0 * (1.0 - feedback_s / run.end_time_s), c.rate_lost_percent, 0.15);
+  }
+}
+
 // Feed-forward from a column that is off by 0.05 ft either way still cuts the peak to 0.6
 // in/rev when its depth margin covers the error, at no more than 3.5 % of rate.
 TEST(FeedForward, ADepthMarginCoversAColumnThatIsOff) {

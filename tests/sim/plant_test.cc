@@ -102,6 +102,25 @@ TEST(Plant, ReliefValveCapsRotationPressure) {
   EXPECT_NEAR(state.speed_rpm, 120.0 - 0.005 * 3000.0, 1e-9);
 }
 
+// Where the Delta Mine laws reach the 3500 psi relief valve within the 3000 psi feed limit
+// (docs/validation.md): Anvil Rock Sandstone at 125 rev/min above about 2510 psi of feed,
+// Brereton Limestone at 3000 psi above 48 rev/min. The truth is eqs 4.15, 5.9 and 6.3
+// solved in closed form (SteadyFromEquations); the plant at rest agrees on each side.
+TEST(Plant, WhereTheDeltaMineLawsReachTheReliefValve) {
+  const double relief = Model().rig.relief_valve_psi;
+  ASSERT_EQ(relief, 3500.0);
+  EXPECT_LT(SteadyFromEquations("anvil_rock_sandstone", 2500.0, 125.0).rot_psi, relief);
+  EXPECT_GT(SteadyFromEquations("anvil_rock_sandstone", 2520.0, 125.0).rot_psi, relief);
+  EXPECT_LT(SteadyFromEquations("brereton_limestone", 3000.0, 47.0).rot_psi, relief);
+  EXPECT_GT(SteadyFromEquations("brereton_limestone", 3000.0, 49.0).rot_psi, relief);
+  for (const std::string rock : {"bankston_fork_limestone", "lawson_shale", "sandy_shale"}) {
+    EXPECT_LT(SteadyFromEquations(rock, 3000.0, 125.0).rot_psi, relief) << rock;
+  }
+  const Plant plant(Model(), OneRock("anvil_rock_sandstone"), PlantSettings{});
+  EXPECT_LT(plant.Initial(10.0, 125.0, 2500.0).rot_psi, relief);
+  EXPECT_DOUBLE_EQ(plant.Initial(10.0, 125.0, 2520.0).rot_psi, relief);
+}
+
 TEST(Plant, ActuatorsSaturateAtTheRigLimits) {
   const Plant plant(Model(), OneRock("sandy_shale"), PlantSettings{});
   PlantState state = plant.Initial(10.0, 200.0, 0.0);
