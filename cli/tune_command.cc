@@ -168,13 +168,13 @@ void PrintEvaluation(const control::Evaluation& e, std::ostream& out) {
   table.AddRow({"cost", Fixed(e.cost, 3), "", ""});
   table.Print(out);
   out << "Targets (settled swing < 50 psi, settled R/N within 0.02 in/rev where the rock allows, "
-         "P_rot over its maximum <= 1 s): met in "
+         "P_rot over its maximum <= 1 s, rate lost <= 5 % of what the constraints allow): met in "
       << meeting << " of " << e.cases.size() << " scenarios\n";
   for (const control::CaseCost& c : e.cases) {
     if (c.meets_targets) continue;
     out << "  missed: " << c.scenario << " (swing " << Fixed(c.feed_ptp_psi, 0) << " psi, R/N off "
         << Fixed(c.settled_error_in_per_rev, 3) << ", P_rot over " << Fixed(c.prot_over_s, 1)
-        << " s)\n";
+        << " s, rate lost " << Fixed(100.0 * c.rate_lost_fraction, 1) << " %)\n";
   }
 }
 

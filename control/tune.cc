@@ -19,6 +19,9 @@ constexpr double kRnErrorTolerance = 0.01;
 constexpr double kOvershootTolerance = 0.05;
 constexpr double kProtOverTolerance_s = 1.0;
 constexpr double kRateLostTolerance = 0.02;
+// A run meets its targets only if it keeps the rate within 5 % of what the constraints allow
+// (the steady operating points' rate): a loop that holds R/N by drilling slowly does not.
+constexpr double kRateLostTarget = 0.05;
 constexpr double kFeedSwingTolerance_psi = 50.0;
 constexpr double kSettledTolerance = 0.02;
 
@@ -103,9 +106,9 @@ CaseCost ScoreRun(const SteadyPoints& points,
            weights.prot_over * c.prot_over_s / kProtOverTolerance_s +
            weights.rate_lost * c.rate_lost_fraction / kRateLostTolerance +
            weights.oscillation * swing * swing + weights.settled_error * settled * settled;
-  c.meets_targets = c.feed_ptp_psi < kFeedSwingTolerance_psi &&
-                    c.settled_error_in_per_rev <= kSettledTolerance &&
-                    c.prot_over_s <= kProtOverTolerance_s;
+  c.meets_targets =
+      c.feed_ptp_psi < kFeedSwingTolerance_psi && c.settled_error_in_per_rev <= kSettledTolerance &&
+      c.prot_over_s <= kProtOverTolerance_s && c.rate_lost_fraction <= kRateLostTarget;
   return c;
 }
 

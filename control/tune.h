@@ -52,7 +52,8 @@ struct CaseCost {
   double cost = 0.0;
   double simulated_s = 0.0;  // how long the run drilled, plant time
   // The acceptance: settled swing under 50 psi, settled R/N within 0.02 in/rev where
-  // the rock allows it, P_rot above its maximum for no more than 1 s.
+  // the rock allows it, P_rot above its maximum for no more than 1 s, and no more than 5 % of
+  // the rate the steady operating points allow lost.
   bool meets_targets = false;
 };
 

@@ -67,6 +67,12 @@ TEST(ScoreRun, TermsInClosedForm) {
   EXPECT_NEAR(c.settled_error_in_per_rev, 0.01, 1e-12);
   EXPECT_NEAR(c.cost, 1.0 + 0.2 + 1.5 + 5.0 + 0.0 + 0.25, 1e-9);
   EXPECT_FALSE(c.meets_targets);  // 1.5 s of P_rot over the 1 s allowed
+  // Without the P_rot excursion the run would meet every target but the rate: 10 % lost
+  // against the 5 % allowed. At 96 % of the steady rate it meets them all.
+  for (sim::Sample& s : run.samples) s.rot_psi = 2000.0;
+  EXPECT_FALSE(ScoreRun(SteadyPoints(model, scenario), scenario, run, weights).meets_targets);
+  for (sim::Sample& s : run.samples) s.rate_ft_per_hr = 0.96 * point.rate_ft_per_hr;
+  EXPECT_TRUE(ScoreRun(SteadyPoints(model, scenario), scenario, run, weights).meets_targets);
 }
 
 // The cases are independent: the evaluation is the same on one thread or two.
