@@ -112,8 +112,11 @@ OperatingPoint FindOperatingPoint(const model::DrillModel& model,
         -point.rate_ft_per_hr / (5.0 * point.speed_rpm * point.speed_rpm) * d_speed;
   }
   if (override) {
-    const double b = controller.schedule.rock_known ? model.DisturbanceLaw(rock_id).b
-                                                    : controller.schedule.fallback_dist_exponent;
+    // The adaptive kind's estimate of b settles at the plant's.
+    const double b =
+        controller.kind == sim::ControllerKind::kAdaptive || controller.schedule.rock_known
+            ? model.DisturbanceLaw(rock_id).b
+            : controller.schedule.fallback_dist_exponent;
     point.override_slope = b * point.rot_psi / point.feed_psi;
   }
   if (controller.kind != sim::ControllerKind::kThesis &&

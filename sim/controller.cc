@@ -136,34 +136,60 @@ ControllerState Controller::Initial(double demand_psi, const ControllerInputs& i
                            state.demand_psi);
   const AdaptiveSettings& a = settings_.adaptive;
   state.gain.exponent = settings_.schedule.fallback_exponent;
-  state.gain.theta[1] = state.gain.exponent;
-  state.gain.covariance[0][0] = 1e3;
-  state.gain.covariance[1][1] = a.initial_variance;
+  state.gain.dist_exponent = settings_.schedule.fallback_dist_exponent;
+  for (LineEstimate* line : {&state.gain.rate, &state.gain.dist}) {
+    line->covariance[0][0] = 1e3;
+    line->covariance[1][1] = a.initial_variance;
+  }
+  state.gain.rate.theta[1] = state.gain.exponent;
+  state.gain.dist.theta[1] = state.gain.dist_exponent;
   return state;
 }
 
-void Controller::UpdateExponent(GainEstimate& gain, double ln_rn, double ln_feed) const {
+namespace {
+
+// theta <- theta + k (y - phi' theta), k = P phi / (lambda + phi' P phi),
+// P <- (P - k phi' P) / lambda, with phi = (1, x). The first data set the intercept instead.
+void UpdateLine(LineEstimate& line, double x, double y, double forgetting) {
+  if (!line.started) {
+    line.theta[0] = y - line.theta[1] * x;
+    line.started = true;
+    return;
+  }
+  const double phi[2] = {1.0, x};
+  double p_phi[2];
+  for (int i = 0; i < 2; ++i) {
+    p_phi[i] = line.covariance[i][0] * phi[0] + line.covariance[i][1] * phi[1];
+  }
+  const double denominator = forgetting + phi[0] * p_phi[0] + phi[1] * p_phi[1];
+  const double residual = y - (line.theta[0] * phi[0] + line.theta[1] * phi[1]);
+  for (int i = 0; i < 2; ++i) line.theta[i] += p_phi[i] / denominator * residual;
+  for (int i = 0; i < 2; ++i) {
+    for (int j = 0; j < 2; ++j) {
+      line.covariance[i][j] =
+          (line.covariance[i][j] - p_phi[i] * p_phi[j] / denominator) / forgetting;
+    }
+  }
+}
+
+}  // namespace
+
+void Controller::UpdateExponents(GainEstimate& gain,
+                                 double ln_rn,
+                                 double ln_feed,
+                                 double dist_psi) const {
   const AdaptiveSettings& a = settings_.adaptive;
   const double previous = gain.lagged_ln_feed;
   gain.lagged_ln_feed = feed_lag_keep_ * gain.lagged_ln_feed + (1.0 - feed_lag_keep_) * ln_feed;
-  if (std::abs(gain.lagged_ln_feed - previous) < a.excitation_ln_feed) return;
-  // theta <- theta + k (y - phi' theta), k = P phi / (lambda + phi' P phi),
-  // P <- (P - k phi' P) / lambda, with phi = (1, lag(ln W)).
-  const double phi[2] = {1.0, gain.lagged_ln_feed};
-  double p_phi[2];
-  for (int i = 0; i < 2; ++i) {
-    p_phi[i] = gain.covariance[i][0] * phi[0] + gain.covariance[i][1] * phi[1];
+  const bool excited = std::abs(gain.lagged_ln_feed - previous) >= a.excitation_ln_feed;
+  if (excited || !gain.rate.started) {
+    UpdateLine(gain.rate, gain.lagged_ln_feed, ln_rn, a.forgetting);
+    gain.exponent = std::clamp(gain.rate.theta[1], a.min_exponent, a.max_exponent);
   }
-  const double denominator = a.forgetting + phi[0] * p_phi[0] + phi[1] * p_phi[1];
-  const double residual = ln_rn - (gain.theta[0] * phi[0] + gain.theta[1] * phi[1]);
-  for (int i = 0; i < 2; ++i) gain.theta[i] += p_phi[i] / denominator * residual;
-  for (int i = 0; i < 2; ++i) {
-    for (int j = 0; j < 2; ++j) {
-      gain.covariance[i][j] =
-          (gain.covariance[i][j] - p_phi[i] * p_phi[j] / denominator) / a.forgetting;
-    }
+  if ((excited || !gain.dist.started) && dist_psi > 0.0) {
+    UpdateLine(gain.dist, gain.lagged_ln_feed, std::log(dist_psi), a.forgetting);
+    gain.dist_exponent = std::clamp(gain.dist.theta[1], a.min_exponent, a.max_exponent);
   }
-  gain.exponent = std::clamp(gain.theta[1], a.min_exponent, a.max_exponent);
 }
 
 double Controller::Scale(GainEstimate& gain, const ControllerInputs& inputs) const {
@@ -173,11 +199,8 @@ double Controller::Scale(GainEstimate& gain, const ControllerInputs& inputs) con
   const double ln_rn = std::log(inputs.rn_in_per_rev);
   const double ln_feed = std::log(inputs.feed_psi);
   if (settings_.kind == ControllerKind::kAdaptive) {
-    if (!gain.started) {
-      gain.lagged_ln_feed = ln_feed;
-      gain.theta[0] = ln_rn - gain.theta[1] * ln_feed;
-    }
-    UpdateExponent(gain, ln_rn, ln_feed);
+    if (!gain.started) gain.lagged_ln_feed = ln_feed;
+    UpdateExponents(gain, ln_rn, ln_feed, inputs.dist_psi);
   } else {
     gain.exponent = std::isfinite(inputs.exponent) ? inputs.exponent : s.fallback_exponent;
   }
@@ -273,8 +296,9 @@ double Controller::Update(ControllerState& state, const ControllerInputs& inputs
   double cap_psi = inputs.feed_cap_psi;
   if (rn_active && s.kind != ControllerKind::kThesis && s.schedule.rot_override &&
       inputs.feed_psi >= s.schedule.min_feed_psi && inputs.rot_psi > 0.0) {
-    const double b = std::isfinite(inputs.dist_exponent) ? inputs.dist_exponent
-                                                         : s.schedule.fallback_dist_exponent;
+    const double b = s.kind == ControllerKind::kAdaptive   ? state.gain.dist_exponent
+                     : std::isfinite(inputs.dist_exponent) ? inputs.dist_exponent
+                                                           : s.schedule.fallback_dist_exponent;
     const double slope = b * inputs.rot_psi / inputs.feed_psi;  // psi of P_rot per psi of W
     cap_psi = std::min(cap_psi, inputs.feed_psi + (s.rot_preset_psi - inputs.rot_psi) / slope);
   }

@@ -89,6 +89,9 @@ struct ScheduleSettings {
 // Recursive least squares with forgetting on ln(R/N) = c + x lag(ln W), the measured W
 // passed through the measurement lag so that it lines up with the filtered R (section 7.6).
 // The intercept c takes up the rock's K and the speed; x is the exponent of the schedule.
+// The same on ln P_dist = ln a + b lag(ln W) (table 5.4; P_dist measured through the same
+// lag) gives the override's b, so the adaptive kind reads nothing of the rock from the
+// strata. Both exponents are held within [min_exponent, max_exponent].
 struct AdaptiveSettings {
   double forgetting = 0.98;   // per sample, in (0, 1]
   double min_exponent = 0.3;  // x is held within [min, max], > 0
@@ -155,6 +158,15 @@ struct ControllerInputs {
   double dist_exponent = std::numeric_limits<double>::quiet_NaN();
   // The strata feed-forward's ceiling on the demand, psi (+infinity: none).
   double feed_cap_psi = std::numeric_limits<double>::infinity();
+  // The measured (filtered) P_dist, for the adaptive kind's estimate of b; NaN: not known.
+  double dist_psi = std::numeric_limits<double>::quiet_NaN();
+};
+
+// Recursive least squares with forgetting on the line y = theta[0] + theta[1] phi.
+struct LineEstimate {
+  double theta[2] = {0.0, 0.0};
+  double covariance[2][2] = {{0.0, 0.0}, {0.0, 0.0}};
+  bool started = false;  // theta[0] set from the first data
 };
 
 // The on-line estimate of the R/N loop's plant gain.
@@ -162,11 +174,13 @@ struct GainEstimate {
   double ln_gain = 0.0;  // lag of ln(x (R/N) / W)
   bool started = false;  // false until W first exceeds the schedule's min_feed_psi
   double scale = 1.0;    // the multiplier in force on the R/N gains
-  // Recursive least squares (adaptive kind): theta = (c, x), its covariance, lag(ln W).
-  double theta[2] = {0.0, 0.0};
-  double covariance[2][2] = {{0.0, 0.0}, {0.0, 0.0}};
+  // The adaptive kind's estimates: (c, x) of ln(R/N), (ln a, b) of ln P_dist, both on
+  // lag(ln W).
+  LineEstimate rate;
+  LineEstimate dist;
   double lagged_ln_feed = 0.0;
-  double exponent = 0.0;  // the x in use
+  double exponent = 0.0;       // the x in use
+  double dist_exponent = 0.0;  // the b the adaptive kind's override uses
 };
 
 struct LoopState {
@@ -208,7 +222,7 @@ class Controller {
   double IntegralStep(const LoopSettings& loop, double error) const;
   // Advances the gain estimate and returns the R/N gains' multiplier (1 for kThesis).
   double Scale(GainEstimate& gain, const ControllerInputs& inputs) const;
-  void UpdateExponent(GainEstimate& gain, double ln_rn, double ln_feed) const;
+  void UpdateExponents(GainEstimate& gain, double ln_rn, double ln_feed, double dist_psi) const;
   double MinorOutput(const LoopSettings& loop, LoopState& state, double y) const;
 
   ControllerSettings settings_;

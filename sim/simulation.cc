@@ -110,6 +110,7 @@ SimulationResult Simulate(const model::DrillModel& model, const Scenario& scenar
     const Measurement m = plant.Measure(state);
     const auto& [x, b] = layer_exponents[believed.LayerIndexAt(state.depth_ft)];
     ControllerInputs inputs{m.rn_in_per_rev, m.rot_psi, state.feed_psi, x, b};
+    inputs.dist_psi = state.measured_dist_psi;
     if (feed_forward) {
       inputs.feed_cap_psi = feed_forward->CapPsi(state.depth_ft, m.rate_ft_per_hr, m.speed_rpm);
     }

@@ -103,7 +103,34 @@ TEST(Adaptive, RecoversTheExponentFromTheFeedAndRate) {
   // The prior weighs 0.98^k against the data: after 600 samples, about 5e-6 of it is left.
   for (int k = 1; k < 600; ++k) controller.Update(state, inputs_at(k));
   EXPECT_NEAR(state.gain.exponent, x, 1e-6);
-  EXPECT_NEAR(state.gain.theta[0], c, 1e-5);
+  EXPECT_NEAR(state.gain.rate.theta[0], c, 1e-5);
+}
+
+// The same on P_dist = a W^b (table 5.4), measured through the same lag: b is recovered to
+// 1e-6 and ln a to 1e-5 in 600 samples, so the override's slope b P_rot / W needs nothing of
+// the rock from the strata. Noise-free data of Anvil Rock Sandstone's law (a 11.756, b 0.707).
+TEST(Adaptive, RecoversTheDisturbanceExponentToo) {
+  const ControllerSettings s = Scheduled(ControllerKind::kAdaptive);
+  const Controller controller(s);
+  const double x = 0.614, c = -4.6, a = 11.756, b = 0.707;
+  const double keep = std::exp(-0.1 / 0.1);
+  double lagged = std::log(1000.0);
+  const auto inputs_at = [&](int k) {
+    const double feed_psi = 1000.0 * (1.0 + 0.3 * std::sin(0.7 * k) + 0.1 * std::sin(2.3 * k));
+    lagged = keep * lagged + (1.0 - keep) * std::log(feed_psi);
+    ControllerInputs in{std::exp(c + x * lagged), 2000.0, feed_psi};
+    in.dist_psi = a * std::exp(b * lagged);
+    return in;
+  };
+  ControllerInputs first{std::exp(c + x * lagged), 2000.0, 1000.0};
+  first.dist_psi = a * std::exp(b * lagged);
+  ControllerState state = controller.Initial(1000.0, first);
+  EXPECT_DOUBLE_EQ(state.gain.dist_exponent, s.schedule.fallback_dist_exponent);
+  controller.Update(state, first);
+  for (int k = 1; k < 600; ++k) controller.Update(state, inputs_at(k));
+  EXPECT_NEAR(state.gain.dist_exponent, b, 1e-6);
+  EXPECT_NEAR(state.gain.dist.theta[0], std::log(a), 1e-5);
+  EXPECT_NEAR(state.gain.exponent, x, 1e-6);
 }
 
 // The estimate stays within its bounds whatever the data say.
