@@ -9,6 +9,11 @@
 
 namespace drillkit::acquisition {
 
+// The bit turning slower than this is not drilling, wherever drillkit asks (the hole bottom of
+// a logged depth, depth intervals, the fits' screen, states in air): table 4.1 B1's feed test
+// turns it at a few hundredths of a rev/min, production rigs at 20 or more.
+inline constexpr double kMinDrillingRpm = 5.0;
+
 // A rod added to the string: the head travelled back up the mast while the bit rested.
 struct RodChange {
   double start_s = 0.0;  // the head left the bottom of its travel
@@ -38,7 +43,7 @@ struct DepthSettings {
   // 100 ft/hr) and passes under a sixth of a 4 Hz ripple. 0 turns it off.
   double smoothing_s = 0.5;
   // A logged depth advances the hole bottom only with the bit turning at least this fast.
-  double min_rpm = 5.0;
+  double min_rpm = kMinDrillingRpm;
 };
 
 // The running mean of the last `samples` finite values (a boxcar), as the depth trackers

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "acquisition/depth.h"
 #include "model/drill_model.h"
 #include "model/strata.h"
 #include "regression/analysis_series.h"
@@ -19,8 +20,8 @@ struct DepthIntervalSettings {
   int min_samples = 1;  // an interval with fewer samples is left out
   // In a time-indexed log, samples with the bit turning slower than this are not drilling
   // (a bit resting on bottom between runs, a penetration test) and are left out of the
-  // averages; the fits' own screen on N is the same 5 rev/min.
-  double min_rpm = 5.0;
+  // averages; the fits' own screen on N is the same.
+  double min_rpm = acquisition::kMinDrillingRpm;
 };
 
 // From a time-indexed analysis series: its on-bottom rows below the collar with a known

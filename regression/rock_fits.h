@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "acquisition/depth.h"
 #include "regression/friction.h"
 #include "regression/observation_table.h"
 
@@ -23,7 +24,7 @@ struct FitSettings {
   // otherwise sit at ln N = -4 and decide y), not drilling (R below min_rate_ft_per_hr), and
   // a state whose steady window held fewer valid seconds than min_valid_s (depth intervals
   // have no time and are not screened by it).
-  double min_rpm = 5.0;
+  double min_rpm = acquisition::kMinDrillingRpm;
   double min_rate_ft_per_hr = 0.5;
   double min_valid_s = 10.0;
   double balling_drop = 0.05;  // R down by more than 5 % where W or N went up by more than 5 %

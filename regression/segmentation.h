@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "acquisition/depth.h"
 #include "model/strata.h"
 #include "regression/analysis_series.h"
 #include "regression/observation.h"
@@ -27,7 +28,7 @@ struct SegmentationSettings {
   // 1.3 s after the 0.2 s delay) and the last (a measured step is found a little late) left
   // out.
   double air_min_state_s = 5.0;
-  double air_min_rpm = 5.0;
+  double air_min_rpm = acquisition::kMinDrillingRpm;
   double air_transient_s = 2.0;
   double air_tail_s = 0.5;
 };
