@@ -54,11 +54,11 @@ int main(int argc, char** argv) {
       settings.threads = threads;
       double simulated_s = 0.0;
       const auto start = Clock::now();
-      const auto result = drillkit::control::Tune(model, scenarios, settings,
-                                                  [&](const drillkit::control::Evaluation& e, int) {
-                                                    for (const auto& c : e.cases)
-                                                      simulated_s += c.simulated_s;
-                                                  });
+      const auto result =
+          drillkit::control::Tune(model, drillkit::control::CasesOnTheModel(model, scenarios),
+                                  settings, [&](const drillkit::control::Evaluation& e, int) {
+                                    for (const auto& c : e.cases) simulated_s += c.simulated_s;
+                                  });
       const double wall = std::chrono::duration<double>(Clock::now() - start).count();
       if (wall < run.wall_s) {
         run.wall_s = wall;

@@ -2,6 +2,7 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "cli/commands.h"
@@ -19,6 +20,8 @@ namespace {
 
 struct SimulateOptions {
   std::string model_path;
+  std::string plant_path;
+  std::optional<double> rpm;
   std::string scenario_path;
   std::string csv_path;
   std::string plot_path;
@@ -75,8 +78,18 @@ void PrintSummary(const sim::Scenario& scenario,
 void RunSimulate(const SimulateOptions& options) {
   if (!options.plot_path.empty()) CheckPlotPath(options.plot_path);
   const model::DrillModel model = ReadModelInFeedPressure(options.model_path, "the simulator");
-  const sim::Scenario scenario = sim::ReadScenarioForModel(options.scenario_path, model);
-  const sim::SimulationResult result = sim::Simulate(model, scenario);
+  sim::Scenario scenario = sim::ReadScenarioForModel(options.scenario_path, model);
+  if (options.rpm) scenario.schedule = sim::OperatorSchedule(*options.rpm);
+  const model::DrillModel plant =
+      options.plant_path.empty() ? model
+                                 : ReadModelInFeedPressure(options.plant_path, "the simulator");
+  for (const model::Layer& layer : scenario.strata.layers()) {
+    if (!plant.rocks.contains(layer.rock_id)) {
+      throw InputError(options.plant_path, "rocks",
+                       "expected the scenario's rock '" + layer.rock_id + "'");
+    }
+  }
+  const sim::SimulationResult result = sim::Simulate(plant, model, scenario);
   const sim::RunSummary summary = sim::Summarize(result, scenario.strata);
   OutputSet outputs;
   if (!options.csv_path.empty()) {
@@ -85,7 +98,7 @@ void RunSimulate(const SimulateOptions& options) {
                  [&](std::ostream& csv) { WriteRunCsv(result, scenario.strata, csv); });
     });
   }
-  if (!options.plot_path.empty()) PlotRun(result, scenario, model, options.plot_path, outputs);
+  if (!options.plot_path.empty()) PlotRun(result, scenario, plant, options.plot_path, outputs);
   outputs.Commit();
   PrintSummary(scenario, summary, std::cout);
 }
@@ -99,6 +112,13 @@ void AddSimulateCommand(CLI::App& app) {
   simulate->add_option("--model", options->model_path, "Model file (drillkit.model/1)")->required();
   simulate->add_option("--scenario", options->scenario_path, "Scenario file (drillkit.scenario/1)")
       ->required();
+  simulate->add_option("--plant", options->plant_path,
+                       "Drill this model's laws and actuators while the controller believes "
+                       "--model's (a plant that is not what its model says; tune --write-misses)");
+  simulate
+      ->add_option("--rpm", options->rpm,
+                   "A constant speed set-point in place of the scenario's operator, rev/min")
+      ->check(CLI::NonNegativeNumber);
   simulate->add_option("-o,--output", options->csv_path,
                        "Write the 10 Hz time series as CSV to this file");
   AddUnitsOption(*simulate, options->units);

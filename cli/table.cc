@@ -35,10 +35,4 @@ void TextTable::Print(std::ostream& out) const {
   }
 }
 
-std::string Fixed(double value, int decimals) {
-  std::ostringstream text;
-  text << std::fixed << std::setprecision(decimals) << value;
-  return text.str();
-}
-
 }  // namespace drillkit::cli

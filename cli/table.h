@@ -19,8 +19,7 @@ class TextTable {
   std::vector<std::vector<std::string>> rows_;
 };
 
+using drillkit::Fixed;
 using drillkit::Significant;
-// `value` with exactly `decimals` decimals ("0.950").
-std::string Fixed(double value, int decimals);
 
 }  // namespace drillkit::cli

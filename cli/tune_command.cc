@@ -4,18 +4,22 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "cli/commands.h"
 #include "cli/table.h"
+#include "control/ensemble.h"
 #include "control/loop.h"
 #include "control/tune.h"
-#include "core/atomic_file.h"
+#include "core/csv.h"
 #include "core/error.h"
 #include "core/json_reader.h"
+#include "core/output_set.h"
 #include "core/standard_io.h"
 #include "model/model_file.h"
 #include "sim/scenario_file.h"
@@ -33,6 +37,11 @@ struct TuneOptions {
   std::string output_path;
   std::string template_path;
   std::string report_path;
+  int ensemble = 0;  // plants to tune on; 0: the scenarios on the model itself
+  int holdout = 200;
+  std::string perturb = "default";
+  std::uint64_t seed = 1;
+  std::string misses_dir;
 };
 
 // The scenario files named: a directory stands for its *.json files, in name order.
@@ -90,23 +99,52 @@ WorstMargins MarginsOver(const model::DrillModel& model,
   return worst;
 }
 
-void WriteReport(const control::Evaluation& e, std::ostream& out) {
-  out << "scenario,rn_error_in_per_rev,overshoot_in_per_rev,prot_over_s,rate_lost_fraction,"
-         "feed_ptp_psi,settled_error_in_per_rev,cost,meets_targets\n";
-  for (const control::CaseCost& c : e.cases) {
-    out << c.scenario << ',' << c.rn_error_in_per_rev << ',' << c.overshoot_in_per_rev << ','
-        << c.prot_over_s << ',' << c.rate_lost_fraction << ',' << c.feed_ptp_psi << ','
-        << c.settled_error_in_per_rev << ',' << c.cost << ',' << (c.meets_targets ? 1 : 0) << '\n';
+// One evaluation under its name in the report and the breakdown: "scenarios" for a plain
+// tune, "tuning", "reporting" and "thesis" (the thesis's controller on the reporting set)
+// for an ensemble tune. `cases` gives each run's plant description.
+struct NamedEvaluation {
+  std::string name;
+  const control::Evaluation* evaluation;
+  const std::vector<control::TuneCase>* cases;
+};
+
+void WriteReport(const std::vector<NamedEvaluation>& sets, std::ostream& out) {
+  WriteCsvRecord(out,
+                 {"set", "scenario", "rn_error_in_per_rev", "overshoot_in_per_rev", "prot_over_s",
+                  "stall_s", "rate_lost_fraction", "feed_ptp_psi", "settled_error_in_per_rev",
+                  "drilled_s", "cost", "meets_targets", "missed", "plant"});
+  for (const NamedEvaluation& set : sets) {
+    for (std::size_t i = 0; i < set.evaluation->cases.size(); ++i) {
+      const control::CaseCost& c = set.evaluation->cases[i];
+      std::string missed;
+      for (const control::Miss& m : control::MissedTargets(c)) {
+        missed += (missed.empty() ? "" : "; ") + m.Text();
+      }
+      const auto number = [](double v) { return Significant(v, 6); };
+      WriteCsvRecord(
+          out, {set.name, c.scenario, number(c.rn_error_in_per_rev), number(c.overshoot_in_per_rev),
+                number(c.prot_over_s), number(c.stall_s), number(c.rate_lost_fraction),
+                number(c.feed_ptp_psi), number(c.settled_error_in_per_rev), number(c.simulated_s),
+                number(c.cost), c.meets_targets ? "1" : "0", missed, (*set.cases)[i].description});
+    }
   }
 }
 
-// The template scenario with the kind and gains put in; a strata path is rewritten to stay
-// right from the output's folder.
-void WriteTunedScenario(const std::string& template_path,
-                        const std::string& output_path,
-                        sim::ControllerKind kind,
-                        const control::Evaluation& best,
-                        std::size_t scenario_count) {
+// What a scenario written from a template changes in it.
+struct ScenarioEdit {
+  sim::ControllerKind kind = sim::ControllerKind::kScheduled;
+  control::Gains gains;
+  bool gains_in_tenths = true;  // as a tuned scenario states them; false: exactly as run
+  std::string description;
+  std::optional<double> rpm;  // a constant speed set-point in place of the template's operator
+};
+
+// The template scenario with the edit put in; a strata path is rewritten to stay right from
+// the output's folder.
+void WriteScenarioFrom(const std::string& template_path,
+                       const std::string& output_path,
+                       const ScenarioEdit& edit,
+                       OutputSet& outputs) {
   std::ifstream in(template_path);
   nlohmann::ordered_json doc = nlohmann::ordered_json::parse(in);
   if (doc.contains("strata") && doc["strata"].is_string()) {
@@ -119,63 +157,172 @@ void WriteTunedScenario(const std::string& template_path,
       doc["strata"] = std::filesystem::relative(absolute, out_dir).string();
     }
   }
-  doc["name"] = std::filesystem::path(output_path).stem().string();
-  doc["description"] = std::string("R/N gains of the ") + sim::ControllerKindName(kind) +
-                       " controller found by drillkit tune over " + std::to_string(scenario_count) +
-                       " scenarios (mean cost " + Fixed(best.cost, 3) + "), on " +
-                       std::filesystem::path(template_path).filename().string() + ".";
-  doc["controller"]["kind"] = sim::ControllerKindName(kind);
-  const auto tenths = [](double gain) { return std::round(10.0 * gain) / 10.0; };
-  doc["controller"]["rn_loop"]["kp"] = tenths(best.gains.kp);
-  doc["controller"]["rn_loop"]["ki"] = tenths(best.gains.ki);
-  doc["controller"]["rn_loop"]["kv"] = tenths(best.gains.kv);
-  WriteFileAtomically(output_path, [&](std::ostream& out) { out << doc.dump(2) << '\n'; });
+  std::string name = std::filesystem::path(output_path).stem().string();
+  if (name.ends_with(".scenario")) name.resize(name.size() - std::string(".scenario").size());
+  doc["name"] = name;
+  doc["description"] = edit.description;
+  if (edit.rpm) doc["operator"] = {{"rpm_setpoint", *edit.rpm}};
+  doc["controller"]["kind"] = sim::ControllerKindName(edit.kind);
+  const auto written = [&](double gain) {
+    return edit.gains_in_tenths ? std::round(10.0 * gain) / 10.0 : gain;
+  };
+  doc["controller"]["rn_loop"]["kp"] = written(edit.gains.kp);
+  doc["controller"]["rn_loop"]["ki"] = written(edit.gains.ki);
+  doc["controller"]["rn_loop"]["kv"] = written(edit.gains.kv);
+  outputs.Write(output_path, [&](std::ostream& out) { out << doc.dump(2) << '\n'; });
 }
 
-void PrintEvaluation(const control::Evaluation& e, std::ostream& out) {
-  const auto n = static_cast<double>(e.cases.size());
-  double rn = 0, over = 0, prot = 0, rate = 0, swing = 0, settled = 0;
-  const control::CaseCost* worst_swing = &e.cases.front();
-  const control::CaseCost* worst_prot = &e.cases.front();
-  const control::CaseCost* worst_settled = &e.cases.front();
-  int meeting = 0;
-  for (const control::CaseCost& c : e.cases) {
-    rn += c.rn_error_in_per_rev / n;
-    over += c.overshoot_in_per_rev / n;
-    prot += c.prot_over_s / n;
-    rate += c.rate_lost_fraction / n;
-    swing += c.feed_ptp_psi / n;
-    settled += c.settled_error_in_per_rev / n;
-    if (c.feed_ptp_psi > worst_swing->feed_ptp_psi) worst_swing = &c;
-    if (c.prot_over_s > worst_prot->prot_over_s) worst_prot = &c;
-    if (c.settled_error_in_per_rev > worst_settled->settled_error_in_per_rev) worst_settled = &c;
-    meeting += c.meets_targets ? 1 : 0;
-  }
-  out << "Cost breakdown over " << e.cases.size() << " scenarios (mean; worst)\n";
-  TextTable table({"term", "mean", "worst", "worst in"});
-  table.AddRow({"R/N error where regulated (in/rev)", Fixed(rn, 4), "", ""});
-  table.AddRow({"R/N overshoot (in/rev)", Fixed(over, 3), "", ""});
-  table.AddRow({"P_rot above its maximum, per layer (s)", Fixed(prot, 2),
-                Fixed(worst_prot->prot_over_s, 1),
-                worst_prot->prot_over_s > 0.0 ? worst_prot->scenario : ""});
-  table.AddRow({"penetration rate lost (%)", Fixed(100.0 * rate, 2), "", ""});
-  table.AddRow({"settled feed swing (psi p-p)", Fixed(swing, 0),
-                Fixed(worst_swing->feed_ptp_psi, 0),
-                worst_swing->feed_ptp_psi > 0.0 ? worst_swing->scenario : ""});
-  table.AddRow({"settled R/N off the preset (in/rev)", Fixed(settled, 4),
-                Fixed(worst_settled->settled_error_in_per_rev, 3),
-                worst_settled->settled_error_in_per_rev > 0.0 ? worst_settled->scenario : ""});
-  table.AddRow({"cost", Fixed(e.cost, 3), "", ""});
-  table.Print(out);
-  out << "Targets (settled swing < 50 psi, settled R/N within 0.02 in/rev where the rock allows, "
-         "P_rot over its maximum <= 1 s, rate lost <= 5 % of what the constraints allow): met in "
-      << meeting << " of " << e.cases.size() << " scenarios\n";
-  for (const control::CaseCost& c : e.cases) {
+// Each reporting run that missed a target, as a plant model and a scenario that `drillkit
+// simulate --model MODEL --plant P --scenario S` runs again exactly.
+void WriteMisses(const std::string& dir,
+                 const std::vector<std::string>& files,
+                 const std::vector<control::TuneCase>& reporting,
+                 const control::Evaluation& reported,
+                 sim::ControllerKind kind,
+                 OutputSet& outputs) {
+  std::filesystem::create_directories(dir);
+  for (std::size_t i = 0; i < reporting.size(); ++i) {
+    const control::CaseCost& c = reported.cases[i];
     if (c.meets_targets) continue;
-    out << "  missed: " << c.scenario << " (swing " << Fixed(c.feed_ptp_psi, 0) << " psi, R/N off "
-        << Fixed(c.settled_error_in_per_rev, 3) << ", P_rot over " << Fixed(c.prot_over_s, 1)
-        << " s, rate lost " << Fixed(100.0 * c.rate_lost_fraction, 1) << " %)\n";
+    const std::string stem =
+        (std::filesystem::path(dir) / ("report-" + std::to_string(i))).string();
+    model::DrillModel plant = reporting[i].plant;
+    plant.provenance.notes =
+        "A plant drawn around the model by drillkit tune --ensemble: " + reporting[i].description;
+    outputs.Write(stem + ".plant.json",
+                  [&](std::ostream& out) { out << model::ModelToJson(plant).dump(2) << '\n'; });
+    std::string why;
+    for (const control::Miss& m : control::MissedTargets(c))
+      why += (why.empty() ? "" : ", ") + m.Text();
+    WriteScenarioFrom(files[i % files.size()], stem + ".scenario.json",
+                      {kind, reported.gains, false, c.scenario + ": missed " + why,
+                       reporting[i].scenario.schedule.initial_rpm()},
+                      outputs);
   }
+}
+
+// The means and worst cases of an evaluation's terms.
+struct Breakdown {
+  struct Term {
+    double mean = 0.0;
+    double worst = 0.0;
+    std::string worst_in;
+  };
+  Term rn, overshoot, prot, stall, rate, swing, settled;
+  int meeting = 0;
+  std::map<std::string, int> missed_by;  // how many runs missed each target
+};
+
+Breakdown BreakdownOf(const control::Evaluation& e) {
+  Breakdown b;
+  const auto n = static_cast<double>(e.cases.size());
+  const auto add = [n](Breakdown::Term& term, double value, const std::string& scenario) {
+    term.mean += value / n;
+    if (value > term.worst) {
+      term.worst = value;
+      term.worst_in = scenario;
+    }
+  };
+  for (const control::CaseCost& c : e.cases) {
+    add(b.rn, c.rn_error_in_per_rev, c.scenario);
+    add(b.overshoot, c.overshoot_in_per_rev, c.scenario);
+    add(b.prot, c.prot_over_s, c.scenario);
+    add(b.stall, c.stall_s, c.scenario);
+    add(b.rate, 100.0 * c.rate_lost_fraction, c.scenario);
+    add(b.swing, c.feed_ptp_psi, c.scenario);
+    add(b.settled, c.settled_error_in_per_rev, c.scenario);
+    b.meeting += c.meets_targets ? 1 : 0;
+    for (const control::Miss& missed : control::MissedTargets(c)) ++b.missed_by[missed.target];
+  }
+  return b;
+}
+
+// The cost terms of each evaluation side by side (mean and worst); with one evaluation, where
+// each worst happened.
+void PrintBreakdowns(const std::vector<NamedEvaluation>& sets, std::ostream& out) {
+  std::vector<Breakdown> breakdowns;
+  std::vector<std::string> header = {"term"};
+  for (const NamedEvaluation& set : sets) {
+    breakdowns.push_back(BreakdownOf(*set.evaluation));
+    const std::string prefix = sets.size() > 1 ? set.name + " " : "";
+    header.push_back(prefix + "mean");
+    header.push_back(prefix + "worst");
+  }
+  const bool one = sets.size() == 1;
+  if (one) header.push_back("worst in");
+  TextTable table(header);
+  const auto row = [&](const std::string& name, Breakdown::Term Breakdown::*term, int decimals) {
+    std::vector<std::string> cells = {name};
+    for (const Breakdown& b : breakdowns) {
+      cells.push_back(Fixed((b.*term).mean, decimals));
+      cells.push_back(Fixed((b.*term).worst, decimals));
+    }
+    if (one) cells.push_back((breakdowns.front().*term).worst_in);
+    table.AddRow(cells);
+  };
+  row("R/N error where regulated (in/rev)", &Breakdown::rn, 4);
+  row("R/N overshoot (in/rev)", &Breakdown::overshoot, 3);
+  row("P_rot above its maximum, per layer (s)", &Breakdown::prot, 2);
+  row("feed stalled, longest (s)", &Breakdown::stall, 1);
+  row("penetration rate lost (%)", &Breakdown::rate, 2);
+  row("settled feed swing (psi p-p)", &Breakdown::swing, 0);
+  row("settled R/N off the preset (in/rev)", &Breakdown::settled, 4);
+  std::vector<std::string> cost = {"cost"};
+  for (const NamedEvaluation& set : sets) {
+    cost.push_back(Fixed(set.evaluation->cost, 3));
+    cost.push_back("");
+  }
+  table.AddRow(cost);
+  out << "Cost breakdown over "
+      << (one ? std::to_string(sets.front().evaluation->cases.size()) + " scenarios (mean; worst)"
+              : std::string("each set (mean; worst)"))
+      << '\n';
+  table.Print(out);
+  out << "Targets: settled swing < 50 psi, settled R/N within 0.02 in/rev where the rock allows, "
+         "P_rot over its maximum <= 1 s, feed stalled <= 1 s, rate lost <= 5 % of what the "
+         "constraints allow\n";
+  for (std::size_t k = 0; k < sets.size(); ++k) {
+    const std::size_t n = sets[k].evaluation->cases.size();
+    out << "  " << (one ? "" : sets[k].name + ": ") << "met in " << breakdowns[k].meeting << " of "
+        << n << (one ? " scenarios (" : " runs (")
+        << Fixed(100.0 * breakdowns[k].meeting / static_cast<double>(n), 1) << " %)";
+    std::string by;
+    for (const auto& [target, count] : breakdowns[k].missed_by) {
+      by += (by.empty() ? "" : ", ") + target + " " + std::to_string(count);
+    }
+    out << (by.empty() ? "" : "; missed by " + by) << '\n';
+  }
+  // The runs of the controller tuned that missed, with why and on what plant (the thesis's
+  // misses are counted above, not listed).
+  for (const NamedEvaluation& set : sets) {
+    if (set.name == "thesis") continue;
+    for (std::size_t i = 0; i < set.evaluation->cases.size(); ++i) {
+      const control::CaseCost& c = set.evaluation->cases[i];
+      if (c.meets_targets) continue;
+      std::string why;
+      for (const control::Miss& m : control::MissedTargets(c)) {
+        why += (why.empty() ? "" : ", ") + m.Text();
+      }
+      out << "  missed: " << c.scenario << " (" << why << ")";
+      const std::string& plant = (*set.cases)[i].description;
+      out << (plant.empty() ? "" : " on " + plant) << '\n';
+    }
+  }
+}
+
+std::string RangeText(const control::Range& r, int decimals) {
+  return Fixed(r.low, decimals) + " to " + Fixed(r.high, decimals);
+}
+
+// The ranges an ensemble was drawn from, as the output states them.
+std::string RangesText(const control::PerturbRanges& r) {
+  std::string text = "K x" + RangeText(r.k_factor, 2) + ", x " + RangeText(r.x_shift, 2) + ", y " +
+                     RangeText(r.y_shift, 2) + ", feed delay " + RangeText(r.feed_delay_s, 2) +
+                     " s, feed tau " + RangeText(r.feed_tau_s, 2) + " s, rotary wn x" +
+                     RangeText(r.rotary_wn_factor, 2);
+  if (r.rotary_delay_s) text += ", rotary delay " + RangeText(*r.rotary_delay_s, 2) + " s";
+  if (r.rpm) text += ", " + RangeText(*r.rpm, 0) + " rev/min";
+  return text;
 }
 
 void RunTune(const TuneOptions& options) {
@@ -183,12 +330,21 @@ void RunTune(const TuneOptions& options) {
   const sim::ControllerKind kind = options.kind == "thesis"     ? sim::ControllerKind::kThesis
                                    : options.kind == "adaptive" ? sim::ControllerKind::kAdaptive
                                                                 : sim::ControllerKind::kScheduled;
+  const bool ensemble = options.ensemble > 0;
+  const control::PerturbRanges ranges =
+      ensemble ? control::ParsePerturbRanges(options.perturb, "--perturb")
+               : control::PerturbRanges{};
   const std::vector<std::string> files = ScenarioFiles(options.scenario_paths);
   std::vector<sim::Scenario> scenarios;
   for (const std::string& file : files) scenarios.push_back(sim::ReadScenarioForModel(file, model));
   if (!options.output_path.empty() && !options.template_path.empty()) {
     sim::ReadScenarioForModel(options.template_path, model);
   }
+  const std::vector<control::TuneCase> tuning =
+      ensemble
+          ? control::DrawEnsemble(model, scenarios, ranges, options.seed, control::DrawSet::kTuning,
+                                  static_cast<std::size_t>(options.ensemble))
+          : control::CasesOnTheModel(model, scenarios);
 
   control::TuneSettings settings;
   settings.kind = kind;
@@ -198,12 +354,11 @@ void RunTune(const TuneOptions& options) {
   control::Evaluation best;
   int evaluations = 1;
   if (!options.gains.empty()) {
-    best = control::Evaluate(model, scenarios, kind,
-                             {options.gains[0], options.gains[1], options.gains[2]},
-                             settings.weights, options.threads);
+    best = control::Evaluator(model, tuning, kind, settings.weights, options.threads)(
+        {options.gains[0], options.gains[1], options.gains[2]});
   } else {
     const control::TuneResult result =
-        control::Tune(model, scenarios, settings, [&](const control::Evaluation& e, int count) {
+        control::Tune(model, tuning, settings, [&](const control::Evaluation& e, int count) {
           std::cerr << "\revaluation " << count << ": kp " << Fixed(e.gains.kp, 0) << " ki "
                     << Fixed(e.gains.ki, 0) << " kv " << Fixed(e.gains.kv, 0) << " cost "
                     << Fixed(e.cost, 3) << "        " << std::flush;
@@ -215,27 +370,71 @@ void RunTune(const TuneOptions& options) {
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
 
-  if (!options.report_path.empty()) {
-    WriteFileAtomically(options.report_path, [&](std::ostream& out) { WriteReport(best, out); });
-  }
-  if (!options.output_path.empty()) {
-    WriteTunedScenario(options.template_path.empty() ? files.front() : options.template_path,
-                       options.output_path, kind, best, scenarios.size());
+  // An ensemble tune reports on plants it never saw: the tuned controller and the thesis's,
+  // with the first scenario's gains (section 8.2's in the shipped grid), side by side.
+  std::vector<control::TuneCase> reporting;
+  control::Evaluation reported;
+  control::Evaluation thesis;
+  const sim::LoopSettings& first_loop = scenarios.front().controller.rn_loop;
+  const control::Gains thesis_gains{first_loop.kp, first_loop.ki, first_loop.kv};
+  std::vector<NamedEvaluation> sets = {{ensemble ? "tuning" : "scenarios", &best, &tuning}};
+  if (ensemble) {
+    reporting =
+        control::DrawEnsemble(model, scenarios, ranges, options.seed, control::DrawSet::kReporting,
+                              static_cast<std::size_t>(options.holdout));
+    reported =
+        control::Evaluator(model, reporting, kind, settings.weights, options.threads)(best.gains);
+    thesis = control::Evaluator(model, reporting, sim::ControllerKind::kThesis, settings.weights,
+                                options.threads)(thesis_gains);
+    sets.push_back({"reporting", &reported, &reporting});
+    sets.push_back({"thesis", &thesis, &reporting});
   }
 
+  OutputSet outputs;
+  if (!options.report_path.empty()) {
+    outputs.Write(options.report_path, [&](std::ostream& out) { WriteReport(sets, out); });
+  }
+  if (!options.output_path.empty()) {
+    const std::string template_path =
+        options.template_path.empty() ? files.front() : options.template_path;
+    WriteScenarioFrom(
+        template_path, options.output_path,
+        {kind, best.gains, true,
+         std::string("R/N gains of the ") + sim::ControllerKindName(kind) +
+             " controller found by drillkit tune over " + std::to_string(tuning.size()) +
+             (ensemble ? " plants" : " scenarios") + " (mean cost " + Fixed(best.cost, 3) +
+             "), on " + std::filesystem::path(template_path).filename().string() + ".",
+         std::nullopt},
+        outputs);
+  }
+  if (!options.misses_dir.empty()) {
+    WriteMisses(options.misses_dir, files, reporting, reported, kind, outputs);
+  }
+  outputs.Commit();
+
+  const std::string runs = ensemble ? " plants drawn around the model" : " scenarios";
   std::cout << (options.gains.empty() ? "Tuned" : "Evaluated") << " the "
-            << sim::ControllerKindName(kind) << " controller on " << scenarios.size()
-            << " scenarios: " << evaluations << " evaluations, "
-            << static_cast<long>(evaluations) * static_cast<long>(scenarios.size())
+            << sim::ControllerKindName(kind) << " controller on " << tuning.size() << runs << ": "
+            << evaluations << " evaluations, "
+            << static_cast<long>(evaluations) * static_cast<long>(tuning.size())
             << " simulations in " << Fixed(seconds, 1) << " s on " << options.threads
             << " threads\n";
+  if (ensemble) {
+    std::cout << "Ensemble (seed " << options.seed << "): " << RangesText(ranges) << "; each of "
+              << scenarios.size() << " scenarios in turn. Tuning set: " << tuning.size()
+              << " plants (in-sample); reporting set: " << reporting.size()
+              << " other plants the tuning never saw (out-of-sample); thesis: the thesis kind "
+                 "with gains kp "
+              << Fixed(thesis_gains.kp, 1) << ", ki " << Fixed(thesis_gains.ki, 1) << ", kv "
+              << Fixed(thesis_gains.kv, 1) << " on the reporting set\n";
+  }
   std::cout << "R/N gains: kp " << Fixed(best.gains.kp, 1) << ", ki " << Fixed(best.gains.ki, 1)
             << ", kv " << Fixed(best.gains.kv, 1) << "\n";
   const WorstMargins margins = MarginsOver(model, scenarios, kind, best.gains);
-  std::cout << "Smallest margins: gain " << Fixed(margins.gain_margin_db, 1) << " dB ("
-            << margins.gain_margin_at << "), phase " << Fixed(margins.phase_margin_deg, 1)
-            << " deg (" << margins.phase_margin_at << ")\n";
-  PrintEvaluation(best, std::cout);
+  std::cout << "Smallest margins" << (ensemble ? " on the model" : "") << ": gain "
+            << Fixed(margins.gain_margin_db, 1) << " dB (" << margins.gain_margin_at << "), phase "
+            << Fixed(margins.phase_margin_deg, 1) << " deg (" << margins.phase_margin_at << ")\n";
+  PrintBreakdowns(sets, std::cout);
   if (!options.output_path.empty())
     std::cout << "Wrote " << DisplayPath(options.output_path) << '\n';
 }
@@ -269,6 +468,24 @@ void AddTuneCommand(CLI::App& app) {
   tune->add_option("--template", options->template_path,
                    "Scenario to copy for --output (default: the first scenario)");
   tune->add_option("--report", options->report_path, "Write every scenario's cost terms as CSV");
+  CLI::Option* ensemble =
+      tune->add_option("--ensemble", options->ensemble,
+                       "Tune on N plants drawn around the model (docs/control.md, Robustness)")
+          ->check(CLI::Range(1, 100000));
+  tune->add_option("--holdout", options->holdout,
+                   "With --ensemble: report on M other plants (default 200)")
+      ->check(CLI::Range(1, 100000))
+      ->needs(ensemble);
+  tune->add_option("--perturb", options->perturb,
+                   "With --ensemble: the ranges, e.g. K=0.3:3,x=0.15,y=0.15,feed_delay_s=0.1:0.4,"
+                   "feed_tau_s=0.15:0.6,rotary_wn=0.3,rpm=20:130 (default: these without rpm)")
+      ->needs(ensemble);
+  tune->add_option("--seed", options->seed, "With --ensemble: the draws' seed (default 1)")
+      ->needs(ensemble);
+  tune->add_option("--write-misses", options->misses_dir,
+                   "With --ensemble: write each reporting run that missed a target here, as "
+                   "PLANT.plant.json and PLANT.scenario.json for simulate --plant")
+      ->needs(ensemble);
   tune->callback([options] { RunTune(*options); });
 }
 

@@ -1,2 +1,2 @@
-drillkit_add_library(control SOURCES loop.cc tune.cc DEPENDS
+drillkit_add_library(control SOURCES ensemble.cc loop.cc tune.cc DEPENDS
                          drillkit::sim drillkit::model drillkit::filters Eigen3::Eigen)

@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "control/loop.h"
+#include "core/number_format.h"
 #include "sim/run_summary.h"
 
 namespace drillkit::control {
@@ -18,6 +19,7 @@ namespace {
 constexpr double kRnErrorTolerance = 0.01;
 constexpr double kOvershootTolerance = 0.05;
 constexpr double kProtOverTolerance_s = 1.0;
+constexpr double kStallTolerance_s = 1.0;
 constexpr double kRateLostTolerance = 0.02;
 // A run meets its targets only if it keeps the rate within 5 % of what the constraints allow
 // (the steady operating points' rate): a loop that holds R/N by drilling slowly does not.
@@ -71,6 +73,7 @@ CaseCost ScoreRun(const SteadyPoints& points,
   double ideal_rate_sum = 0.0;
   double lost_rate_sum = 0.0;
   std::map<std::size_t, double> over_s;  // by layer
+  double stalled_s = 0.0;                // the current stretch of stalled feed
   const std::size_t first_layer = result.samples.empty() ? 0 : result.samples.front().layer;
   for (const sim::Sample& s : result.samples) {
     if (s.layer == first_layer && s.time_s < weights.judge_from_s) continue;
@@ -82,6 +85,9 @@ CaseCost ScoreRun(const SteadyPoints& points,
     }
     c.overshoot_in_per_rev = std::max(c.overshoot_in_per_rev, s.rn_in_per_rev - preset);
     if (s.rot_psi > controller.rot_max_psi) over_s[s.layer] += period_s;
+    const bool stalled = s.feed_demand_psi <= controller.feed_min_psi && s.rn_in_per_rev < preset;
+    stalled_s = stalled ? stalled_s + period_s : 0.0;
+    c.stall_s = std::max(c.stall_s, stalled_s);
     ideal_rate_sum += point.rate_ft_per_hr;
     lost_rate_sum += std::max(0.0, point.rate_ft_per_hr - s.rate_ft_per_hr);
   }
@@ -91,6 +97,7 @@ CaseCost ScoreRun(const SteadyPoints& points,
 
   const sim::RunSummary summary = sim::Summarize(result, scenario.strata);
   for (const sim::LayerSummary& layer : summary.layers) {
+    if (layer.exit_time_s - layer.enter_time_s < weights.min_settling_s) continue;
     c.feed_ptp_psi = std::max(c.feed_ptp_psi, layer.feed_ptp_psi);
     // Where the layer's steady state regulates R/N, the settled R/N must reach the preset.
     const double rpm = scenario.schedule.RpmAt(layer.exit_time_s, layer.bottom_ft);
@@ -104,47 +111,74 @@ CaseCost ScoreRun(const SteadyPoints& points,
   c.cost = weights.rn_error * c.rn_error_in_per_rev / kRnErrorTolerance +
            weights.overshoot * c.overshoot_in_per_rev / kOvershootTolerance +
            weights.prot_over * c.prot_over_s / kProtOverTolerance_s +
+           weights.stall * c.stall_s / kStallTolerance_s +
            weights.rate_lost * c.rate_lost_fraction / kRateLostTolerance +
            weights.oscillation * swing * swing + weights.settled_error * settled * settled;
-  c.meets_targets =
-      c.feed_ptp_psi < kFeedSwingTolerance_psi && c.settled_error_in_per_rev <= kSettledTolerance &&
-      c.prot_over_s <= kProtOverTolerance_s && c.rate_lost_fraction <= kRateLostTarget;
+  c.meets_targets = MissedTargets(c).empty();
   return c;
 }
 
+std::vector<Miss> MissedTargets(const CaseCost& c) {
+  std::vector<Miss> missed;
+  if (!(c.feed_ptp_psi < kFeedSwingTolerance_psi)) {
+    missed.push_back({"settled feed swing", Fixed(c.feed_ptp_psi, 0) + " psi (< 50)"});
+  }
+  if (!(c.settled_error_in_per_rev <= kSettledTolerance)) {
+    missed.push_back(
+        {"settled R/N off the preset", Fixed(c.settled_error_in_per_rev, 3) + " in/rev (<= 0.02)"});
+  }
+  if (!(c.prot_over_s <= kProtOverTolerance_s)) {
+    missed.push_back({"P_rot over its maximum", Fixed(c.prot_over_s, 1) + " s (<= 1)"});
+  }
+  if (!(c.stall_s <= kStallTolerance_s)) {
+    missed.push_back({"feed stalled", Fixed(c.stall_s, 1) + " s (<= 1)"});
+  }
+  if (!(c.rate_lost_fraction <= kRateLostTarget)) {
+    missed.push_back({"rate lost", Fixed(100.0 * c.rate_lost_fraction, 1) + " % (<= 5)"});
+  }
+  return missed;
+}
+
+std::vector<TuneCase> CasesOnTheModel(const model::DrillModel& model,
+                                      const std::vector<sim::Scenario>& scenarios) {
+  std::vector<TuneCase> cases;
+  for (const sim::Scenario& scenario : scenarios) cases.push_back({scenario, model, ""});
+  return cases;
+}
+
 Evaluator::Evaluator(const model::DrillModel& model,
-                     const std::vector<sim::Scenario>& scenarios,
+                     std::vector<TuneCase> cases,
                      sim::ControllerKind kind,
                      const CostWeights& weights,
                      int threads)
-    : model_(model), scenarios_(scenarios), weights_(weights), threads_(threads) {
-  for (sim::Scenario& scenario : scenarios_) {
-    scenario.controller.kind = kind;
-    points_.emplace_back(model, scenario);
+    : model_(model), cases_(std::move(cases)), weights_(weights), threads_(threads) {
+  for (TuneCase& c : cases_) {
+    c.scenario.controller.kind = kind;
+    points_.emplace_back(c.plant, c.scenario);
   }
 }
 
 Evaluation Evaluator::operator()(const Gains& gains) const {
   Evaluation evaluation;
   evaluation.gains = gains;
-  evaluation.cases.resize(scenarios_.size());
+  evaluation.cases.resize(cases_.size());
   std::atomic<std::size_t> next{0};
   const auto work = [&] {
-    for (std::size_t i = next++; i < scenarios_.size(); i = next++) {
-      sim::Scenario scenario = scenarios_[i];
+    for (std::size_t i = next++; i < cases_.size(); i = next++) {
+      sim::Scenario scenario = cases_[i].scenario;
       scenario.controller = WithGains(scenario.controller, scenario.controller.kind, gains);
-      evaluation.cases[i] =
-          ScoreRun(points_[i], scenario, sim::Simulate(model_, scenario), weights_);
+      evaluation.cases[i] = ScoreRun(points_[i], scenario,
+                                     sim::Simulate(cases_[i].plant, model_, scenario), weights_);
     }
   };
   const int workers =
-      std::clamp(threads_, 1, static_cast<int>(std::max<std::size_t>(1, scenarios_.size())));
+      std::clamp(threads_, 1, static_cast<int>(std::max<std::size_t>(1, cases_.size())));
   std::vector<std::thread> pool;
   for (int t = 1; t < workers; ++t) pool.emplace_back(work);
   work();
   for (std::thread& t : pool) t.join();
   for (const CaseCost& c : evaluation.cases) {
-    evaluation.cost += c.cost / static_cast<double>(scenarios_.size());
+    evaluation.cost += c.cost / static_cast<double>(cases_.size());
   }
   return evaluation;
 }
@@ -155,20 +189,21 @@ Evaluation Evaluate(const model::DrillModel& model,
                     const Gains& gains,
                     const CostWeights& weights,
                     int threads) {
-  return Evaluator(model, scenarios, kind, weights, threads)(gains);
+  return Evaluator(model, CasesOnTheModel(model, scenarios), kind, weights, threads)(gains);
 }
 
 TuneResult Tune(const model::DrillModel& model,
-                const std::vector<sim::Scenario>& scenarios,
+                std::vector<TuneCase> cases,
                 const TuneSettings& settings,
                 const std::function<void(const Evaluation&, int)>& progress) {
   TuneResult result;
   result.best.cost = std::numeric_limits<double>::infinity();
-  const Evaluator evaluator(model, scenarios, settings.kind, settings.weights, settings.threads);
+  const Evaluator evaluator(model, std::move(cases), settings.kind, settings.weights,
+                            settings.threads);
   const auto evaluate = [&](const Gains& gains) {
     Evaluation e = evaluator(gains);
     ++result.evaluations;
-    result.simulations += static_cast<long>(scenarios.size());
+    result.simulations += static_cast<long>(evaluator.size());
     if (progress) progress(e, result.evaluations);
     if (e.cost < result.best.cost) result.best = e;
     return e.cost;

@@ -11,4 +11,10 @@ std::string Significant(double value, int significant) {
   return text.str();
 }
 
+std::string Fixed(double value, int decimals) {
+  std::ostringstream text;
+  text << std::fixed << std::setprecision(decimals) << value;
+  return text.str();
+}
+
 }  // namespace drillkit

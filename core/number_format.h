@@ -8,4 +8,7 @@ namespace drillkit {
 // messages and tables print numbers.
 std::string Significant(double value, int significant = 6);
 
+// `value` with exactly `decimals` decimals ("0.950").
+std::string Fixed(double value, int decimals);
+
 }  // namespace drillkit

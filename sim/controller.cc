@@ -303,9 +303,13 @@ double Controller::Update(ControllerState& state, const ControllerInputs& inputs
     cap_psi = std::min(cap_psi, inputs.feed_psi + (s.rot_preset_psi - inputs.rot_psi) / slope);
   }
   if (demand > cap_psi) {
-    // The loop is held at the cap (back-calculation), and resumes from it.
+    // The loop is held at the cap (back-calculation), and resumes from it; the integral is
+    // held within the feed range. Without that, held at the cap with R/N far below its
+    // preset (a rock too hard for the preset: a proportional term of 4900 psi), the
+    // integral went 3100 psi below 0, and at the next, softer rock the demand sat at 0 for
+    // 4 s after R/N fell below its preset (issue 16's ensemble).
     demand = std::max(cap_psi, s.feed_min_psi);
-    active.integral_psi = demand - proportional + minor;
+    active.integral_psi = std::clamp(demand - proportional + minor, s.feed_min_psi, s.feed_max_psi);
   }
   // External reset: the idle loop would hand over this very demand.
   idle.integral_psi = demand - idle_loop.kp * idle.filtered_error + idle_minor;

@@ -72,8 +72,11 @@ struct ScheduleSettings {
   // the estimate's transients. The nominal model needs 0.24-1.6.
   double min_scale = 0.02;
   double max_scale = 10.0;
-  // W below this is not used to estimate g (the bit barely loaded), psi > 0.
-  double min_feed_psi = 100.0;
+  // W below this is not used to estimate g (the bit barely loaded), psi > 0. A rock 3x
+  // faster than its model can need 35-50 psi for the preset; with 100 psi here the gain
+  // stayed at its last estimate above that, 8x too high, and the feed swung 70-90 psi in
+  // such rocks (issue 16's ensemble).
+  double min_feed_psi = 10.0;
   // Override of the R/N loop by the rotation pressure (min-select): entering a harder rock
   // R/N falls and the loop raises the feed, but the switch to P_rot regulation acts only
   // once P_rot is over its maximum and then after the actuator's delay and lag, which holds
@@ -206,7 +209,8 @@ struct ControllerState {
 // conditional integration as anti-windup (the integral is not advanced while the demand is
 // saturated in the direction of the error); the idle loop's integral tracks the applied
 // demand (external reset), and on a switch the new loop's integral is preloaded so that the
-// demand does not jump.
+// demand does not jump. Held at a cap (the scheduled kinds' override, the feed-forward),
+// the integral is back-calculated to hold the demand there, within the feed range.
 class Controller {
  public:
   explicit Controller(const ControllerSettings& settings);

@@ -72,22 +72,29 @@ void Scenario::Validate() const {
 }
 
 SimulationResult Simulate(const model::DrillModel& model, const Scenario& scenario, bool record) {
+  return Simulate(model, model, scenario, record);
+}
+
+SimulationResult Simulate(const model::DrillModel& plant_model,
+                          const model::DrillModel& believed_model,
+                          const Scenario& scenario,
+                          bool record) {
   scenario.Validate();
-  const Plant plant(model, scenario.strata, scenario.plant);
+  const Plant plant(plant_model, scenario.strata, scenario.plant);
   const Controller controller(scenario.controller);
   const ControllerSettings& settings = scenario.controller;
   std::optional<FeedForward> feed_forward;
   const model::Strata& believed = scenario.known_strata ? *scenario.known_strata : scenario.strata;
-  if (settings.feed_forward.enabled) feed_forward.emplace(model, believed, settings);
+  if (settings.feed_forward.enabled) feed_forward.emplace(believed_model, believed, settings);
   // What the scheduled kinds know of the rock at the bit: eq. 5.2's x and table 5.4's b.
   std::vector<std::pair<double, double>> layer_exponents;
   for (const model::Layer& layer : believed.layers()) {
-    const model::Rock& rock = model.RockById(layer.rock_id);
+    const model::Rock& rock = believed_model.RockById(layer.rock_id);
     constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
-    layer_exponents.push_back(
-        settings.schedule.rock_known
-            ? std::make_pair(rock.penetration_rate.x, model.DisturbanceLaw(layer.rock_id).b)
-            : std::make_pair(kUnknown, kUnknown));
+    layer_exponents.push_back(settings.schedule.rock_known
+                                  ? std::make_pair(rock.penetration_rate.x,
+                                                   believed_model.DisturbanceLaw(layer.rock_id).b)
+                                  : std::make_pair(kUnknown, kUnknown));
   }
   const long steps_per_period = std::lround(scenario.controller.period_s / scenario.plant.step_s);
   const long max_periods =

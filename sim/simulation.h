@@ -71,4 +71,13 @@ SimulationResult Simulate(const model::DrillModel& model,
                           const Scenario& scenario,
                           bool record = true);
 
+// The same on a plant that is not what the controller believes: the plant runs
+// `plant_model`'s laws and actuators, while the scheduled kinds' exponents and the
+// feed-forward's laws come from `believed_model` (a plant drawn around its model,
+// control/ensemble.h). Both must hold every rock of the strata.
+SimulationResult Simulate(const model::DrillModel& plant_model,
+                          const model::DrillModel& believed_model,
+                          const Scenario& scenario,
+                          bool record = true);
+
 }  // namespace drillkit::sim

@@ -75,6 +75,47 @@ TEST(ScoreRun, TermsInClosedForm) {
   EXPECT_TRUE(ScoreRun(SteadyPoints(model, scenario), scenario, run, weights).meets_targets);
 }
 
+// A made-up run through the sandy shale to anvil rock interface at 130 rev/min, at the steady
+// rate with R/N at the preset: 20 s in the sandy shale, with the demand at 0 and R/N at 0.4
+// for 1.5 s from t = 8 s (a stall), then the anvil rock with the feed swinging 200 psi
+// peak-to-peak. A layer drilled in less than min_settling_s (5 s) has no settled part: its
+// swing is not judged after 3 s in the anvil rock, and is after 8 s.
+TEST(ScoreRun, StallsAndTheSettledPartOfShortLayers) {
+  const model::DrillModel model = DeltaMine();
+  const sim::Scenario scenario = Sample(model, "robust/sandy_shale-to-anvil_rock_sandstone-130");
+  const SteadyPoints points(model, scenario);
+  const auto run_with = [&](double anvil_s) {
+    sim::SimulationResult run;
+    for (int k = 0; 0.1 * k <= 20.0 + anvil_s + 1e-9; ++k) {
+      sim::Sample s;
+      s.time_s = 0.1 * k;
+      s.layer = s.time_s < 20.0 ? 0 : 1;
+      s.depth_ft = s.layer == 0 ? 0.4 * s.time_s / 20.0 : 0.4 + 0.01 * (s.time_s - 20.0);
+      s.rpm_setpoint = 130.0;
+      const OperatingPoint& point =
+          points.At(s.layer == 0 ? "sandy_shale" : "anvil_rock_sandstone", 130.0);
+      s.rate_ft_per_hr = point.rate_ft_per_hr;
+      s.rn_in_per_rev = 0.5;
+      s.feed_psi = s.feed_demand_psi = 1000.0 + (s.layer == 1 && k % 10 < 5 ? 200.0 : 0.0);
+      s.rot_psi = 2000.0;
+      if (k >= 80 && k < 95) {
+        s.feed_demand_psi = 0.0;
+        s.rn_in_per_rev = 0.4;
+      }
+      run.samples.push_back(s);
+    }
+    return ScoreRun(points, scenario, run, {});
+  };
+  const CaseCost short_anvil = run_with(3.0);
+  EXPECT_NEAR(short_anvil.stall_s, 1.5, 1e-9);
+  EXPECT_DOUBLE_EQ(short_anvil.feed_ptp_psi, 0.0);
+  ASSERT_EQ(MissedTargets(short_anvil).size(), 1u);
+  EXPECT_EQ(MissedTargets(short_anvil)[0].Text(), "feed stalled 1.5 s (<= 1)");
+  const CaseCost long_anvil = run_with(8.0);
+  EXPECT_NEAR(long_anvil.feed_ptp_psi, 200.0, 1e-9);
+  EXPECT_FALSE(long_anvil.meets_targets);
+}
+
 // The cases are independent: the evaluation is the same on one thread or two.
 TEST(Evaluate, DoesNotDependOnTheThreadCount) {
   const model::DrillModel model = DeltaMine();
@@ -103,9 +144,10 @@ TEST(Tune, ImprovesOnTheGridAndMeetsTheTargets) {
   settings.kv_grid = {50.0};
   settings.refine_evaluations = 12;
   double grid_best = std::numeric_limits<double>::infinity();
-  const TuneResult result = Tune(model, scenarios, settings, [&](const Evaluation& e, int count) {
-    if (count <= 4) grid_best = std::min(grid_best, e.cost);
-  });
+  const TuneResult result =
+      Tune(model, CasesOnTheModel(model, scenarios), settings, [&](const Evaluation& e, int count) {
+        if (count <= 4) grid_best = std::min(grid_best, e.cost);
+      });
   EXPECT_EQ(result.evaluations, 16);
   EXPECT_EQ(result.simulations, 48);
   EXPECT_LE(result.best.cost, grid_best);
@@ -221,8 +263,8 @@ TEST(FeedForward, CutsTheHardToSoftPeakWithoutLosingRate) {
 }
 
 // A longer lead lowers the peak and costs rate (docs/control.md): with the scheduled loop,
-// leads of 0.5, 0.8 and 1.2 s give peaks of 0.615, 0.530 and 0.504 in/rev and lose 0.5, 0.8
-// and 1.2 % of the average rate (the run's time through the five layers against feedback
+// leads of 0.5, 0.8 and 1.2 s give peaks of 0.615, 0.530 and 0.504 in/rev and lose 0.5, 0.65
+// and 1.03 % of the average rate (the run's time through the five layers against feedback
 // alone's). The summary prints the peak to 3 decimals and the times to 0.1 s, so 0.002 in/rev
 // and 0.15 % are allowed.
 TEST(FeedForward, ALongerLeadLowersThePeakAndCostsRate) {
@@ -230,7 +272,7 @@ TEST(FeedForward, ALongerLeadLowersThePeakAndCostsRate) {
   const double feedback_s = sim::Simulate(model, Sample(model, "fig8-3-scheduled")).end_time_s;
   const struct {
     double lead_s, peak_in_per_rev, rate_lost_percent;
-  } cases[] = {{0.5, 0.615, 0.5}, {0.8, 0.530, 0.8}, {1.2, 0.504, 1.2}};
+  } cases[] = {{0.5, 0.615, 0.5}, {0.8, 0.530, 0.65}, {1.2, 0.504, 1.03}};
   for (const auto& c : cases) {
     SCOPED_TRACE(c.lead_s);
     sim::Scenario ahead = Sample(model, "fig8-3-feed-forward");

@@ -61,8 +61,8 @@ TEST(Scheduling, MultiplierIsBounded) {
   controller.Update(state, flat);
   EXPECT_DOUBLE_EQ(state.gain.scale, 10.0);
   // Below min_feed_psi nothing is estimated and the multiplier stays at 1.
-  ControllerInputs unloaded{0.05, 2000.0, 50.0, 0.3};
-  state = controller.Initial(50.0, unloaded);
+  ControllerInputs unloaded{0.05, 2000.0, 5.0, 0.3};
+  state = controller.Initial(5.0, unloaded);
   controller.Update(state, unloaded);
   EXPECT_DOUBLE_EQ(state.gain.scale, 1.0);
 }
@@ -289,6 +289,37 @@ TEST(Scheduling, NoStallEnteringARockThreeTimesFasterWithASlowFeed) {
       }
     }
     EXPECT_LT(longest_s, 1.0);
+  }
+}
+
+// A plant that is not what the controller believes: Sandy Shale twice as fast and 0.15
+// steeper in W than the model says. The plant drills its own laws (R/N settles at the preset
+// at the plant's W for it, eq 5.2 solved for W), while the schedule divides by the gain the
+// believed x gives, g = x_model (R/N) / W; believing the plant instead, by x_plant.
+TEST(Scheduling, APlantDrillsItsLawsWhileTheScheduleBelievesTheModel) {
+  const model::DrillModel model =
+      model::ReadModelFile(testing::SourcePath("samples/models/delta-mine-1990.json"));
+  model::DrillModel plant = model;
+  model::PenetrationRateLaw& law = plant.rocks.at("sandy_shale").penetration_rate;
+  law.K *= 2.0;
+  law.x += 0.15;
+  const Scenario scenario = ReadScenarioForModel(
+      testing::SourcePath("samples/scenarios/robust/sandy_shale-130.json"), model);
+  Scenario scheduled = scenario;
+  scheduled.controller.kind = ControllerKind::kScheduled;
+  for (const bool believes_model : {true, false}) {
+    SCOPED_TRACE(believes_model);
+    const SimulationResult run =
+        believes_model ? Simulate(plant, model, scheduled) : Simulate(plant, scheduled);
+    const Sample& end = run.samples.back();
+    EXPECT_NEAR(end.rn_in_per_rev, 0.5, 1e-3);
+    const double speed_rpm = end.rpm;
+    const double w_psi =
+        std::pow(5.0 * 0.5 * speed_rpm / (law.K * std::pow(speed_rpm, law.y)), 1.0 / law.x);
+    EXPECT_NEAR(end.feed_psi, w_psi, 2e-3 * w_psi);
+    const double x = believes_model ? model.rocks.at("sandy_shale").penetration_rate.x : law.x;
+    const double expected = 2e-4 / (x * end.rn_in_per_rev / end.feed_psi);
+    EXPECT_NEAR(end.gain_scale, expected, 2e-3 * expected);
   }
 }
 
