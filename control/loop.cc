@@ -174,7 +174,8 @@ LinearLoop::LinearLoop(const model::DrillModel& model,
   if (!rn) scale_ = 1.0;
   kp_ = loop.kp;
   ki_ = controller.integral_gain == sim::IntegralGain::kPerSecond ? loop.ki * period_s_ : loop.ki;
-  error_keep_ = std::exp(-2.0 * std::numbers::pi * loop.error_filter_hz * period_s_);
+  error_keep_ =
+      std::exp(-2.0 * std::numbers::pi * sim::ErrorFilterHz(loop, controller.kind) * period_s_);
   derivative_ = controller.minor_loop == sim::MinorLoop::kDerivative;
   if (derivative_) {
     minor_keep_ = loop.minor_filter_s / (loop.minor_filter_s + period_s_);

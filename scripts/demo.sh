@@ -137,6 +137,12 @@ echo "== The gain-scheduled R/N loop tuned on the re-fitted plant over the robus
 "$drillkit" simulate --model "$out/fitted-model.json" --scenario "$out/fig8-3-tuned.json" \
   -o "$out/fig8-3-tuned.csv" --plot "$out/fig8-3-tuned.svg"
 echo
+echo "== The tuned loop on 200 plants drawn around the re-fitted model that it was not tuned on"
+gains=$(python3 -c 'import json, sys; loop = json.load(open(sys.argv[1]))["controller"]["rn_loop"]; print(",".join(str(loop[k]) for k in ("kp", "ki", "kv")))' "$out/fig8-3-tuned.json")
+"$drillkit" tune --model "$out/fitted-model.json" --scenarios samples/scenarios/fig8-3.json \
+  --gains "$gains" --ensemble 1 --holdout 200 --perturb rpm=20:130 \
+  --report "$out/ensemble.costs.csv" --write-misses "$out/ensemble-misses" | grep -v "^  missed:"
+echo
 echo "== Figure 8.5's speeds with the tuned scheduled loop, and strata feed-forward on fig 8.3"
 "$drillkit" simulate --model samples/models/delta-mine-1990.json \
   --scenario samples/scenarios/fig8-5-scheduled.json --plot "$out/fig8-5-scheduled.svg"
@@ -151,5 +157,6 @@ echo "spectra $out/actuator-steps.psd.csv, the re-fitted model $out/fitted-model
 echo "fig 8.3 run $out/fig8-3-fitted.csv, and its validation against the feed-steps log"
 echo "$out/feed-steps-five-rocks.validation.csv, and the report $out/report.html;"
 echo "the margins of figure 8.4's gains $out/fig8-4.margins.{csv,svg}, the tuned scheduled"
-echo "controller $out/fig8-3-tuned.json with its costs, margins and run, and the scheduled"
-echo "fig 8.5 and feed-forward fig 8.3 figures."
+echo "controller $out/fig8-3-tuned.json with its costs, margins and run, its costs on 200"
+echo "plants drawn around the model $out/ensemble.costs.csv (each miss in $out/ensemble-misses),"
+echo "and the scheduled fig 8.5 and feed-forward fig 8.3 figures."

@@ -18,7 +18,8 @@ void ValidateLoop(const LoopSettings& loop, const std::string& name) {
   Require(finite_non_negative(loop.kp), name + ".kp", "a finite gain >= 0");
   Require(finite_non_negative(loop.ki), name + ".ki", "a finite gain >= 0");
   Require(finite_non_negative(loop.kv), name + ".kv", "a finite gain >= 0");
-  Require(std::isfinite(loop.error_filter_hz) && loop.error_filter_hz > 0.0,
+  Require(!loop.error_filter_hz ||
+              (std::isfinite(*loop.error_filter_hz) && *loop.error_filter_hz > 0.0),
           name + ".error_filter_hz", "a positive frequency");
   Require(std::isfinite(loop.minor_filter_s) && loop.minor_filter_s > 0.0, name + ".minor_filter_s",
           "a positive time constant");
@@ -57,6 +58,11 @@ void ValidateAdaptive(const AdaptiveSettings& a) {
 }
 
 }  // namespace
+
+double ErrorFilterHz(const LoopSettings& loop, ControllerKind kind) {
+  if (loop.error_filter_hz) return *loop.error_filter_hz;
+  return kind == ControllerKind::kThesis ? 1.0 : 50.0;
+}
 
 const char* ControllerKindName(ControllerKind kind) {
   switch (kind) {
@@ -111,8 +117,8 @@ Mode NextMode(Mode current, double rn_in_per_rev, double rot_psi, const Controll
 
 Controller::Controller(const ControllerSettings& settings)
     : settings_((settings.Validate(), settings)),
-      rn_error_keep_(Keep(settings.rn_loop.error_filter_hz, settings.period_s)),
-      rot_error_keep_(Keep(settings.rot_loop.error_filter_hz, settings.period_s)),
+      rn_error_keep_(Keep(ErrorFilterHz(settings.rn_loop, settings.kind), settings.period_s)),
+      rot_error_keep_(Keep(ErrorFilterHz(settings.rot_loop, settings.kind), settings.period_s)),
       estimate_keep_(std::exp(-settings.period_s / settings.schedule.estimate_lag_s)),
       feed_lag_keep_(std::exp(-settings.period_s / settings.adaptive.measurement_lag_s)) {}
 

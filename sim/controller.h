@@ -1,6 +1,7 @@
 #pragma once
 
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -34,9 +35,10 @@ struct LoopSettings {
   double kp = 0.0;  // >= 0
   double ki = 0.0;  // >= 0
   double kv = 0.0;  // >= 0
-  // Single-pole low-pass on the error, H(s) = 1 / (1 + s / (2 pi f)); section 8.2 says
-  // 50 Hz. Discretised exactly (impulse invariance of the pole): a = e^(-2 pi f T).
-  double error_filter_hz = 50.0;  // > 0
+  // Single-pole low-pass on the error, H(s) = 1 / (1 + s / (2 pi f)), discretised exactly
+  // (impulse invariance of the pole): a = e^(-2 pi f T). > 0; absent: the kind's default
+  // (ErrorFilterHz).
+  std::optional<double> error_filter_hz = std::nullopt;
   // Tn of the minor loop, s (> 0); the thesis gives no value.
   double minor_filter_s = 0.1;
   // The minor loop's output is clamped to +- this, psi (> 0): derivative limiting.
@@ -143,6 +145,16 @@ struct ControllerSettings {
   // Throws drillkit::Error naming the first invalid field.
   void Validate() const;
 };
+
+// The error filter's cutoff in force for `loop` under `kind`: its own, or the kind's default.
+// The thesis's controller: 1 Hz. Section 8.2 prints 50 Hz, which at 10 Hz sampling keeps e^-31
+// of the filter's memory per sample and filters nothing; 1 Hz is the reading that reproduces
+// every behaviour section 8.2 reports for figures 8.3-8.6, 8.4's "much longer settling" in
+// Sandy Shale included (docs/validation.md; the printed 50 Hz is the setting). The scheduled
+// and adaptive kinds, which the thesis does not have: 50 Hz, no filter. The 1 Hz filter's lag
+// cost them 4 of the 200 plants of the ensemble acceptance (191 met the targets against 195;
+// docs/control.md).
+double ErrorFilterHz(const LoopSettings& loop, ControllerKind kind);
 
 // Section 7.2.4's switching logic as one transition function. `rn_in_per_rev` and
 // `rot_psi` are the values the switch sees (the filtered errors turned back into levels).

@@ -19,12 +19,12 @@ STRATA = os.path.join(ROOT, "samples/strata/chapter8-five-layers.json")
 
 # (label, controller overrides, plant overrides); the first row is drillkit's default.
 READINGS = [
-    ("default: Ki per sample, 1-sample computation delay, derivative minor loop, 50 Hz error filter, exact delay", {}, {}),
+    ("default: Ki per sample, 1-sample computation delay, derivative minor loop, 1 Hz error filter, exact delay", {}, {}),
     ("Ki per second", {"integral_gain": "per_second"}, {}),
     ("no computation delay", {"computation_delay_samples": 0}, {}),
     ("Ki per second, no computation delay", {"integral_gain": "per_second", "computation_delay_samples": 0}, {}),
     ("minor loop as printed, Kv/(1+Tn s)", {"minor_loop": "lag"}, {}),
-    ("error filter 1 Hz", {"error_filter_hz": 1.0}, {}),
+    ("error filter 50 Hz, as printed", {"error_filter_hz": 50.0}, {}),
     ("4th-order Pade delays", {}, {"delay": "pade4"}),
 ]
 

@@ -169,7 +169,7 @@ TEST(DrawEnsemble, DrawsTheStatedDistributions) {
 // plants) meet every target in at least 97 % of the runs: 195 of 200 measured. The five
 // misses lose 5.3-8.4 % of the rate at 85-126 rev/min with feed delays of 0.32-0.39 s (one
 // also settles 0.022 in/rev off the preset). The thesis's controller and gains on the same
-// plants meet them in 10 (5 %).
+// plants meet them in 8 (4 %).
 TEST(Ensemble, ScheduledGainsMeetTheTargetsOnPlantsTheyWereNotTunedOn) {
   const model::DrillModel model = DeltaMine();
   PerturbRanges ranges;
@@ -194,7 +194,7 @@ TEST(Ensemble, ScheduledGainsMeetTheTargetsOnPlantsTheyWereNotTunedOn) {
   }
   EXPECT_GE(meeting, 194);  // 97 %
   EXPECT_EQ(meeting, 195);
-  EXPECT_EQ(thesis_meeting, 10);
+  EXPECT_EQ(thesis_meeting, 8);
 }
 
 }  // namespace

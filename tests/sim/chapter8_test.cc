@@ -1,7 +1,10 @@
 // The behaviours section 8.2 reports for figures 8.3-8.6, asserted on the four sample
-// scenarios run on the Delta Mine model. Depth tolerances follow the thesis's words: "near
-// 0.3 ft" is read as inside the layer, "near 1.1 ft" and "near 4.1 ft" as within 0.15 ft.
+// scenarios run on the Delta Mine model, with the default readings (docs/validation.md).
+// Depth tolerances follow the thesis's words: "near 0.3 ft" is read as 0.1-0.5 ft, "near
+// 1.1 ft" and "near 4.1 ft" as within 0.15 ft, "about 0.15 ft" as 0.1-0.2 ft.
 #include <gtest/gtest.h>
+
+#include <optional>
 
 #include "model/model_file.h"
 #include "sim/run_summary.h"
@@ -22,11 +25,13 @@ struct FigureRun {
   }
 };
 
-FigureRun RunFigure(const std::string& name) {
+FigureRun RunFigure(const std::string& name, std::optional<double> error_filter_hz = {}) {
   const model::DrillModel model =
       model::ReadModelFile(testing::SourcePath("samples/models/delta-mine-1990.json"));
-  const Scenario scenario =
+  Scenario scenario =
       ReadScenarioForModel(testing::SourcePath("samples/scenarios/" + name + ".json"), model);
+  scenario.controller.rn_loop.error_filter_hz = error_filter_hz;
+  scenario.controller.rot_loop.error_filter_hz = error_filter_hz;
   FigureRun run;
   run.result = Simulate(model, scenario);
   run.summary = Summarize(run.result, scenario.strata);
@@ -48,11 +53,12 @@ bool Oscillates(const LayerSummary& layer) {
 TEST(Figure83, SwitchesAndSettlesAsTheThesisReports) {
   const FigureRun run = RunFigure("fig8-3");
   ASSERT_TRUE(run.result.reached_stop_depth);
-  // P_rot regulation inside Bankston Fork Limestone (thesis: near 0.3 ft).
+  // P_rot regulation at 2800 psi in Bankston Fork Limestone, near 0.3 ft.
   const ModeSwitch* to_prot = SwitchTo(run, Mode::kRotationPressure, 0.0);
   ASSERT_NE(to_prot, nullptr);
-  EXPECT_GT(to_prot->depth_ft, 0.0);
-  EXPECT_LT(to_prot->depth_ft, 1.0);
+  EXPECT_GE(to_prot->depth_ft, 0.1);
+  EXPECT_LE(to_prot->depth_ft, 0.5);
+  EXPECT_NEAR(run.Layer("bankston_fork_limestone").settled_rot_psi, 2800.0, 5.0);
   // Back to R/N early in Sandy Shale (near 1.1 ft), R/N peaking near 0.7 in/rev.
   const ModeSwitch* to_rn = SwitchTo(run, Mode::kPenetrationPerRev, 1.0);
   ASSERT_NE(to_rn, nullptr);
@@ -74,8 +80,15 @@ TEST(Figure83, SwitchesAndSettlesAsTheThesisReports) {
 TEST(Figure84, HigherGainsOscillateInTheSofterRocks) {
   const FigureRun run = RunFigure("fig8-4");
   const FigureRun base = RunFigure("fig8-3");
-  // Sandy Shale settles slower than with the fig 8.3 gains: it still swings at its end.
+  // P_rot regulation in Bankston Fork, back to R/N near 1.1 ft.
+  EXPECT_GT(run.Layer("bankston_fork_limestone").prot_mode_fraction, 0.99);
+  const ModeSwitch* to_rn = SwitchTo(run, Mode::kPenetrationPerRev, 1.0);
+  ASSERT_NE(to_rn, nullptr);
+  EXPECT_NEAR(to_rn->depth_ft, 1.1, 0.15);
+  // "Much longer settling" in Sandy Shale: still swinging at the layer's end, far more than
+  // with the fig 8.3 gains, but decaying.
   EXPECT_GT(run.Layer("sandy_shale").feed_ptp_psi, 5.0 * base.Layer("sandy_shale").feed_ptp_psi);
+  EXPECT_EQ(run.Layer("sandy_shale").oscillation, Oscillation::kDecaying);
   // A growing oscillation in Anvil Rock Sandstone, a limit cycle in Lawson Shale.
   EXPECT_EQ(run.Layer("anvil_rock_sandstone").oscillation, Oscillation::kGrowing);
   EXPECT_EQ(run.Layer("lawson_shale").oscillation, Oscillation::kSustained);
@@ -85,11 +98,18 @@ TEST(Figure84, HigherGainsOscillateInTheSofterRocks) {
   EXPECT_GT(run.Layer("brereton_limestone").prot_mode_fraction, 0.99);
 }
 
+// The error filter as printed, 50 Hz, filters nothing at 10 Hz, and 8.4's Sandy Shale keeps
+// a 390 psi limit cycle instead of settling; the default 1 Hz reading settles it.
+TEST(Figure84, ThePrinted50HzFilterLeavesSandyShaleOscillating) {
+  EXPECT_EQ(RunFigure("fig8-4", 50.0).Layer("sandy_shale").oscillation, Oscillation::kSustained);
+  EXPECT_EQ(RunFigure("fig8-4", 1.0).Layer("sandy_shale").oscillation, Oscillation::kDecaying);
+}
+
 TEST(Figure85, LowSpeedInTheShalesOscillates) {
   const FigureRun run = RunFigure("fig8-5");
   // Sustained oscillation in Sandy Shale at 30 rev/min, instability in Lawson Shale at
   // 45 rev/min (bounded by the feed saturation into a limit cycle).
-  EXPECT_TRUE(Oscillates(run.Layer("sandy_shale")));
+  EXPECT_EQ(run.Layer("sandy_shale").oscillation, Oscillation::kSustained);
   EXPECT_GT(run.Layer("sandy_shale").feed_ptp_psi, 300.0);
   EXPECT_TRUE(Oscillates(run.Layer("lawson_shale")));
   EXPECT_GT(run.Layer("lawson_shale").feed_ptp_psi, 300.0);
@@ -119,7 +139,7 @@ TEST(Figure86, LowerGainsDampTheShalesButSlowTheHardToSoftTransition) {
     return first < 0.0 ? 0.0 : last - first;
   };
   EXPECT_GT(distance_above(run), distance_above(faster));
-  EXPECT_NEAR(distance_above(run), 0.15, 0.1);
+  EXPECT_NEAR(distance_above(run), 0.15, 0.05);
 }
 
 }  // namespace

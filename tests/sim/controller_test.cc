@@ -10,11 +10,25 @@
 namespace drillkit::sim {
 namespace {
 
+// Section 8.2's gains, with its printed 50 Hz error filter, which at 10 Hz passes the error
+// through (e^-31 of memory per sample), so each Update is one closed-form step.
 ControllerSettings Thesis() {
-  ControllerSettings s;  // section 8.2
-  s.rn_loop = {4000.0, 500.0, 50.0};
-  s.rot_loop = {0.05, 0.1, 0.0};
+  ControllerSettings s;
+  s.rn_loop = {4000.0, 500.0, 50.0, 50.0};
+  s.rot_loop = {0.05, 0.1, 0.0, 50.0};
   return s;
+}
+
+// The error filter in force: the loop's own cutoff, or 1 Hz for the thesis's controller (the
+// reading that reproduces section 8.2) and none (50 Hz) for the scheduled kinds.
+TEST(ErrorFilterHz, TheLoopsOwnOrItsKindsDefault) {
+  LoopSettings loop;
+  EXPECT_EQ(ErrorFilterHz(loop, ControllerKind::kThesis), 1.0);
+  EXPECT_EQ(ErrorFilterHz(loop, ControllerKind::kScheduled), 50.0);
+  EXPECT_EQ(ErrorFilterHz(loop, ControllerKind::kAdaptive), 50.0);
+  loop.error_filter_hz = 20.0;
+  EXPECT_EQ(ErrorFilterHz(loop, ControllerKind::kThesis), 20.0);
+  EXPECT_EQ(ErrorFilterHz(loop, ControllerKind::kScheduled), 20.0);
 }
 
 // Section 7.2.4, case by case.
