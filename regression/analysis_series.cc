@@ -251,19 +251,19 @@ AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
   return series;
 }
 
-SeriesSampler::SeriesSampler(const AnalysisSeries& series) {
-  const auto column = [&](acquisition::Quantity q) {
-    for (std::size_t i = 0; i < series.other_quantities.size(); ++i) {
-      if (series.other_quantities[i] == q) return static_cast<int>(i);
-    }
-    return -1;
-  };
-  axes_[0] = column(acquisition::Quantity::kVibrationAxial);
-  axes_[1] = column(acquisition::Quantity::kVibrationTransverse);
-  axes_[2] = column(acquisition::Quantity::kVibrationLongitudinal);
-  bailing_ = column(acquisition::Quantity::kBailingAirPressure);
-  speed_setpoint_ = column(acquisition::Quantity::kRotarySpeedSetpoint);
+int AnalysisSeries::OtherColumn(acquisition::Quantity quantity) const {
+  for (std::size_t i = 0; i < other_quantities.size(); ++i) {
+    if (other_quantities[i] == quantity) return static_cast<int>(i);
+  }
+  return -1;
 }
+
+SeriesSampler::SeriesSampler(const AnalysisSeries& series)
+    : axes_{series.OtherColumn(acquisition::Quantity::kVibrationAxial),
+            series.OtherColumn(acquisition::Quantity::kVibrationTransverse),
+            series.OtherColumn(acquisition::Quantity::kVibrationLongitudinal)},
+      bailing_(series.OtherColumn(acquisition::Quantity::kBailingAirPressure)),
+      speed_setpoint_(series.OtherColumn(acquisition::Quantity::kRotarySpeedSetpoint)) {}
 
 ObservationSample SeriesSampler::Sample(const SeriesRow& r) const {
   const auto other = [&](int c) { return c >= 0 ? r.others[static_cast<std::size_t>(c)] : kNaN; };

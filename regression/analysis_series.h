@@ -51,6 +51,10 @@ struct AnalysisSeries {
   std::vector<acquisition::Quantity> other_quantities;  // and what each measures; the
                                                         // vibration axes hold window RMS
   std::vector<SeriesRow> rows;
+
+  // The column of SeriesRow::others that holds `quantity`, or -1: channels are found by what
+  // they measure, never by the name a channel map gave them.
+  int OtherColumn(acquisition::Quantity quantity) const;
 };
 
 // A series row as an observation sample: the vibration axes' window RMS and the bailing

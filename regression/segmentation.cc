@@ -7,14 +7,6 @@
 namespace drillkit::regression {
 namespace {
 
-// The series column of a named other channel, or -1.
-int Column(const AnalysisSeries& series, const std::string& name) {
-  for (std::size_t i = 0; i < series.other_names.size(); ++i) {
-    if (series.other_names[i] == name) return static_cast<int>(i);
-  }
-  return -1;
-}
-
 std::string Seconds(double t) {
   std::ostringstream text;
   text.precision(1);
@@ -37,8 +29,8 @@ std::vector<Plateau> FindPlateaus(const AnalysisSeries& series,
                                   bool on_bottom,
                                   SegmentationReport& report) {
   const auto& rows = series.rows;
-  const int feed_sp = Column(series, "feed_setpoint");
-  const int speed_sp = Column(series, "rotary_speed_setpoint");
+  const int feed_sp = series.OtherColumn(acquisition::Quantity::kFeedSetpoint);
+  const int speed_sp = series.OtherColumn(acquisition::Quantity::kRotarySpeedSetpoint);
   report.used_feed_setpoint = feed_sp >= 0;
   report.used_speed_setpoint = speed_sp >= 0;
   const std::size_t window = static_cast<std::size_t>(std::max(1.0, std::round(series.rate_hz)));

@@ -14,13 +14,6 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-int Column(const regression::AnalysisSeries& s, const std::string& name) {
-  for (std::size_t i = 0; i < s.other_names.size(); ++i) {
-    if (s.other_names[i] == name) return static_cast<int>(i);
-  }
-  return -1;
-}
-
 ChannelFit Fit(const std::vector<double>& y,
                const std::vector<double>& y_hat,
                const std::vector<std::size_t>& rows) {
@@ -88,8 +81,8 @@ Replay ReplayLog(const regression::AnalysisSeries& series,
   Replay r;
   const auto& rows = series.rows;
   if (rows.empty()) return r;
-  const int feed_sp = Column(series, "feed_setpoint");
-  const int speed_sp = Column(series, "rotary_speed_setpoint");
+  const int feed_sp = series.OtherColumn(acquisition::Quantity::kFeedSetpoint);
+  const int speed_sp = series.OtherColumn(acquisition::Quantity::kRotarySpeedSetpoint);
   r.used_feed_setpoint = feed_sp >= 0;
   r.used_speed_setpoint = speed_sp >= 0;
   const auto input = [&](const regression::SeriesRow& row, int column, double measured) {

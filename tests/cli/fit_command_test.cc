@@ -484,5 +484,54 @@ TEST(Fit, SimulatorRefusesAWeightOnBitModelWithoutHydraulics) {
   EXPECT_EQ(dir.Entries(), std::vector<std::string>{"wob.json"});
 }
 
+// Channels are found by what they measure, never by their names (issue 17): with every
+// channel of the speed-steps log renamed, observe finds the same states from the speed
+// set-point and writes the same observations, and validate replays the same set-points.
+TEST(Observe, AMapThatRenamesEveryChannelGivesTheSameResults) {
+  const testing::TempDir dir;
+  const std::string log = SourcePath("samples/logs/speed-steps-five-rocks.flac");
+  std::ifstream in(SourcePath("samples/logs/speed-steps-five-rocks.channels.json"));
+  nlohmann::json map = nlohmann::json::parse(in);
+  int renamed = 0;
+  for (auto& channel : map["channels"]) channel["name"] = "Channel " + std::to_string(renamed++);
+  ASSERT_EQ(renamed, 8);
+  const std::string renamed_map = dir.Write("renamed.channels.json", map.dump(2));
+  const std::string strata = SourcePath("samples/strata/synthetic-test-bench.json");
+  const auto observe = [&](const std::vector<std::string>& channels, const std::string& out) {
+    std::vector<std::string> args = {"observe", log, "--strata", strata, "-o", out};
+    args.insert(args.end(), channels.begin(), channels.end());
+    return RunDrillkit(args);
+  };
+  const auto original_out = (dir.path() / "original.csv").string();
+  const auto renamed_out = (dir.path() / "renamed.csv").string();
+  const auto original = observe({}, original_out);
+  const auto with_names = observe({"--channels", renamed_map}, renamed_out);
+  ASSERT_EQ(original.exit_code, 0) << original.err;
+  ASSERT_EQ(with_names.exit_code, 0) << with_names.err;
+  EXPECT_THAT(with_names.out, HasSubstr("(from the speed set-point and"));
+  EXPECT_EQ(testing::ReadText(renamed_out), testing::ReadText(original_out));
+  const auto validate = [&](const std::vector<std::string>& channels, const std::string& dir_name) {
+    std::vector<std::string> args = {
+        "validate", log,    "--model",      SourcePath("samples/models/delta-mine-1990.json"),
+        "--strata", strata, "--output-dir", (dir.path() / dir_name).string()};
+    args.insert(args.end(), channels.begin(), channels.end());
+    return RunDrillkit(args);
+  };
+  const auto replayed = validate({}, "a");
+  const auto replayed_renamed = validate({"--channels", renamed_map}, "b");
+  ASSERT_EQ(replayed.exit_code, 0) << replayed.err;
+  ASSERT_EQ(replayed_renamed.exit_code, 0) << replayed_renamed.err;
+  const auto fit_lines = [](const std::string& out) {
+    std::string kept;
+    std::istringstream lines(out);
+    for (std::string line; std::getline(lines, line);) {
+      if (line.find('%') != std::string::npos) kept += line + '\n';
+    }
+    return kept;
+  };
+  EXPECT_FALSE(fit_lines(replayed.out).empty());
+  EXPECT_EQ(fit_lines(replayed_renamed.out), fit_lines(replayed.out));
+}
+
 }  // namespace
 }  // namespace drillkit::cli
