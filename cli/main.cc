@@ -13,7 +13,7 @@
 #include "core/suggest.h"
 #include "core/version.h"
 
-// Exit codes (DESIGN.md): 0 success, 1 internal error, 2 bad usage or bad input, 3 ran but
+// Exit codes (README.md): 0 success, 1 internal error, 2 bad usage or bad input, 3 ran but
 // produced no result; core/exit_code.h maps every failure to one of them.
 namespace {
 
@@ -82,7 +82,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::Success& done) {
     return app.exit(done);
   } catch (const CLI::ParseError& usage) {
-    // One line, as for every other bad input (DESIGN.md's error policy). A first word that
+    // One line, as for every other bad input (core/exit_code.h). A first word that
     // names no subcommand is said so, with the nearest and the list.
     std::vector<std::string> names;
     for (const CLI::App* sub : app.get_subcommands({})) names.push_back(sub->get_name());

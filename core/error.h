@@ -9,7 +9,7 @@ namespace drillkit {
 std::string OneLine(std::string text);
 
 // The one base of every exception drillkit's libraries throw. Only cli/ catches them and
-// turns them into messages and exit codes (DESIGN.md, Errors).
+// turns them into messages and exit codes (core/exit_code.h).
 class Error : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;

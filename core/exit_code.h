@@ -10,7 +10,7 @@ struct Failure {
   std::string line;
 };
 
-// The one mapping from a failure to an exit code (DESIGN.md, Errors), for the exception in
+// The one mapping from a failure to an exit code (README.md, Exit codes), for the exception in
 // flight; call it inside a catch block. Bad input and resources the input asks for (memory,
 // files, folders, a child program) are 2: InputError, any other drillkit::Error,
 // std::bad_alloc, std::filesystem::filesystem_error, std::ios_base::failure. A run that

@@ -59,11 +59,11 @@ SosCoefficients ButterworthLowPass(int order, double cutoff_hz, double sample_ra
 }
 
 SosCoefficients AntiAliasPreset(double sample_rate_hz) {
-  return ButterworthLowPass(2, 3.6, sample_rate_hz);
+  return ButterworthLowPass(kAntiAliasOrder, kAntiAliasCutoffHz, sample_rate_hz);
 }
 
-SosCoefficients DynamicsPreset() {
-  return ButterworthLowPass(4, 50.0, 1000.0);
+SosCoefficients DynamicsPreset(double sample_rate_hz) {
+  return ButterworthLowPass(kDynamicsFilterOrder, kDynamicsCutoffHz, sample_rate_hz);
 }
 
 SosFilter::SosFilter(SosCoefficients sections)

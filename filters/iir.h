@@ -23,12 +23,19 @@ using SosCoefficients = std::vector<Biquad>;
 // cutoff_hz < sample_rate_hz / 2.
 SosCoefficients ButterworthLowPass(int order, double cutoff_hz, double sample_rate_hz);
 
-// The thesis's presets (sections 5.1 and 6.2).
-// The 2-pole analog anti-alias filter at 3.6 Hz ahead of 10 Hz sampling, as the digital
-// Butterworth that reproduces it at `sample_rate_hz` (the rate the recording was made at).
+// The thesis's presets (sections 5.1 and 6.2), defined here once.
+// The 2-pole analog anti-alias filter at 3.6 Hz ahead of 10 Hz sampling (section 5.1).
+inline constexpr int kAntiAliasOrder = 2;
+inline constexpr double kAntiAliasCutoffHz = 3.6;
+// The 4-pole 50 Hz digital low-pass of the 1 kHz dynamics series before decimation by 5
+// (section 6.2).
+inline constexpr int kDynamicsFilterOrder = 4;
+inline constexpr double kDynamicsCutoffHz = 50.0;
+// The anti-alias filter as the digital Butterworth that reproduces it at `sample_rate_hz`
+// (the rate the recording was made at).
 SosCoefficients AntiAliasPreset(double sample_rate_hz);
-// The 50 Hz digital low-pass of the 1 kHz dynamics series before decimation by 5.
-SosCoefficients DynamicsPreset();
+// The dynamics low-pass at `sample_rate_hz` (1 kHz in the thesis).
+SosCoefficients DynamicsPreset(double sample_rate_hz = 1000.0);
 
 // Runs a SOS cascade, direct form II transposed, one state pair per section. Create,
 // Reset, Process per sample or ProcessBlock (in place allowed).

@@ -313,7 +313,7 @@ DynamicsSeries DeriveDynamicsSeries(const std::string& path, const std::string& 
   DynamicsSeries series;
   series.filters = "4th-order Butterworth low-pass at 50 Hz at " + std::to_string(std::lround(fs)) +
                    " Hz, decimated by " + std::to_string(factor) + " to 200 Hz (section 6.2)";
-  const auto sos = filters::ButterworthLowPass(4, 50.0, fs);
+  const auto sos = filters::DynamicsPreset(fs);
   struct Track {
     std::optional<std::size_t> channel;
     std::vector<double>* out;

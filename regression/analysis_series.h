@@ -5,6 +5,8 @@
 #include <vector>
 
 #include "acquisition/recording.h"
+#include "filters/fir.h"
+#include "filters/iir.h"
 #include "model/drill_model.h"
 #include "regression/observation.h"
 
@@ -15,10 +17,10 @@ struct SeriesSettings {
   // The recording's rate must be a whole multiple of it, or below it (down to 0.2 Hz): the
   // series is then at the recording's rate, the filter cut-offs scaled by the same ratio.
   double analysis_rate_hz = 10.0;
-  int anti_alias_order = 2;  // the 2-pole filter at 3.6 Hz of section 5.1
-  double anti_alias_hz = 3.6;
-  int depth_fir_order = 32;  // the depth FIR, fir1(32, 0.1) reading (docs/filters.md)
-  double depth_fir_cutoff_hz = 0.5;
+  int anti_alias_order = filters::kAntiAliasOrder;  // section 5.1's 2-pole filter at 3.6 Hz
+  double anti_alias_hz = filters::kAntiAliasCutoffHz;
+  int depth_fir_order = filters::kDepthFilterOrder;  // the fir1(32, 0.1) reading (docs/filters.md)
+  double depth_fir_cutoff_hz = filters::kDepthFilterCutoffHz;
   // P_dist = P_rot - (offset + per_rpm N) (eq. 5.9); without it dist_psi is NaN.
   std::optional<model::RotationFriction> friction;
   double min_rpm_for_rn = 1.0;  // R/N is NaN below this speed (section 7.2.3's guard)

@@ -16,7 +16,7 @@ const char* ModeName(Mode mode);  // "rn" or "prot"
 
 // What the minor loop of eq. 7.2 applies to the measured output y. The thesis prints
 // Kv / (1 + Tn s) but calls it "a derivative controller in series with a first order low
-// pass filter" (READING-NOTES.md); both readings are offered.
+// pass filter" (docs/validation.md, the minor loop); both readings are offered.
 enum class MinorLoop {
   kDerivative,  // Kv s / (1 + Tn s) y: the text's reading (the default)
   kLag,         // Kv / (1 + Tn s) y: eq. 7.2 as printed
