@@ -2,7 +2,6 @@
 
 #include <ceres/ceres.h>
 #include <ceres/cubic_interpolation.h>
-#include <glog/logging.h>
 
 #include <algorithm>
 #include <cmath>
@@ -15,6 +14,7 @@
 #include "core/error.h"
 #include "filters/decimator.h"
 #include "filters/iir.h"
+#include "fitting/quiet_ceres.h"
 
 namespace drillkit::identification {
 namespace {
@@ -87,31 +87,11 @@ struct ResponseCost {
   }
 };
 
-void QuietCeres() {
-  static const bool quiet = [] {
-    FLAGS_minloglevel = google::GLOG_FATAL;
-    return true;
-  }();
-  (void)quiet;
-}
-
-// Covariance by dense SVD: a few parameters over a few thousand residuals.
-ceres::Covariance::Options DenseCovariance() {
-  ceres::Covariance::Options options;
-  options.algorithm_type = ceres::DENSE_SVD;
-  return options;
-}
-
-// Dense QR, up to 200 iterations, nothing printed; throws drillkit::NoResultError when the
-// solution is unusable.
+// Up to 200 iterations, nothing printed; throws drillkit::NoResultError when the solution
+// is unusable.
 ceres::Solver::Summary SolveQuietly(ceres::Problem& problem) {
-  QuietCeres();
-  ceres::Solver::Options options;
-  options.linear_solver_type = ceres::DENSE_QR;
-  options.max_num_iterations = 200;
-  options.logging_type = ceres::SILENT;
   ceres::Solver::Summary summary;
-  ceres::Solve(options, &problem, &summary);
+  ceres::Solve(fitting::QuietSolverOptions(), &problem, &summary);
   if (!summary.IsSolutionUsable()) throw NoResultError("the actuator fit did not converge");
   return summary;
 }
@@ -151,7 +131,7 @@ ActuatorFit Solve(const std::vector<Window>& windows,
                   const std::array<std::string, P>& names,
                   const std::array<double, P>& lower,
                   const std::array<double, P>& upper) {
-  QuietCeres();
+  fitting::SilenceCeres();
   ceres::Problem problem;
   std::array<double, P> q = start;
   for (const Window& w : windows) {
@@ -195,7 +175,7 @@ ActuatorFit Solve(const std::vector<Window>& windows,
   fit.fit_percent = 100.0 * (1.0 - std::sqrt(rss / total));
   fit.residual_lag1 = energy > 0.0 ? lag / energy : 0.0;
   std::array<double, P * P> c{};
-  ceres::Covariance covariance(DenseCovariance());
+  ceres::Covariance covariance(fitting::DenseCovariance());
   const std::vector<std::pair<const double*, const double*>> block = {{q.data(), q.data()}};
   const bool have = covariance.Compute(block, &problem) &&
                     covariance.GetCovarianceBlock(q.data(), q.data(), c.data());
@@ -453,7 +433,7 @@ ActuatorFit FitFeedActuator(const DynamicsSeries& series,
   // tau for all; the delay cannot be told from the unrecorded step time.
   const std::vector<Window> windows =
       Windows(series.feed_psi, series.feed_psi, series.rate_hz, steps);
-  QuietCeres();
+  fitting::SilenceCeres();
   ceres::Problem problem;
   double tau = 0.2;
   std::vector<std::array<double, 2>> own(windows.size());  // t0, A per step
@@ -481,7 +461,7 @@ ActuatorFit FitFeedActuator(const DynamicsSeries& series,
   fit.samples = samples;
   const double rss = 2.0 * summary.final_cost;
   fit.fit_percent = 100.0 * (1.0 - std::sqrt(rss / total));
-  ceres::Covariance covariance(DenseCovariance());
+  ceres::Covariance covariance(fitting::DenseCovariance());
   double c = std::nan("");
   const std::vector<std::pair<const double*, const double*>> block = {{&tau, &tau}};
   if (covariance.Compute(block, &problem)) covariance.GetCovarianceBlock(&tau, &tau, &c);

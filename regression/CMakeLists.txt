@@ -4,4 +4,4 @@ drillkit_add_library(regression
   SOURCES observation.cc analysis_series.cc segmentation.cc least_squares.cc friction.cc
     depth_intervals.cc observation_table.cc
     rock_fits.cc
-  DEPENDS drillkit::acquisition drillkit::filters drillkit::model Ceres::ceres)
+  DEPENDS drillkit::acquisition drillkit::filters drillkit::model drillkit::fitting Ceres::ceres)

@@ -1,7 +1,6 @@
 #include "regression/rock_fits.h"
 
 #include <ceres/ceres.h>
-#include <glog/logging.h>
 
 #include <algorithm>
 #include <array>
@@ -12,6 +11,7 @@
 #include <stdexcept>
 
 #include "core/error.h"
+#include "fitting/quiet_ceres.h"
 #include "regression/least_squares.h"
 
 namespace drillkit::regression {
@@ -216,35 +216,22 @@ bool CeresFit(const std::vector<double>& w,
               std::array<double, P>& se,
               double& rss) {
   using Residuals = LawResiduals<Law>;
-  // Ceres reports through glog; drillkit reports a fit's troubles in the fit itself (a rank
-  // deficient covariance gives NaN standard errors), and keeps stderr for its one-line
-  // errors.
-  static const bool quiet = [] {
-    FLAGS_minloglevel = google::GLOG_FATAL;
-    return true;
-  }();
-  (void)quiet;
+  fitting::SilenceCeres();
   ceres::Problem problem;
   auto* cost = new ceres::DynamicAutoDiffCostFunction<Residuals, P>(new Residuals{&w, &n, &r});
   cost->AddParameterBlock(P);
   cost->SetNumResiduals(static_cast<int>(r.size()));
   problem.AddResidualBlock(cost, nullptr, p.data());
-  ceres::Solver::Options options;
-  options.linear_solver_type = ceres::DENSE_QR;
-  options.max_num_iterations = 200;
+  // A rank-deficient covariance gives NaN standard errors, in the fit itself.
+  ceres::Solver::Options options = fitting::QuietSolverOptions();
   options.function_tolerance = 1e-14;
   options.parameter_tolerance = 1e-14;
   options.gradient_tolerance = 1e-16;
-  options.logging_type = ceres::SILENT;
   ceres::Solver::Summary summary;
   ceres::Solve(options, &problem, &summary);
   if (!summary.IsSolutionUsable()) return false;
   rss = 2.0 * summary.final_cost;
-  // Dense SVD of the n x P Jacobian: for a few parameters it is far cheaper than the
-  // default sparse QR, and it reports a rank-deficient Jacobian rather than failing.
-  ceres::Covariance::Options covariance_options;
-  covariance_options.algorithm_type = ceres::DENSE_SVD;
-  ceres::Covariance covariance(covariance_options);
+  ceres::Covariance covariance(fitting::DenseCovariance());
   std::vector<std::pair<const double*, const double*>> blocks = {{p.data(), p.data()}};
   std::array<double, P * P> c{};
   if (covariance.Compute(blocks, &problem) &&

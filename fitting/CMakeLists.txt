@@ -1,0 +1,3 @@
+find_package(Ceres REQUIRED)
+
+drillkit_add_library(fitting SOURCES quiet_ceres.cc DEPENDS Ceres::ceres)
