@@ -412,17 +412,23 @@ void RunTune(const TuneOptions& options) {
   }
   outputs.Commit();
 
-  const std::string runs = ensemble ? " plants drawn around the model" : " scenarios";
+  // "1 plant", "2 plants".
+  const auto count = [](long n, const std::string& noun) {
+    return std::to_string(n) + " " + noun + (n == 1 ? "" : "s");
+  };
+  const auto n_tuning = static_cast<long>(tuning.size());
   std::cout << (options.gains.empty() ? "Tuned" : "Evaluated") << " the "
-            << sim::ControllerKindName(kind) << " controller on " << tuning.size() << runs << ": "
-            << evaluations << " evaluations, "
-            << static_cast<long>(evaluations) * static_cast<long>(tuning.size())
-            << " simulations in " << Fixed(seconds, 1) << " s on " << options.threads
-            << " threads\n";
+            << sim::ControllerKindName(kind) << " controller on "
+            << (ensemble ? count(n_tuning, "plant") + " drawn around the model"
+                         : count(n_tuning, "scenario"))
+            << ": " << count(evaluations, "evaluation") << ", "
+            << count(evaluations * n_tuning, "simulation") << " in " << Fixed(seconds, 1)
+            << " s on " << count(options.threads, "thread") << "\n";
   if (ensemble) {
-    std::cout << "Ensemble (seed " << options.seed << "): " << RangesText(ranges) << "; each of "
-              << scenarios.size() << " scenarios in turn. Tuning set: " << tuning.size()
-              << " plants (in-sample); reporting set: " << reporting.size()
+    std::cout << "Ensemble (seed " << options.seed << "): " << RangesText(ranges) << "; "
+              << count(static_cast<long>(scenarios.size()), "scenario")
+              << " in turn. Tuning set: " << count(n_tuning, "plant")
+              << " (in-sample); reporting set: " << reporting.size()
               << " other plants the tuning never saw (out-of-sample); thesis: the thesis kind "
                  "with gains kp "
               << Fixed(thesis_gains.kp, 1) << ", ki " << Fixed(thesis_gains.ki, 1) << ", kv "

@@ -65,7 +65,7 @@ TEST(Tune, EnsembleReportsInAndOutOfSampleAndWritesTheMisses) {
                                 "2"});
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_THAT(run.out, HasSubstr("Evaluated the thesis controller on 3 plants drawn around the "
-                                 "model: 1 evaluations, 3 simulations"));
+                                 "model: 1 evaluation, 3 simulations"));
   EXPECT_THAT(run.out, HasSubstr("Tuning set: 3 plants (in-sample); reporting set: 6 other "
                                  "plants the tuning never saw (out-of-sample)"));
   for (const char* set : {"  tuning: met in ", "  reporting: met in ", "  thesis: met in "}) {
@@ -236,7 +236,7 @@ TEST(Tune, SearchesOnAScenarioDirectory) {
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_THAT(
       run.out,
-      HasSubstr("Tuned the scheduled controller on 1 scenarios: 52 evaluations, 52 simulations"));
+      HasSubstr("Tuned the scheduled controller on 1 scenario: 52 evaluations, 52 simulations"));
 }
 
 TEST(Tune, BadInputIsOneLineExitTwoAndNothingWritten) {
