@@ -1,7 +1,9 @@
 #include "control/ensemble.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <iterator>
 #include <set>
 #include <sstream>
 #include <string_view>
@@ -81,6 +83,33 @@ std::string Signed(double value, int decimals) {
   return (value >= 0.0 ? "+" : "") + Fixed(value, decimals);
 }
 
+// The keys of a --perturb specification: what each reads (a symmetric S about `centre`, or
+// LOW:HIGH) and where it goes.
+struct KeyRange {
+  const char* key;
+  std::optional<double> centre;  // a single number S reads as [centre - S, centre + S]
+  const char* expected;
+  void (*assign)(PerturbRanges&, const Range&);
+};
+constexpr KeyRange kKeys[] = {
+    {"K", std::nullopt, "expected factors LOW:HIGH",
+     [](PerturbRanges& p, const Range& r) { p.k_factor = r; }},
+    {"x", 0.0, "expected a shift S or LOW:HIGH",
+     [](PerturbRanges& p, const Range& r) { p.x_shift = r; }},
+    {"y", 0.0, "expected a shift S or LOW:HIGH",
+     [](PerturbRanges& p, const Range& r) { p.y_shift = r; }},
+    {"feed_delay_s", std::nullopt, "expected delays LOW:HIGH in s",
+     [](PerturbRanges& p, const Range& r) { p.feed_delay_s = r; }},
+    {"feed_tau_s", std::nullopt, "expected time constants LOW:HIGH in s",
+     [](PerturbRanges& p, const Range& r) { p.feed_tau_s = r; }},
+    {"rotary_wn", 1.0, "expected a fraction F or factors LOW:HIGH",
+     [](PerturbRanges& p, const Range& r) { p.rotary_wn_factor = r; }},
+    {"rotary_delay_s", std::nullopt, "expected delays LOW:HIGH in s",
+     [](PerturbRanges& p, const Range& r) { p.rotary_delay_s = r; }},
+    {"rpm", std::nullopt, "expected speeds LOW:HIGH in rev/min",
+     [](PerturbRanges& p, const Range& r) { p.rpm = r; }},
+};
+
 }  // namespace
 
 void PerturbRanges::Validate(const std::string& source) const {
@@ -117,32 +146,18 @@ PerturbRanges ParsePerturbRanges(const std::string& spec, const std::string& sou
     }
     if (!seen.insert(key).second) throw InputError(source, key, "expected each key once");
     const std::string_view value = std::string_view(entry).substr(equals + 1);
-    const auto read = [&](std::optional<double> centre, const std::string& expected) {
-      const std::optional<Range> r = RangeText(value, centre);
-      if (!r) throw InputError(source, key, expected + ", got '" + std::string(value) + "'");
-      return *r;
-    };
-    if (key == "K") {
-      ranges.k_factor = read(std::nullopt, "expected factors LOW:HIGH");
-    } else if (key == "x") {
-      ranges.x_shift = read(0.0, "expected a shift S or LOW:HIGH");
-    } else if (key == "y") {
-      ranges.y_shift = read(0.0, "expected a shift S or LOW:HIGH");
-    } else if (key == "feed_delay_s") {
-      ranges.feed_delay_s = read(std::nullopt, "expected delays LOW:HIGH in s");
-    } else if (key == "feed_tau_s") {
-      ranges.feed_tau_s = read(std::nullopt, "expected time constants LOW:HIGH in s");
-    } else if (key == "rotary_wn") {
-      ranges.rotary_wn_factor = read(1.0, "expected a fraction F or factors LOW:HIGH");
-    } else if (key == "rotary_delay_s") {
-      ranges.rotary_delay_s = read(std::nullopt, "expected delays LOW:HIGH in s");
-    } else if (key == "rpm") {
-      ranges.rpm = read(std::nullopt, "expected speeds LOW:HIGH in rev/min");
-    } else {
-      throw InputError(source, "'" + key + "'",
-                       "expected one of K, x, y, feed_delay_s, feed_tau_s, rotary_wn, "
-                       "rotary_delay_s, rpm");
+    const auto entry_of = [&](const KeyRange& k) { return k.key == key; };
+    const auto found = std::find_if(std::begin(kKeys), std::end(kKeys), entry_of);
+    if (found == std::end(kKeys)) {
+      std::string keys;
+      for (const KeyRange& k : kKeys) keys += (keys.empty() ? "" : ", ") + std::string(k.key);
+      throw InputError(source, "'" + key + "'", "expected one of " + keys);
     }
+    const std::optional<Range> r = RangeText(value, found->centre);
+    if (!r)
+      throw InputError(source, key,
+                       std::string(found->expected) + ", got '" + std::string(value) + "'");
+    found->assign(ranges, *r);
   }
   if (seen.empty()) throw InputError(source, "the specification", "expected KEY=VALUE entries");
   ranges.Validate(source);
