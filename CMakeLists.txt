@@ -78,6 +78,7 @@ add_subdirectory(fitting)
 add_subdirectory(regression)
 add_subdirectory(identification)
 add_subdirectory(validation)
+add_subdirectory(pipeline)
 add_subdirectory(cli)
 
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/generated/core/version.h

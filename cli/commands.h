@@ -1,10 +1,12 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <optional>
 #include <string>
+#include <vector>
 
-#include "cli/observe_logs.h"
 #include "core/units.h"
+#include "pipeline/observe_logs.h"
 
 namespace drillkit::cli {
 
@@ -30,12 +32,18 @@ void AddTuneCommand(CLI::App& app);
 // An option check: a finite number above zero, its message one short line.
 CLI::Validator Positive();
 
-void AddObservingOptions(CLI::App& command, ObservingChoice& choice);
+void AddObservingOptions(CLI::App& command, pipeline::ObservingSettings& choice);
 // --units drillkit|si: the units a command's CSVs are written in (core/units.h).
 void AddUnitsOption(CLI::App& command, UnitSystem& units);
 
 // The model file at `path` with its laws in feed pressure for `task` (model::InFeedPressure),
 // saying on stderr when a weight-on-bit model is run through its rig hydraulics.
 model::DrillModel ReadModelInFeedPressure(const std::string& path, const std::string& task);
+
+// A library stage's messages on stdout, one a line.
+void PrintMessages(const std::vector<std::string>& messages);
+
+// The friction line of the model at `path` (empty path: none), named by the path.
+std::optional<pipeline::KnownFriction> FrictionOfModel(const std::string& path);
 
 }  // namespace drillkit::cli

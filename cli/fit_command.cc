@@ -1,8 +1,5 @@
 #include <algorithm>
-#include <chrono>
 #include <cmath>
-#include <ctime>
-#include <filesystem>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -11,20 +8,18 @@
 #include <string>
 #include <vector>
 
-#include "acquisition/channel_map.h"
 #include "cli/commands.h"
 #include "cli/law_units.h"
-#include "cli/observe_logs.h"
 #include "cli/table.h"
 #include "core/csv.h"
 #include "core/error.h"
 #include "core/output_set.h"
-#include "core/sha256.h"
 #include "core/standard_io.h"
-#include "core/version.h"
-#include "identification/dynamics.h"
 #include "model/model_file.h"
 #include "model/strata.h"
+#include "pipeline/actuators.h"
+#include "pipeline/fitted_model.h"
+#include "pipeline/observe_logs.h"
 #include "regression/rock_fits.h"
 
 namespace drillkit::cli {
@@ -42,7 +37,7 @@ struct FitOptions {
   bool smearing = false;
   bool discard_buried_inserts = false;
   double outlier_sigma = 3.0;
-  ObservingChoice observing;
+  pipeline::ObservingSettings observing;
   UnitSystem units = UnitSystem::kDrillkit;  // of the printed tables and the --discards CSV
 };
 
@@ -56,11 +51,6 @@ std::string Estimate(const regression::LawFit& f,
     }
   }
   return "-";
-}
-
-// K from ln K, with Duan's smearing factor when asked.
-double RateK(const regression::LawFit& rate, bool smearing) {
-  return std::exp(rate.Value("ln_K")) * (smearing ? rate.smearing : 1.0);
 }
 
 // Where an observation came from, as a user finds it again: its log, its row in the table,
@@ -113,7 +103,7 @@ void PrintTables(const regression::SteadyStateFits& fits,
     }
     double x = 0.0;  // the W exponent, 0 where the fit held W fixed
     for (const auto& e : r.rate.parameters) x = e.name == "x" ? e.value : x;
-    const double k = u.c_r * RateK(r.rate, smearing) * std::pow(u.c_w, -x);
+    const double k = u.c_r * regression::RateK(r.rate, smearing) * std::pow(u.c_w, -x);
     rate.AddRow({r.rock, Significant(k, 4), Estimate(r.rate, "x"), Estimate(r.rate, "y"),
                  Fixed(r.rate.r2, 3), std::to_string(r.rate.observations),
                  Fixed(100.0 * r.rate.discarded_fraction, 2), Fixed(r.rate.smearing, 4),
@@ -206,42 +196,7 @@ void PrintTables(const regression::SteadyStateFits& fits,
   }
 }
 
-// The actuators identified from the logs' step tests (section 6.2): the log with the most
-// steps for each.
-struct Actuators {
-  std::optional<identification::ActuatorFit> rotary, feed;
-};
-
-Actuators IdentifyActuators(const FitOptions& o, double assumed_feed_delay_s) {
-  Actuators a;
-  for (const std::string& log : o.logs) {
-    const std::string map = acquisition::ResolveChannelMap(log, o.map_path);
-    if (acquisition::ReadChannelMap(map).csv.index == acquisition::CsvLayout::Index::kDepth)
-      continue;
-    identification::DynamicsSeries series;
-    try {
-      series = identification::DeriveDynamicsSeries(log, map);
-    } catch (const InputError&) {
-      std::cout << log << ": no dynamics series (it needs 400 Hz or more, a multiple of 200)\n";
-      continue;
-    }
-    try {
-      auto fit = identification::FitRotaryActuator(series);
-      if (!a.rotary || fit.steps > a.rotary->steps) a.rotary = fit;
-    } catch (const NoResultError& e) {
-      std::cout << log << ": rotary actuator not fitted: " << e.what() << "\n";
-    }
-    try {
-      auto fit = identification::FitFeedActuator(series, assumed_feed_delay_s);
-      if (!a.feed || fit.steps > a.feed->steps) a.feed = fit;
-    } catch (const NoResultError& e) {
-      std::cout << log << ": feed actuator not fitted: " << e.what() << "\n";
-    }
-  }
-  return a;
-}
-
-void PrintActuators(const Actuators& a) {
+void PrintActuators(const pipeline::IdentifiedActuators& a) {
   if (!a.rotary && !a.feed) return;
   std::cout << "\nActuators from step tests (section 6.2; +- one standard error)\n";
   TextTable t({"actuator", "model", "parameters", "fit %", "lag-1 r", "steps"});
@@ -263,174 +218,28 @@ void PrintActuators(const Actuators& a) {
   }
 }
 
-std::string Now() {
-  const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  char text[32];
-  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
-  return text;
-}
-
-// What became of the table's rocks in the model written: those written with their
-// penetration-rate law alone, and those not written, each with why.
-struct RockOutcome {
-  std::set<std::string> unobserved;  // rocks of the strata with no observation in the logs
-  std::vector<std::string> rate_only;
-  std::vector<std::string> not_written;
-};
-
-// The model to write: the base, with what the logs determined in its place.
-model::DrillModel BuildModel(const FitOptions& o,
-                             const regression::SteadyStateFits& fits,
-                             const LoggedObservations& observed,
-                             const Actuators& actuators,
-                             std::vector<std::string>& from_base,
-                             RockOutcome& outcome) {
-  model::DrillModel m = model::ReadModelFile(o.base_path);
-  const model::WQuantity w = observed.table.quantities.w == acquisition::Quantity::kFeedPressure
-                                 ? model::WQuantity::kFeedPressure
-                                 : model::WQuantity::kWeightOnBit;
-  if (w != m.w_quantity) {
-    // The base's laws are in another W: none of them can stand beside the fitted ones.
-    m.rocks.clear();
-    m.w_quantity = w;
-  }
-  std::set<std::string> fitted;
-  std::map<std::string, std::string> name_of_id;
-  for (const auto& r : fits.rocks) {
-    // A valid id from whatever the table calls the rock, unique in the model; the table's
-    // name stays the rock's display name.
-    std::string id = model::RockIdFromName(r.rock);
-    for (int n = 2; name_of_id.count(id) && name_of_id[id] != r.rock; ++n) {
-      id = model::RockIdFromName(r.rock) + "_" + std::to_string(n);
-    }
-    name_of_id[id] = r.rock;
-    const bool in_base = m.rocks.count(id) > 0;
-    const std::string unfit =
-        !r.rate.ok() ? "its penetration-rate law: " + r.rate.skipped
-        : r.rate.parameters.size() != 3
-            ? std::string("y not determined: its observations hold one rotary speed")
-            : std::string();
-    if (!unfit.empty()) {
-      // The base's laws stand in where the base has the rock; otherwise it is lost, and said.
-      if (in_base) {
-        from_base.push_back("rock " + id + " (" + unfit + ")");
-        fitted.insert(id);
-      } else {
-        outcome.not_written.push_back(r.rock + " (" + unfit + ")");
-      }
-      continue;
-    }
-    model::Rock rock = in_base ? m.rocks.at(id) : model::Rock{};
-    if (r.rock != id && r.rock != model::DisplayName(id, model::Rock{})) rock.display_name = r.rock;
-    rock.penetration_rate = {RateK(r.rate, o.smearing),
-                             r.rate.Value("x"),
-                             r.rate.Value("y"),
-                             {r.rate.r2, r.rate.observations, r.rate.discarded_fraction}};
-    if (r.disturbance.ok()) {
-      rock.disturbance_pressure = model::DisturbancePressureLaw{
-          std::exp(r.disturbance.Value("ln_a")),
-          r.disturbance.Value("b"),
-          {r.disturbance.r2, r.disturbance.observations, r.disturbance.discarded_fraction}};
-    } else if (in_base && rock.disturbance_pressure) {
-      from_base.push_back("rock " + id + " disturbance-pressure law (" + r.disturbance.skipped +
-                          ")");
-    } else {
-      rock.disturbance_pressure.reset();
-      outcome.rate_only.push_back(id + " (" + r.disturbance.skipped + ")");
-    }
-    if (r.warren_torque.ok()) {
-      rock.warren = model::WarrenTorqueLaw{r.warren_torque.Value("K1"),
-                                           r.warren_torque.Value("K2"),
-                                           {r.warren_torque.r2, r.warren_torque.observations, 0.0}};
-    } else {
-      rock.warren.reset();
-    }
-    m.rocks[id] = rock;
-    fitted.insert(id);
-  }
-  if (m.rocks.empty()) {
-    std::string rocks;
-    for (const std::string& r : outcome.not_written) rocks += (rocks.empty() ? "" : "; ") + r;
-    throw NoResultError(o.output_path +
-                        ": not written: no rock's penetration-rate law could "
-                        "be fitted, and the base has none in this W: " +
-                        rocks);
-  }
-  for (const auto& [id, rock] : m.rocks) {
-    if (!fitted.count(id)) from_base.push_back("rock " + id);
-  }
-  for (const std::string& rock : outcome.unobserved) {
-    if (!m.rocks.count(rock)) {
-      outcome.not_written.push_back(rock + " (no observation of it in the logs, none in the base)");
-    }
-  }
-  if (observed.friction_fit) {
-    m.rotation_friction = observed.friction_fit->line;
-  } else {
-    from_base.push_back("rotation_friction");
-  }
-  if (fits.droop.ok()) {
-    m.rotary_droop.rpm_per_psi = std::max(0.0, fits.droop.Value("k"));
-  } else {
-    from_base.push_back("rotary_droop");
-  }
-  if (actuators.rotary) {
-    // In air the droop and the friction line scale the speed by 1 / (1 + k c1) (eqs 6.3,
-    // 5.9): the actuator's own gain is the fitted one times (1 + k c1).
-    const auto& r = *actuators.rotary;
-    m.rotary_actuator = {
-        r.Value("wn_rad_per_s"), r.Value("zeta"), r.Value("delay_s"),
-        r.Value("gain") * (1.0 + m.rotary_droop.rpm_per_psi * m.rotation_friction.per_rpm_psi)};
-  } else {
-    from_base.push_back("rotary actuator");
-  }
-  if (actuators.feed) {
-    const auto& f = *actuators.feed;
-    m.feed_actuator.tau_s = f.Value("tau_s");
-    if (!f.delay_assumed) {
-      m.feed_actuator.delay_s = f.Value("delay_s");
-      m.feed_actuator.gain = f.Value("gain");
-    } else {
-      from_base.push_back("feed actuator delay and gain (no feed set-point recorded)");
-    }
-  } else {
-    from_base.push_back("feed actuator");
-  }
-  if (observed.hydraulics) {
-    m.rig.hydraulics = observed.hydraulics;
-    from_base.push_back("rig (its hydraulics from the channel map)");
-  } else {
-    from_base.push_back("rig");
-  }
-  m.provenance.source = "drillkit fit";
-  m.provenance.created = Now();
-  m.provenance.drillkit_version = kVersion;
-  m.provenance.inputs.clear();
-  std::vector<std::string> inputs = o.logs;
-  for (const std::string* p : {&o.observations_path, &o.columns_path, &o.strata_path, &o.base_path})
-    if (!p->empty()) inputs.push_back(*p);
-  for (const std::string& path : inputs)
-    m.provenance.inputs.push_back(DisplayPath(path) + " sha256:" + Sha256OfFile(path));
-  std::string from;
-  for (const std::string& f : from_base) from += (from.empty() ? "" : ", ") + f;
-  m.provenance.notes = "Settings: outlier rule " + Significant(o.outlier_sigma) +
-                       " robust sigmas (Huber, k 1.345), buried inserts " +
-                       (o.discard_buried_inserts ? "discarded" : "kept") + ", smearing " +
-                       (o.smearing ? "applied to K" : "not applied") + ". From the base model " +
-                       o.base_path + ": " + from + ".";
-  return m;
-}
-
 void RunFit(const FitOptions& o) {
   if (o.logs.empty() == o.observations_path.empty()) {
     throw InputError("fit", "options", "expected logs or --observations FILE, one of the two");
   }
-  LoggedObservations observed;
+  if (!o.logs.empty() && o.strata_path.empty()) {
+    throw InputError("fit", "options", "expected --strata S with logs");
+  }
+  if (!o.output_path.empty() && o.base_path.empty()) {
+    throw InputError("fit", "--base",
+                     "expected a base model to write " + o.output_path +
+                         ": the logs cannot determine the rig facts and actuators");
+  }
+  const std::optional<model::DrillModel> base =
+      o.base_path.empty() ? std::nullopt : std::optional(model::ReadModelFile(o.base_path));
+  pipeline::ObservedLogs observed;
   std::set<std::string> strata_rocks;  // with logs: every rock the strata name
   if (!o.logs.empty()) {
-    if (o.strata_path.empty()) throw InputError("fit", "options", "expected --strata S with logs");
     const model::Strata strata = model::ReadStrataFile(o.strata_path);
-    observed = ObserveLogs({o.logs, o.map_path, "", o.observing, o.base_path}, strata);
+    std::optional<pipeline::KnownFriction> fallback;
+    if (base) fallback = pipeline::KnownFriction{base->rotation_friction, o.base_path};
+    observed = pipeline::ObserveLogs({o.logs, o.map_path, o.observing, {}, fallback}, strata);
+    PrintMessages(observed.messages);
     for (const model::Layer& layer : strata.layers()) strata_rocks.insert(layer.rock_id);
   } else {
     observed.table =
@@ -441,17 +250,10 @@ void RunFit(const FitOptions& o) {
     std::cout << DisplayPath(o.observations_path) << ": " << observed.table.rows.size()
               << " observations\n";
   }
-  if (!o.output_path.empty() && o.base_path.empty()) {
-    throw InputError("fit", "--base",
-                     "expected a base model to write " + o.output_path +
-                         ": the logs cannot determine the rig facts and actuators");
-  }
   regression::FitSettings settings;
   settings.outlier_sigma = o.outlier_sigma;
   settings.discard_buried_inserts = o.discard_buried_inserts;
-  if (!o.base_path.empty()) {
-    settings.longest_insert_in = model::ReadModelFile(o.base_path).rig.longest_insert_in;
-  }
+  if (base) settings.longest_insert_in = base->rig.longest_insert_in;
   const regression::SteadyStateFits fits = regression::FitSteadyState(observed.table, settings);
   PrintTables(fits, observed.table, o.smearing, LawUnits(o.units, observed.table.quantities));
   // The discards and the model appear together, or neither.
@@ -462,9 +264,9 @@ void RunFit(const FitOptions& o) {
                  [&](std::ostream& csv) { WriteDiscards(fits, observed.table, csv); });
     });
   }
-  const double assumed_feed_delay_s =
-      o.base_path.empty() ? std::nan("") : model::ReadModelFile(o.base_path).feed_actuator.delay_s;
-  const Actuators actuators = IdentifyActuators(o, assumed_feed_delay_s);
+  const pipeline::IdentifiedActuators actuators = pipeline::IdentifyActuators(
+      o.logs, o.map_path, base ? base->feed_actuator.delay_s : std::nan(""));
+  PrintMessages(actuators.messages);
   PrintActuators(actuators);
 
   int made = (fits.droop.ok() ? 1 : 0) + (actuators.rotary ? 1 : 0) + (actuators.feed ? 1 : 0);
@@ -480,34 +282,32 @@ void RunFit(const FitOptions& o) {
     outputs.Commit();
     return;
   }
-  std::vector<std::string> from_base;
-  RockOutcome outcome;
-  outcome.unobserved = strata_rocks;
-  for (const auto& r : fits.rocks) outcome.unobserved.erase(r.rock);
-  const model::DrillModel m = BuildModel(o, fits, observed, actuators, from_base, outcome);
+  pipeline::ModelBuildSettings build{o.smearing,  o.outlier_sigma, o.discard_buried_inserts,
+                                     o.base_path, o.logs,          o.output_path,
+                                     strata_rocks};
+  for (const std::string* p : {&o.observations_path, &o.columns_path, &o.strata_path, &o.base_path})
+    if (!p->empty()) build.inputs.push_back(*p);
+  const pipeline::FittedModel fitted =
+      pipeline::BuildModel(*base, fits, observed, actuators, build);
+  const model::DrillModel& m = fitted.model;
   const nlohmann::json document = model::ModelToJson(m);
   outputs.Write(o.output_path, [&](std::ostream& out) { out << document.dump(2) << '\n'; });
   outputs.Commit();
-  const auto list = [](const std::vector<std::string>& items, const char* separator) {
-    std::string text;
-    for (const std::string& item : items) text += (text.empty() ? "" : separator) + item;
-    return text;
-  };
   std::cout << "\nWrote " << DisplayPath(o.output_path) << " with " << m.rocks.size()
-            << " rocks; from the base model: " << list(from_base, ", ") << "\n";
-  if (!outcome.rate_only.empty()) {
+            << " rocks; from the base model: " << Joined(fitted.from_base, ", ") << "\n";
+  if (!fitted.rate_only.empty()) {
     std::cout << "Written with the penetration-rate law alone (rate_only; simulate, validate, "
                  "margins and tune refuse them): "
-              << list(outcome.rate_only, "; ") << "\n";
+              << Joined(fitted.rate_only, "; ") << "\n";
   }
   if (m.w_quantity == model::WQuantity::kWeightOnBit && !m.rig.hydraulics) {
     std::cout << "Its W is weight on bit and it has no rig.hydraulics (feed_area_in2, "
                  "torque_ft_lbf_per_psi; give them in the channel map's rig): simulate, "
                  "validate, margins and tune refuse it until it has\n";
   }
-  if (!outcome.not_written.empty()) {
+  if (!fitted.not_written.empty()) {
     throw NoResultError(o.output_path + " holds " + std::to_string(m.rocks.size()) +
-                        " rocks; not written: " + list(outcome.not_written, "; "));
+                        " rocks; not written: " + Joined(fitted.not_written, "; "));
   }
 }
 

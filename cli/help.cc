@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/atomic_file.h"
+#include "core/number_format.h"
 #include "core/version.h"
 
 namespace drillkit::cli {
@@ -87,17 +88,11 @@ std::vector<std::string> OptionNames(const CLI::App& command) {
   return names;
 }
 
-std::string Joined(const std::vector<std::string>& words) {
-  std::string text;
-  for (const std::string& word : words) text += (text.empty() ? "" : " ") + word;
-  return text;
-}
-
 // Each command path with its subcommands and options, for the completion.
 void Walk(const CLI::App& command, std::vector<std::pair<std::string, std::string>>& entries) {
   std::vector<std::string> words = OptionNames(command);
   for (const CLI::App* sub : command.get_subcommands({})) words.push_back(sub->get_name());
-  entries.emplace_back(PathOf(command), Joined(words));
+  entries.emplace_back(PathOf(command), Joined(words, " "));
   for (const CLI::App* sub : command.get_subcommands({})) Walk(*sub, entries);
 }
 

@@ -1,26 +1,20 @@
 #include <cmath>
-#include <filesystem>
-#include <iomanip>
 #include <iostream>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "acquisition/channel_map.h"
 #include "acquisition/quantity.h"
 #include "cli/commands.h"
-#include "cli/observe_logs.h"
 #include "cli/table.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/standard_io.h"
 #include "model/model_file.h"
 #include "model/strata.h"
-#include "regression/depth_intervals.h"
-#include "regression/friction.h"
+#include "pipeline/observe_logs.h"
 #include "regression/observation_table.h"
-#include "regression/segmentation.h"
 
 namespace drillkit::cli {
 namespace {
@@ -31,14 +25,15 @@ struct ObserveOptions {
   std::string strata_path;
   std::string model_path;
   std::string output_path;
-  ObservingChoice observing;
+  pipeline::ObservingSettings observing;
   UnitSystem units = UnitSystem::kDrillkit;
 };
 
 void RunObserve(const ObserveOptions& o) {
   const model::Strata strata = model::ReadStrataFile(o.strata_path);
-  const LoggedObservations observed =
-      ObserveLogs({o.logs, o.map_path, o.model_path, o.observing, ""}, strata);
+  const pipeline::ObservedLogs observed = pipeline::ObserveLogs(
+      {o.logs, o.map_path, o.observing, FrictionOfModel(o.model_path), {}}, strata);
+  PrintMessages(observed.messages);
   WriteFileAtomically(o.output_path, [&](std::ostream& out) {
     WriteCsvIn(o.units, out,
                [&](std::ostream& csv) { regression::WriteObservationsCsv(observed.table, csv); });
@@ -47,6 +42,15 @@ void RunObserve(const ObserveOptions& o) {
 }
 
 }  // namespace
+
+void PrintMessages(const std::vector<std::string>& messages) {
+  for (const std::string& message : messages) std::cout << message << "\n";
+}
+
+std::optional<pipeline::KnownFriction> FrictionOfModel(const std::string& path) {
+  if (path.empty()) return std::nullopt;
+  return pipeline::KnownFriction{model::ReadModelFile(path).rotation_friction, path};
+}
 
 CLI::Validator Positive() {
   return CLI::Validator(
@@ -63,7 +67,8 @@ CLI::Validator Positive() {
 }
 
 // "0.25 m", "0.25m", "3" (ft): a depth interval in any length unit drillkit converts.
-std::string ParseInterval(const std::vector<std::string>& tokens, ObservingChoice& choice) {
+std::string ParseInterval(const std::vector<std::string>& tokens,
+                          pipeline::ObservingSettings& choice) {
   std::string text = tokens.front();
   std::string unit = tokens.size() > 1 ? tokens[1] : "";
   std::size_t used = 0;
@@ -91,7 +96,7 @@ std::string ParseInterval(const std::vector<std::string>& tokens, ObservingChoic
   return "";
 }
 
-void AddObservingOptions(CLI::App& command, ObservingChoice& choice) {
+void AddObservingOptions(CLI::App& command, pipeline::ObservingSettings& choice) {
   command
       .add_option_function<std::string>(
           "--by", [&choice](const std::string& by) { choice.by_depth = by == "depth"; },

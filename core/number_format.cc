@@ -17,4 +17,10 @@ std::string Fixed(double value, int decimals) {
   return text.str();
 }
 
+std::string Joined(const std::vector<std::string>& items, const std::string& separator) {
+  std::string text;
+  for (std::size_t i = 0; i < items.size(); ++i) text += (i ? separator : "") + items[i];
+  return text;
+}
+
 }  // namespace drillkit

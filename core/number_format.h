@@ -1,6 +1,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace drillkit {
 
@@ -10,5 +11,8 @@ std::string Significant(double value, int significant = 6);
 
 // `value` with exactly `decimals` decimals ("0.950").
 std::string Fixed(double value, int decimals);
+
+// `items` with `separator` between them ("a, b, c"), as messages list things.
+std::string Joined(const std::vector<std::string>& items, const std::string& separator);
 
 }  // namespace drillkit

@@ -629,6 +629,10 @@ RockFits FitRock(const ObservationTable& t,
 
 }  // namespace
 
+double RateK(const LawFit& rate, bool smearing) {
+  return std::exp(rate.Value("ln_K")) * (smearing ? rate.smearing : 1.0);
+}
+
 double LawFit::Value(const std::string& name) const {
   for (const Estimate& e : parameters) {
     if (e.name == name) return e.value;

@@ -98,6 +98,10 @@ struct SteadyStateFits {
   LawFit droop;  // N = N_no_load - k P_rot (eq 6.3), from states with the rotary set-point
 };
 
+// K of eq 5.2 from the rate fit's ln K; times Duan's smearing factor when `smearing`, so
+// that the law gives the mean R rather than the median.
+double RateK(const LawFit& rate, bool smearing);
+
 // Fits every rock of the table (rows with an empty rock are left out). A fit that cannot be
 // made says why in `skipped`: too few observations (fewer than parameters + 2), W, N or R
 // not positive for a log fit, every W equal.

@@ -1,0 +1,3 @@
+drillkit_add_test(pipeline_test
+  SOURCES observe_logs_test.cc fitted_model_test.cc
+  DEPENDS drillkit::pipeline)
