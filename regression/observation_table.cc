@@ -131,37 +131,64 @@ class Csv {
 
 }  // namespace
 
+std::vector<ObservationNumberColumn> NumberColumns(const ObservedQuantities& quantities) {
+  const ObservationColumns c = ColumnsFor(quantities);
+#define DRILLKIT_COLUMN(name, field)                              \
+  ObservationNumberColumn {                                       \
+    name, [](const Observation& o) -> double { return o.field; }, \
+        [](Observation& o, double v) { o.field = v; }             \
+  }
+  return {ObservationNumberColumn{
+              "start_s", [](const Observation& o) { return o.state.start_s; },
+              [](Observation& o, double v) { o.state.start_s = o.state.steady_from_s = v; }},
+          ObservationNumberColumn{
+              "end_s", [](const Observation& o) { return o.state.end_s; },
+              [](Observation& o, double v) { o.state.end_s = o.state.steady_to_s = v; }},
+          DRILLKIT_COLUMN("depth_ft", depth_ft),
+          DRILLKIT_COLUMN("depth_from_ft", depth_from_ft),
+          DRILLKIT_COLUMN("depth_to_ft", depth_to_ft),
+          DRILLKIT_COLUMN(c.w, w),
+          DRILLKIT_COLUMN(c.w_sd, w_sd),
+          DRILLKIT_COLUMN("rpm", rpm),
+          DRILLKIT_COLUMN("rpm_sd", rpm_sd),
+          DRILLKIT_COLUMN("rpm_setpoint", rpm_setpoint),
+          DRILLKIT_COLUMN(c.rotation, rotation),
+          DRILLKIT_COLUMN(c.rotation_sd, rotation_sd),
+          DRILLKIT_COLUMN(c.dist, dist),
+          DRILLKIT_COLUMN(c.dist_sd, dist_sd),
+          DRILLKIT_COLUMN("rate_ft_per_hr", rate_ft_per_hr),
+          DRILLKIT_COLUMN("rate_sd_ft_per_hr", rate_sd_ft_per_hr),
+          DRILLKIT_COLUMN("rn_in_per_rev", rn_in_per_rev),
+          DRILLKIT_COLUMN("rn_sd_in_per_rev", rn_sd_in_per_rev),
+          DRILLKIT_COLUMN("vibration_axial_rms_g", vibration_axial_rms_g),
+          DRILLKIT_COLUMN("vibration_transverse_rms_g", vibration_transverse_rms_g),
+          DRILLKIT_COLUMN("vibration_longitudinal_rms_g", vibration_longitudinal_rms_g),
+          DRILLKIT_COLUMN("bailing_air_psi", bailing_air_psi),
+          ObservationNumberColumn{
+              "samples", [](const Observation& o) { return static_cast<double>(o.samples); },
+              [](Observation& o, double v) { o.samples = static_cast<int>(v); }, true},
+          DRILLKIT_COLUMN("valid_fraction", valid_fraction)};
+#undef DRILLKIT_COLUMN
+}
+
 void WriteObservationsCsv(const ObservationTable& table, std::ostream& out) {
-  const ObservationColumns c = ColumnsFor(table.quantities);
-  out << "log,state,test,stepped,start_s,end_s,depth_ft,depth_from_ft,depth_to_ft,rock," << c.w
-      << ',' << c.w_sd << ",rpm,rpm_sd,rpm_setpoint," << c.rotation << ',' << c.rotation_sd << ','
-      << c.dist << ',' << c.dist_sd
-      << ",rate_ft_per_hr,rate_sd_ft_per_hr,rn_in_per_rev,rn_sd_in_per_rev,"
-         "vibration_axial_rms_g,vibration_transverse_rms_g,vibration_longitudinal_rms_g,"
-         "bailing_air_psi,samples,valid_fraction\n"
-      << std::setprecision(10);
-  const auto cell = [&](double v) -> std::ostream& {
-    if (std::isfinite(v)) out << v;
-    return out;
-  };
+  const std::vector<ObservationNumberColumn> columns = NumberColumns(table.quantities);
+  out << "log,state,test,stepped";
+  for (std::size_t c = 0; c < columns.size(); ++c) {
+    out << (c == kNumberColumnsBeforeRock ? ",rock," : ",") << columns[c].name;
+  }
+  out << '\n' << std::setprecision(10);
   std::map<std::string, int> state_of_log;
   for (std::size_t i = 0; i < table.rows.size(); ++i) {
     const Observation& o = table.rows[i];
     out << CsvField(table.logs[i]) << ',' << ++state_of_log[table.logs[i]] << ',' << o.state.test
-        << ',' << CsvField(o.state.stepped) << ',';
-    for (const double v :
-         {o.state.start_s, o.state.end_s, o.depth_ft, o.depth_from_ft, o.depth_to_ft}) {
-      cell(v) << ',';
+        << ',' << CsvField(o.state.stepped);
+    for (std::size_t c = 0; c < columns.size(); ++c) {
+      out << (c == kNumberColumnsBeforeRock ? "," + CsvField(o.rock) + "," : ",");
+      const double v = columns[c].get(o);
+      if (std::isfinite(v)) out << v;
     }
-    out << CsvField(o.rock) << ',';
-    for (const double v :
-         {o.w, o.w_sd, o.rpm, o.rpm_sd, o.rpm_setpoint, o.rotation, o.rotation_sd, o.dist,
-          o.dist_sd, o.rate_ft_per_hr, o.rate_sd_ft_per_hr, o.rn_in_per_rev, o.rn_sd_in_per_rev,
-          o.vibration_axial_rms_g, o.vibration_transverse_rms_g, o.vibration_longitudinal_rms_g,
-          o.bailing_air_psi}) {
-      cell(v) << ',';
-    }
-    out << o.samples << ',' << o.valid_fraction << '\n';
+    out << '\n';
   }
 }
 
@@ -173,54 +200,19 @@ ObservationTable ReadObservationsCsv(const std::string& path) {
   ObservationTable table;
   if (csv.Has("wob_klbf")) table.quantities.w = acquisition::Quantity::kWeightOnBit;
   if (csv.Has("torque_ft_lbf")) table.quantities.rotation = acquisition::Quantity::kTorque;
-  const ObservationColumns c = ColumnsFor(table.quantities);
   const std::size_t log = csv.Column("log"), test = csv.Column("test"),
                     stepped = csv.Column("stepped"), rock = csv.Column("rock");
-  const auto number_columns = {"start_s",
-                               "end_s",
-                               "depth_ft",
-                               "depth_from_ft",
-                               "depth_to_ft",
-                               c.w.c_str(),
-                               c.w_sd.c_str(),
-                               "rpm",
-                               "rpm_sd",
-                               "rpm_setpoint",
-                               c.rotation.c_str(),
-                               c.rotation_sd.c_str(),
-                               c.dist.c_str(),
-                               c.dist_sd.c_str(),
-                               "rate_ft_per_hr",
-                               "rate_sd_ft_per_hr",
-                               "rn_in_per_rev",
-                               "rn_sd_in_per_rev",
-                               "vibration_axial_rms_g",
-                               "vibration_transverse_rms_g",
-                               "vibration_longitudinal_rms_g",
-                               "bailing_air_psi",
-                               "samples",
-                               "valid_fraction"};
+  const std::vector<ObservationNumberColumn> numbers = NumberColumns(table.quantities);
   std::vector<std::size_t> columns;
-  for (const char* name : number_columns) columns.push_back(csv.Column(name));
-  const std::size_t samples = columns[22];
+  for (const ObservationNumberColumn& n : numbers) columns.push_back(csv.Column(n.name));
   for (std::size_t r = 0; r < csv.size(); ++r) {
-    std::vector<double> v;
-    for (const std::size_t column : columns) v.push_back(csv.Number(r, column));
     Observation o;
     o.state.test = csv.Count(r, test);
     o.state.stepped = csv.Text(r, stepped);
-    o.state.start_s = o.state.steady_from_s = v[0];
-    o.state.end_s = o.state.steady_to_s = v[1];
-    o.depth_ft = v[2], o.depth_from_ft = v[3], o.depth_to_ft = v[4];
     o.rock = csv.Text(r, rock);
-    o.w = v[5], o.w_sd = v[6], o.rpm = v[7], o.rpm_sd = v[8], o.rpm_setpoint = v[9];
-    o.rotation = v[10], o.rotation_sd = v[11], o.dist = v[12], o.dist_sd = v[13];
-    o.rate_ft_per_hr = v[14], o.rate_sd_ft_per_hr = v[15];
-    o.rn_in_per_rev = v[16], o.rn_sd_in_per_rev = v[17];
-    o.vibration_axial_rms_g = v[18], o.vibration_transverse_rms_g = v[19];
-    o.vibration_longitudinal_rms_g = v[20], o.bailing_air_psi = v[21];
-    o.samples = csv.Count(r, samples);
-    o.valid_fraction = v[23];
+    for (std::size_t c = 0; c < numbers.size(); ++c) {
+      numbers[c].set(o, numbers[c].whole ? csv.Count(r, columns[c]) : csv.Number(r, columns[c]));
+    }
     table.logs.push_back(csv.Text(r, log));
     table.rows.push_back(o);
   }

@@ -16,6 +16,20 @@ struct ObservationTable {
   std::vector<Observation> rows;
 };
 
+// The table's number columns in the order the CSV writes them (after log, state, test,
+// stepped and, between depth_to_ft and W, rock), each named as ColumnsFor names W and the
+// rotation load, with its place in an Observation: one definition for the CSV and for
+// columnar callers (the Python module's DataFrames).
+struct ObservationNumberColumn {
+  std::string name;
+  double (*get)(const Observation&);
+  void (*set)(Observation&, double);
+  bool whole = false;  // a count (samples): a whole number from 0 to 1e9
+};
+std::vector<ObservationNumberColumn> NumberColumns(const ObservedQuantities& quantities);
+// Where rock sits among them: before this many number columns.
+inline constexpr std::size_t kNumberColumnsBeforeRock = 5;
+
 void WriteObservationsCsv(const ObservationTable& table, std::ostream& out);
 
 // Reads a table drillkit wrote: the header names the W quantity (feed_psi or wob_klbf).
