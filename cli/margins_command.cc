@@ -25,30 +25,15 @@ struct MarginsOptions {
   std::string plot_path;
 };
 
-struct Case {
-  control::OperatingPoint point;
-  control::Margins margins;
-};
-
 std::string Margin(double value, int decimals) {
   return std::isinf(value) ? "inf" : Fixed(value, decimals);
 }
 
-std::vector<std::string> RocksOf(const model::Strata& strata) {
-  std::vector<std::string> rocks;
-  for (const model::Layer& layer : strata.layers()) {
-    if (std::find(rocks.begin(), rocks.end(), layer.rock_id) == rocks.end()) {
-      rocks.push_back(layer.rock_id);
-    }
-  }
-  return rocks;
-}
-
-void WriteCsv(const std::vector<Case>& cases, std::ostream& out) {
+void WriteCsv(const std::vector<control::MarginsCase>& cases, std::ostream& out) {
   out << "rock,rpm_setpoint,mode,feed_psi,speed_rpm,rn_in_per_rev,rot_psi,gain_scale,stable,"
          "spectral_radius,gain_margin_db,phase_crossover_hz,phase_margin_deg,gain_crossover_hz,"
          "delay_margin_s\n";
-  for (const Case& c : cases) {
+  for (const control::MarginsCase& c : cases) {
     const control::OperatingPoint& p = c.point;
     const control::Margins& m = c.margins;
     out << p.rock_id << ',' << p.rpm_setpoint << ',' << control::OperatingModeName(p.mode) << ','
@@ -61,7 +46,7 @@ void WriteCsv(const std::vector<Case>& cases, std::ostream& out) {
 
 // A heat map of the gain margin, rocks down, speeds across; open loops left blank, margins
 // clipped to +-20 dB so that the colour scale reads near zero.
-std::string HeatMapSvg(const std::vector<Case>& cases,
+std::string HeatMapSvg(const std::vector<control::MarginsCase>& cases,
                        const std::vector<std::string>& rocks,
                        const std::vector<double>& speeds,
                        const model::DrillModel& model,
@@ -70,7 +55,7 @@ std::string HeatMapSvg(const std::vector<Case>& cases,
   script += "$margins << EOD\n";
   for (std::size_t r = 0; r < rocks.size(); ++r) {
     for (std::size_t s = 0; s < speeds.size(); ++s) {
-      const Case& c = cases[r * speeds.size() + s];
+      const control::MarginsCase& c = cases[r * speeds.size() + s];
       const double db =
           c.margins.open_loop ? NAN : std::clamp(c.margins.gain_margin_db, -20.0, 20.0);
       script += std::to_string(s) + ' ' + std::to_string(r) + ' ' +
@@ -102,17 +87,9 @@ void RunMargins(const MarginsOptions& options) {
   if (!options.plot_path.empty()) CheckPlotPath(options.plot_path);
   const model::DrillModel model = ReadModelInFeedPressure(options.model_path, "the margins");
   const sim::Scenario scenario = sim::ReadScenarioForModel(options.scenario_path, model);
-  const std::vector<std::string> rocks = RocksOf(scenario.strata);
-  std::vector<Case> cases;
-  for (const std::string& rock : rocks) {
-    for (const double rpm : options.speeds_rpm) {
-      Case c;
-      c.point = control::FindOperatingPoint(model, rock, rpm, scenario.controller, scenario.plant);
-      c.margins =
-          control::LinearLoop(model, c.point, scenario.controller, scenario.plant).ComputeMargins();
-      cases.push_back(c);
-    }
-  }
+  const std::vector<std::string> rocks = scenario.strata.RockIds();
+  const std::vector<control::MarginsCase> cases =
+      control::MarginsGrid(model, rocks, options.speeds_rpm, scenario.controller, scenario.plant);
   if (!options.csv_path.empty()) {
     WriteFileAtomically(options.csv_path, [&](std::ostream& out) { WriteCsv(cases, out); });
   }
@@ -130,7 +107,7 @@ void RunMargins(const MarginsOptions& options) {
   TextTable table({"rock", "N_ref (rpm)", "mode", "W (psi)", "R/N (in/rev)", "gain scale",
                    "gain margin (dB)", "at (Hz)", "phase margin (deg)", "at (Hz)",
                    "delay margin (s)", "closed loop"});
-  for (const Case& c : cases) {
+  for (const control::MarginsCase& c : cases) {
     const control::OperatingPoint& p = c.point;
     const control::Margins& m = c.margins;
     if (m.open_loop) {

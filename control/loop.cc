@@ -340,4 +340,21 @@ Margins LinearLoop::ComputeMargins() const {
   return margins;
 }
 
+std::vector<MarginsCase> MarginsGrid(const model::DrillModel& model,
+                                     const std::vector<std::string>& rock_ids,
+                                     const std::vector<double>& speeds_rpm,
+                                     const sim::ControllerSettings& controller,
+                                     const sim::PlantSettings& plant) {
+  std::vector<MarginsCase> cases;
+  for (const std::string& rock : rock_ids) {
+    for (const double rpm : speeds_rpm) {
+      MarginsCase c;
+      c.point = FindOperatingPoint(model, rock, rpm, controller, plant);
+      c.margins = LinearLoop(model, c.point, controller, plant).ComputeMargins();
+      cases.push_back(c);
+    }
+  }
+  return cases;
+}
+
 }  // namespace drillkit::control

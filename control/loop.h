@@ -113,4 +113,16 @@ class LinearLoop {
   double override_gain_ = 0.0;  // 1 / slope
 };
 
+// The margins of each rock at each speed set-point, rocks outer (what `drillkit margins`
+// tabulates). Throws drillkit::Error when the model lacks a rock.
+struct MarginsCase {
+  OperatingPoint point;
+  Margins margins;
+};
+std::vector<MarginsCase> MarginsGrid(const model::DrillModel& model,
+                                     const std::vector<std::string>& rock_ids,
+                                     const std::vector<double>& speeds_rpm,
+                                     const sim::ControllerSettings& controller,
+                                     const sim::PlantSettings& plant);
+
 }  // namespace drillkit::control

@@ -60,6 +60,16 @@ Strata::Strata(std::vector<Layer> layers, std::string description)
   }
 }
 
+std::vector<std::string> Strata::RockIds() const {
+  std::vector<std::string> rocks;
+  for (const Layer& layer : layers_) {
+    if (std::find(rocks.begin(), rocks.end(), layer.rock_id) == rocks.end()) {
+      rocks.push_back(layer.rock_id);
+    }
+  }
+  return rocks;
+}
+
 std::size_t Strata::LayerIndexAt(double depth_ft) const {
   const auto below =
       std::upper_bound(layers_.begin(), layers_.end(), depth_ft,

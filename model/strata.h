@@ -32,6 +32,8 @@ class Strata {
   // bottom (the bit is outside the column only when a caller lets it be).
   std::size_t LayerIndexAt(double depth_ft) const;
   const Layer& LayerAt(double depth_ft) const { return layers_[LayerIndexAt(depth_ft)]; }
+  // Each rock of the column once, from the top down.
+  std::vector<std::string> RockIds() const;
 
  private:
   std::vector<Layer> layers_;
