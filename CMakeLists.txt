@@ -13,6 +13,18 @@ option(DRILLKIT_BUILD_TESTS "Build the unit tests" ON)
 option(DRILLKIT_BUILD_BENCH "Build the benchmarks in bench/" ON)
 option(DRILLKIT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(DRILLKIT_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only)" OFF)
+option(DRILLKIT_BUILD_PYTHON "Build the drillkit Python module (pybind11; not with sanitizers)" ON)
+if(DRILLKIT_SANITIZE OR DRILLKIT_FUZZ)
+  set(DRILLKIT_BUILD_PYTHON OFF)
+endif()
+if(DRILLKIT_BUILD_PYTHON)
+  # The module links the static libraries into a shared object.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  # Debian's interpreter, which has python3-numpy and python3-pandas (not a pyenv one).
+  if(EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python for the drillkit module")
+  endif()
+endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic -Werror)
 # GCC 12's -Wrestrict misfires inside libstdc++'s std::string operator+ at -O2 (GCC bug
@@ -80,6 +92,9 @@ add_subdirectory(identification)
 add_subdirectory(validation)
 add_subdirectory(pipeline)
 add_subdirectory(cli)
+if(DRILLKIT_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/generated/core/version.h
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/drillkit/core)

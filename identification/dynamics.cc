@@ -12,6 +12,7 @@
 
 #include "acquisition/recording.h"
 #include "core/error.h"
+#include "core/number_format.h"
 #include "filters/decimator.h"
 #include "filters/iir.h"
 #include "fitting/quiet_ceres.h"
@@ -288,7 +289,7 @@ DynamicsSeries DeriveDynamicsSeries(const std::string& path, const std::string& 
   if (reader.info().depth_indexed || factor < 2 || std::abs(fs - 200.0 * factor) > 1e-6 * fs) {
     throw InputError(path, "sample rate",
                      "expected a whole multiple (2 or more) of the 200 Hz dynamics series, got " +
-                         std::to_string(fs) + " Hz");
+                         Significant(fs) + " Hz");
   }
   DynamicsSeries series;
   series.filters = "4th-order Butterworth low-pass at 50 Hz at " + std::to_string(std::lround(fs)) +

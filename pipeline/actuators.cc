@@ -17,7 +17,7 @@ IdentifiedActuators IdentifyActuators(const std::vector<std::string>& logs,
     try {
       series = identification::DeriveDynamicsSeries(log, map);
     } catch (const InputError& e) {
-      a.messages.push_back(log + ": no dynamics series: " + e.what());
+      a.messages.push_back(std::string(e.what()) + " (no dynamics series, no actuator fit)");
       continue;
     }
     try {

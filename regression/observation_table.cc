@@ -166,7 +166,8 @@ std::vector<ObservationNumberColumn> NumberColumns(const ObservedQuantities& qua
           DRILLKIT_COLUMN("bailing_air_psi", bailing_air_psi),
           ObservationNumberColumn{
               "samples", [](const Observation& o) { return static_cast<double>(o.samples); },
-              [](Observation& o, double v) { o.samples = static_cast<int>(v); }, true},
+              [](Observation& o, double v) { o.samples = std::isfinite(v) ? static_cast<int>(v) : 0; },
+              true},
           DRILLKIT_COLUMN("valid_fraction", valid_fraction)};
 #undef DRILLKIT_COLUMN
 }

@@ -4,7 +4,7 @@
 # two-mode feed controller and draw its figure; write a synthetic field-test log with known
 # truth, inspect it and derive its 10 Hz analysis series; survey a third-party log without a
 # map and draft its map, fit it as a weight-on-bit model and simulate it; a 1 Hz auger log in
-# SI; observe, fit, validate, report; the
+# SI; observe, fit (and the same fit from Python), validate, report; the
 # loop's margins, and a gain-scheduled controller tuned on the re-fitted plant. Outputs go to
 # out/ (or $1).
 set -euo pipefail
@@ -111,6 +111,28 @@ echo "== The laws of chapter 5 re-fitted from the sample logs, and the fitted pl
   --base samples/models/delta-mine-1990.json -o "$out/fitted-model.json"
 "$drillkit" simulate --model "$out/fitted-model.json" --scenario samples/scenarios/fig8-3.json \
   -o "$out/fig8-3-fitted.csv"
+echo
+echo "== The same fit from Python (docs/python.md): the library the CLI calls, the same model"
+PYTHONPATH=build/python /usr/bin/python3 - "$out/fitted-model.json" <<'PY'
+import json, sys
+import drillkit
+samples = "samples/"
+base = samples + "models/delta-mine-1990.json"
+strata = samples + "strata/synthetic-test-bench.json"
+logs = [samples + "logs/" + name + ".flac"
+        for name in ("actuator-steps", "feed-steps-five-rocks", "speed-steps-five-rocks")]
+observations = drillkit.observe(logs, strata, fallback_model=base)
+fits = drillkit.fit(observations, base=base)
+actuators = drillkit.identify_actuators(logs, assumed_feed_delay_s=0.2)
+model = drillkit.fitted_model(base, fits, observations, actuators, strata=strata)["model"]
+rate = fits["sandy_shale"].rate
+print(f"{len(observations.frame)} observations; Sandy Shale R = {fits['sandy_shale'].k():.4g} "
+      f"W^{rate['x'].value:.4f} N^{rate['y'].value:.4f}")
+cli = json.load(open(sys.argv[1]))
+same = all(model[key] == cli[key] for key in model if key != "provenance")
+print("the model equals drillkit fit's:", "yes" if same else "NO")
+sys.exit(0 if same else 1)
+PY
 echo
 echo "== The re-fitted plant replayed against the feed-steps log (section 8.1)"
 "$drillkit" validate --model "$out/fitted-model.json" samples/logs/feed-steps-five-rocks.flac \

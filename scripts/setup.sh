@@ -11,6 +11,7 @@ packages=(
   libgtest-dev libgmock-dev libcli11-dev nlohmann-json3-dev libpugixml-dev
   gnuplot-nox
   python3-numpy python3-scipy
+  pybind11-dev python3-dev python3-pandas python3-pytest python3-matplotlib
   chromium
   clang libclang-rt-14-dev
 )

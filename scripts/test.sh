@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
-# Sets up (installs missing Debian packages, builds build/), runs every test with ctest, then
-# builds the tests and the libFuzzer targets once, with clang, AddressSanitizer and
-# UndefinedBehaviorSanitizer, in build-asan/ (one tree for both kinds: the libraries are
-# compiled once), runs the tests there too, and fuzzes the readers of user files for a bounded
-# time from the same tree. Ends with one line counting the tests of both ctest runs.
+# Sets up (installs missing Debian packages, builds build/), runs every test with ctest and the
+# Python module's with pytest, then builds the tests and the libFuzzer targets once, with
+# clang, AddressSanitizer and UndefinedBehaviorSanitizer, in build-asan/ (one tree for both
+# kinds: the libraries are compiled once), runs the tests there too, and fuzzes the readers of
+# user files for a bounded time from the same tree. Ends with one line counting the tests of
+# both ctest runs and pytest's.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -15,6 +16,10 @@ trap 'rm -f "$log"' EXIT
 echo "== tests (Release, build/)"
 ctest --test-dir build --output-on-failure -j "$jobs" | tee -a "$log"
 
+echo "== tests of the Python module (pytest, build/python/)"
+PYTHONPATH=build/python DRILLKIT_BINARY=build/cli/drillkit MPLBACKEND=Agg \
+  /usr/bin/python3 -m pytest -q -p no:cacheprovider python/tests | tee -a "$log"
+
 echo "== tests (AddressSanitizer + UndefinedBehaviorSanitizer, clang, build-asan/)"
 scripts/configure-sanitized.sh
 cmake --build build-asan -j "$jobs"
@@ -24,6 +29,13 @@ ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:ha
 echo "== fuzzing the file readers (libFuzzer, build-asan/)"
 scripts/fuzz.sh
 
-# ctest's summaries read "100% tests passed, 0 tests failed out of 165".
+# ctest's summaries read "100% tests passed, 0 tests failed out of 165"; pytest's closing line
+# "12 passed in 2.31s" (or "1 failed, 11 passed in 2.4s").
 awk '/tests passed, [0-9]+ tests failed out of/ { failed += $4; total += $NF }
+     /^[0-9]+ (passed|failed).* in [0-9.]+s/ {
+       for (i = 1; i < NF; ++i) {
+         if ($(i + 1) ~ /^passed/) { total += $i }
+         if ($(i + 1) ~ /^failed/) { total += $i; failed += $i }
+       }
+     }
      END { printf "tests: %d passed, %d failed\n", total - failed, failed }' "$log"

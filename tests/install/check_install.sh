@@ -35,4 +35,12 @@ for model in (library, cli):
 if library != cli:
     sys.exit("the library's model differs from drillkit fit's")
 PY
-echo "install: find_package(drillkit) consumer built, read the model, and fitted the logs as fit does"
+# The Python module, installed under the prefix's dist-packages, imports from there.
+site=$(/usr/bin/python3 -c 'import sys; print("lib/python%d.%d/dist-packages" % sys.version_info[:2])')
+printed=$(PYTHONPATH="$work/prefix/$site" /usr/bin/python3 -c '
+import sys, drillkit
+assert drillkit.__file__.startswith(sys.argv[1]), drillkit.__file__
+print(drillkit.load_model(sys.argv[2])["rocks"]["sandy_shale"]["penetration_rate"]["x"])' \
+  "$work/prefix" "$base")
+[ "$printed" = "0.4889" ] || { echo "the installed module printed '$printed'" >&2; exit 1; }
+echo "install: find_package(drillkit) consumer built, read the model, and fitted the logs as fit does; the Python module imports from the prefix"

@@ -113,8 +113,10 @@ TEST(IdentifyActuators, TheActuatorLogGivesTheRotaryAndTheOthersSayWhyNot) {
   EXPECT_NEAR(a.rotary->Value("wn_rad_per_s"), 4.7, 0.05 * 4.7);
   EXPECT_NEAR(a.rotary->Value("zeta"), 0.65, 0.05 * 0.65);
   ASSERT_EQ(a.messages.size(), 1u);
-  EXPECT_THAT(a.messages[0], StartsWith(SourcePath(kFeedLog) + ": no dynamics series: "));
-  EXPECT_THAT(a.messages[0], HasSubstr("200"));
+  EXPECT_EQ(a.messages[0], SourcePath(kFeedLog) +
+                               ": sample rate: expected a whole multiple (2 or more) of the 200 "
+                               "Hz dynamics series, got 100 Hz (no dynamics series, no actuator "
+                               "fit)");
 }
 
 }  // namespace
