@@ -138,37 +138,38 @@ std::vector<ObservationNumberColumn> NumberColumns(const ObservedQuantities& qua
     name, [](const Observation& o) -> double { return o.field; }, \
         [](Observation& o, double v) { o.field = v; }             \
   }
-  return {ObservationNumberColumn{
-              "start_s", [](const Observation& o) { return o.state.start_s; },
-              [](Observation& o, double v) { o.state.start_s = o.state.steady_from_s = v; }},
-          ObservationNumberColumn{
-              "end_s", [](const Observation& o) { return o.state.end_s; },
-              [](Observation& o, double v) { o.state.end_s = o.state.steady_to_s = v; }},
-          DRILLKIT_COLUMN("depth_ft", depth_ft),
-          DRILLKIT_COLUMN("depth_from_ft", depth_from_ft),
-          DRILLKIT_COLUMN("depth_to_ft", depth_to_ft),
-          DRILLKIT_COLUMN(c.w, w),
-          DRILLKIT_COLUMN(c.w_sd, w_sd),
-          DRILLKIT_COLUMN("rpm", rpm),
-          DRILLKIT_COLUMN("rpm_sd", rpm_sd),
-          DRILLKIT_COLUMN("rpm_setpoint", rpm_setpoint),
-          DRILLKIT_COLUMN(c.rotation, rotation),
-          DRILLKIT_COLUMN(c.rotation_sd, rotation_sd),
-          DRILLKIT_COLUMN(c.dist, dist),
-          DRILLKIT_COLUMN(c.dist_sd, dist_sd),
-          DRILLKIT_COLUMN("rate_ft_per_hr", rate_ft_per_hr),
-          DRILLKIT_COLUMN("rate_sd_ft_per_hr", rate_sd_ft_per_hr),
-          DRILLKIT_COLUMN("rn_in_per_rev", rn_in_per_rev),
-          DRILLKIT_COLUMN("rn_sd_in_per_rev", rn_sd_in_per_rev),
-          DRILLKIT_COLUMN("vibration_axial_rms_g", vibration_axial_rms_g),
-          DRILLKIT_COLUMN("vibration_transverse_rms_g", vibration_transverse_rms_g),
-          DRILLKIT_COLUMN("vibration_longitudinal_rms_g", vibration_longitudinal_rms_g),
-          DRILLKIT_COLUMN("bailing_air_psi", bailing_air_psi),
-          ObservationNumberColumn{
-              "samples", [](const Observation& o) { return static_cast<double>(o.samples); },
-              [](Observation& o, double v) { o.samples = std::isfinite(v) ? static_cast<int>(v) : 0; },
-              true},
-          DRILLKIT_COLUMN("valid_fraction", valid_fraction)};
+  return {
+      ObservationNumberColumn{
+          "start_s", [](const Observation& o) { return o.state.start_s; },
+          [](Observation& o, double v) { o.state.start_s = o.state.steady_from_s = v; }},
+      ObservationNumberColumn{
+          "end_s", [](const Observation& o) { return o.state.end_s; },
+          [](Observation& o, double v) { o.state.end_s = o.state.steady_to_s = v; }},
+      DRILLKIT_COLUMN("depth_ft", depth_ft),
+      DRILLKIT_COLUMN("depth_from_ft", depth_from_ft),
+      DRILLKIT_COLUMN("depth_to_ft", depth_to_ft),
+      DRILLKIT_COLUMN(c.w, w),
+      DRILLKIT_COLUMN(c.w_sd, w_sd),
+      DRILLKIT_COLUMN("rpm", rpm),
+      DRILLKIT_COLUMN("rpm_sd", rpm_sd),
+      DRILLKIT_COLUMN("rpm_setpoint", rpm_setpoint),
+      DRILLKIT_COLUMN(c.rotation, rotation),
+      DRILLKIT_COLUMN(c.rotation_sd, rotation_sd),
+      DRILLKIT_COLUMN(c.dist, dist),
+      DRILLKIT_COLUMN(c.dist_sd, dist_sd),
+      DRILLKIT_COLUMN("rate_ft_per_hr", rate_ft_per_hr),
+      DRILLKIT_COLUMN("rate_sd_ft_per_hr", rate_sd_ft_per_hr),
+      DRILLKIT_COLUMN("rn_in_per_rev", rn_in_per_rev),
+      DRILLKIT_COLUMN("rn_sd_in_per_rev", rn_sd_in_per_rev),
+      DRILLKIT_COLUMN("vibration_axial_rms_g", vibration_axial_rms_g),
+      DRILLKIT_COLUMN("vibration_transverse_rms_g", vibration_transverse_rms_g),
+      DRILLKIT_COLUMN("vibration_longitudinal_rms_g", vibration_longitudinal_rms_g),
+      DRILLKIT_COLUMN("bailing_air_psi", bailing_air_psi),
+      ObservationNumberColumn{
+          "samples", [](const Observation& o) { return static_cast<double>(o.samples); },
+          [](Observation& o, double v) { o.samples = std::isfinite(v) ? static_cast<int>(v) : 0; },
+          true},
+      DRILLKIT_COLUMN("valid_fraction", valid_fraction)};
 #undef DRILLKIT_COLUMN
 }
 

@@ -1,0 +1,32 @@
+#pragma once
+
+#include <cstddef>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "regression/observation_table.h"
+#include "regression/rock_fits.h"
+
+namespace drillkit::regression {
+
+// The physical and data screens of a rate observation (FitSettings): the reason it is
+// unusable, or empty. The physical screens come first, so that the feed test's N of 0.02
+// rev/min and R of zero or less is named as the bit not rotating rather than as a number out
+// of range.
+std::string RateScreen(const Observation& o, const FitSettings& s);
+
+// The screens of a P_dist observation: W and P_dist positive, the window valid, the bit
+// turning (without rotation the rotation load is no cutting torque); the reason, or empty.
+std::string DistScreen(const Observation& o, const FitSettings& s);
+
+// Bit balling (section 5.3): within one test, R fell although W or N rose, compared with
+// the last state before it that the fit keeps (so that an outlier before a good state does
+// not make the good one look balled). `candidates` in table order; returns the reasons by
+// row.
+std::map<std::size_t, std::string> BitBalling(const ObservationTable& t,
+                                              const std::vector<std::size_t>& candidates,
+                                              const std::map<std::size_t, std::string>& outliers,
+                                              const FitSettings& s);
+
+}  // namespace drillkit::regression

@@ -1,0 +1,163 @@
+#include "regression/log_linear_fit.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "regression/fit_support.h"
+#include "regression/least_squares.h"
+
+namespace drillkit::regression {
+namespace {
+
+double Median(std::vector<double> v) {
+  const std::size_t mid = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(mid), v.end());
+  const double upper = v[mid];
+  if (v.size() % 2 == 1) return upper;
+  return 0.5 * (upper + *std::max_element(v.begin(), v.begin() + static_cast<long>(mid)));
+}
+
+Eigen::MatrixXd Rows(const Eigen::MatrixXd& m, const std::vector<int>& keep) {
+  Eigen::MatrixXd out(static_cast<Eigen::Index>(keep.size()), m.cols());
+  for (std::size_t i = 0; i < keep.size(); ++i)
+    out.row(static_cast<Eigen::Index>(i)) = m.row(keep[i]);
+  return out;
+}
+
+Eigen::VectorXd Rows(const Eigen::VectorXd& v, const std::vector<int>& keep) {
+  Eigen::VectorXd out(static_cast<Eigen::Index>(keep.size()));
+  for (std::size_t i = 0; i < keep.size(); ++i) out(static_cast<Eigen::Index>(i)) = v(keep[i]);
+  return out;
+}
+
+// Huber IRLS on the design, then the observations beyond outlier_sigma robust sigmas:
+// returns the positions (in the design) kept, appending the others to `discarded`.
+std::vector<int> RobustKeep(const LogLinearDesign& d,
+                            const Eigen::VectorXd& y,
+                            const FitSettings& s,
+                            std::vector<Discarded>& discarded) {
+  const auto n = d.x.rows();
+  std::vector<int> all(static_cast<std::size_t>(n));
+  for (Eigen::Index i = 0; i < n; ++i) all[static_cast<std::size_t>(i)] = static_cast<int>(i);
+  if (n <= d.x.cols() + 1) return all;  // no residual scale to judge by
+  Eigen::VectorXd beta = FitLinear(d.x, y).coefficients;
+  double scale = s.min_scale;
+  Eigen::VectorXd residual;
+  for (int iteration = 0; iteration < 100; ++iteration) {
+    residual = y - d.x * beta;
+    std::vector<double> r(residual.data(), residual.data() + n);
+    const double centre = Median(r);
+    for (double& v : r) v = std::abs(v - centre);
+    scale = std::max(1.4826 * Median(r), s.min_scale);
+    Eigen::VectorXd root_w(n);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const double a = std::abs(residual(i));
+      root_w(i) = std::sqrt(a <= s.huber_k * scale ? 1.0 : s.huber_k * scale / a);
+    }
+    const Eigen::VectorXd next =
+        FitLinear(root_w.asDiagonal() * d.x, root_w.asDiagonal() * y).coefficients;
+    const bool converged = (next - beta).norm() <= 1e-12 * (1.0 + beta.norm());
+    beta = next;
+    if (converged) break;
+  }
+  residual = y - d.x * beta;
+  std::vector<int> keep;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double sigmas = std::abs(residual(i)) / scale;
+    if (sigmas > s.outlier_sigma) {
+      discarded.push_back(
+          {d.rows[static_cast<std::size_t>(i)],
+           "outlier: residual " + Number(sigmas, 2) + " robust sigmas from the Huber fit"});
+    } else {
+      keep.push_back(static_cast<int>(i));
+    }
+  }
+  return keep;
+}
+
+// The hat values h_i = diag(X (X^T X)^-1 X^T) of a full-column-rank design, from its thin QR:
+// h_i is the squared norm of row i of Q.
+Eigen::VectorXd HatValues(const Eigen::MatrixXd& x) {
+  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(x);
+  const Eigen::MatrixXd q = qr.householderQ() * Eigen::MatrixXd::Identity(x.rows(), x.cols());
+  return q.rowwise().squaredNorm();
+}
+
+// Cook's distance on the kept rows, the largest beyond the bound discarded and the fit redone
+// until none is beyond it (or too few would be left for a residual scale).
+void InfluenceScreen(const LogLinearDesign& d,
+                     const Eigen::VectorXd& y_all,
+                     const FitSettings& s,
+                     std::vector<int>& keep,
+                     std::vector<Discarded>& discarded) {
+  const auto p = d.x.cols();
+  while (static_cast<Eigen::Index>(keep.size()) > p + 2) {
+    const Eigen::MatrixXd x = Rows(d.x, keep);
+    const Eigen::VectorXd y = Rows(y_all, keep);
+    const LinearFit f = FitLinear(x, y);
+    if (!f.full_rank) return;
+    const Eigen::VectorXd h = HatValues(x);
+    const Eigen::VectorXd e = y - x * f.coefficients;
+    const double s2 =
+        std::max(f.residual_sum_of_squares / static_cast<double>(f.dof), s.min_scale * s.min_scale);
+    Eigen::Index worst = 0;
+    double worst_d = -1.0;
+    for (Eigen::Index i = 0; i < x.rows(); ++i) {
+      const double cook =
+          e(i) * e(i) * h(i) / (static_cast<double>(p) * s2 * std::pow(1.0 - h(i), 2));
+      if (cook > worst_d) worst_d = cook, worst = i;
+    }
+    if (!(worst_d > s.max_cooks_distance)) return;
+    discarded.push_back({d.rows[static_cast<std::size_t>(keep[static_cast<std::size_t>(worst)])],
+                         "high influence: Cook's distance " + Number(worst_d, 3) + " (leverage " +
+                             Number(h(worst), 3) + "), above " + Number(s.max_cooks_distance)});
+    keep.erase(keep.begin() + worst);
+  }
+}
+
+}  // namespace
+
+std::vector<int> FitLogLinear(const LogLinearDesign& d,
+                              const std::vector<std::string>& names,
+                              const FitSettings& s,
+                              LawFit& fit,
+                              const AfterHuber& after_huber) {
+  const auto p = static_cast<std::size_t>(d.x.cols());
+  Eigen::VectorXd y(static_cast<Eigen::Index>(d.value.size()));
+  for (std::size_t k = 0; k < d.value.size(); ++k) {
+    y(static_cast<Eigen::Index>(k)) = std::log(d.value[k]);
+  }
+  std::vector<Discarded> outliers;
+  std::vector<int> keep = RobustKeep(d, y, s, outliers);
+  if (after_huber) after_huber(keep, outliers);
+  fit.discarded.insert(fit.discarded.end(), outliers.begin(), outliers.end());
+  InfluenceScreen(d, y, s, keep, fit.discarded);
+  std::sort(fit.discarded.begin(), fit.discarded.end(),
+            [](const Discarded& a, const Discarded& b) { return a.row < b.row; });
+  if (TooFew(fit, keep.size(), p)) return {};
+  const Eigen::MatrixXd x = Rows(d.x, keep);
+  const LinearFit f = FitLinear(x, Rows(y, keep));
+  if (f.full_rank) fit.max_leverage = HatValues(x).maxCoeff();
+  fit.parameters = Estimates(names, f.coefficients, f.standard_errors, f.dof);
+  fit.r2 = f.r2;  // eq 5.5: (p A^T Y - n Ybar^2) / (Y^T Y - n Ybar^2) is this R^2
+  fit.observations = f.observations;
+  // Back in the law's space: its own R^2 and AIC, and Duan's smearing factor (the log fit
+  // estimates the median, E[v] = smearing x the law).
+  std::vector<double> values;
+  double rss = 0.0, smear = 0.0;
+  for (const int k : keep) {
+    const auto row = static_cast<Eigen::Index>(k);
+    double predicted = f.coefficients(0);
+    for (Eigen::Index j = 1; j < d.x.cols(); ++j) predicted += f.coefficients(j) * d.x(row, j);
+    const double v = d.value[static_cast<std::size_t>(k)];
+    values.push_back(v);
+    rss += std::pow(v - std::exp(predicted), 2);
+    smear += std::exp(std::log(v) - predicted);
+  }
+  fit.smearing = smear / static_cast<double>(keep.size());
+  fit.r2_linear = R2(rss, values);
+  fit.aic = Aic(rss, values.size(), p);
+  return keep;
+}
+
+}  // namespace drillkit::regression
