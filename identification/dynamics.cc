@@ -15,6 +15,7 @@
 #include "core/number_format.h"
 #include "filters/decimator.h"
 #include "filters/iir.h"
+#include "filters/multichannel_decimator.h"
 #include "fitting/quiet_ceres.h"
 
 namespace drillkit::identification {
@@ -295,31 +296,26 @@ DynamicsSeries DeriveDynamicsSeries(const std::string& path, const std::string& 
   series.filters = "4th-order Butterworth low-pass at 50 Hz at " + std::to_string(std::lround(fs)) +
                    " Hz, decimated by " + std::to_string(factor) + " to 200 Hz (section 6.2)";
   const auto sos = filters::DynamicsPreset(fs);
-  struct Track {
-    std::optional<std::size_t> channel;
-    std::vector<double>* out;
-    std::unique_ptr<filters::Decimator> decimator;
-  };
-  std::vector<Track> tracks;
+  std::vector<std::size_t> columns;
+  std::vector<std::unique_ptr<filters::Resampler>> decimators;
+  std::vector<std::vector<double>*> outputs;
   for (const auto& [q, out] : std::initializer_list<std::pair<Quantity, std::vector<double>*>>{
            {Quantity::kRotarySpeed, &series.rpm},
            {Quantity::kFeedPressure, &series.feed_psi},
            {Quantity::kRotarySpeedSetpoint, &series.rpm_setpoint},
            {Quantity::kFeedSetpoint, &series.feed_setpoint_psi}}) {
-    const auto channel = reader.ChannelOf(q);
-    if (channel)
-      tracks.push_back({channel, out, std::make_unique<filters::Decimator>(factor, sos, fs)});
-  }
-  acquisition::Block block;
-  bool first = true;
-  while (reader.Next(block)) {
-    for (Track& t : tracks) {
-      const auto& samples = block.channels[*t.channel];
-      if (first) t.decimator->SetSteadyState(samples.front());
-      t.decimator->ProcessBlock(samples, *t.out);
+    if (const auto channel = reader.ChannelOf(q)) {
+      columns.push_back(*channel);
+      decimators.push_back(std::make_unique<filters::Decimator>(factor, sos, fs));
+      outputs.push_back(out);
     }
-    first = false;
   }
+  filters::MultichannelDecimator decimator(columns, std::move(decimators));
+  std::vector<std::vector<double>> decimated(columns.size());
+  acquisition::Block block;
+  while (reader.Next(block)) decimator.ProcessBlock(block.channels, decimated);
+  decimator.Flush(decimated);
+  for (std::size_t i = 0; i < outputs.size(); ++i) *outputs[i] = std::move(decimated[i]);
   return series;
 }
 

@@ -8,6 +8,7 @@
 #include "core/error.h"
 #include "core/number_format.h"
 #include "filters/fir.h"
+#include "filters/multichannel_decimator.h"
 #include "filters/resampler.h"
 #include "filters/response.h"
 #include "filters/zero_phase.h"
@@ -71,10 +72,6 @@ AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
   const std::size_t channels = reader.channels().size();
   const auto anti_alias = filters::ButterworthLowPass(
       settings.anti_alias_order, settings.anti_alias_hz * design_scale, info.sample_rate_hz);
-  std::vector<std::unique_ptr<filters::Resampler>> decimators;
-  for (std::size_t c = 0; c < channels; ++c) {
-    decimators.push_back(filters::MakeResampler(ratio, info.sample_rate_hz, anti_alias));
-  }
   AnalysisSeries series;
   series.rate_hz = analysis_rate_hz;
   series.depth_source = reader.depth_source();
@@ -93,25 +90,29 @@ AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
   // instead.
   std::vector<bool> vibration(channels, false);
   std::vector<double> squares(channels, 0.0);
+  std::vector<std::size_t> filtered;
+  std::vector<std::unique_ptr<filters::Resampler>> resamplers;
   for (std::size_t c = 0; c < channels; ++c) {
     const Quantity q = reader.channels()[c].quantity;
     vibration[c] = q == Quantity::kVibrationAxial || q == Quantity::kVibrationTransverse ||
                    q == Quantity::kVibrationLongitudinal;
+    if (vibration[c]) continue;
+    filtered.push_back(c);
+    resamplers.push_back(filters::MakeResampler(ratio, info.sample_rate_hz, anti_alias));
   }
+  filters::MultichannelDecimator decimator(filtered, std::move(resamplers));
+  std::vector<std::vector<double>> decimated_filtered(filtered.size());
   std::vector<double> hole;     // hole depth at each analysis instant
   std::vector<bool> on_bottom;  // all samples of the decimation window on bottom
-  // A sample that is unknown (a gap in the log, an empty cell) would stay in the recursive
-  // filter's state for ever: the filter is given the last known value instead, and every
-  // analysis instant whose window holds an unknown sample, or follows one by less than the
-  // filter's settling time, is unknown itself.
+  // A sample that is unknown (a gap in the log, an empty cell) is fed to the filter as the
+  // last known value (MultichannelDecimator); every analysis instant whose window holds an
+  // unknown sample, or follows one by less than the filter's settling time, is unknown
+  // itself.
   const auto settle_samples = static_cast<int>(
       std::ceil(kSettleCycles / (settings.anti_alias_hz * design_scale) * info.sample_rate_hz));
-  std::vector<double> held(channels, 0.0);
   std::vector<int> settle_left(channels, 0);
   std::vector<bool> window_unknown(channels, false);
   std::vector<std::vector<bool>> unknown(channels);
-  std::vector<double> filter_input;
-  bool started = false;
   // Instant m is at input position t_m = (m + 1) r - 1; it closes its window at the first
   // input k >= t_m, and the hole depth is interpolated there between inputs k - 1 and k (for
   // a whole ratio t_m is an input, and it is that input's).
@@ -122,26 +123,7 @@ AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
   bool window_on_bottom = true;
   acquisition::Block block;
   while (reader.Next(block)) {
-    if (!started) {
-      for (std::size_t c = 0; c < channels; ++c) {
-        const auto first = std::find_if(block.channels[c].begin(), block.channels[c].end(),
-                                        [](double v) { return std::isfinite(v); });
-        held[c] = first == block.channels[c].end() ? 0.0 : *first;
-        decimators[c]->SetSteadyState(held[c]);
-      }
-      started = true;
-    }
-    for (std::size_t c = 0; c < channels; ++c) {
-      if (vibration[c]) continue;
-      filter_input.assign(block.channels[c].begin(), block.channels[c].end());
-      for (double& v : filter_input) {
-        if (std::isfinite(v))
-          held[c] = v;
-        else
-          v = held[c];
-      }
-      decimators[c]->ProcessBlock(filter_input, decimated[c]);
-    }
+    decimator.ProcessBlock(block.channels, decimated_filtered);
     for (std::size_t k = 0; k < block.index.size(); ++k, ++input) {
       window_on_bottom = window_on_bottom && block.on_bottom[k];
       ++window_samples;
@@ -173,8 +155,9 @@ AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
       previous_hole_ft = hole_ft;
     }
   }
-  for (std::size_t c = 0; c < channels; ++c) {
-    if (!vibration[c]) decimators[c]->Flush(decimated[c]);
+  decimator.Flush(decimated_filtered);
+  for (std::size_t i = 0; i < filtered.size(); ++i) {
+    decimated[filtered[i]] = std::move(decimated_filtered[i]);
   }
   for (std::size_t c = 0; c < channels; ++c) {
     for (std::size_t m = 0; m < unknown[c].size() && m < decimated[c].size(); ++m) {
