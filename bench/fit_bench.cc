@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "identification/dynamics.h"
+#include "identification/actuator_fit.h"
 #include "regression/least_squares.h"
 #include "regression/rock_fits.h"
 

@@ -18,7 +18,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/version.h"
-#include "identification/dynamics.h"
+#include "identification/actuator_fit.h"
 #include "model/model_file.h"
 #include "regression/rock_fits.h"
 

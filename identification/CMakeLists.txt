@@ -1,5 +1,5 @@
 find_package(Ceres REQUIRED)
 
 drillkit_add_library(identification
-  SOURCES dynamics.cc
+  SOURCES dynamics_series.cc steps.cc actuator_fit.cc
   DEPENDS drillkit::acquisition drillkit::filters drillkit::model drillkit::fitting Ceres::ceres)

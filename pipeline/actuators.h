@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "identification/dynamics.h"
+#include "identification/actuator_fit.h"
 
 namespace drillkit::pipeline {
 

@@ -1,7 +1,7 @@
 // Actuator identification against the synth's generating model (samples/models/
 // delta-mine-1990.json: rotary wn 4.7 rad/s, zeta 0.65, delay 0.2 s; feed tau 0.3 s, delay
 // 0.2 s) within the bounds: wn 5 %, zeta 0.05, delays 20 ms, tau 10 %.
-#include "identification/dynamics.h"
+#include "identification/actuator_fit.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

@@ -1,48 +1,12 @@
 #pragma once
 
-#include <optional>
 #include <string>
 #include <vector>
 
-#include "model/drill_model.h"
+#include "identification/dynamics_series.h"
+#include "identification/steps.h"
 
 namespace drillkit::identification {
-
-// The 200 Hz dynamics series of section 6.2: the 1 kHz recording's rotary speed, feed
-// pressure and their set-points through the 4th-order Butterworth at 50 Hz and decimated by
-// 5. The set-points go through the same filter as the responses, so a fitted delay between
-// them is the plant's alone: the filter's own delay cancels.
-struct DynamicsSeries {
-  double rate_hz = 200.0;
-  std::vector<double> rpm, feed_psi;
-  std::vector<double> rpm_setpoint, feed_setpoint_psi;  // empty when the map has none
-  std::string filters;                                  // what was applied, for reports
-};
-
-// Throws drillkit::InputError naming the recording when its rate is not a whole multiple
-// (2 or more) of 200 Hz, or the map lacks rotary speed or feed pressure.
-DynamicsSeries DeriveDynamicsSeries(const std::string& recording_path, const std::string& map_path);
-
-// A step of a level between two plateaus: samples [start, end) of the series are the fit
-// window (from `before_s` ahead of the step to the next step, at most `max_window_s`).
-struct Step {
-  std::size_t at = 0;  // the first sample off the old plateau
-  std::size_t start = 0, end = 0;
-  double from = 0.0, to = 0.0;
-};
-
-struct StepSettings {
-  double min_step = 5.0;    // level change that makes a step (rev/min or psi)
-  double tolerance = 0.05;  // a plateau's 0.2 s means stay within this of each other
-  double min_hold_s = 1.0;  // plateaus at least this long
-  double before_s = 0.5;    // window start ahead of the step
-  double max_window_s = 10.0;
-};
-
-// Steps of `level` (a set-point, or a measured response where none was recorded).
-std::vector<Step> FindSteps(const std::vector<double>& level,
-                            double rate_hz,
-                            const StepSettings& settings);
 
 // One actuator fit: parameters with standard errors (the covariance scaled by the residual
 // variance), fit % = 100 (1 - ||y - y_hat|| / ||y - mean y||), the residuals' lag-1
@@ -60,7 +24,7 @@ struct StepResponse {
 };
 
 struct ActuatorFit {
-  std::string model;  // "second order plus delay (eq 6.2)" ...
+  std::string model;                    // "second order plus delay (eq 6.2)" ...
   std::vector<StepResponse> responses;  // empty where the set-point was not recorded
   std::vector<ParameterFit> parameters;
   int steps = 0;

@@ -1,4 +1,4 @@
-#include "identification/dynamics.h"
+#include "identification/actuator_fit.h"
 
 #include <ceres/ceres.h>
 #include <ceres/cubic_interpolation.h>
@@ -10,12 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "acquisition/recording.h"
 #include "core/error.h"
-#include "core/number_format.h"
-#include "filters/decimator.h"
-#include "filters/iir.h"
-#include "filters/multichannel_decimator.h"
 #include "fitting/quiet_ceres.h"
 
 namespace drillkit::identification {
@@ -276,93 +271,6 @@ double ActuatorFit::Value(const std::string& name) const {
     if (p.name == name) return p.value;
   }
   throw std::logic_error("the actuator fit has no parameter " + name);
-}
-
-DynamicsSeries DeriveDynamicsSeries(const std::string& path, const std::string& map_path) {
-  using acquisition::Quantity;
-  acquisition::ReaderOptions options;
-  options.watch_health = false;
-  acquisition::RecordingReader reader(path, acquisition::ReadChannelMap(map_path), map_path,
-                                      {Quantity::kRotarySpeed, Quantity::kFeedPressure},
-                                      "the dynamics series", options);
-  const double fs = reader.info().sample_rate_hz;
-  const int factor = static_cast<int>(std::lround(fs / 200.0));
-  if (reader.info().depth_indexed || factor < 2 || std::abs(fs - 200.0 * factor) > 1e-6 * fs) {
-    throw InputError(path, "sample rate",
-                     "expected a whole multiple (2 or more) of the 200 Hz dynamics series, got " +
-                         Significant(fs) + " Hz");
-  }
-  DynamicsSeries series;
-  series.filters = "4th-order Butterworth low-pass at 50 Hz at " + std::to_string(std::lround(fs)) +
-                   " Hz, decimated by " + std::to_string(factor) + " to 200 Hz (section 6.2)";
-  const auto sos = filters::DynamicsPreset(fs);
-  std::vector<std::size_t> columns;
-  std::vector<std::unique_ptr<filters::Resampler>> decimators;
-  std::vector<std::vector<double>*> outputs;
-  for (const auto& [q, out] : std::initializer_list<std::pair<Quantity, std::vector<double>*>>{
-           {Quantity::kRotarySpeed, &series.rpm},
-           {Quantity::kFeedPressure, &series.feed_psi},
-           {Quantity::kRotarySpeedSetpoint, &series.rpm_setpoint},
-           {Quantity::kFeedSetpoint, &series.feed_setpoint_psi}}) {
-    if (const auto channel = reader.ChannelOf(q)) {
-      columns.push_back(*channel);
-      decimators.push_back(std::make_unique<filters::Decimator>(factor, sos, fs));
-      outputs.push_back(out);
-    }
-  }
-  filters::MultichannelDecimator decimator(columns, std::move(decimators));
-  std::vector<std::vector<double>> decimated(columns.size());
-  acquisition::Block block;
-  while (reader.Next(block)) decimator.ProcessBlock(block.channels, decimated);
-  decimator.Flush(decimated);
-  for (std::size_t i = 0; i < outputs.size(); ++i) *outputs[i] = std::move(decimated[i]);
-  return series;
-}
-
-std::vector<Step> FindSteps(const std::vector<double>& level,
-                            double rate_hz,
-                            const StepSettings& s) {
-  const std::size_t m = std::max<std::size_t>(1, static_cast<std::size_t>(0.2 * rate_hz));
-  const std::size_t n = level.size();
-  std::vector<double> prefix(n + 1, 0.0);
-  for (std::size_t k = 0; k < n; ++k) prefix[k + 1] = prefix[k] + level[k];
-  const auto mean_to = [&](std::size_t k) {  // mean of the m samples ending at k
-    return (prefix[k + 1] - prefix[k + 1 - m]) / static_cast<double>(m);
-  };
-  struct Plateau {
-    std::size_t start, end;
-    double level;
-  };
-  std::vector<Plateau> plateaus;
-  std::size_t run = 0;
-  const auto close = [&](std::size_t end) {
-    if (end > run && static_cast<double>(end - run) >= s.min_hold_s * rate_hz)
-      plateaus.push_back({run, end, (prefix[end] - prefix[run]) / static_cast<double>(end - run)});
-  };
-  bool in_plateau = false;
-  for (std::size_t k = 2 * m; k < n; ++k) {
-    const bool stable = std::abs(mean_to(k) - mean_to(k - m)) <= s.tolerance;
-    if (stable && !in_plateau) run = k - m, in_plateau = true;
-    if (!stable && in_plateau) close(k - m), in_plateau = false;
-  }
-  if (in_plateau) close(n);
-  std::vector<Step> steps;
-  for (std::size_t i = 1; i < plateaus.size(); ++i) {
-    const Plateau& a = plateaus[i - 1];
-    const Plateau& b = plateaus[i];
-    if (std::abs(b.level - a.level) < s.min_step) continue;
-    std::size_t at = a.end > m ? a.end - m : 0;
-    while (at < b.start && std::abs(level[at] - a.level) <= 0.1 * s.min_step) ++at;
-    const std::size_t before = static_cast<std::size_t>(s.before_s * rate_hz);
-    Step step;
-    step.at = at;
-    step.start = std::max(a.start, at > before ? at - before : 0);
-    step.end = std::min(b.end, at + static_cast<std::size_t>(s.max_window_s * rate_hz));
-    step.from = a.level;
-    step.to = b.level;
-    steps.push_back(step);
-  }
-  return steps;
 }
 
 ActuatorFit FitRotaryActuator(const DynamicsSeries& series, const StepSettings& settings) {
