@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/settings_check.h"
+
 namespace drillkit::acquisition {
 
 namespace {
@@ -131,6 +133,15 @@ DepthSample LoggedDepthTracker::Add(double raw_value, double index, double rpm) 
   out.bit_depth_ft = bit_depth_ft_;
   out.hole_depth_ft = hole_depth_ft_;
   return out;
+}
+
+void DepthSettings::Validate() const {
+  SettingsCheck("depth")
+      .Within(rod_change_fraction, 0.0, 1.0, "rod_change_fraction")
+      .Positive(pickup_ft, "pickup_ft")
+      .Positive(on_bottom_tolerance_ft, "on_bottom_tolerance_ft")
+      .NonNegative(smoothing_s, "smoothing_s")
+      .NonNegative(min_rpm, "min_rpm");
 }
 
 }  // namespace drillkit::acquisition

@@ -44,6 +44,9 @@ struct DepthSettings {
   double smoothing_s = 0.5;
   // A logged depth advances the hole bottom only with the bit turning at least this fast.
   double min_rpm = kMinDrillingRpm;
+
+  // Throws drillkit::Error naming the first setting out of range.
+  void Validate() const;
 };
 
 // The running mean of the last `samples` finite values (a boxcar), as the depth trackers

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "core/settings_check.h"
+
 namespace drillkit::acquisition {
 
 const char* ProblemName(Problem problem) {
@@ -170,6 +172,15 @@ bool ChannelHealth::IsInvalid(std::int64_t sample) const {
     if (sample >= span.first_sample && sample <= span.last_sample) return true;
   }
   return false;
+}
+
+void HealthSettings::Validate() const {
+  SettingsCheck("health")
+      .Positive(flat_min_s, "flat_min_s")
+      .Within(clip_fraction, 0.0, 1.0, "clip_fraction")
+      .That(std::isfinite(spike_factor) && spike_factor > 1.0, "spike_factor", "a factor above 1")
+      .That(std::isfinite(spike_memory_samples) && spike_memory_samples >= 1.0,
+            "spike_memory_samples", "at least 1 sample");
 }
 
 }  // namespace drillkit::acquisition

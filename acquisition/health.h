@@ -31,6 +31,9 @@ struct HealthSettings {
   double clip_fraction = 0.999;         // |normalised sample| at or above this is clipped
   double spike_factor = 12.0;           // a jump this many times the typical jump, out and back
   double spike_memory_samples = 200.0;  // the typical jump is an average over about this many
+
+  // Throws drillkit::Error naming the first setting out of range.
+  void Validate() const;
 };
 
 // Watches one channel sample by sample and collects its invalid spans. Each sample is

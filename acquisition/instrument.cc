@@ -5,11 +5,13 @@
 #include <stdexcept>
 
 #include "core/error.h"
+#include "core/settings_check.h"
 
 namespace drillkit::acquisition {
 
 Instrument::Instrument(const ChannelMap& map, int channels, InstrumentSettings settings)
-    : levels_(std::ldexp(1.0, settings.adc_bits - 1)), random_(settings.seed) {
+    : levels_(std::ldexp(1.0, (settings.Validate(), settings.adc_bits) - 1)),
+      random_(settings.seed) {
   for (const ChannelSpec& spec : map.channels) {
     if (!spec.index || *spec.index >= channels)
       throw std::logic_error("instrument channel without an index");
@@ -55,6 +57,15 @@ void Instrument::Record(std::span<const double> physical,
     }
     frame[static_cast<std::size_t>(c.index)] = c.last;
   }
+}
+
+void InstrumentSettings::Validate() const {
+  SettingsCheck("instrument")
+      .That(adc_bits >= 1 && adc_bits <= 32, "adc_bits", "1 to 32 bits")
+      .NonNegative(feed_psi, "feed_psi")
+      .NonNegative(rot_psi, "rot_psi")
+      .NonNegative(rpm, "rpm")
+      .NonNegative(head_ft, "head_ft");
 }
 
 }  // namespace drillkit::acquisition

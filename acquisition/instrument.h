@@ -18,6 +18,9 @@ struct InstrumentSettings {
   double rot_psi = 8.0;
   double rpm = 0.4;
   double head_ft = 0.003;
+
+  // Throws drillkit::Error naming the first setting out of range.
+  void Validate() const;
 };
 
 // The inverse of RecordingReader: physical values through each channel's calibration back

@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "core/error.h"
+#include "core/settings_check.h"
 
 namespace drillkit::acquisition {
 namespace {
@@ -21,7 +22,7 @@ RecordingReader::RecordingReader(const std::string& recording_path,
                                  const std::string& task,
                                  const ReaderOptions& options)
     : map_(map),
-      source_(OpenRecording(recording_path, map)),
+      source_((options.Validate(), OpenRecording(recording_path, map))),
       watch_health_(options.watch_health),
       depth_(map.rig, source_->info().sample_rate_hz, options.depth),
       logged_depth_(DepthSource::kNone, source_->info().sample_rate_hz) {
@@ -296,6 +297,11 @@ bool RecordingReader::Next(Block& block, std::size_t frames) {
   }
   samples_read_ += static_cast<std::int64_t>(got);
   return true;
+}
+
+void ReaderOptions::Validate() const {
+  health.Validate();
+  depth.Validate();
 }
 
 }  // namespace drillkit::acquisition

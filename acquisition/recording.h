@@ -42,6 +42,9 @@ struct ReaderOptions {
   bool watch_health = true;
   HealthSettings health;
   DepthSettings depth;
+
+  // Throws drillkit::Error naming the first setting out of range.
+  void Validate() const;
 };
 
 // A recording read through its channel map: raw frames to volts (normalised sample times

@@ -11,6 +11,7 @@
 
 #include "control/loop.h"
 #include "core/number_format.h"
+#include "core/settings_check.h"
 #include "sim/run_summary.h"
 
 namespace drillkit::control {
@@ -151,7 +152,10 @@ Evaluator::Evaluator(const model::DrillModel& model,
                      sim::ControllerKind kind,
                      const CostWeights& weights,
                      int threads)
-    : model_(model), cases_(std::move(cases)), weights_(weights), threads_(threads) {
+    : model_(model),
+      cases_(std::move(cases)),
+      weights_((weights.Validate(), weights)),
+      threads_(threads) {
   for (TuneCase& c : cases_) {
     c.scenario.controller.kind = kind;
     points_.emplace_back(c.plant, c.scenario);
@@ -196,6 +200,7 @@ TuneResult Tune(const model::DrillModel& model,
                 std::vector<TuneCase> cases,
                 const TuneSettings& settings,
                 const std::function<void(const Evaluation&, int)>& progress) {
+  settings.Validate();
   TuneResult result;
   result.best.cost = std::numeric_limits<double>::infinity();
   const Evaluator evaluator(model, std::move(cases), settings.kind, settings.weights,
@@ -273,6 +278,33 @@ TuneResult Tune(const model::DrillModel& model,
     }
   }
   return result;
+}
+
+void CostWeights::Validate() const {
+  SettingsCheck("cost weight")
+      .NonNegative(rn_error, "rn_error")
+      .NonNegative(overshoot, "overshoot")
+      .NonNegative(prot_over, "prot_over")
+      .NonNegative(stall, "stall")
+      .NonNegative(rate_lost, "rate_lost")
+      .NonNegative(oscillation, "oscillation")
+      .NonNegative(settled_error, "settled_error")
+      .NonNegative(judge_from_s, "judge_from_s")
+      .NonNegative(min_settling_s, "min_settling_s");
+}
+
+void TuneSettings::Validate() const {
+  const auto grid = [](const std::vector<double>& values) {
+    return !values.empty() && std::all_of(values.begin(), values.end(),
+                                          [](double v) { return std::isfinite(v) && v >= 0.0; });
+  };
+  SettingsCheck("tune")
+      .That(threads >= 1, "threads", "at least 1 thread")
+      .That(grid(kp_grid), "kp_grid", "one or more gains >= 0")
+      .That(grid(ki_grid), "ki_grid", "one or more gains >= 0")
+      .That(grid(kv_grid), "kv_grid", "one or more gains >= 0")
+      .That(refine_evaluations >= 0, "refine_evaluations", "a count >= 0");
+  weights.Validate();
 }
 
 }  // namespace drillkit::control

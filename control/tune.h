@@ -44,6 +44,9 @@ struct CostWeights {
   // R/N are not judged (its rate, P_rot and stall are): a rock several times faster than its
   // model is drilled through in 1-3 s, before the feed actuator's delay and lag have passed.
   double min_settling_s = 5.0;
+
+  // Throws drillkit::Error naming the first setting out of range.
+  void Validate() const;
 };
 
 // How one scenario ran under one set of gains.
@@ -151,6 +154,9 @@ struct TuneSettings {
   std::vector<double> ki_grid = {125.0, 250.0, 500.0, 1000.0};
   std::vector<double> kv_grid = {0.0, 50.0, 200.0};
   int refine_evaluations = 40;
+
+  // Throws drillkit::Error naming the first setting out of range.
+  void Validate() const;
 };
 
 struct TuneResult {

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "core/settings_check.h"
 #include "filters/real_fft.h"
 
 namespace drillkit::filters {
@@ -53,12 +54,8 @@ struct WelchEstimator::State {
 
 WelchEstimator::WelchEstimator(double sample_rate_hz, const WelchSettings& settings) {
   if (!(sample_rate_hz > 0.0)) throw Error("the sample rate must be positive");
-  if (settings.segment_length < 2) throw Error("a Welch segment needs at least 2 samples");
-  if (settings.overlap >= settings.segment_length) {
-    throw Error("the Welch overlap (" + std::to_string(settings.overlap) +
-                " samples) must be shorter than the segment (" +
-                std::to_string(settings.segment_length) + " samples)");
-  }
+  settings.Validate();
+
   state_ = std::make_unique<State>(sample_rate_hz, settings);
 }
 
@@ -118,6 +115,13 @@ double BandRms(const Spectrum& spectrum, double from_hz, double to_hz) {
     if (f >= from_hz && f <= to_hz) power += spectrum.density[k];
   }
   return std::sqrt(power * spectrum.resolution_hz);
+}
+
+void WelchSettings::Validate() const {
+  SettingsCheck("Welch")
+      .That(segment_length >= 2, "segment_length", "at least 2 samples")
+      .That(overlap < segment_length, "overlap", "fewer samples than segment_length")
+      .NonNegative(kaiser_beta, "kaiser_beta");
 }
 
 }  // namespace drillkit::filters

@@ -17,6 +17,9 @@ struct WelchSettings {
   Window window = Window::kHann;     // periodic ("DFT-even"), as SciPy's get_window makes it
   double kaiser_beta = 0.0;
   bool remove_mean = true;  // detrend='constant': each segment's mean removed
+
+  // Throws drillkit::Error naming the first setting out of range.
+  void Validate() const;
 };
 
 // One-sided power spectral density: density[k] at frequency_hz[k] = k fs / segment_length,

@@ -3,11 +3,14 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/settings_check.h"
+
 namespace drillkit::identification {
 
 std::vector<Step> FindSteps(const std::vector<double>& level,
                             double rate_hz,
                             const StepSettings& s) {
+  s.Validate();
   const std::size_t m = std::max<std::size_t>(1, static_cast<std::size_t>(0.2 * rate_hz));
   const std::size_t n = level.size();
   std::vector<double> prefix(n + 1, 0.0);
@@ -49,6 +52,15 @@ std::vector<Step> FindSteps(const std::vector<double>& level,
     steps.push_back(step);
   }
   return steps;
+}
+
+void StepSettings::Validate() const {
+  SettingsCheck("step")
+      .Positive(min_step, "min_step")
+      .Positive(tolerance, "tolerance")
+      .Positive(min_hold_s, "min_hold_s")
+      .NonNegative(before_s, "before_s")
+      .Positive(max_window_s, "max_window_s");
 }
 
 }  // namespace drillkit::identification

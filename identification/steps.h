@@ -19,6 +19,9 @@ struct StepSettings {
   double min_hold_s = 1.0;  // plateaus at least this long
   double before_s = 0.5;    // window start ahead of the step
   double max_window_s = 10.0;
+
+  // Throws drillkit::Error naming the first setting out of range.
+  void Validate() const;
 };
 
 // Steps of `level` (a set-point, or a measured response where none was recorded).

@@ -8,6 +8,7 @@
 
 #include "core/error.h"
 #include "core/number_format.h"
+#include "core/settings_check.h"
 #include "core/sha256.h"
 #include "core/standard_io.h"
 #include "core/version.h"
@@ -137,6 +138,7 @@ FittedModel BuildModel(const model::DrillModel& base,
                        const ObservedLogs& observed,
                        const IdentifiedActuators& actuators,
                        const ModelBuildSettings& s) {
+  s.Validate();
   FittedModel out{base, {}, {}, {}};
   model::DrillModel& m = out.model;
   const model::WQuantity w = observed.table.quantities.w == acquisition::Quantity::kFeedPressure
@@ -177,6 +179,10 @@ FittedModel BuildModel(const model::DrillModel& base,
                        (s.smearing ? "applied to K" : "not applied") + ". From the base model " +
                        s.base_path + ": " + Joined(out.from_base, ", ") + ".";
   return out;
+}
+
+void ModelBuildSettings::Validate() const {
+  SettingsCheck("model build").Positive(outlier_sigma, "outlier_sigma");
 }
 
 }  // namespace drillkit::pipeline

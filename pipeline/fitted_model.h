@@ -21,6 +21,9 @@ struct ModelBuildSettings {
   std::vector<std::string> inputs;     // every file the model came from, hashed into provenance
   std::string output_path;             // the file to be written, for the messages
   std::set<std::string> strata_rocks;  // every rock the strata name (with logs)
+
+  // Throws drillkit::Error naming the first setting out of range.
+  void Validate() const;
 };
 
 // The model built, and what became of the table's rocks: those written with their

@@ -7,6 +7,7 @@
 
 #include "core/error.h"
 #include "core/number_format.h"
+#include "core/settings_check.h"
 #include "filters/fir.h"
 #include "filters/multichannel_decimator.h"
 #include "filters/resampler.h"
@@ -28,6 +29,7 @@ constexpr double kSettleCycles = 2.0;
 AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
                             const std::string& map_path,
                             const SeriesSettings& settings) {
+  settings.Validate();
   using acquisition::Quantity;
   const auto& info = reader.info();
   if (info.depth_indexed) {
@@ -277,6 +279,21 @@ AnalysisSeries DeriveSeriesOfFile(const std::string& recording_path,
       {Quantity::kFeedPressure, Quantity::kRotarySpeed, Quantity::kRotationPressure},
       "the analysis series");
   return DeriveSeries(reader, map_file, settings);
+}
+
+void SeriesSettings::Validate() const {
+  SettingsCheck("series")
+      .Positive(analysis_rate_hz, "analysis_rate_hz")
+      .That(anti_alias_order >= 1 && anti_alias_order <= 20, "anti_alias_order", "1 to 20")
+      .Positive(anti_alias_hz, "anti_alias_hz")
+      .That(anti_alias_hz < analysis_rate_hz / 2.0, "anti_alias_hz",
+            "a cut-off below the analysis rate's Nyquist frequency")
+      .That(depth_fir_order >= 2 && depth_fir_order % 2 == 0, "depth_fir_order",
+            "an even order of 2 or more (its delay a whole number of samples)")
+      .Positive(depth_fir_cutoff_hz, "depth_fir_cutoff_hz")
+      .That(depth_fir_cutoff_hz < analysis_rate_hz / 2.0, "depth_fir_cutoff_hz",
+            "a cut-off below the analysis rate's Nyquist frequency")
+      .NonNegative(min_rpm_for_rn, "min_rpm_for_rn");
 }
 
 }  // namespace drillkit::regression

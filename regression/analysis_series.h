@@ -24,6 +24,9 @@ struct SeriesSettings {
   // P_dist = P_rot - (offset + per_rpm N) (eq. 5.9); without it dist_psi is NaN.
   std::optional<model::RotationFriction> friction;
   double min_rpm_for_rn = 1.0;  // R/N is NaN below this speed (section 7.2.3's guard)
+
+  // Throws drillkit::Error naming the first setting out of range.
+  void Validate() const;
 };
 
 // One 10 Hz row. NaN where a value is not known: R (and R/N) wherever the bit is off

@@ -6,6 +6,7 @@
 
 #include "acquisition/recording.h"
 #include "core/error.h"
+#include "core/settings_check.h"
 
 namespace drillkit::regression {
 namespace {
@@ -17,13 +18,6 @@ struct Interval {
   ObservationAccumulator accumulator;
   double first_s = kNaN, last_s = kNaN;
 };
-
-void CheckInterval(const DepthIntervalSettings& settings) {
-  if (!(settings.interval_ft > 0.0) || !std::isfinite(settings.interval_ft)) {
-    throw Error("the depth interval must be positive, not " + std::to_string(settings.interval_ft) +
-                " ft");
-  }
-}
 
 long IntervalOf(double depth_ft, const DepthIntervalSettings& settings) {
   return static_cast<long>(std::floor(depth_ft / settings.interval_ft));
@@ -49,7 +43,7 @@ std::vector<Observation> Finish(const std::map<long, Interval>& intervals,
 std::vector<Observation> ObserveByDepth(const AnalysisSeries& series,
                                         const model::Strata& strata,
                                         const DepthIntervalSettings& settings) {
-  CheckInterval(settings);
+  settings.Validate();
   const SeriesSampler sampler(series);
   std::map<long, Interval> intervals;
   for (const SeriesRow& row : series.rows) {
@@ -73,7 +67,7 @@ DepthLogObservations ObserveDepthIndexedLog(
     const DepthIntervalSettings& settings,
     const std::optional<model::RotationFriction>& friction) {
   using acquisition::Quantity;
-  CheckInterval(settings);
+  settings.Validate();
   const acquisition::ChannelMap map = acquisition::ReadChannelMap(map_path);
   acquisition::RecordingReader reader(log_path, map, map_path,
                                       {Quantity::kRotarySpeed, Quantity::kPenetrationRate},
@@ -142,6 +136,13 @@ DepthLogObservations ObserveDepthIndexedLog(
   result.observations = Finish(intervals, strata, settings);
   result.warnings = reader.warnings();
   return result;
+}
+
+void DepthIntervalSettings::Validate() const {
+  SettingsCheck("depth interval")
+      .Positive(interval_ft, "interval_ft")
+      .That(min_samples >= 1, "min_samples", "at least 1 sample")
+      .NonNegative(min_rpm, "min_rpm");
 }
 
 }  // namespace drillkit::regression

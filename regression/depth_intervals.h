@@ -22,6 +22,9 @@ struct DepthIntervalSettings {
   // (a bit resting on bottom between runs, a penetration test) and are left out of the
   // averages; the fits' own screen on N is the same.
   double min_rpm = acquisition::kMinDrillingRpm;
+
+  // Throws drillkit::Error naming the first setting out of range.
+  void Validate() const;
 };
 
 // From a time-indexed analysis series: its on-bottom rows below the collar with a known

@@ -5,6 +5,7 @@
 #include <map>
 #include <stdexcept>
 
+#include "core/settings_check.h"
 #include "regression/fit_screens.h"
 #include "regression/fit_support.h"
 #include "regression/least_squares.h"
@@ -220,6 +221,7 @@ double LawFit::Value(const std::string& name) const {
 }
 
 SteadyStateFits FitSteadyState(const ObservationTable& table, const FitSettings& settings) {
+  settings.Validate();
   SteadyStateFits out;
   std::map<std::string, std::vector<std::size_t>> by_rock;
   for (std::size_t i = 0; i < table.rows.size(); ++i) {
@@ -257,6 +259,21 @@ SteadyStateFits FitSteadyState(const ObservationTable& table, const FitSettings&
     droop.r2 = droop.r2_linear = R2(rss, d);
   }
   return out;
+}
+
+void FitSettings::Validate() const {
+  SettingsCheck("fit")
+      .Within(min_valid_fraction, 0.0, 1.0, "min_valid_fraction")
+      .NonNegative(min_rpm, "min_rpm")
+      .NonNegative(min_rate_ft_per_hr, "min_rate_ft_per_hr")
+      .NonNegative(min_valid_s, "min_valid_s")
+      .Within(balling_drop, 0.0, 1.0, "balling_drop")
+      .Positive(longest_insert_in, "longest_insert_in")
+      .Positive(huber_k, "huber_k")
+      .That(outlier_sigma > 0.0, "outlier_sigma", "a positive number (infinity: no outlier rule)")
+      .Positive(min_scale, "min_scale")
+      .That(max_cooks_distance > 0.0, "max_cooks_distance",
+            "a positive number (infinity: no influence screen)");
 }
 
 }  // namespace drillkit::regression

@@ -43,6 +43,9 @@ struct FitSettings {
   // decides a law. D_i = e_i^2 h_i / (p s^2 (1 - h_i)^2), s^2 = RSS / (n - p) floored at
   // min_scale^2 so that an exact fit's well-placed points are kept. 1 is Cook's own bound.
   double max_cooks_distance = 1.0;
+
+  // Throws drillkit::Error naming the first setting out of range.
+  void Validate() const;
 };
 
 // One parameter with its standard error and 95 % interval (t quantile on n - p).

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "core/settings_check.h"
+
 namespace drillkit::regression {
 namespace {
 
@@ -116,6 +118,7 @@ std::vector<Plateau> FindPlateaus(const AnalysisSeries& series,
 }  // namespace
 
 SegmentationReport FindStates(const AnalysisSeries& series, const SegmentationSettings& s) {
+  s.Validate();
   SegmentationReport report;
   const std::vector<Plateau> plateaus = FindPlateaus(series, s, true, report);
 
@@ -194,6 +197,7 @@ std::vector<Observation> Observe(const AnalysisSeries& series,
 }
 
 SegmentationReport FindAirStates(const AnalysisSeries& series, const SegmentationSettings& s) {
+  s.Validate();
   SegmentationReport report;
   for (const Plateau& p : FindPlateaus(series, s, false, report)) {
     const std::string span = Seconds(p.start_s) + " to " + Seconds(p.end_s);
@@ -212,6 +216,23 @@ SegmentationReport FindAirStates(const AnalysisSeries& series, const Segmentatio
                                span + ", ended by " + p.why);
   }
   return report;
+}
+
+void SegmentationSettings::Validate() const {
+  SettingsCheck("segmentation")
+      .Positive(min_state_s, "min_state_s")
+      .That(std::isfinite(max_state_s) && max_state_s >= min_state_s, "max_state_s",
+            "at least min_state_s")
+      .NonNegative(transient_s, "transient_s")
+      .NonNegative(tail_s, "tail_s")
+      .That(std::isfinite(transient_s + tail_s) && transient_s + tail_s < min_state_s,
+            "transient_s", "with tail_s less than min_state_s, leaving a steady window")
+      .Positive(feed_step_psi, "feed_step_psi")
+      .Positive(speed_step_rpm, "speed_step_rpm")
+      .Positive(air_min_state_s, "air_min_state_s")
+      .NonNegative(air_min_rpm, "air_min_rpm")
+      .NonNegative(air_transient_s, "air_transient_s")
+      .NonNegative(air_tail_s, "air_tail_s");
 }
 
 }  // namespace drillkit::regression

@@ -31,6 +31,9 @@ struct SegmentationSettings {
   double air_min_rpm = acquisition::kMinDrillingRpm;
   double air_transient_s = 2.0;
   double air_tail_s = 0.5;
+
+  // Throws drillkit::Error naming the first setting out of range.
+  void Validate() const;
 };
 
 // What the detector decided and why, for the user to check (one line each).

@@ -1,6 +1,9 @@
 #include "sim/run_summary.h"
 
 #include <algorithm>
+#include <cmath>
+
+#include "core/settings_check.h"
 
 namespace drillkit::sim {
 namespace {
@@ -55,6 +58,7 @@ const char* OscillationName(Oscillation oscillation) {
 RunSummary Summarize(const SimulationResult& result,
                      const model::Strata& strata,
                      const SummarySettings& settings) {
+  settings.Validate();
   RunSummary summary;
   summary.reached_stop_depth = result.reached_stop_depth;
   summary.end_time_s = result.end_time_s;
@@ -113,6 +117,18 @@ RunSummary Summarize(const SimulationResult& result,
     begin = end;
   }
   return summary;
+}
+
+void SummarySettings::Validate() const {
+  SettingsCheck("summary")
+      .That(std::isfinite(transient_fraction) && transient_fraction >= 0.0 &&
+                transient_fraction < 1.0,
+            "transient_fraction", "a fraction from 0, below 1")
+      .Positive(window_s, "window_s")
+      .Positive(steady_feed_ptp_psi, "steady_feed_ptp_psi")
+      .That(std::isfinite(growth_ratio) && growth_ratio > 1.0, "growth_ratio", "a ratio above 1")
+      .That(std::isfinite(decay_ratio) && decay_ratio > 0.0 && decay_ratio < 1.0, "decay_ratio",
+            "a ratio between 0 and 1");
 }
 
 }  // namespace drillkit::sim

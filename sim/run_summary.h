@@ -27,6 +27,9 @@ struct SummarySettings {
   double steady_feed_ptp_psi = 50.0;  // last-third peak-to-peak under this: settled
   double growth_ratio = 1.25;         // last/first third peak-to-peak above this: growing
   double decay_ratio = 0.8;           // below this: decaying; between: sustained
+
+  // Throws drillkit::Error naming the first setting out of range.
+  void Validate() const;
 };
 
 struct LayerSummary {

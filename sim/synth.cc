@@ -5,6 +5,7 @@
 #include <random>
 
 #include "core/error.h"
+#include "core/settings_check.h"
 #include "filters/state_space.h"
 #include "sim/plant.h"
 
@@ -275,7 +276,21 @@ SynthTruth Synthesize(const model::DrillModel& model,
                       const Protocol& protocol,
                       const SynthSettings& settings,
                       const std::function<void(const FieldFrame&)>& sink) {
+  settings.Validate();
   return Run(model, strata, protocol, settings, sink).Go();
+}
+
+void SynthSettings::Validate() const {
+  SettingsCheck("synth")
+      .NonNegative(deck_height_ft, "deck_height_ft")
+      .Positive(head_speed_ft_per_s, "head_speed_ft_per_s")
+      .NonNegative(rod_change_pause_s, "rod_change_pause_s")
+      .Positive(lift_ft, "lift_ft")
+      .NonNegative(ripple_ft, "ripple_ft")
+      .NonNegative(vibration_g_per_kpsi_rpm100, "vibration_g_per_kpsi_rpm100")
+      .Positive(vibration_corner_hz, "vibration_corner_hz")
+      .NonNegative(bailing_air_psi, "bailing_air_psi")
+      .NonNegative(bailing_air_noise_psi, "bailing_air_noise_psi");
 }
 
 }  // namespace drillkit::sim

@@ -75,6 +75,9 @@ struct SynthSettings {
   double bailing_air_psi = 45.0;
   double bailing_air_noise_psi = 1.5;
   std::uint64_t seed = 1;
+
+  // Throws drillkit::Error naming the first setting out of range.
+  void Validate() const;
 };
 
 // Drives the plant (not the controller) through `protocol` and hands every recording
