@@ -37,6 +37,11 @@ add_subdirectory(cli)
 # held to NumPy on the same numbers and to logs a NumPy/SciPy program made (Debian's
 # python3-numpy and python3-scipy, for /usr/bin/python3). Release only: the sanitizers would
 # check the same code paths again at ten times the cost.
+# docs/architecture.md's module graph against the CMake files, and every library's includes
+# against the graph.
+add_test(NAME layering.IncludesFollowTheModuleGraph
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check_module_graph.py
+                 ${PROJECT_SOURCE_DIR})
 if(NOT DRILLKIT_SANITIZE)
   add_test(NAME numpy.VolveRateLawEqualsLstsq
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/numpy/volve_rate_law_lstsq.py
