@@ -1,3 +1,3 @@
 find_package(Ceres REQUIRED)
 
-drillkit_add_library(fitting SOURCES quiet_ceres.cc DEPENDS Ceres::ceres)
+drillkit_add_library(fitting SOURCES quiet_ceres.cc estimate.cc DEPENDS Ceres::ceres)

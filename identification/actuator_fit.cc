@@ -179,8 +179,9 @@ ActuatorFit Solve(const std::vector<Window>& windows,
   const double variance = rss / std::max(1, samples - P);
   for (int i = 0; i < P; ++i) {
     const std::size_t k = static_cast<std::size_t>(i);
-    fit.parameters.push_back(
-        {names[k], q[k], have ? std::sqrt(std::max(0.0, variance * c[k * P + k])) : std::nan("")});
+    fit.parameters.push_back(fitting::MakeEstimate(
+        names[k], q[k], have ? std::sqrt(std::max(0.0, variance * c[k * P + k])) : std::nan(""),
+        samples - P));
   }
   return fit;
 }
@@ -267,7 +268,7 @@ std::vector<Step> TestSteps(std::vector<Step> steps,
 }  // namespace
 
 double ActuatorFit::Value(const std::string& name) const {
-  for (const ParameterFit& p : parameters) {
+  for (const Estimate& p : parameters) {
     if (p.name == name) return p.value;
   }
   throw std::logic_error("the actuator fit has no parameter " + name);
@@ -370,9 +371,11 @@ ActuatorFit FitFeedActuator(const DynamicsSeries& series,
   double c = std::nan("");
   const std::vector<std::pair<const double*, const double*>> block = {{&tau, &tau}};
   if (covariance.Compute(block, &problem)) covariance.GetCovarianceBlock(&tau, &tau, &c);
-  fit.parameters = {{"tau_s", tau, std::sqrt(std::max(0.0, c * rss / std::max(1, samples - 1)))},
-                    {"delay_s", assumed_delay_s, 0.0},
-                    {"gain", 1.0, 0.0}};
+  fit.parameters = {
+      fitting::MakeEstimate(
+          "tau_s", tau, std::sqrt(std::max(0.0, c * rss / std::max(1, samples - 1))), samples - 1),
+      fitting::MakeEstimate("delay_s", assumed_delay_s, 0.0, samples - 1),
+      fitting::MakeEstimate("gain", 1.0, 0.0, samples - 1)};
   fit.delay_assumed = true;
   fit.residual_lag1 = std::nan("");
   std::ostringstream assumed;

@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "fitting/estimate.h"
 #include "identification/dynamics_series.h"
 #include "identification/steps.h"
 
@@ -11,11 +12,7 @@ namespace drillkit::identification {
 // One actuator fit: parameters with standard errors (the covariance scaled by the residual
 // variance), fit % = 100 (1 - ||y - y_hat|| / ||y - mean y||), the residuals' lag-1
 // autocorrelation, and what was assumed.
-struct ParameterFit {
-  std::string name;
-  double value = 0.0;
-  double se = 0.0;
-};
+using fitting::Estimate;
 
 // One step's window, measured and as fitted (for figure 6.2's comparison).
 struct StepResponse {
@@ -26,7 +23,7 @@ struct StepResponse {
 struct ActuatorFit {
   std::string model;                    // "second order plus delay (eq 6.2)" ...
   std::vector<StepResponse> responses;  // empty where the set-point was not recorded
-  std::vector<ParameterFit> parameters;
+  std::vector<Estimate> parameters;
   int steps = 0;
   int samples = 0;
   double fit_percent = 0.0;

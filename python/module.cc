@@ -423,10 +423,6 @@ void BindFits(py::module_& m) {
         }
         throw py::key_error(rock);
       });
-  py::class_<identification::ParameterFit>(m, "ParameterFit")
-      .def_readonly("name", &identification::ParameterFit::name)
-      .def_readonly("value", &identification::ParameterFit::value)
-      .def_readonly("se", &identification::ParameterFit::se);
   py::class_<identification::ActuatorFit>(m, "ActuatorFit", "An actuator fitted to step tests")
       .def_readonly("model", &identification::ActuatorFit::model)
       .def_readonly("parameters", &identification::ActuatorFit::parameters)

@@ -4,8 +4,6 @@
 #include <cmath>
 #include <sstream>
 
-#include "regression/least_squares.h"
-
 namespace drillkit::regression {
 
 std::vector<Estimate> Estimates(const std::vector<std::string>& names,
@@ -13,7 +11,7 @@ std::vector<Estimate> Estimates(const std::vector<std::string>& names,
                                 const Eigen::VectorXd& se,
                                 int dof) {
   std::vector<Estimate> out;
-  const double t = StudentT95(dof);
+  const double t = fitting::StudentT95(dof);
   for (std::size_t i = 0; i < names.size(); ++i) {
     const auto k = static_cast<Eigen::Index>(i);
     out.push_back({names[i], value(k), se(k), value(k) - t * se(k), value(k) + t * se(k)});

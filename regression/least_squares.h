@@ -22,8 +22,4 @@ struct LinearFit {
 // observations is refused by the fits of regression/, not here).
 LinearFit FitLinear(const Eigen::MatrixXd& x, const Eigen::VectorXd& y);
 
-// The two-sided 95 % Student t quantile for `dof` degrees of freedom (dof >= 1), for
-// confidence intervals coefficient +- t se.
-double StudentT95(int dof);
-
 }  // namespace drillkit::regression

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "acquisition/depth.h"
+#include "fitting/estimate.h"
 #include "regression/friction.h"
 #include "regression/observation_table.h"
 
@@ -48,14 +49,7 @@ struct FitSettings {
   void Validate() const;
 };
 
-// One parameter with its standard error and 95 % interval (t quantile on n - p).
-struct Estimate {
-  std::string name;
-  double value = 0.0;
-  double se = 0.0;
-  double low95 = 0.0;
-  double high95 = 0.0;
-};
+using fitting::Estimate;
 
 struct Discarded {
   std::size_t row = 0;  // in the observation table

@@ -5,6 +5,8 @@
 
 #include <cmath>
 
+#include "fitting/estimate.h"
+
 namespace drillkit::regression {
 namespace {
 
@@ -50,14 +52,25 @@ TEST(FitLinear, DependentColumnsAreReported) {
 
 // Table values, and the expansion beyond the table (t(0.975, 60) = 2.0003, t(.., 120) =
 // 1.9799, the normal's 1.9600 in the limit).
+// The interval is value +- t se on the residual degrees of freedom; a value held (se 0) is
+// its own interval.
+TEST(MakeEstimate, IntervalFromTheStudentQuantile) {
+  const fitting::Estimate e = fitting::MakeEstimate("x", 0.5, 0.1, 10);
+  EXPECT_DOUBLE_EQ(e.low95, 0.5 - 2.2281 * 0.1);
+  EXPECT_DOUBLE_EQ(e.high95, 0.5 + 2.2281 * 0.1);
+  const fitting::Estimate held = fitting::MakeEstimate("delay_s", 0.2, 0.0, 0);
+  EXPECT_EQ(held.low95, 0.2);
+  EXPECT_EQ(held.high95, 0.2);
+}
+
 TEST(StudentT95, TableAndExpansion) {
-  EXPECT_DOUBLE_EQ(StudentT95(1), 12.7062);
-  EXPECT_DOUBLE_EQ(StudentT95(10), 2.2281);
-  EXPECT_DOUBLE_EQ(StudentT95(30), 2.0423);
-  EXPECT_NEAR(StudentT95(60), 2.0003, 2e-4);
-  EXPECT_NEAR(StudentT95(120), 1.9799, 2e-4);
-  EXPECT_NEAR(StudentT95(1000000), 1.96, 1e-4);
-  EXPECT_TRUE(std::isnan(StudentT95(0)));
+  EXPECT_DOUBLE_EQ(fitting::StudentT95(1), 12.7062);
+  EXPECT_DOUBLE_EQ(fitting::StudentT95(10), 2.2281);
+  EXPECT_DOUBLE_EQ(fitting::StudentT95(30), 2.0423);
+  EXPECT_NEAR(fitting::StudentT95(60), 2.0003, 2e-4);
+  EXPECT_NEAR(fitting::StudentT95(120), 1.9799, 2e-4);
+  EXPECT_NEAR(fitting::StudentT95(1000000), 1.96, 1e-4);
+  EXPECT_TRUE(std::isnan(fitting::StudentT95(0)));
 }
 
 }  // namespace

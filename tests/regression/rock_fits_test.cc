@@ -312,7 +312,7 @@ TEST(FitSteadyState, SmearingFactorOfKnownResiduals) {
   const double se_x = std::sqrt(32 * 0.01 / 29.0 / sxx);  // ln W and ln N are orthogonal here
   const Estimate& x = r.rate.parameters.at(1);
   EXPECT_NEAR(x.se, se_x, 1e-12);
-  EXPECT_NEAR(x.high95 - x.value, StudentT95(29) * se_x, 1e-12);
+  EXPECT_NEAR(x.high95 - x.value, fitting::StudentT95(29) * se_x, 1e-12);
 }
 
 TEST(FitSteadyState, FitsThatCannotBeMadeSayWhy) {
