@@ -119,7 +119,7 @@ int main(int argc, char** argv) {
     const auto start = Clock::now();
     const auto fit = drillkit::identification::FitRotaryActuator(series);
     step_fit = std::min(step_fit, Seconds(start));
-    wn = fit.Value("wn_rad_per_s");
+    wn = fit.Rotary()->wn_rad_per_s.value;
   }
   const Peer peer = RunPeer(observations, repeats);
   std::printf("%-58s %12s %12s %8s\n", "fit", "drillkit (s)", "SciPy (s)", "ratio");

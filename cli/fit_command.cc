@@ -41,16 +41,10 @@ struct FitOptions {
   UnitSystem units = UnitSystem::kDrillkit;  // of the printed tables and the --discards CSV
 };
 
-std::string Estimate(const regression::LawFit& f,
-                     const std::string& name,
-                     int digits = 4,
-                     double scale = 1.0) {
-  for (const auto& e : f.parameters) {
-    if (e.name == name) {
-      return Significant(scale * e.value, digits) + " +- " + Significant(std::abs(scale) * e.se, 2);
-    }
-  }
-  return "-";
+// An estimate times `scale` (a unit's) with its standard error, "-" where there is none.
+std::string Shown(const std::optional<fitting::Estimate>& e, double scale = 1.0) {
+  if (!e) return "-";
+  return Significant(scale * e->value, 4) + " +- " + Significant(std::abs(scale) * e->se, 2);
 }
 
 // Where an observation came from, as a user finds it again: its log, its row in the table,
@@ -101,13 +95,11 @@ void PrintTables(const regression::SteadyStateFits& fits,
       rate.AddRow({r.rock, "skipped: " + r.rate.skipped, "", "", "", "", "", "", ""});
       continue;
     }
-    double x = 0.0;  // the W exponent, 0 where the fit held W fixed
-    for (const auto& e : r.rate.parameters) x = e.name == "x" ? e.value : x;
-    const double k = u.c_r * regression::RateK(r.rate, smearing) * std::pow(u.c_w, -x);
-    rate.AddRow({r.rock, Significant(k, 4), Estimate(r.rate, "x"), Estimate(r.rate, "y"),
-                 Fixed(r.rate.r2, 3), std::to_string(r.rate.observations),
-                 Fixed(100.0 * r.rate.discarded_fraction, 2), Fixed(r.rate.smearing, 4),
-                 Fixed(r.rate.max_leverage, 2)});
+    const regression::PowerLawEstimates law = *r.PowerLaw();
+    const double k = u.c_r * regression::RateK(r.rate, smearing) * std::pow(u.c_w, -law.x.value);
+    rate.AddRow({r.rock, Significant(k, 4), Shown(law.x), Shown(law.y), Fixed(r.rate.r2, 3),
+                 std::to_string(r.rate.observations), Fixed(100.0 * r.rate.discarded_fraction, 2),
+                 Fixed(r.rate.smearing, 4), Fixed(r.rate.max_leverage, 2)});
   }
   rate.Print(std::cout);
   std::cout << "\nPenetration-rate forms compared in R space (chapter 3), by R^2 and AIC\n";
@@ -130,10 +122,10 @@ void PrintTables(const regression::SteadyStateFits& fits,
       dist.AddRow({r.rock, "skipped: " + r.disturbance.skipped, "", "", "", ""});
       continue;
     }
-    const double a =
-        u.c_p * std::exp(r.disturbance.Value("ln_a")) * std::pow(u.c_w, -r.disturbance.Value("b"));
-    dist.AddRow({r.rock, Significant(a, 4), Estimate(r.disturbance, "b"),
-                 Fixed(r.disturbance.r2, 3), std::to_string(r.disturbance.observations),
+    const regression::DisturbanceEstimates law = *r.Disturbance();
+    const double a = u.c_p * std::exp(law.ln_a.value) * std::pow(u.c_w, -law.b.value);
+    dist.AddRow({r.rock, Significant(a, 4), Shown(law.b), Fixed(r.disturbance.r2, 3),
+                 std::to_string(r.disturbance.observations),
                  Fixed(100.0 * r.disturbance.discarded_fraction, 2)});
   }
   dist.Print(std::cout);
@@ -146,15 +138,16 @@ void PrintTables(const regression::SteadyStateFits& fits,
       warren.AddRow({r.rock, "skipped: " + r.warren_torque.skipped, "", ""});
       continue;
     }
-    warren.AddRow({r.rock, Estimate(r.warren_torque, "K1", 4, u.c_p / u.c_w),
-                   Estimate(r.warren_torque, "K2", 4, u.c_p / (u.c_w * std::sqrt(u.c_rn))),
+    const regression::WarrenEstimates law = *r.Warren();
+    warren.AddRow({r.rock, Shown(law.k1, u.c_p / u.c_w),
+                   Shown(law.k2, u.c_p / (u.c_w * std::sqrt(u.c_rn))),
                    Fixed(r.warren_torque.r2, 3)});
   }
   warren.Print(std::cout);
   if (fits.droop.ok()) {
-    std::cout << "\nRotary droop (eq 6.3): N = N_no_load - "
-              << Estimate(fits.droop, "k", 4, 1.0 / u.c_p) << " P_rot (rev/min, P_rot " << u.p
-              << "), from " << fits.droop.observations << " states with the rotary set-point\n";
+    std::cout << "\nRotary droop (eq 6.3): N = N_no_load - " << Shown(fits.DroopK(), 1.0 / u.c_p)
+              << " P_rot (rev/min, P_rot " << u.p << "), from " << fits.droop.observations
+              << " states with the rotary set-point\n";
   } else {
     std::cout << "\nRotary droop (eq 6.3): not fitted (" << fits.droop.skipped << ")\n";
   }

@@ -62,14 +62,11 @@ std::string Table(const std::vector<std::string>& header,
   return out + "</table>\n";
 }
 
-std::string Interval(const regression::LawFit& f, const std::string& name) {
-  for (const auto& e : f.parameters) {
-    if (e.name == name) {
-      return Significant(e.value, 4) + " [" + Significant(e.low95, 4) + ", " +
-             Significant(e.high95, 4) + "]";
-    }
-  }
-  return "-";
+// An estimate with its 95 % interval, "-" where there is none.
+std::string Interval(const std::optional<fitting::Estimate>& e) {
+  if (!e) return "-";
+  return Significant(e->value, 4) + " [" + Significant(e->low95, 4) + ", " +
+         Significant(e->high95, 4) + "]";
 }
 
 // A gnuplot script's head: the SVG terminal and a title.
@@ -99,9 +96,10 @@ std::string RockFigures(const regression::RockFits& r,
   for (std::size_t i = 0; i < t.rows.size(); ++i)
     if (t.rows[i].rock == r.rock) rows.push_back(i);
   std::string html;
-  const bool rate = r.rate.ok() && r.rate.parameters.size() == 3;
-  const double ln_k = rate ? r.rate.Value("ln_K") : 0.0;
-  const double x = rate ? r.rate.Value("x") : 0.0, y = rate ? r.rate.Value("y") : 0.0;
+  const std::optional<regression::PowerLawEstimates> law = r.PowerLaw();
+  const bool rate = law && law->y;
+  const double ln_k = rate ? law->ln_k.value : 0.0;
+  const double x = rate ? law->x.value : 0.0, y = rate ? law->y->value : 0.0;
   // R against W in groups of constant N, and against N in groups of constant W (within
   // 10 %, as the thesis grouped them: figures 5.4-5.6).
   for (const bool against_w : {true, false}) {
@@ -192,21 +190,20 @@ std::string RockFigures(const regression::RockFits& r,
   scatter("R/N against W", w_axis, "R/N (" + u.rn + ")", rn, rn_out,
           Significant(u.c_rn * longest_insert_in, 6), "longest insert",
           "R/N against W with the longest insert (figures 5.7-5.9)");
-  scatter(
-      "P_dist / W against sqrt(R/N)", "sqrt(R/N) (sqrt(" + u.rn + "))",
-      "P_dist / W (" + u.p + " per " + u.w + ")", warren, warren_out,
-      r.warren_torque.ok()
-          ? Significant(r.warren_torque.Value("K1") * u.c_p / u.c_w, 8) + " + " +
-                Significant(r.warren_torque.Value("K2") * u.c_p / (u.c_w * std::sqrt(u.c_rn)), 8) +
-                " * x"
-          : "",
-      "K1 + K2 sqrt(R/N)", "Warren's torque model (figures 5.10-5.11)");
+  scatter("P_dist / W against sqrt(R/N)", "sqrt(R/N) (sqrt(" + u.rn + "))",
+          "P_dist / W (" + u.p + " per " + u.w + ")", warren, warren_out,
+          r.Warren()
+              ? Significant(r.Warren()->k1.value * u.c_p / u.c_w, 8) + " + " +
+                    Significant(r.Warren()->k2.value * u.c_p / (u.c_w * std::sqrt(u.c_rn)), 8) +
+                    " * x"
+              : "",
+          "K1 + K2 sqrt(R/N)", "Warren's torque model (figures 5.10-5.11)");
   scatter("P_dist against W", w_axis, "P_dist (" + u.p + ")", dist, dist_out,
-          r.disturbance.ok() ? Significant(u.c_p * std::exp(r.disturbance.Value("ln_a")) *
-                                               std::pow(u.c_w, -r.disturbance.Value("b")),
-                                           8) +
-                                   " * x**" + Significant(r.disturbance.Value("b"), 8)
-                             : "",
+          r.Disturbance() ? Significant(u.c_p * std::exp(r.Disturbance()->ln_a.value) *
+                                            std::pow(u.c_w, -r.Disturbance()->b.value),
+                                        8) +
+                                " * x**" + Significant(r.Disturbance()->b.value, 8)
+                          : "",
           "a W^b", "P_dist against W with the fitted law (figures 5.12-5.14)");
   return html;
 }
@@ -283,17 +280,21 @@ void RunReport(const ReportOptions& o) {
     settings.longest_insert_in = model.rig.longest_insert_in;
     fits = regression::FitSteadyState(table, settings);
     for (const auto& r : fits.rocks) {
-      rate.push_back({r.rock,
-                      r.rate.ok() ? Significant(std::exp(r.rate.Value("ln_K")), 4) : r.rate.skipped,
-                      Interval(r.rate, "x"), Interval(r.rate, "y"), Fixed(r.rate.r2, 3),
-                      Fixed(100.0 * r.rate.discarded_fraction, 2), r.best_form});
-      dist.push_back({r.rock,
-                      r.disturbance.ok() ? Significant(std::exp(r.disturbance.Value("ln_a")), 4)
-                                         : r.disturbance.skipped,
-                      Interval(r.disturbance, "b"), Fixed(r.disturbance.r2, 3),
-                      Fixed(100.0 * r.disturbance.discarded_fraction, 2)});
+      const auto law = r.PowerLaw();
+      const auto disturbance = r.Disturbance();
+      const auto warren_law = r.Warren();
+      rate.push_back({r.rock, law ? Significant(std::exp(law->ln_k.value), 4) : r.rate.skipped,
+                      law ? Interval(law->x) : "-", law ? Interval(law->y) : "-",
+                      Fixed(r.rate.r2, 3), Fixed(100.0 * r.rate.discarded_fraction, 2),
+                      r.best_form});
+      dist.push_back(
+          {r.rock,
+           disturbance ? Significant(std::exp(disturbance->ln_a.value), 4) : r.disturbance.skipped,
+           disturbance ? Interval(disturbance->b) : "-", Fixed(r.disturbance.r2, 3),
+           Fixed(100.0 * r.disturbance.discarded_fraction, 2)});
       warren.push_back(
-          {r.rock, Interval(r.warren_torque, "K1"), Interval(r.warren_torque, "K2"),
+          {r.rock, warren_law ? Interval(warren_law->k1) : "-",
+           warren_law ? Interval(warren_law->k2) : "-",
            r.warren_torque.ok() ? Fixed(r.warren_torque.r2, 3) : r.warren_torque.skipped});
       for (const auto* f : {&r.rate_linear}) {
         if (!f->form.empty()) forms.push_back({r.rock, f->form, Fixed(f->r2, 4), Fixed(f->aic, 1)});

@@ -267,11 +267,24 @@ std::vector<Step> TestSteps(std::vector<Step> steps,
 
 }  // namespace
 
-double ActuatorFit::Value(const std::string& name) const {
+std::optional<Estimate> ActuatorFit::Find(const std::string& name) const {
   for (const Estimate& p : parameters) {
-    if (p.name == name) return p.value;
+    if (p.name == name) return p;
   }
-  throw std::logic_error("the actuator fit has no parameter " + name);
+  return std::nullopt;
+}
+
+std::optional<RotaryEstimates> ActuatorFit::Rotary() const {
+  const auto wn = Find("wn_rad_per_s"), zeta = Find("zeta"), delay = Find("delay_s"),
+             gain = Find("gain");
+  if (!wn || !zeta || !delay || !gain) return std::nullopt;
+  return RotaryEstimates{*wn, *zeta, *delay, *gain};
+}
+
+std::optional<FeedEstimates> ActuatorFit::Feed() const {
+  const auto tau = Find("tau_s"), delay = Find("delay_s"), gain = Find("gain");
+  if (!tau || !delay || !gain) return std::nullopt;
+  return FeedEstimates{*tau, *delay, *gain};
 }
 
 ActuatorFit FitRotaryActuator(const DynamicsSeries& series, const StepSettings& settings) {

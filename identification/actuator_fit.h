@@ -1,5 +1,6 @@
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,15 @@ namespace drillkit::identification {
 // variance), fit % = 100 (1 - ||y - y_hat|| / ||y - mean y||), the residuals' lag-1
 // autocorrelation, and what was assumed.
 using fitting::Estimate;
+
+// N/N_ref = gain wn^2 e^(-delay s) / (s^2 + 2 zeta wn s + wn^2) (eq 6.2).
+struct RotaryEstimates {
+  Estimate wn_rad_per_s, zeta, delay_s, gain;
+};
+// W/W_ref = gain e^(-delay s) / (tau s + 1) (eq 6.4).
+struct FeedEstimates {
+  Estimate tau_s, delay_s, gain;
+};
 
 // One step's window, measured and as fitted (for figure 6.2's comparison).
 struct StepResponse {
@@ -30,7 +40,11 @@ struct ActuatorFit {
   double residual_lag1 = 0.0;  // NaN where not computed
   bool delay_assumed = false;  // true: delay and gain were not fitted (no set-point)
   std::vector<std::string> notes;
-  double Value(const std::string& name) const;
+  // The estimate named `name`, if the fit has it (the typed accessors are the code's way in).
+  std::optional<Estimate> Find(const std::string& name) const;
+  // The parameters of eq 6.2 (a rotary fit) or eq 6.4 (a feed fit), none for the other kind.
+  std::optional<RotaryEstimates> Rotary() const;
+  std::optional<FeedEstimates> Feed() const;
 };
 
 // The rotary actuator N/N_ref = g wn^2 e^(-d s) / (s^2 + 2 zeta wn s + wn^2) (eq 6.2),

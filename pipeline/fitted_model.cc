@@ -39,11 +39,11 @@ std::set<std::string> PlaceRocks(const regression::SteadyStateFits& fits,
     }
     name_of_id[id] = r.rock;
     const bool in_base = m.rocks.count(id) > 0;
+    const std::optional<regression::PowerLawEstimates> law = r.PowerLaw();
     const std::string unfit =
-        !r.rate.ok() ? "its penetration-rate law: " + r.rate.skipped
-        : r.rate.parameters.size() != 3
-            ? std::string("y not determined: its observations hold one rotary speed")
-            : std::string();
+        !law      ? "its penetration-rate law: " + r.rate.skipped
+        : !law->y ? std::string("y not determined: its observations hold one rotary speed")
+                  : std::string();
     if (!unfit.empty()) {
       // The base's laws stand in where the base has the rock; otherwise it is lost, and said.
       if (in_base) {
@@ -57,13 +57,13 @@ std::set<std::string> PlaceRocks(const regression::SteadyStateFits& fits,
     model::Rock rock = in_base ? m.rocks.at(id) : model::Rock{};
     if (r.rock != id && r.rock != model::DisplayName(id, model::Rock{})) rock.display_name = r.rock;
     rock.penetration_rate = {regression::RateK(r.rate, s.smearing),  // eq 5.2
-                             r.rate.Value("x"),
-                             r.rate.Value("y"),
+                             law->x.value,
+                             law->y->value,
                              {r.rate.r2, r.rate.observations, r.rate.discarded_fraction}};
-    if (r.disturbance.ok()) {
+    if (const auto dist = r.Disturbance()) {
       rock.disturbance_pressure = model::DisturbancePressureLaw{
-          std::exp(r.disturbance.Value("ln_a")),
-          r.disturbance.Value("b"),
+          std::exp(dist->ln_a.value),
+          dist->b.value,
           {r.disturbance.r2, r.disturbance.observations, r.disturbance.discarded_fraction}};
     } else if (in_base && rock.disturbance_pressure) {
       out.from_base.push_back("rock " + id + " disturbance-pressure law (" + r.disturbance.skipped +
@@ -72,9 +72,9 @@ std::set<std::string> PlaceRocks(const regression::SteadyStateFits& fits,
       rock.disturbance_pressure.reset();
       out.rate_only.push_back(id + " (" + r.disturbance.skipped + ")");
     }
-    if (r.warren_torque.ok()) {
-      rock.warren = model::WarrenTorqueLaw{r.warren_torque.Value("K1"),
-                                           r.warren_torque.Value("K2"),
+    if (const auto warren = r.Warren()) {
+      rock.warren = model::WarrenTorqueLaw{warren->k1.value,
+                                           warren->k2.value,
                                            {r.warren_torque.r2, r.warren_torque.observations, 0.0}};
     } else {
       rock.warren.reset();
@@ -96,27 +96,25 @@ void PlaceMachine(const regression::SteadyStateFits& fits,
   } else {
     out.from_base.push_back("rotation_friction");
   }
-  if (fits.droop.ok()) {
-    m.rotary_droop.rpm_per_psi = std::max(0.0, fits.droop.Value("k"));
+  if (const auto k = fits.DroopK()) {
+    m.rotary_droop.rpm_per_psi = std::max(0.0, k->value);
   } else {
     out.from_base.push_back("rotary_droop");
   }
-  if (actuators.rotary) {
+  if (const auto r = actuators.rotary ? actuators.rotary->Rotary() : std::nullopt) {
     // In air the droop and the friction line scale the speed by 1 / (1 + k c1) (eqs 6.3,
     // 5.9): the actuator's own gain is the fitted one times (1 + k c1).
-    const auto& r = *actuators.rotary;
     m.rotary_actuator = {
-        r.Value("wn_rad_per_s"), r.Value("zeta"), r.Value("delay_s"),
-        r.Value("gain") * (1.0 + m.rotary_droop.rpm_per_psi * m.rotation_friction.per_rpm_psi)};
+        r->wn_rad_per_s.value, r->zeta.value, r->delay_s.value,
+        r->gain.value * (1.0 + m.rotary_droop.rpm_per_psi * m.rotation_friction.per_rpm_psi)};
   } else {
     out.from_base.push_back("rotary actuator");
   }
-  if (actuators.feed) {
-    const auto& f = *actuators.feed;
-    m.feed_actuator.tau_s = f.Value("tau_s");
-    if (!f.delay_assumed) {
-      m.feed_actuator.delay_s = f.Value("delay_s");
-      m.feed_actuator.gain = f.Value("gain");
+  if (const auto f = actuators.feed ? actuators.feed->Feed() : std::nullopt) {
+    m.feed_actuator.tau_s = f->tau_s.value;
+    if (!actuators.feed->delay_assumed) {
+      m.feed_actuator.delay_s = f->delay_s.value;
+      m.feed_actuator.gain = f->gain.value;
     } else {
       out.from_base.push_back("feed actuator delay and gain (no feed set-point recorded)");
     }

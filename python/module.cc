@@ -361,6 +361,15 @@ py::dict Margins(const py::object& model_object,
   return out;
 }
 
+// A fit's estimate by the name its table prints (Python's way in: fit["x"]); KeyError when
+// the fit has none.
+template <typename Fit>
+fitting::Estimate Named(const Fit& fit, const std::string& name) {
+  const std::optional<fitting::Estimate> e = fit.Find(name);
+  if (!e) throw py::key_error(name);
+  return *e;
+}
+
 void BindFits(py::module_& m) {
   py::class_<regression::Estimate>(m, "Estimate",
                                    "One parameter: value, standard error, 95 % interval")
@@ -391,14 +400,11 @@ void BindFits(py::module_& m) {
       .def_readonly("discarded_fraction", &regression::LawFit::discarded_fraction)
       .def_readonly("notes", &regression::LawFit::notes)
       .def_property_readonly("ok", &regression::LawFit::ok)
-      .def("value", &regression::LawFit::Value, py::arg("name"))
-      .def("__getitem__",
-           [](const regression::LawFit& f, const std::string& name) {
-             for (const regression::Estimate& e : f.parameters) {
-               if (e.name == name) return e;
-             }
-             throw py::key_error(name);
-           })
+      .def(
+          "value",
+          [](const regression::LawFit& f, const std::string& name) { return Named(f, name).value; },
+          py::arg("name"))
+      .def("__getitem__", &Named<regression::LawFit>)
       .def("__repr__", [](const regression::LawFit& f) {
         return "<LawFit " + f.form + (f.ok() ? "" : " skipped: " + f.skipped) + ">";
       });
@@ -430,7 +436,13 @@ void BindFits(py::module_& m) {
       .def_readonly("fit_percent", &identification::ActuatorFit::fit_percent)
       .def_readonly("delay_assumed", &identification::ActuatorFit::delay_assumed)
       .def_readonly("notes", &identification::ActuatorFit::notes)
-      .def("value", &identification::ActuatorFit::Value, py::arg("name"));
+      .def(
+          "value",
+          [](const identification::ActuatorFit& f, const std::string& name) {
+            return Named(f, name).value;
+          },
+          py::arg("name"))
+      .def("__getitem__", &Named<identification::ActuatorFit>);
   py::class_<pipeline::IdentifiedActuators>(m, "Actuators")
       .def_readonly("rotary", &pipeline::IdentifiedActuators::rotary)
       .def_readonly("feed", &pipeline::IdentifiedActuators::feed)

@@ -138,11 +138,11 @@ LawFit Maurer(const std::vector<double>& w,
 RateForms FitRateForms(const std::vector<double>& w,
                        const std::vector<double>& n,
                        const std::vector<double>& r,
-                       const LawFit& log_fit) {
+                       const PowerLawEstimates& log_fit) {
   RateForms out;
-  const double ln_k = log_fit.Value("ln_K"), x = log_fit.Value("x");
+  const double ln_k = log_fit.ln_k.value, x = log_fit.x.value;
   out.power_law = RSpaceFit<PowerLaw, 3>("R = K W^x N^y (R space)", {"ln_K", "x", "y"},
-                                         {ln_k, x, log_fit.Value("y")}, w, n, r);
+                                         {ln_k, x, log_fit.y->value}, w, n, r);
   out.alternatives.push_back(Maurer(w, n, r));
   out.alternatives.push_back(
       RSpaceFit<Cunningham, 2>("R = c W^x N (Cunningham)", {"ln_c", "x"}, {ln_k, x}, w, n, r));

@@ -8,9 +8,10 @@
 namespace drillkit::regression {
 
 // Chapter 3's penetration-rate forms fitted in R space to the observations the log fit kept
-// (w, n, r alike indexed): the power law of eq 5.2 again (Ceres, from the log fit's
-// estimates), Maurer's R = k W^2 N (eq 3.17, linear in k), Cunningham's R = c W^x N (eq 3.19)
-// and Warren's R = (a / (N^b W^2) + c / N)^-1 (eq 3.21), with the lowest AIC's form named.
+// (w, n, r alike indexed; the log fit's y determined): the power law of eq 5.2 again (Ceres, from
+// the log fit's estimates), Maurer's R = k W^2 N (eq 3.17, linear in k), Cunningham's R = c W^x N
+// (eq 3.19) and Warren's R = (a / (N^b W^2) + c / N)^-1 (eq 3.21), with the lowest AIC's form
+// named.
 struct RateForms {
   LawFit power_law;
   std::vector<LawFit> alternatives;  // Maurer, Cunningham, Warren
@@ -19,6 +20,6 @@ struct RateForms {
 RateForms FitRateForms(const std::vector<double>& w,
                        const std::vector<double>& n,
                        const std::vector<double>& r,
-                       const LawFit& log_fit);
+                       const PowerLawEstimates& log_fit);
 
 }  // namespace drillkit::regression

@@ -100,7 +100,7 @@ void FitRate(const ObservationTable& t,
     const Observation& o = t.rows[usable[static_cast<std::size_t>(k)]];
     w.push_back(o.w), n.push_back(o.rpm), r.push_back(o.rate_ft_per_hr);
   }
-  RateForms forms = FitRateForms(w, n, r, rate);
+  RateForms forms = FitRateForms(w, n, r, *out.PowerLaw());
   out.rate_linear = std::move(forms.power_law);
   out.alternatives = std::move(forms.alternatives);
   out.best_form = std::move(forms.best_form);
@@ -210,14 +210,38 @@ RockFits FitRock(const ObservationTable& t,
 }  // namespace
 
 double RateK(const LawFit& rate, bool smearing) {
-  return std::exp(rate.Value("ln_K")) * (smearing ? rate.smearing : 1.0);
+  const std::optional<Estimate> ln_k = rate.Find("ln_K");
+  if (!ln_k) throw std::logic_error("RateK of a fit without ln K: " + rate.form);
+  return std::exp(ln_k->value) * (smearing ? rate.smearing : 1.0);
 }
 
-double LawFit::Value(const std::string& name) const {
+std::optional<Estimate> LawFit::Find(const std::string& name) const {
   for (const Estimate& e : parameters) {
-    if (e.name == name) return e.value;
+    if (e.name == name) return e;
   }
-  throw std::logic_error("the fit " + form + " has no parameter " + name);
+  return std::nullopt;
+}
+
+std::optional<PowerLawEstimates> RockFits::PowerLaw() const {
+  const auto ln_k = rate.Find("ln_K"), x = rate.Find("x");
+  if (!rate.ok() || !ln_k || !x) return std::nullopt;
+  return PowerLawEstimates{*ln_k, *x, rate.Find("y")};
+}
+
+std::optional<DisturbanceEstimates> RockFits::Disturbance() const {
+  const auto ln_a = disturbance.Find("ln_a"), b = disturbance.Find("b");
+  if (!disturbance.ok() || !ln_a || !b) return std::nullopt;
+  return DisturbanceEstimates{*ln_a, *b};
+}
+
+std::optional<WarrenEstimates> RockFits::Warren() const {
+  const auto k1 = warren_torque.Find("K1"), k2 = warren_torque.Find("K2");
+  if (!warren_torque.ok() || !k1 || !k2) return std::nullopt;
+  return WarrenEstimates{*k1, *k2};
+}
+
+std::optional<Estimate> SteadyStateFits::DroopK() const {
+  return droop.ok() ? droop.Find("k") : std::nullopt;
 }
 
 SteadyStateFits FitSteadyState(const ObservationTable& table, const FitSettings& settings) {

@@ -76,7 +76,21 @@ struct LawFit {
   std::vector<std::string> notes;  // e.g. "y not determined: every N is 100 rev/min"
 
   bool ok() const { return skipped.empty(); }
-  double Value(const std::string& name) const;  // a parameter's value; throws when absent
+  // The estimate named `name`, if the fit has it (the typed accessors below are the code's
+  // way in; this serves them and the Python module).
+  std::optional<Estimate> Find(const std::string& name) const;
+};
+
+// The laws' estimates as code names them, so that a misspelt parameter is a compile error.
+struct PowerLawEstimates {  // ln R = ln K + x ln W + y ln N (eqs 5.2-5.3)
+  Estimate ln_k, x;
+  std::optional<Estimate> y;  // absent when every N was the same (K holds N^y)
+};
+struct DisturbanceEstimates {  // ln P_dist = ln a + b ln W (table 5.4)
+  Estimate ln_a, b;
+};
+struct WarrenEstimates {  // P_dist = [K1 + K2 sqrt(R/N)] W (eqs 5.7-5.8)
+  Estimate k1, k2;
 };
 
 struct RockFits {
@@ -88,11 +102,19 @@ struct RockFits {
   std::string best_form;  // lowest AIC among the power law (R space) and the alternatives
   LawFit disturbance;     // P_dist = a W^b (table 5.4)
   LawFit warren_torque;   // P_dist = [K1 + K2 sqrt(R/N)] W (eqs 5.7-5.8, table 5.3)
+
+  // Each law's estimates where it was fitted, none where it was skipped.
+  std::optional<PowerLawEstimates> PowerLaw() const;
+  std::optional<DisturbanceEstimates> Disturbance() const;
+  std::optional<WarrenEstimates> Warren() const;
 };
 
 struct SteadyStateFits {
   std::vector<RockFits> rocks;
   LawFit droop;  // N = N_no_load - k P_rot (eq 6.3), from states with the rotary set-point
+
+  // k of eq 6.3 (rev/min per psi) where the droop was fitted.
+  std::optional<Estimate> DroopK() const;
 };
 
 // K of eq 5.2 from the rate fit's ln K; times Duan's smearing factor when `smearing`, so

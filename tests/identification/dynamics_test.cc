@@ -1,8 +1,6 @@
 // Actuator identification against the synth's generating model (samples/models/
 // delta-mine-1990.json: rotary wn 4.7 rad/s, zeta 0.65, delay 0.2 s; feed tau 0.3 s, delay
 // 0.2 s) within the bounds: wn 5 %, zeta 0.05, delays 20 ms, tau 10 %.
-#include "identification/actuator_fit.h"
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -10,6 +8,7 @@
 
 #include "acquisition/channel_map.h"
 #include "core/error.h"
+#include "identification/actuator_fit.h"
 #include "tests/test_support.h"
 
 namespace drillkit::identification {
@@ -31,17 +30,17 @@ TEST(Identification, FieldLayoutActuatorLog) {
   EXPECT_TRUE(s.feed_setpoint_psi.empty());
   const ActuatorFit rotary = FitRotaryActuator(s);
   EXPECT_EQ(rotary.steps, 6);  // the steps between running speeds in air
-  EXPECT_NEAR(rotary.Value("wn_rad_per_s"), 4.7, 0.05 * 4.7);
-  EXPECT_NEAR(rotary.Value("zeta"), 0.65, 0.05);
-  EXPECT_NEAR(rotary.Value("delay_s"), 0.2, 0.02);
+  EXPECT_NEAR(rotary.Rotary()->wn_rad_per_s.value, 4.7, 0.05 * 4.7);
+  EXPECT_NEAR(rotary.Rotary()->zeta.value, 0.65, 0.05);
+  EXPECT_NEAR(rotary.Rotary()->delay_s.value, 0.2, 0.02);
   // In air the droop (eq 6.3) and friction line scale the response by 1 / (1 + k c1).
-  EXPECT_NEAR(rotary.Value("gain"), 1.0 / (1.0 + 0.005 * 1.8443), 0.005);
+  EXPECT_NEAR(rotary.Rotary()->gain.value, 1.0 / (1.0 + 0.005 * 1.8443), 0.005);
   EXPECT_GT(rotary.fit_percent, 95.0);
   EXPECT_LT(rotary.parameters[0].se, 0.05);
   const ActuatorFit feed = FitFeedActuator(s, 0.15);
   EXPECT_EQ(feed.steps, 5);
-  EXPECT_NEAR(feed.Value("tau_s"), 0.3, 0.1 * 0.3);
-  EXPECT_DOUBLE_EQ(feed.Value("delay_s"), 0.15);
+  EXPECT_NEAR(feed.Feed()->tau_s.value, 0.3, 0.1 * 0.3);
+  EXPECT_DOUBLE_EQ(feed.Feed()->delay_s.value, 0.15);
   EXPECT_THAT(feed.notes.at(0), HasSubstr("no feed set-point recorded: the delay is assumed"));
 }
 
@@ -58,9 +57,9 @@ TEST(Identification, FullLayoutFitsTheFeedDelay) {
   const DynamicsSeries s = Series(log);
   ASSERT_FALSE(s.feed_setpoint_psi.empty());
   const ActuatorFit feed = FitFeedActuator(s, 0.0);
-  EXPECT_NEAR(feed.Value("tau_s"), 0.3, 0.1 * 0.3);
-  EXPECT_NEAR(feed.Value("delay_s"), 0.2, 0.02);
-  EXPECT_NEAR(feed.Value("gain"), 1.0, 0.01);
+  EXPECT_NEAR(feed.Feed()->tau_s.value, 0.3, 0.1 * 0.3);
+  EXPECT_NEAR(feed.Feed()->delay_s.value, 0.2, 0.02);
+  EXPECT_NEAR(feed.Feed()->gain.value, 1.0, 0.01);
   EXPECT_GT(feed.fit_percent, 95.0);
 }
 

@@ -110,8 +110,8 @@ TEST(IdentifyActuators, TheActuatorLogGivesTheRotaryAndTheOthersSayWhyNot) {
   const IdentifiedActuators a = IdentifyActuators(
       {SourcePath("samples/logs/actuator-steps.flac"), SourcePath(kFeedLog)}, "", 0.2);
   ASSERT_TRUE(a.rotary);
-  EXPECT_NEAR(a.rotary->Value("wn_rad_per_s"), 4.7, 0.05 * 4.7);
-  EXPECT_NEAR(a.rotary->Value("zeta"), 0.65, 0.05 * 0.65);
+  EXPECT_NEAR(a.rotary->Rotary()->wn_rad_per_s.value, 4.7, 0.05 * 4.7);
+  EXPECT_NEAR(a.rotary->Rotary()->zeta.value, 0.65, 0.05 * 0.65);
   ASSERT_EQ(a.messages.size(), 1u);
   EXPECT_EQ(a.messages[0], SourcePath(kFeedLog) +
                                ": sample rate: expected a whole multiple (2 or more) of the 200 "

@@ -87,30 +87,31 @@ TEST(FitSteadyState, RecoversTheModelFromTheSampleLogs) {
     ASSERT_TRUE(rock.rate.ok()) << rock.rate.skipped;
     ASSERT_TRUE(rock.disturbance.ok()) << rock.disturbance.skipped;
     const model::Rock& want = truth.rocks.at(rock.rock);
-    EXPECT_NEAR(rock.rate.Value("x"), want.penetration_rate.x, 0.05);
-    EXPECT_NEAR(rock.rate.Value("y"), want.penetration_rate.y, 0.05);
-    EXPECT_NEAR(rock.disturbance.Value("b"), want.disturbance_pressure->b, 0.03);
+    EXPECT_NEAR(rock.PowerLaw()->x.value, want.penetration_rate.x, 0.05);
+    EXPECT_NEAR(rock.PowerLaw()->y->value, want.penetration_rate.y, 0.05);
+    EXPECT_NEAR(rock.Disturbance()->b.value, want.disturbance_pressure->b, 0.03);
     EXPECT_TRUE(rock.rate.discarded.empty());
     EXPECT_EQ(rock.rate.observations, 15);  // 9 feed states and 6 speed states per rock
     EXPECT_GT(rock.rate.r2, 0.999);
     for (const Observation& o : table.rows) {
       if (o.rock != rock.rock) continue;
-      const double r = std::exp(rock.rate.Value("ln_K") + rock.rate.Value("x") * std::log(o.w) +
-                                rock.rate.Value("y") * std::log(o.rpm));
+      const double r =
+          std::exp(rock.PowerLaw()->ln_k.value + rock.PowerLaw()->x.value * std::log(o.w) +
+                   rock.PowerLaw()->y->value * std::log(o.rpm));
       const double r_true = want.penetration_rate.RateFtPerHr(o.w, o.rpm);
       EXPECT_NEAR(r, r_true, 0.05 * r_true) << o.w << " psi, " << o.rpm << " rev/min";
       const double d =
-          std::exp(rock.disturbance.Value("ln_a")) * std::pow(o.w, rock.disturbance.Value("b"));
+          std::exp(rock.Disturbance()->ln_a.value) * std::pow(o.w, rock.Disturbance()->b.value);
       const double d_true = want.disturbance_pressure->DistPsi(o.w);
       EXPECT_NEAR(d, d_true, 0.05 * d_true) << o.w << " psi";
     }
     // The generating law is the power law: it is the best form by AIC.
     EXPECT_EQ(rock.best_form, "R = K W^x N^y (R space)");
     // R space and log space agree on noise this small.
-    EXPECT_NEAR(rock.rate_linear.Value("x"), rock.rate.Value("x"), 0.02);
+    EXPECT_NEAR(rock.rate_linear.Find("x")->value, rock.PowerLaw()->x.value, 0.02);
   }
   ASSERT_TRUE(fits.droop.ok()) << fits.droop.skipped;
-  EXPECT_NEAR(fits.droop.Value("k"), truth.rotary_droop.rpm_per_psi,
+  EXPECT_NEAR(fits.DroopK()->value, truth.rotary_droop.rpm_per_psi,
               0.05 * truth.rotary_droop.rpm_per_psi);
 }
 
@@ -145,9 +146,9 @@ TEST(FitSteadyState, CorruptedStatesAreTheOnesDiscarded) {
     SCOPED_TRACE(rock.rock);
     ASSERT_TRUE(rock.rate.ok()) << rock.rate.skipped;
     const model::Rock& want = truth.rocks.at(rock.rock);
-    EXPECT_NEAR(rock.rate.Value("x"), want.penetration_rate.x, 0.05);
-    EXPECT_NEAR(rock.rate.Value("y"), want.penetration_rate.y, 0.05);
-    EXPECT_NEAR(rock.disturbance.Value("b"), want.disturbance_pressure->b, 0.03);
+    EXPECT_NEAR(rock.PowerLaw()->x.value, want.penetration_rate.x, 0.05);
+    EXPECT_NEAR(rock.PowerLaw()->y->value, want.penetration_rate.y, 0.05);
+    EXPECT_NEAR(rock.Disturbance()->b.value, want.disturbance_pressure->b, 0.03);
     EXPECT_NEAR(rock.rate.discarded_fraction, 0.2, 1e-12);
     for (const Discarded& d : rock.rate.discarded) discarded[d.row] = d.reason;
     for (const Discarded& d : rock.disturbance.discarded)
@@ -191,14 +192,14 @@ ObservationTable Exact() {
 TEST(FitSteadyState, ExactDataExactCoefficients) {
   const SteadyStateFits fits = FitSteadyState(Exact());
   const RockFits& r = fits.rocks.at(0);
-  EXPECT_NEAR(r.rate.Value("ln_K"), std::log(0.01), 1e-10);
-  EXPECT_NEAR(r.rate.Value("x"), 0.8, 1e-12);
-  EXPECT_NEAR(r.rate.Value("y"), 1.1, 1e-12);
+  EXPECT_NEAR(r.PowerLaw()->ln_k.value, std::log(0.01), 1e-10);
+  EXPECT_NEAR(r.PowerLaw()->x.value, 0.8, 1e-12);
+  EXPECT_NEAR(r.PowerLaw()->y->value, 1.1, 1e-12);
   EXPECT_NEAR(r.rate.r2, 1.0, 1e-12);
   EXPECT_NEAR(r.rate.smearing, 1.0, 1e-12);
-  EXPECT_NEAR(r.disturbance.Value("b"), 0.75, 1e-12);
-  EXPECT_NEAR(std::exp(r.disturbance.Value("ln_a")), 3.0, 1e-10);
-  EXPECT_NEAR(r.rate_linear.Value("x"), 0.8, 1e-8);
+  EXPECT_NEAR(r.Disturbance()->b.value, 0.75, 1e-12);
+  EXPECT_NEAR(std::exp(r.Disturbance()->ln_a.value), 3.0, 1e-10);
+  EXPECT_NEAR(r.rate_linear.Find("x")->value, 0.8, 1e-8);
   EXPECT_FALSE(fits.droop.ok());  // no set-point recorded
 }
 
@@ -219,8 +220,8 @@ TEST(FitSteadyState, CorruptedObservationsAreDiscardedWithTheirReasons) {
   EXPECT_THAT(why[3], HasSubstr("not positive"));
   EXPECT_DOUBLE_EQ(r.rate.discarded_fraction, 4.0 / 16.0);
   EXPECT_EQ(r.rate.observations, 12);
-  EXPECT_NEAR(r.rate.Value("x"), 0.8, 1e-10);
-  EXPECT_NEAR(r.rate.Value("y"), 1.1, 1e-10);
+  EXPECT_NEAR(r.PowerLaw()->x.value, 0.8, 1e-10);
+  EXPECT_NEAR(r.PowerLaw()->y->value, 1.1, 1e-10);
 }
 
 // One state far out in ln W with a wrong R would decide x alone; its Cook's distance is far
@@ -239,7 +240,7 @@ TEST(FitSteadyState, AnInfluentialStateIsScreenedByCooksDistance) {
   ASSERT_EQ(r.rate.discarded.size(), 1u);
   EXPECT_EQ(r.rate.discarded[0].row, t.rows.size() - 1);
   EXPECT_EQ(r.rate.discarded[0].Kind(), "high influence");
-  EXPECT_NEAR(r.rate.Value("x"), 0.8, 1e-10);
+  EXPECT_NEAR(r.PowerLaw()->x.value, 0.8, 1e-10);
   EXPECT_GT(r.rate.max_leverage, 0.0);
   EXPECT_LT(r.rate.max_leverage, 1.0);
 }
@@ -277,8 +278,8 @@ TEST(FitSteadyState, PhysicalScreensKeepTheNonRotatingFeedTestOut) {
   for (std::size_t k = 0; k < 3; ++k) EXPECT_EQ(why[exact_rows + k], "bit not rotating");
   EXPECT_EQ(why[exact_rows + 3], "not drilling");
   EXPECT_EQ(why[exact_rows + 4], "short steady window");
-  EXPECT_NEAR(r.rate.Value("x"), 0.8, 1e-10);
-  EXPECT_NEAR(r.rate.Value("y"), 1.1, 1e-10);
+  EXPECT_NEAR(r.PowerLaw()->x.value, 0.8, 1e-10);
+  EXPECT_NEAR(r.PowerLaw()->y->value, 1.1, 1e-10);
   std::size_t dist_not_rotating = 0;
   for (const Discarded& d : r.disturbance.discarded)
     dist_not_rotating += d.Kind() == "bit not rotating";
@@ -302,7 +303,7 @@ TEST(FitSteadyState, SmearingFactorOfKnownResiduals) {
   FitSettings s;
   s.min_scale = 0.2;  // residuals of 0.1 are not outliers here
   const RockFits r = FitSteadyState(t, s).rocks.at(0);
-  EXPECT_NEAR(r.rate.Value("x"), 0.8, 1e-10);
+  EXPECT_NEAR(r.PowerLaw()->x.value, 0.8, 1e-10);
   EXPECT_NEAR(r.rate.smearing, std::cosh(0.1), 1e-12);
   // SE of x: s^2 = 32 x 0.01 / (32 - 3), (X^T X)^-1 from the design's ln W spread.
   double sxx = 0.0, mean = 0.0;
@@ -342,7 +343,7 @@ TEST(FitSteadyState, FitsThatCannotBeMadeSayWhy) {
   ASSERT_TRUE(r.rate.ok()) << r.rate.skipped;
   EXPECT_EQ(r.rate.form, "R = K W^x (one speed)");
   EXPECT_THAT(r.rate.notes.at(0), HasSubstr("y not determined: every N is 40 rev/min"));
-  EXPECT_NEAR(r.rate.Value("x"), 0.8, 1e-12);
+  EXPECT_NEAR(r.PowerLaw()->x.value, 0.8, 1e-12);
 }
 
 // A dense sweep (every W and N different, as depth intervals of a production log give
@@ -364,9 +365,9 @@ TEST(FitSteadyState, DenseSweepsAreFitted) {
   }
   const RockFits r = FitSteadyState(t).rocks.at(0);
   ASSERT_TRUE(r.rate.ok()) << r.rate.skipped;
-  EXPECT_NEAR(r.rate.Value("x"), 0.8, 1e-9);
-  EXPECT_NEAR(r.rate.Value("y"), 1.1, 1e-9);
-  EXPECT_NEAR(r.disturbance.Value("b"), 0.75, 1e-9);
+  EXPECT_NEAR(r.PowerLaw()->x.value, 0.8, 1e-9);
+  EXPECT_NEAR(r.PowerLaw()->y->value, 1.1, 1e-9);
+  EXPECT_NEAR(r.Disturbance()->b.value, 0.75, 1e-9);
 }
 
 // The laboratory PDC sweeps, per test series (bit), against numpy.linalg.lstsq with no
@@ -388,10 +389,10 @@ TEST(FitSteadyState, LabSweepsMatchNumpy) {
     const auto& g = golden["series"][r.rock];
     ASSERT_TRUE(r.rate.ok()) << r.rate.skipped;
     EXPECT_EQ(r.rate.observations, g["observations"].get<int>());
-    EXPECT_NEAR(r.rate.Value("ln_K"), g["ln_K"].get<double>(), 1e-9);
-    EXPECT_NEAR(r.rate.Value("x"), g["x"].get<double>(), 1e-9);
+    EXPECT_NEAR(r.PowerLaw()->ln_k.value, g["ln_K"].get<double>(), 1e-9);
+    EXPECT_NEAR(r.PowerLaw()->x.value, g["x"].get<double>(), 1e-9);
     if (!g["one_speed"].get<bool>()) {
-      EXPECT_NEAR(r.rate.Value("y"), g["y"].get<double>(), 1e-9);
+      EXPECT_NEAR(r.PowerLaw()->y->value, g["y"].get<double>(), 1e-9);
     }
     EXPECT_NEAR(r.rate.r2, g["r2"].get<double>(), 1e-9);
   }
