@@ -14,7 +14,7 @@
 #include "core/output_set.h"
 #include "model/model_file.h"
 #include "model/strata.h"
-#include "regression/analysis_series.h"
+#include "pipeline/validate.h"
 #include "validation/replay.h"
 
 namespace drillkit::cli {
@@ -53,20 +53,10 @@ void RunValidate(const ValidateOptions& o) {
   const model::DrillModel model =
       ReadModelInFeedPressure(o.model_path, "validation, which runs the simulator");
   const model::Strata strata = model::ReadStrataFile(o.strata_path);
-  for (const auto& layer : strata.layers()) {
-    if (!model.rocks.count(layer.rock_id)) {
-      throw InputError(
-          o.strata_path, "layers",
-          "expected rocks the model has; " + o.model_path + " has no " + layer.rock_id);
-    }
-  }
+  pipeline::RequireStrataRocks(model, o.model_path, strata, o.strata_path);
   if (!o.output_dir.empty()) std::filesystem::create_directories(o.output_dir);
   for (const std::string& log : o.logs) {
-    regression::SeriesSettings settings;
-    settings.friction = model.rotation_friction;
-    const regression::AnalysisSeries series =
-        regression::DeriveSeriesOfFile(log, o.map_path, settings);
-    const validation::Replay r = validation::ReplayLog(series, model, strata);
+    const validation::Replay r = pipeline::ValidateLog(log, o.map_path, model, strata);
     std::cout << log << ": replayed through " << o.model_path << " (rotary from "
               << (r.used_speed_setpoint ? "the speed set-point" : "the measured speed")
               << ", feed from "

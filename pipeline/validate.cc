@@ -1,0 +1,30 @@
+#include "pipeline/validate.h"
+
+#include "core/error.h"
+#include "regression/analysis_series.h"
+
+namespace drillkit::pipeline {
+
+validation::Replay ValidateLog(const std::string& log,
+                               const std::string& map_path,
+                               const model::DrillModel& model,
+                               const model::Strata& strata) {
+  regression::SeriesSettings settings;
+  settings.friction = model.rotation_friction;
+  return validation::ReplayLog(regression::DeriveSeriesOfFile(log, map_path, settings), model,
+                               strata);
+}
+
+void RequireStrataRocks(const model::DrillModel& model,
+                        const std::string& model_path,
+                        const model::Strata& strata,
+                        const std::string& strata_path) {
+  for (const auto& layer : strata.layers()) {
+    if (!model.rocks.count(layer.rock_id)) {
+      throw InputError(strata_path, "layers",
+                       "expected rocks the model has; " + model_path + " has no " + layer.rock_id);
+    }
+  }
+}
+
+}  // namespace drillkit::pipeline
