@@ -231,7 +231,7 @@ void RunFit(const FitOptions& o) {
     const model::Strata strata = model::ReadStrataFile(o.strata_path);
     std::optional<pipeline::KnownFriction> fallback;
     if (base) fallback = pipeline::KnownFriction{base->rotation_friction, o.base_path};
-    observed = pipeline::ObserveLogs({o.logs, o.map_path, o.observing, {}, fallback}, strata);
+    observed = pipeline::ObserveLogs({o.logs, o.map_path, o.observing, {}, fallback, true}, strata);
     PrintMessages(observed.messages);
     for (const model::Layer& layer : strata.layers()) strata_rocks.insert(layer.rock_id);
   } else {
@@ -258,7 +258,7 @@ void RunFit(const FitOptions& o) {
     });
   }
   const pipeline::IdentifiedActuators actuators = pipeline::IdentifyActuators(
-      o.logs, o.map_path, base ? base->feed_actuator.delay_s : std::nan(""));
+      observed.dynamics, base ? base->feed_actuator.delay_s : std::nan(""));
   PrintMessages(actuators.messages);
   PrintActuators(actuators);
 

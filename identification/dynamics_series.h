@@ -1,7 +1,11 @@
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
+
+#include "acquisition/recording.h"
+#include "filters/multichannel_decimator.h"
 
 namespace drillkit::identification {
 
@@ -16,8 +20,26 @@ struct DynamicsSeries {
   std::string filters;                                  // what was applied, for reports
 };
 
-// Throws drillkit::InputError naming the recording when its rate is not a whole multiple
-// (2 or more) of 200 Hz, or the map lacks rotary speed or feed pressure.
+// The series made block by block from a reader another stage reads too (the analysis
+// series), so that a log is read once for both.
+class DynamicsSeriesBuilder {
+ public:
+  // Throws drillkit::InputError naming the recording when its rate is not a whole multiple
+  // (2 or more) of 200 Hz or it is depth-indexed, and naming `map_path` when the reader has
+  // no rotary speed or feed pressure.
+  DynamicsSeriesBuilder(const acquisition::RecordingReader& reader, const std::string& map_path);
+
+  void Add(const acquisition::Block& block);
+  DynamicsSeries Finish();
+
+ private:
+  DynamicsSeries series_;
+  std::vector<std::vector<double> DynamicsSeries::*> outputs_;  // the series' column of each
+  std::unique_ptr<filters::MultichannelDecimator> decimator_;
+  std::vector<std::vector<double>> decimated_;
+};
+
+// The series of a recording file, read through `map_path` (health not watched).
 DynamicsSeries DeriveDynamicsSeries(const std::string& recording_path, const std::string& map_path);
 
 }  // namespace drillkit::identification

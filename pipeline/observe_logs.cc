@@ -2,12 +2,15 @@
 
 #include <cmath>
 #include <filesystem>
+#include <memory>
 
 #include "acquisition/channel_map.h"
+#include "acquisition/recording.h"
 #include "acquisition/sources.h"
 #include "core/error.h"
 #include "core/number_format.h"
 #include "core/standard_io.h"
+#include "identification/dynamics_series.h"
 #include "regression/analysis_series.h"
 #include "regression/depth_intervals.h"
 #include "regression/segmentation.h"
@@ -15,22 +18,33 @@
 namespace drillkit::pipeline {
 namespace {
 
-// A log with its channel map, resolved and read once.
+// A log with its channel map, resolved and read once, and the reader open on it.
 struct Log {
   std::string path;
   std::string map_file;
-  acquisition::ChannelMap map;
+  std::unique_ptr<acquisition::RecordingReader> reader;
   bool depth_indexed = false;
 };
 
 // A text export's map says how it is indexed; a LAS file says so itself (its index curve's
-// unit), whatever a map drafted from it holds in its csv section.
+// unit), whatever a map drafted from it holds in its csv section: the reader knows either way.
 Log OpenLog(const std::string& path, const std::string& map_path) {
-  Log log{path, acquisition::ResolveChannelMap(path, map_path), {}, false};
-  log.map = acquisition::ReadChannelMap(log.map_file);
-  log.depth_indexed = acquisition::IsLas(path)
-                          ? acquisition::OpenRecording(path, log.map)->info().depth_indexed
-                          : log.map.csv.index == acquisition::CsvLayout::Index::kDepth;
+  Log log{path, acquisition::ResolveChannelMap(path, map_path), nullptr, false};
+  const acquisition::ChannelMap map = acquisition::ReadChannelMap(log.map_file);
+  using acquisition::Quantity;
+  if (acquisition::IsLas(path)) {
+    // Its stage, once the index is known, requires the channels it needs.
+    log.reader = std::make_unique<acquisition::RecordingReader>(path, map, log.map_file,
+                                                                std::vector<Quantity>{}, "observe");
+  } else if (map.csv.index == acquisition::CsvLayout::Index::kDepth) {
+    log.reader = std::make_unique<acquisition::RecordingReader>(
+        path, map, log.map_file,
+        std::vector<Quantity>{Quantity::kRotarySpeed, Quantity::kPenetrationRate},
+        "observations by depth");
+  } else {
+    log.reader = regression::OpenSeriesReader(path, map, log.map_file);
+  }
+  log.depth_indexed = log.reader->info().depth_indexed;
   return log;
 }
 
@@ -101,16 +115,34 @@ void ObservingSettings::Validate(const std::string& where) const {
 ObservedLogs ObserveLogs(const ObserveRequest& r, const model::Strata& strata) {
   r.observing.Validate("observe");
   const regression::DepthIntervalSettings intervals{r.observing.interval_ft, 1};
+  // Time-indexed logs through the signal chain first, each read once and closed: the friction
+  // line may come from all of them. The series leave complete: P_dist is filled in once the
+  // line is known. Depth-indexed logs stay open until then.
   std::vector<Log> logs;
-  for (const std::string& path : r.logs) logs.push_back(OpenLog(path, r.map_path));
-  // Time-indexed logs through the signal chain first: the friction line may come from all
-  // of them. The series leave complete: P_dist is filled in once the line is known.
   std::vector<regression::AnalysisSeries> series;
-  for (const Log& log : logs) {
-    if (!log.depth_indexed)
-      series.push_back(regression::DeriveSeriesOfFile(log.path, log.map_file));
-  }
   ObservedLogs out;
+  for (const std::string& path : r.logs) {
+    Log log = OpenLog(path, r.map_path);
+    if (!log.depth_indexed) {
+      std::optional<identification::DynamicsSeriesBuilder> dynamics;
+      LogDynamics made{log.path, std::nullopt, ""};
+      if (r.dynamics) {
+        try {
+          dynamics.emplace(*log.reader, log.map_file);
+        } catch (const InputError& e) {
+          made.none = e.what();
+        }
+      }
+      series.push_back(regression::DeriveSeries(*log.reader, log.map_file, {},
+                                                [&](const acquisition::Block& block) {
+                                                  if (dynamics) dynamics->Add(block);
+                                                }));
+      log.reader.reset();
+      if (dynamics) made.series = dynamics->Finish();
+      if (r.dynamics) out.dynamics.push_back(std::move(made));
+    }
+    logs.push_back(std::move(log));
+  }
   if (!series.empty() || r.friction || r.fallback_friction) {
     out.friction = FrictionLine(r, series, strata, out);
   }
@@ -132,7 +164,7 @@ ObservedLogs ObserveLogs(const ObserveRequest& r, const model::Strata& strata) {
     regression::ObservedQuantities these;
     if (log.depth_indexed) {
       regression::DepthLogObservations d = regression::ObserveDepthIndexedLog(
-          log.path, log.map_file, strata, intervals, out.friction);
+          *log.reader, log.map_file, strata, intervals, out.friction);
       these = d.quantities;
       AddWarnings(log.path, d.warnings, out.messages);
       if (d.hydraulics) {

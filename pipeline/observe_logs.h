@@ -6,6 +6,7 @@
 
 #include "model/drill_model.h"
 #include "model/strata.h"
+#include "pipeline/actuators.h"
 #include "regression/friction.h"
 #include "regression/observation_table.h"
 
@@ -37,6 +38,9 @@ struct ObserveRequest {
   // Where no line can be fitted from the logs (no state with the bit turning in air): this
   // one, said so; none: dist_psi left empty, said so.
   std::optional<KnownFriction> fallback_friction;
+  // Also make each time-indexed log's 200 Hz dynamics series in the same pass (for
+  // IdentifyActuators), so that the log is read once.
+  bool dynamics = false;
 };
 
 struct ObservedLogs {
@@ -44,6 +48,7 @@ struct ObservedLogs {
   std::optional<model::RotationFriction> friction;      // the line used, if any
   std::optional<regression::FrictionFit> friction_fit;  // when fitted from the logs
   std::optional<model::Hydraulics> hydraulics;          // the depth logs' maps' rig hydraulics
+  std::vector<LogDynamics> dynamics;  // with ObserveRequest::dynamics: each time-indexed log's
   // What was found, one line each, in order: the friction line and its source, each log's
   // count of states or intervals, the readers' warnings ("LOG: warning: ...").
   std::vector<std::string> messages;

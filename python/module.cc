@@ -517,7 +517,7 @@ PYBIND11_MODULE(_drillkit, m) {
   m.def(
       "identify_actuators",
       [](const std::vector<std::string>& logs, const std::string& map_path, double delay_s) {
-        return pipeline::IdentifyActuators(logs, map_path, delay_s);
+        return pipeline::IdentifyActuators(pipeline::DeriveDynamics(logs, map_path), delay_s);
       },
       py::arg("logs"), py::arg("channels") = "", py::arg("assumed_feed_delay_s") = kNaN);
   m.def(

@@ -28,7 +28,8 @@ constexpr double kSettleCycles = 2.0;
 
 AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
                             const std::string& map_path,
-                            const SeriesSettings& settings) {
+                            const SeriesSettings& settings,
+                            const BlockObserver& also) {
   settings.Validate();
   using acquisition::Quantity;
   const auto& info = reader.info();
@@ -125,6 +126,7 @@ AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
   bool window_on_bottom = true;
   acquisition::Block block;
   while (reader.Next(block)) {
+    if (also) also(block);
     decimator.ProcessBlock(block.channels, decimated_filtered);
     for (std::size_t k = 0; k < block.index.size(); ++k, ++input) {
       window_on_bottom = window_on_bottom && block.on_bottom[k];
@@ -269,16 +271,24 @@ void ApplyFriction(AnalysisSeries& series, const model::RotationFriction& fricti
     row.dist_psi = row.rot_psi - friction.RotPsi(row.rpm);  // eq 5.9
 }
 
+std::unique_ptr<acquisition::RecordingReader> OpenSeriesReader(const std::string& recording_path,
+                                                               const acquisition::ChannelMap& map,
+                                                               const std::string& map_file) {
+  using acquisition::Quantity;
+  return std::make_unique<acquisition::RecordingReader>(
+      recording_path, map, map_file,
+      std::vector<Quantity>{Quantity::kFeedPressure, Quantity::kRotarySpeed,
+                            Quantity::kRotationPressure},
+      "the analysis series");
+}
+
 AnalysisSeries DeriveSeriesOfFile(const std::string& recording_path,
                                   const std::string& map_path,
                                   const SeriesSettings& settings) {
-  using acquisition::Quantity;
   const std::string map_file = acquisition::ResolveChannelMap(recording_path, map_path);
-  acquisition::RecordingReader reader(
-      recording_path, acquisition::ReadChannelMap(map_file), map_file,
-      {Quantity::kFeedPressure, Quantity::kRotarySpeed, Quantity::kRotationPressure},
-      "the analysis series");
-  return DeriveSeries(reader, map_file, settings);
+  const auto reader =
+      OpenSeriesReader(recording_path, acquisition::ReadChannelMap(map_file), map_file);
+  return DeriveSeries(*reader, map_file, settings);
 }
 
 void SeriesSettings::Validate() const {

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -82,9 +84,13 @@ class SeriesSampler {
 // head position, bit or hole depth, penetration rate); throws drillkit::InputError naming
 // the map when they are missing, and naming the recording when its rate is below 0.2 Hz or
 // above the analysis rate and not a whole multiple of it.
+// `also` is given each block as it is read, so that another stage (the dynamics series)
+// makes its own from the same pass over the log.
+using BlockObserver = std::function<void(const acquisition::Block&)>;
 AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
                             const std::string& map_path,
-                            const SeriesSettings& settings = {});
+                            const SeriesSettings& settings = {},
+                            const BlockObserver& also = {});
 
 // P_dist = P_rot - (offset + per_rpm N) in every row (eq. 5.9), for a friction line known
 // only once the series exist (fitted from their in-air states).
@@ -93,6 +99,12 @@ void ApplyFriction(AnalysisSeries& series, const model::RotationFriction& fricti
 // The same for a recording file: read through `map_path` (empty: the sidecar map beside it),
 // the channels the series needs required, every channel's health watched so that the other
 // channels are unknown (NaN) inside their invalid spans.
+// The reader DeriveSeriesOfFile reads `recording_path` through: the channels the series needs
+// required (InputError naming `map_file`), every channel's health watched.
+std::unique_ptr<acquisition::RecordingReader> OpenSeriesReader(const std::string& recording_path,
+                                                               const acquisition::ChannelMap& map,
+                                                               const std::string& map_file);
+
 AnalysisSeries DeriveSeriesOfFile(const std::string& recording_path,
                                   const std::string& map_path,
                                   const SeriesSettings& settings = {});

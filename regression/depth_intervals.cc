@@ -67,11 +67,24 @@ DepthLogObservations ObserveDepthIndexedLog(
     const DepthIntervalSettings& settings,
     const std::optional<model::RotationFriction>& friction) {
   using acquisition::Quantity;
-  settings.Validate();
-  const acquisition::ChannelMap map = acquisition::ReadChannelMap(map_path);
-  acquisition::RecordingReader reader(log_path, map, map_path,
+  acquisition::RecordingReader reader(log_path, acquisition::ReadChannelMap(map_path), map_path,
                                       {Quantity::kRotarySpeed, Quantity::kPenetrationRate},
                                       "observations by depth");
+  return ObserveDepthIndexedLog(reader, map_path, strata, settings, friction);
+}
+
+DepthLogObservations ObserveDepthIndexedLog(
+    acquisition::RecordingReader& reader,
+    const std::string& map_path,
+    const model::Strata& strata,
+    const DepthIntervalSettings& settings,
+    const std::optional<model::RotationFriction>& friction) {
+  using acquisition::Quantity;
+  settings.Validate();
+  const acquisition::ChannelMap& map = reader.map();
+  for (const Quantity q : {Quantity::kRotarySpeed, Quantity::kPenetrationRate}) {
+    map.Require(q, "observations by depth", map_path);
+  }
   if (!reader.info().depth_indexed) {
     throw InputError(map_path, "csv.index",
                      "expected a depth index (\"index\": \"depth\") for a depth-indexed log");

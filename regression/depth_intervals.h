@@ -49,6 +49,15 @@ struct DepthLogObservations {
 // it has them. `friction` (psi) gives dist where the load is in psi. Throws
 // drillkit::InputError naming the map when a needed channel is missing, and when the log
 // is time-indexed.
+// The same from a reader already open on the log (`map_path` its map, for messages), so that
+// a caller that opened it to learn its index does not read it twice.
+DepthLogObservations ObserveDepthIndexedLog(
+    acquisition::RecordingReader& reader,
+    const std::string& map_path,
+    const model::Strata& strata,
+    const DepthIntervalSettings& settings = {},
+    const std::optional<model::RotationFriction>& friction = {});
+
 DepthLogObservations ObserveDepthIndexedLog(
     const std::string& log_path,
     const std::string& map_path,

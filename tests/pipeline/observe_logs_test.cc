@@ -108,7 +108,8 @@ TEST(ObserveLogs, AnIntervalNotPositiveIsRefused) {
 // the 100 Hz logs have no dynamics series, each said with the reader's reason.
 TEST(IdentifyActuators, TheActuatorLogGivesTheRotaryAndTheOthersSayWhyNot) {
   const IdentifiedActuators a = IdentifyActuators(
-      {SourcePath("samples/logs/actuator-steps.flac"), SourcePath(kFeedLog)}, "", 0.2);
+      DeriveDynamics({SourcePath("samples/logs/actuator-steps.flac"), SourcePath(kFeedLog)}, ""),
+      0.2);
   ASSERT_TRUE(a.rotary);
   EXPECT_NEAR(a.rotary->Rotary()->wn_rad_per_s.value, 4.7, 0.05 * 4.7);
   EXPECT_NEAR(a.rotary->Rotary()->zeta.value, 0.65, 0.05 * 0.65);
@@ -117,6 +118,25 @@ TEST(IdentifyActuators, TheActuatorLogGivesTheRotaryAndTheOthersSayWhyNot) {
                                ": sample rate: expected a whole multiple (2 or more) of the 200 "
                                "Hz dynamics series, got 100 Hz (no dynamics series, no actuator "
                                "fit)");
+}
+
+// With `dynamics`, each time-indexed log's 200 Hz series comes from the pass that reads its
+// analysis series, and equals the series read on its own, sample for sample.
+TEST(ObserveLogs, TheDynamicsSeriesComesFromTheSamePass) {
+  ObserveRequest r;
+  r.logs = {SourcePath("samples/logs/actuator-steps.flac"), SourcePath(kFeedLog)};
+  r.dynamics = true;
+  const ObservedLogs observed = ObserveLogs(r, BenchStrata());
+  ASSERT_EQ(observed.dynamics.size(), 2u);
+  ASSERT_TRUE(observed.dynamics[0].series);
+  const std::vector<LogDynamics> alone = DeriveDynamics({r.logs[0]}, "");
+  ASSERT_TRUE(alone[0].series);
+  EXPECT_EQ(observed.dynamics[0].series->rpm, alone[0].series->rpm);
+  EXPECT_EQ(observed.dynamics[0].series->feed_psi, alone[0].series->feed_psi);
+  EXPECT_EQ(observed.dynamics[0].series->rpm_setpoint, alone[0].series->rpm_setpoint);
+  EXPECT_GT(observed.dynamics[0].series->rpm.size(), 20000u);
+  EXPECT_FALSE(observed.dynamics[1].series);
+  EXPECT_THAT(observed.dynamics[1].none, HasSubstr("got 100 Hz"));
 }
 
 }  // namespace

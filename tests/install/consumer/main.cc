@@ -25,12 +25,12 @@ int main(int argc, char** argv) {
   const model::Strata strata = model::ReadStrataFile(argv[2]);
   const std::vector<std::string> logs(argv + 3, argv + argc);
   const pipeline::ObservedLogs observed = pipeline::ObserveLogs(
-      {logs, "", {}, {}, pipeline::KnownFriction{base.rotation_friction, argv[1]}}, strata);
+      {logs, "", {}, {}, pipeline::KnownFriction{base.rotation_friction, argv[1]}, true}, strata);
   regression::FitSettings settings;
   settings.longest_insert_in = base.rig.longest_insert_in;
   const regression::SteadyStateFits fits = regression::FitSteadyState(observed.table, settings);
   const pipeline::IdentifiedActuators actuators =
-      pipeline::IdentifyActuators(logs, "", base.feed_actuator.delay_s);
+      pipeline::IdentifyActuators(observed.dynamics, base.feed_actuator.delay_s);
   pipeline::ModelBuildSettings build;
   build.base_path = argv[1];
   for (const model::Layer& layer : strata.layers()) build.strata_rocks.insert(layer.rock_id);
