@@ -10,8 +10,8 @@
 #include <string>
 #include <thread>
 
-#include "cli/synth_recording.h"
 #include "model/model_file.h"
+#include "pipeline/synth_recording.h"
 
 namespace {
 
@@ -40,7 +40,8 @@ int main(int argc, char** argv) {
   std::filesystem::remove_all(work);
   std::filesystem::create_directories(work);
   const std::string source = DRILLKIT_SOURCE_DIR;
-  const auto model = drillkit::model::ReadModelFile(source + "/samples/models/delta-mine-1990.json");
+  const auto model =
+      drillkit::model::ReadModelFile(source + "/samples/models/delta-mine-1990.json");
   const auto strata =
       drillkit::model::ReadStrataFile(source + "/samples/strata/synthetic-test-bench.json");
   std::ofstream manifest(work / "fleet.json");
@@ -50,10 +51,10 @@ int main(int argc, char** argv) {
            << "/samples/strata/synthetic-test-bench.json\", \"holes\": [";
   for (int h = 0; h < holes; ++h) {
     const std::string path = (work / ("hole-" + std::to_string(h) + ".flac")).string();
-    drillkit::cli::SynthRecordingOptions options;
+    drillkit::pipeline::SynthRecordingOptions options;
     options.seed = static_cast<std::uint64_t>(h + 1);
     const auto recording =
-        drillkit::cli::WriteSyntheticRecording(model, strata, HoleProtocol(), options, path);
+        drillkit::pipeline::WriteSyntheticRecording(model, strata, HoleProtocol(), options, path);
     drillkit::acquisition::WriteChannelMap(drillkit::acquisition::SidecarMapPath(path),
                                            recording.map);
     manifest << (h ? ", " : "") << "{\"log\": \"" << path << "\"}";
@@ -67,15 +68,15 @@ int main(int argc, char** argv) {
   for (const unsigned jobs : {1u, cores}) {
     std::filesystem::remove_all(work / "out");
     const std::string command = std::string(DRILLKIT_BINARY) + " batch " +
-                                (work / "fleet.json").string() + " --jobs " +
-                                std::to_string(jobs) + " > /dev/null";
+                                (work / "fleet.json").string() + " --jobs " + std::to_string(jobs) +
+                                " > /dev/null";
     const auto start = std::chrono::steady_clock::now();
     if (std::system(command.c_str()) != 0) return 1;
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (jobs == 1) one = wall;
-    std::printf("%u thread(s): %.2f s, %.1f holes/s, %.2fx one thread\n", jobs, wall,
-                holes / wall, one / wall);
+    std::printf("%u thread(s): %.2f s, %.1f holes/s, %.2fx one thread\n", jobs, wall, holes / wall,
+                one / wall);
   }
   std::filesystem::remove_all(work);
   return 0;

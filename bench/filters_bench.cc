@@ -23,11 +23,11 @@
 #include "acquisition/recording.h"
 #include "bench/bench_support.h"
 #include "bench/long_log.h"
-#include "cli/synth_recording.h"
 #include "filters/decimator.h"
 #include "filters/fir.h"
 #include "filters/iir.h"
 #include "model/model_file.h"
+#include "pipeline/synth_recording.h"
 #include "regression/analysis_series.h"
 
 namespace {
@@ -171,11 +171,11 @@ int main(int argc, char** argv) {
   const auto model = drillkit::model::ReadModelFile(std::string(DRILLKIT_SOURCE_DIR) +
                                                     "/samples/models/delta-mine-1990.json");
   const std::string path = (std::filesystem::path(workdir) / "filters_bench.wav").string();
-  drillkit::cli::SynthRecordingOptions options;
+  drillkit::pipeline::SynthRecordingOptions options;
   options.layout = drillkit::acquisition::FieldLayout::kFull;
-  const auto recording =
-      drillkit::cli::WriteSyntheticRecording(model, drillkit::bench::LongHoleStrata(),
-                                             drillkit::bench::LongProtocol(hours), options, path);
+  const auto recording = drillkit::pipeline::WriteSyntheticRecording(
+      model, drillkit::bench::LongHoleStrata(), drillkit::bench::LongProtocol(hours), options,
+      path);
   const std::string map_path = drillkit::acquisition::SidecarMapPath(path);
   drillkit::acquisition::WriteChannelMap(map_path, recording.map);
   const double log_samples = recording.truth.duration_s * 1000.0 * 16.0;

@@ -14,8 +14,8 @@
 #include "acquisition/recording.h"
 #include "bench/bench_support.h"
 #include "bench/long_log.h"
-#include "cli/synth_recording.h"
 #include "model/model_file.h"
+#include "pipeline/synth_recording.h"
 
 namespace {
 
@@ -64,9 +64,9 @@ int main(int argc, char** argv) {
   for (const Case& c : {Case{"ingest.w64", drillkit::acquisition::FieldLayout::kFull},
                         Case{"ingest.flac", drillkit::acquisition::FieldLayout::kField}}) {
     const std::string path = (std::filesystem::path(workdir) / c.name).string();
-    drillkit::cli::SynthRecordingOptions options;
+    drillkit::pipeline::SynthRecordingOptions options;
     options.layout = c.layout;
-    const auto recording = drillkit::cli::WriteSyntheticRecording(
+    const auto recording = drillkit::pipeline::WriteSyntheticRecording(
         model, strata, drillkit::bench::LongProtocol(hours), options, path);
     drillkit::acquisition::WriteChannelMap(drillkit::acquisition::SidecarMapPath(path),
                                            recording.map);

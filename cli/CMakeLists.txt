@@ -1,5 +1,5 @@
 add_library(drillkit_cli_commands STATIC table.cc plot.cc model_commands.cc simulate_command.cc synth_command.cc
-            synth_recording.cc inspect_command.cc map_command.cc filter_info_command.cc
+            inspect_command.cc map_command.cc filter_info_command.cc
             derive_command.cc observe_command.cc spectrum_command.cc
             fit_command.cc validate_command.cc batch_command.cc report_command.cc
             margins_command.cc tune_command.cc help.cc)

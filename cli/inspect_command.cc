@@ -6,11 +6,11 @@
 #include <memory>
 #include <string>
 
-#include "acquisition/recording.h"
 #include "acquisition/survey.h"
 #include "cli/commands.h"
 #include "cli/table.h"
 #include "core/error.h"
+#include "pipeline/inspect.h"
 
 namespace drillkit::cli {
 namespace {
@@ -18,20 +18,6 @@ namespace {
 struct InspectOptions {
   std::string recording_path;
   std::string map_path;
-};
-
-struct Range {
-  double low = std::numeric_limits<double>::infinity();
-  double high = -std::numeric_limits<double>::infinity();
-  double sum = 0.0;
-  std::int64_t finite = 0;
-  void Add(double v) {
-    if (!std::isfinite(v)) return;
-    low = std::min(low, v);
-    high = std::max(high, v);
-    sum += v;
-    ++finite;
-  }
 };
 
 std::string SpanText(const acquisition::InvalidSpan& span, bool depth_indexed) {
@@ -96,80 +82,63 @@ void RunInspect(const InspectOptions& o) {
     PrintSurvey(o.recording_path);
     return;
   }
-  const std::string map_path = acquisition::ResolveChannelMap(o.recording_path, o.map_path);
-  const acquisition::ChannelMap map = acquisition::ReadChannelMap(map_path);
-  acquisition::RecordingReader reader(o.recording_path, map, map_path);
-  const acquisition::SourceInfo& info = reader.info();
-  std::vector<Range> ranges(reader.channels().size());
-  Range bit_depth, hole_depth;
-  std::int64_t on_bottom = 0;
-  double first_index = std::numeric_limits<double>::quiet_NaN();
-  double last_index = first_index;
-  acquisition::Block block;
-  while (reader.Next(block)) {
-    if (std::isnan(first_index) && !block.index.empty()) first_index = block.index.front();
-    if (!block.index.empty()) last_index = block.index.back();
-    for (std::size_t c = 0; c < ranges.size(); ++c) {
-      for (const double v : block.channels[c]) ranges[c].Add(v);
-    }
-    for (std::size_t k = 0; k < block.bit_depth_ft.size(); ++k) {
-      bit_depth.Add(block.bit_depth_ft[k]);
-      hole_depth.Add(block.hole_depth_ft[k]);
-      on_bottom += block.on_bottom[k] ? 1 : 0;
-    }
-  }
+  const pipeline::RecordingSummary summary =
+      pipeline::SummarizeRecording(o.recording_path, o.map_path);
+  const acquisition::SourceInfo& info = summary.info;
   std::cout << o.recording_path << "\n"
             << "  format:   " << info.format << "\n"
             << (info.column_names.empty() ? "  channels: " : "  columns:  ")
             << (info.column_names.empty() ? info.channels
                                           : static_cast<int>(info.column_names.size()) + 1)
-            << " in the file, " << reader.channels().size() << " mapped (" << map_path << ")\n";
+            << " in the file, " << summary.channels.size() << " mapped (" << summary.map_file
+            << ")\n";
   if (info.depth_indexed) {
-    std::cout << "  index:    depth, " << reader.samples_read() << " rows, "
-              << Fixed(first_index, 2) << " to " << Fixed(last_index, 2) << " ft\n";
+    std::cout << "  index:    depth, " << summary.samples << " rows, "
+              << Fixed(summary.first_index, 2) << " to " << Fixed(summary.last_index, 2) << " ft\n";
   } else {
     std::cout << "  rate:     " << Significant(info.sample_rate_hz) << " Hz\n"
-              << "  duration: " << Fixed(reader.samples_read() / info.sample_rate_hz, 2) << " s ("
-              << reader.samples_read() << " samples)\n";
+              << "  duration: " << Fixed(summary.samples / info.sample_rate_hz, 2) << " s ("
+              << summary.samples << " samples)\n";
   }
-  for (const std::string& warning : reader.warnings())
+  for (const std::string& warning : summary.warnings)
     std::cout << "  warning:  " << warning << "\n";
   std::cout << "\n";
   TextTable table({"channel", "quantity", "unit", "min", "mean", "max", "invalid"});
-  for (std::size_t c = 0; c < ranges.size(); ++c) {
-    const auto& channel = reader.channels()[c];
-    const Range& r = ranges[c];
-    const auto& spans = reader.health()[c].spans();
+  for (const pipeline::ChannelSummary& c : summary.channels) {
+    const acquisition::OutputChannel& channel = c.channel;
+    const pipeline::ValueRange& r = c.range;
+    const auto& spans = c.invalid;
     std::string invalid = spans.empty() ? "-" : std::to_string(spans.size()) + " spans";
     if (!spans.empty()) invalid += ", first " + SpanText(spans.front(), info.depth_indexed);
     table.AddRow({channel.name, std::string(acquisition::QuantityName(channel.quantity)),
                   channel.unit, r.finite ? Significant(r.low, 5) : "-",
-                  r.finite ? Significant(r.sum / static_cast<double>(r.finite), 5) : "-",
+                  r.finite ? Significant(r.Mean(), 5) : "-",
                   r.finite ? Significant(r.high, 5) : "-", invalid});
   }
   table.Print(std::cout);
-  if (reader.has_depth()) {
-    std::cout << "\nDepth (" << acquisition::DepthSourceText(reader.depth_source());
-    if (reader.depth_source() == acquisition::DepthSource::kHeadPosition) {
-      std::cout << "; rod " << Significant(map.rig.rod_length_ft) << " ft, deck "
-                << Significant(map.rig.deck_height_ft) << " ft, " << map.rig.initial_rods
+  if (summary.depth_source != acquisition::DepthSource::kNone) {
+    std::cout << "\nDepth (" << acquisition::DepthSourceText(summary.depth_source);
+    if (summary.depth_source == acquisition::DepthSource::kHeadPosition) {
+      std::cout << "; rod " << Significant(summary.rig.rod_length_ft) << " ft, deck "
+                << Significant(summary.rig.deck_height_ft) << " ft, " << summary.rig.initial_rods
                 << " rod(s) at the start";
     }
     std::cout << ")\n"
-              << "  bit depth " << Fixed(bit_depth.low, 2) << " to " << Fixed(bit_depth.high, 2)
-              << " ft; hole depth " << Fixed(hole_depth.low, 2) << " to "
-              << Fixed(hole_depth.high, 2) << " ft; on bottom "
-              << Fixed(100.0 * static_cast<double>(on_bottom) /
-                           std::max<std::int64_t>(1, reader.samples_read()),
+              << "  bit depth " << Fixed(summary.bit_depth_ft.low, 2) << " to "
+              << Fixed(summary.bit_depth_ft.high, 2) << " ft; hole depth "
+              << Fixed(summary.hole_depth_ft.low, 2) << " to "
+              << Fixed(summary.hole_depth_ft.high, 2) << " ft; on bottom "
+              << Fixed(100.0 * static_cast<double>(summary.on_bottom_samples) /
+                           std::max<std::int64_t>(1, summary.samples),
                        1)
               << "% of samples\n";
     TextTable rods({"rod change", "from (s)", "to (s)", "hole depth (ft)", "rods after"});
     int n = 1;
-    for (const auto& change : reader.rod_changes()) {
+    for (const auto& change : summary.rod_changes) {
       rods.AddRow({std::to_string(n++), Fixed(change.start_s, 1), Fixed(change.end_s, 1),
                    Fixed(change.hole_depth_ft, 2), std::to_string(change.rods_after)});
     }
-    if (!reader.rod_changes().empty()) {
+    if (!summary.rod_changes.empty()) {
       std::cout << "\n";
       rods.Print(std::cout);
     }

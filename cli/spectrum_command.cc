@@ -5,13 +5,13 @@
 #include <string>
 #include <vector>
 
-#include "acquisition/recording.h"
 #include "cli/commands.h"
 #include "cli/table.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/standard_io.h"
 #include "filters/spectrum.h"
+#include "pipeline/spectra.h"
 
 namespace drillkit::cli {
 namespace {
@@ -47,74 +47,15 @@ Band ParseBand(const std::string& text) {
   throw InputError("--band", text, "expected LO:HI in Hz with 0 <= LO < HI");
 }
 
-bool IsVibration(acquisition::Quantity q) {
-  using acquisition::Quantity;
-  return q == Quantity::kVibrationAxial || q == Quantity::kVibrationTransverse ||
-         q == Quantity::kVibrationLongitudinal;
-}
-
 void RunSpectrum(const SpectrumOptions& o) {
   std::vector<Band> bands;
   for (const std::string& text : o.bands) bands.push_back(ParseBand(text));
-  const std::string map_path = acquisition::ResolveChannelMap(o.log, o.map_path);
-  acquisition::ReaderOptions reader_options;
-  reader_options.watch_health = false;  // a spectrum needs the samples, not their judgement
-  acquisition::RecordingReader reader(o.log, acquisition::ReadChannelMap(map_path), map_path, {},
-                                      "a spectrum", reader_options);
-  const double fs = reader.info().sample_rate_hz;
-  if (reader.info().depth_indexed) {
-    throw InputError(o.log, "index", "expected a time-indexed recording for a spectrum");
-  }
-  // The channels: those named, or every vibration axis the map has.
-  std::vector<std::size_t> picked;
-  for (std::size_t c = 0; c < reader.channels().size(); ++c) {
-    const auto& channel = reader.channels()[c];
-    const bool named =
-        std::find(o.channels.begin(), o.channels.end(), channel.name) != o.channels.end();
-    if (o.channels.empty() ? IsVibration(channel.quantity) : named) picked.push_back(c);
-  }
-  for (const std::string& name : o.channels) {
-    bool found = false;
-    for (const auto& channel : reader.channels()) found = found || channel.name == name;
-    if (!found) throw InputError(map_path, "channels", "expected a channel named " + name);
-  }
-  if (picked.empty()) {
-    throw InputError(map_path, "channels",
-                     "expected a vibration channel, or name the channels with --channel");
-  }
-  // A segment longer than the recording (or than 2^24 samples, a 128 MB FFT) leaves no whole
-  // segment to average.
-  const std::int64_t frames = reader.info().frames;
-  if (!(o.segment_s * fs <= 16777216.0) ||
-      (frames > 0 && o.segment_s * fs > static_cast<double>(frames))) {
-    throw InputError("--segment-s", std::to_string(o.segment_s),
-                     "expected a segment of at most the recording's length and 2^24 samples");
-  }
-  filters::WelchSettings settings;
-  settings.segment_length = static_cast<std::size_t>(std::llround(o.segment_s * fs));
-  settings.overlap = static_cast<std::size_t>(
-      std::llround(o.overlap * static_cast<double>(settings.segment_length)));
-  settings.window = *filters::WindowFromName(o.window);
-  std::vector<filters::WelchEstimator> estimators;
-  try {
-    for (std::size_t i = 0; i < picked.size(); ++i) estimators.emplace_back(fs, settings);
-  } catch (const Error& e) {
-    throw InputError("--segment-s", std::to_string(o.segment_s),
-                     std::string("expected ") + e.what());
-  }
-  acquisition::Block block;
-  while (reader.Next(block)) {
-    for (std::size_t i = 0; i < picked.size(); ++i) estimators[i].Add(block.channels[picked[i]]);
-  }
-  std::vector<filters::Spectrum> spectra;
-  for (const auto& e : estimators) {
-    try {
-      spectra.push_back(e.Result());
-    } catch (const Error& error) {
-      throw NoResultError(o.log + ": " + error.what());
-    }
-  }
-  const filters::Spectrum& first = spectra.front();
+  pipeline::SpectrumRequest request{o.log,       o.map_path, o.channels,
+                                    o.segment_s, o.overlap,  *filters::WindowFromName(o.window)};
+  const pipeline::LogSpectra result = pipeline::Spectra(request);
+  const double fs = result.sample_rate_hz;
+  const filters::WelchSettings& settings = result.settings;
+  const filters::Spectrum& first = result.channels.front().spectrum;
   std::cout << o.log << ": Welch PSD, " << settings.segment_length << "-sample " << o.window
             << " segments (" << Significant(first.resolution_hz) << " Hz bins), "
             << settings.overlap << " overlap, " << first.segments << " segments averaged";
@@ -125,25 +66,24 @@ void RunSpectrum(const SpectrumOptions& o) {
   for (const Band& b : bands)
     header.push_back(Significant(b.from_hz) + "-" + Significant(b.to_hz) + " Hz RMS");
   TextTable table(header);
-  for (std::size_t i = 0; i < picked.size(); ++i) {
-    const auto& channel = reader.channels()[picked[i]];
+  for (const pipeline::ChannelSpectrum& channel : result.channels) {
     std::vector<std::string> row = {channel.name, channel.unit};
     for (const Band& b : bands)
-      row.push_back(Significant(filters::BandRms(spectra[i], b.from_hz, b.to_hz), 4));
+      row.push_back(Significant(filters::BandRms(channel.spectrum, b.from_hz, b.to_hz), 4));
     table.AddRow(row);
   }
   table.Print(std::cout);
   if (o.output_path.empty()) return;
   WriteFileAtomically(o.output_path, [&](std::ostream& out) {
     out << "frequency_hz";
-    for (const std::size_t c : picked) {
-      const auto& channel = reader.channels()[c];
+    for (const pipeline::ChannelSpectrum& channel : result.channels) {
       out << ',' << channel.name << "_psd_" << channel.unit << "2_per_hz";
     }
     out << '\n' << std::setprecision(10);
     for (std::size_t k = 0; k < first.frequency_hz.size(); ++k) {
       out << first.frequency_hz[k];
-      for (const auto& s : spectra) out << ',' << s.density[k];
+      for (const pipeline::ChannelSpectrum& c : result.channels)
+        out << ',' << c.spectrum.density[k];
       out << '\n';
     }
   });

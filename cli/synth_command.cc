@@ -4,12 +4,12 @@
 #include <string>
 
 #include "cli/commands.h"
-#include "cli/synth_recording.h"
 #include "cli/table.h"
 #include "core/error.h"
 #include "core/output_set.h"
 #include "core/version.h"
 #include "model/model_file.h"
+#include "pipeline/synth_recording.h"
 #include "sim/protocol.h"
 #include "sim/synth.h"
 
@@ -103,14 +103,14 @@ void RunSynth(const SynthOptions& o) {
                        "unknown rock id \"" + layer.rock_id + "\" (the model has no such rock)");
     }
   }
-  SynthRecordingOptions options;
+  pipeline::SynthRecordingOptions options;
   options.layout =
       o.layout == "full" ? acquisition::FieldLayout::kFull : acquisition::FieldLayout::kField;
   options.seed = o.seed;
   options.deck_height_ft = o.deck_height_ft;
   OutputSet outputs;
-  const SynthRecording recording =
-      WriteSyntheticRecording(model, strata, protocol, options, o.output_path, &outputs);
+  const pipeline::SynthRecording recording =
+      pipeline::WriteSyntheticRecording(model, strata, protocol, options, o.output_path, &outputs);
   const sim::SynthTruth& truth = recording.truth;
   const std::string map = acquisition::ChannelMapText(recording.map);
   outputs.Write(acquisition::SidecarMapPath(o.output_path), [&](std::ostream& out) { out << map; });

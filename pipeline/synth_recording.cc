@@ -1,4 +1,4 @@
-#include "cli/synth_recording.h"
+#include "pipeline/synth_recording.h"
 
 #include <cmath>
 #include <memory>
@@ -8,7 +8,7 @@
 #include "acquisition/instrument.h"
 #include "acquisition/recording_writer.h"
 
-namespace drillkit::cli {
+namespace drillkit::pipeline {
 namespace {
 
 double Physical(acquisition::Quantity quantity, const sim::FieldFrame& f) {
@@ -89,4 +89,4 @@ SynthRecording WriteSyntheticRecording(const model::DrillModel& model,
   return out;
 }
 
-}  // namespace drillkit::cli
+}  // namespace drillkit::pipeline

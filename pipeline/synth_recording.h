@@ -11,7 +11,7 @@
 #include "sim/protocol.h"
 #include "sim/synth.h"
 
-namespace drillkit::cli {
+namespace drillkit::pipeline {
 
 struct SynthRecordingOptions {
   acquisition::FieldLayout layout = acquisition::FieldLayout::kField;
@@ -35,4 +35,4 @@ SynthRecording WriteSyntheticRecording(const model::DrillModel& model,
                                        const std::string& path,
                                        OutputSet* outputs = nullptr);
 
-}  // namespace drillkit::cli
+}  // namespace drillkit::pipeline
