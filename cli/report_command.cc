@@ -20,6 +20,7 @@
 #include "core/version.h"
 #include "identification/actuator_fit.h"
 #include "model/model_file.h"
+#include "pipeline/report_data.h"
 #include "regression/rock_fits.h"
 
 namespace drillkit::cli {
@@ -208,22 +209,18 @@ std::string RockFigures(const regression::RockFits& r,
   return html;
 }
 
-std::string ActuatorSection(const std::string& log) {
-  const std::string map = acquisition::ResolveChannelMap(log, "");
-  const identification::DynamicsSeries series = identification::DeriveDynamicsSeries(log, map);
-  std::string html = "<h2>Actuators (section 6.2)</h2>\n<p>From " + Html(log) + ". " +
-                     Html(series.filters) + ".</p>\n";
+std::string ActuatorSection(const pipeline::ActuatorReportData& a) {
+  std::string html = "<h2>Actuators (section 6.2)</h2>\n<p>From " + Html(a.log) + ". " +
+                     Html(a.filters) + ".</p>\n";
   std::vector<std::vector<std::string>> rows;
   std::vector<std::pair<std::string, identification::ActuatorFit>> fits;
-  try {
-    fits.emplace_back("rotary", identification::FitRotaryActuator(series));
-  } catch (const NoResultError& e) {
-    html += "<p>Rotary actuator not fitted: " + Html(e.what()) + "</p>\n";
-  }
-  try {
-    fits.emplace_back("feed", identification::FitFeedActuator(series, std::nan("")));
-  } catch (const NoResultError& e) {
-    html += "<p>Feed actuator not fitted: " + Html(e.what()) + "</p>\n";
+  for (const pipeline::ReportedActuator& r : a.actuators) {
+    if (r.fit) {
+      fits.emplace_back(r.name, *r.fit);
+    } else {
+      html += "<p>" + std::string(r.name == "rotary" ? "Rotary" : "Feed") +
+              " actuator not fitted: " + Html(r.not_fitted) + "</p>\n";
+    }
   }
   for (const auto& [name, f] : fits) {
     std::string params;
@@ -260,7 +257,9 @@ std::string ValidationSection(const std::string& path) {
 }
 
 void RunReport(const ReportOptions& o) {
-  const model::DrillModel model = model::ReadModelFile(o.model_path);
+  const pipeline::ReportData data =
+      pipeline::GatherReportData(o.model_path, o.observations_path, o.actuator_log);
+  const model::DrillModel& model = data.model;
   std::ostringstream html;
   html << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>drillkit report</title>\n"
           "<style>body{font-family:sans-serif;max-width:1200px;margin:2em auto;color:#222}"
@@ -272,13 +271,9 @@ void RunReport(const ReportOptions& o) {
   // The laws, from a re-fit of the observations when given (intervals, discards, forms),
   // else as the model file holds them.
   std::vector<std::vector<std::string>> rate, dist, warren, forms;
-  regression::SteadyStateFits fits;
-  regression::ObservationTable table;
-  if (!o.observations_path.empty()) {
-    table = regression::ReadObservationsCsv(o.observations_path);
-    regression::FitSettings settings;
-    settings.longest_insert_in = model.rig.longest_insert_in;
-    fits = regression::FitSteadyState(table, settings);
+  const regression::SteadyStateFits& fits = data.fits;
+  const regression::ObservationTable table = data.table.value_or(regression::ObservationTable{});
+  if (data.table) {
     for (const auto& r : fits.rocks) {
       const auto law = r.PowerLaw();
       const auto disturbance = r.Disturbance();
@@ -351,7 +346,7 @@ void RunReport(const ReportOptions& o) {
                         f == &r.rate ? "R" : "P_dist", d.reason});
     if (!gone.empty()) html << Table({"log", "depth (ft)", "fit", "discarded because"}, gone);
   }
-  if (!o.actuator_log.empty()) html << ActuatorSection(o.actuator_log);
+  if (data.actuators) html << ActuatorSection(*data.actuators);
   if (!o.validation_paths.empty()) {
     html << "<h2>Validation (section 8.1)</h2>\n";
     for (const auto& v : o.validation_paths) html << ValidationSection(v);
