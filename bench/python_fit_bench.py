@@ -40,9 +40,7 @@ def main():
     count = int(float(sys.argv[1])) if len(sys.argv) > 1 else 100_000
     repeats = int(sys.argv[2]) if len(sys.argv) > 2 else 5
     observations = frame(count)
-    converted = _drillkit.observed_from_columns(
-        {c: observations[c].to_numpy() if observations[c].dtype != object
-         else list(observations[c]) for c in observations.columns})
+    converted = drillkit._observed(observations)
     (cpp_s, cpp), (python_s, python), (convert_s, _) = interleaved(
         repeats, [lambda: _drillkit.fit(converted), lambda: drillkit.fit(observations),
                   lambda: drillkit._observed(observations)])

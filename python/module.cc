@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "acquisition/channel_map.h"
@@ -188,54 +189,97 @@ Columns TableColumns(const regression::ObservationTable& table) {
   return columns;
 }
 
+// A text column: a list or a NumPy object array of str, walked as one C array of objects;
+// each distinct object is converted once (a rock's name repeats down its column). A missing
+// value (None, NaN) is empty, as an empty CSV cell is.
+std::vector<std::string> Texts(const py::handle& column, const std::string& name) {
+  const py::object fast =
+      py::reinterpret_steal<py::object>(PySequence_Fast(column.ptr(), "expected a column of text"));
+  if (!fast) {
+    PyErr_Clear();
+    throw InputError("observations", "column " + name, "expected a column of text");
+  }
+  const Py_ssize_t n = PySequence_Fast_GET_SIZE(fast.ptr());
+  PyObject** items = PySequence_Fast_ITEMS(fast.ptr());
+  std::vector<std::string> out(static_cast<std::size_t>(n));
+  std::unordered_map<PyObject*, std::string> seen;
+  PyObject* last = nullptr;
+  const std::string* last_text = nullptr;
+  for (Py_ssize_t i = 0; i < n; ++i) {
+    PyObject* item = items[i];
+    if (item != last) {
+      auto [it, added] = seen.try_emplace(item);
+      if (added && PyUnicode_Check(item)) {
+        Py_ssize_t size = 0;
+        const char* text = PyUnicode_AsUTF8AndSize(item, &size);
+        if (text == nullptr) throw py::error_already_set();
+        it->second.assign(text, static_cast<std::size_t>(size));
+      } else if (added && item != Py_None &&
+                 !(PyFloat_Check(item) && std::isnan(PyFloat_AS_DOUBLE(item)))) {
+        it->second = py::str(item).cast<std::string>();
+      }
+      last = item;
+      last_text = &it->second;
+    }
+    out[static_cast<std::size_t>(i)] = *last_text;
+  }
+  return out;
+}
+
 // A table from columns named as the CSV names them (a DataFrame's): W as feed_psi or
 // wob_klbf, the rotation load as rot_psi or torque_ft_lbf. Number columns are read through
-// NumPy views where they are float64 and contiguous.
+// NumPy views where they are float64 and contiguous; a column not given is unknown (NaN).
 regression::ObservationTable TableOf(const py::dict& columns) {
   regression::ObservationTable table;
   if (columns.contains("wob_klbf")) table.quantities.w = acquisition::Quantity::kWeightOnBit;
   if (columns.contains("torque_ft_lbf")) table.quantities.rotation = acquisition::Quantity::kTorque;
-  const auto need = [&](const std::string& name) -> py::object {
-    if (!columns.contains(name)) {
-      throw InputError("observations", "columns", "expected a column named \"" + name + "\"");
-    }
-    return columns[py::str(name)];
-  };
-  const auto texts = [&](const std::string& name) {
-    return need(name).cast<std::vector<std::string>>();
-  };
-  using Numbers = py::array_t<double, py::array::c_style | py::array::forcecast>;
-  const std::vector<std::string> rocks = texts("rock");
+  if (!columns.contains("rock")) {
+    throw InputError("observations", "columns", "expected a column named \"rock\"");
+  }
+  std::vector<std::string> rocks = Texts(columns["rock"], "rock");
   const std::size_t n = rocks.size();
-  table.logs = columns.contains("log") ? texts("log") : std::vector<std::string>(n, "");
-  const std::vector<std::string> stepped =
-      columns.contains("stepped") ? texts("stepped") : std::vector<std::string>(n, "");
-  table.rows.resize(n);
-  for (const regression::ObservationNumberColumn& c : regression::NumberColumns(table.quantities)) {
-    if (!columns.contains(c.name)) {
-      for (regression::Observation& o : table.rows) c.set(o, kNaN);
-      continue;
+  const auto texts = [&](const char* name) {
+    std::vector<std::string> v =
+        columns.contains(name) ? Texts(columns[name], name) : std::vector<std::string>(n);
+    if (v.size() != n) {
+      throw InputError("observations", std::string("column ") + name,
+                       "expected " + std::to_string(n) + " cells, one a row");
     }
-    const Numbers values = Numbers::ensure(columns[py::str(c.name)]);
+    return v;
+  };
+  table.logs = texts("log");
+  std::vector<std::string> stepped = texts("stepped");
+  const std::vector<regression::ObservationNumberColumn> numbers =
+      regression::NumberColumns(table.quantities);
+  regression::Observation unknown;
+  for (const regression::ObservationNumberColumn& c : numbers) c.set(unknown, kNaN);
+  table.rows.assign(n, unknown);
+  using Numbers = py::array_t<double, py::array::c_style | py::array::forcecast>;
+  const auto values_of = [&](const std::string& name) {
+    const Numbers values = Numbers::ensure(columns[py::str(name)]);
     if (!values || values.ndim() != 1 || static_cast<std::size_t>(values.shape(0)) != n) {
-      throw InputError("observations", "column " + c.name,
+      PyErr_Clear();
+      throw InputError("observations", "column " + name,
                        "expected " + std::to_string(n) + " numbers, one a row");
     }
+    return values;
+  };
+  for (const regression::ObservationNumberColumn& c : numbers) {
+    if (!columns.contains(c.name)) continue;
+    const Numbers values = values_of(c.name);
     const double* v = values.data();
     for (std::size_t i = 0; i < n; ++i) c.set(table.rows[i], v[i]);
   }
   if (columns.contains("test")) {
-    const Numbers tests = Numbers::ensure(columns["test"]);
-    for (std::size_t i = 0; i < n && tests && tests.ndim() == 1; ++i) {
-      table.rows[i].state.test = static_cast<int>(tests.data()[i]);
+    const Numbers tests = values_of("test");
+    for (std::size_t i = 0; i < n; ++i) {
+      const double t = tests.data()[i];
+      table.rows[i].state.test = std::isfinite(t) ? static_cast<int>(t) : 0;
     }
   }
   for (std::size_t i = 0; i < n; ++i) {
-    table.rows[i].rock = rocks[i];
-    table.rows[i].state.stepped = stepped[i];
-  }
-  if (table.logs.size() != n || stepped.size() != n) {
-    throw InputError("observations", "columns", "expected log and stepped as long as rock");
+    table.rows[i].rock = std::move(rocks[i]);
+    table.rows[i].state.stepped = std::move(stepped[i]);
   }
   return table;
 }

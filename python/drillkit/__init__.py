@@ -123,9 +123,7 @@ def _observed(observations):
     if isinstance(observations, Observations):
         return observations._observed
     frame = observations
-    return _drillkit.observed_from_columns(
-        {name: frame[name].to_numpy() if frame[name].dtype != object else list(frame[name])
-         for name in frame.columns})
+    return _drillkit.observed_from_columns({name: frame[name].to_numpy() for name in frame.columns})
 
 
 def fit(observations, base=None, outlier_sigma=3.0, discard_buried_inserts=False):

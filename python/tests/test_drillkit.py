@@ -202,3 +202,13 @@ def test_docs_python_md_runs(tmp_path, monkeypatch):
     monkeypatch.setenv("DRILLKIT_SAMPLES", str(pathlib.Path(__file__).parents[2] / "samples"))
     exec(compile(code, str(doc), "exec"), {"__name__": "docs_python_md"})
     assert (tmp_path / "rate-against-w.png").stat().st_size > 10_000
+
+
+def test_a_missing_rock_is_left_out_as_an_empty_cell_is():
+    frame = pd.DataFrame({"rock": ["a", None, "a", np.nan, "a", "a"],
+                          "feed_psi": [1000.0, 1200.0, 1400.0, 1600.0, 1800.0, 2000.0],
+                          "rpm": [60.0, 70.0, 80.0, 60.0, 70.0, 80.0],
+                          "rate_ft_per_hr": [30.0, 36.0, 44.0, 45.0, 50.0, 58.0]})
+    fits = drillkit.fit(frame)
+    assert [r.rock for r in fits.rocks] == ["a"]
+    assert fits["a"].rows == 4
