@@ -32,13 +32,6 @@ add_compile_options(-Wall -Wextra -Wpedantic -Werror)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   add_compile_options(-Wno-restrict)
 endif()
-# Under AddressSanitizer Eigen stops trusting malloc's 16-byte alignment and frees through
-# its own aligned allocator, while the prebuilt libceres (no sanitizer) allocates the same
-# inline Eigen templates with malloc: a mixed binary frees one kind with the other. ASan's
-# malloc is 16-byte aligned on x86_64, so say so, and both sides agree.
-if(DRILLKIT_SANITIZE OR DRILLKIT_FUZZ)
-  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
-endif()
 if(DRILLKIT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
                       -fno-omit-frame-pointer)

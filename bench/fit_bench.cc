@@ -2,11 +2,13 @@
 // Debian's python3-numpy and python3-scipy, on the same data made by the same formulas):
 //  1. the power-law fit ln R = ln K + x ln W + y ln N over N observations: drillkit's QR with
 //     standard errors against numpy.linalg.lstsq; and drillkit's whole rock fit (screens,
-//     Huber rule, QR, the R-space fit and chapter 3's forms by Ceres, P_dist, Warren's
-//     torque model) against the same job in numpy and scipy.optimize.least_squares;
-//  2. one second-order-plus-delay fit of a 10 s step at 200 Hz: drillkit's (Ceres, RK4
-//     simulation with the delayed set-point interpolated) against least_squares on
-//     scipy.signal.lsim of the same model against the delayed set-point;
+//     Huber rule, QR, the R-space fit and chapter 3's forms by Levenberg-Marquardt on their
+//     analytic Jacobians, P_dist, Warren's torque model) against the same job in numpy and
+//     scipy.optimize.least_squares;
+//  2. one second-order-plus-delay fit of a 10 s step at 200 Hz: drillkit's (the exact
+//     zero-order-hold response and its sensitivities, the delay's profile, then
+//     Levenberg-Marquardt) against least_squares on the model's closed-form step response
+//     (the peer's easiest case: it knows the input is a step);
 //  3. `drillkit fit` on all of samples/logs/ (no SciPy counterpart: it reads FLAC).
 // Usage: fit_bench [observations=1e5] [repeats=5]
 #include <chrono>

@@ -1,3 +1,1 @@
-find_package(Ceres REQUIRED)
-
-drillkit_add_library(fitting SOURCES quiet_ceres.cc estimate.cc DEPENDS Ceres::ceres)
+drillkit_add_library(fitting SOURCES estimate.cc levenberg_marquardt.cc DEPENDS Eigen3::Eigen)

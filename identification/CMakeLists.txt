@@ -1,5 +1,3 @@
-find_package(Ceres REQUIRED)
-
 drillkit_add_library(identification
-  SOURCES dynamics_series.cc steps.cc actuator_fit.cc
-  DEPENDS drillkit::acquisition drillkit::filters drillkit::model drillkit::fitting Ceres::ceres)
+  SOURCES dynamics_series.cc steps.cc delayed_lag.cc actuator_fit.cc
+  DEPENDS drillkit::acquisition drillkit::filters drillkit::model drillkit::fitting)

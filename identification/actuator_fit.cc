@@ -1,8 +1,5 @@
 #include "identification/actuator_fit.h"
 
-#include <ceres/ceres.h>
-#include <ceres/cubic_interpolation.h>
-
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -11,7 +8,8 @@
 #include <stdexcept>
 
 #include "core/error.h"
-#include "fitting/quiet_ceres.h"
+#include "fitting/levenberg_marquardt.h"
+#include "identification/delayed_lag.h"
 
 namespace drillkit::identification {
 namespace {
@@ -25,6 +23,8 @@ struct Window {
   std::vector<double> u, y;
   double u0 = 0.0, y0 = 0.0;
   double rate_hz = 200.0;
+  std::vector<double> v;      // u - u0, the lag's input
+  Eigen::VectorXd deviation;  // y - y0, its response
 };
 
 double Mean(const std::vector<double>& v, std::size_t from, std::size_t to) {
@@ -33,65 +33,82 @@ double Mean(const std::vector<double>& v, std::size_t from, std::size_t to) {
   return sum / static_cast<double>(std::max<std::size_t>(1, to - from));
 }
 
-// The response of a second-order (eq 6.2) or first-order (eq 6.4) actuator with delay to
-// the window's input deviation, by RK4 at the series' step, the delayed input interpolated.
-template <bool kSecondOrder>
-struct ResponseCost {
-  const Window* w;
-  ceres::Grid1D<double> grid;
-  ceres::CubicInterpolator<ceres::Grid1D<double>> input;
-
-  explicit ResponseCost(const Window* window)
-      : w(window), grid(window->u.data(), 0, static_cast<int>(window->u.size())), input(grid) {}
-
-  template <typename T>
-  bool operator()(T const* const* p, T* residual) const {
-    const T* q = p[0];
-    const double h = 1.0 / w->rate_hz;
-    // Parameters: wn, zeta, delay, gain (second order); tau, delay, gain (first order).
-    const T delay_samples = (kSecondOrder ? q[2] : q[1]) * T(w->rate_hz);
-    const T gain = kSecondOrder ? q[3] : q[2];
-    const auto v = [&](double at) {
-      T value;
-      input.Evaluate(T(at) - delay_samples, &value);
-      return gain * (value - T(w->u0));
-    };
-    const auto derivative = [&](const T& x1, const T& x2, const T& drive, T& d1, T& d2) {
-      if constexpr (kSecondOrder) {
-        d1 = x2;
-        d2 = q[0] * q[0] * (drive - x1) - T(2.0) * q[1] * q[0] * x2;
-      } else {
-        d1 = (drive - x1) / q[0];
-        d2 = T(0.0);
-      }
-    };
-    T x1(0.0), x2(0.0);
-    const std::size_t n = w->y.size();
-    for (std::size_t k = 0; k < n; ++k) {
-      residual[k] = T(w->y[k] - w->y0) - x1;
-      if (k + 1 == n) break;
-      const double at = static_cast<double>(k);
-      const T v0 = v(at), vh = v(at + 0.5), v1 = v(at + 1.0);
-      T a1, a2, b1, b2, c1, c2, d1, d2;
-      derivative(x1, x2, v0, a1, a2);
-      derivative(x1 + T(0.5 * h) * a1, x2 + T(0.5 * h) * a2, vh, b1, b2);
-      derivative(x1 + T(0.5 * h) * b1, x2 + T(0.5 * h) * b2, vh, c1, c2);
-      derivative(x1 + T(h) * c1, x2 + T(h) * c2, v1, d1, d2);
-      x1 += T(h / 6.0) * (a1 + T(2.0) * b1 + T(2.0) * c1 + d1);
-      x2 += T(h / 6.0) * (a2 + T(2.0) * b2 + T(2.0) * c2 + d2);
-    }
-    return true;
+// The windows' residuals (y - y0) - gain x1 stacked, x1 the lag's response to u - u0, at
+// q = (the lag's parameters, gain); with the Jacobian when asked (the lag's sensitivities
+// times -gain, and -x1 for the gain).
+class StepResiduals {
+ public:
+  StepResiduals(Lag lag, const std::vector<Window>& windows) : lag_(lag), windows_(windows) {
+    for (const Window& w : windows) rows_ += static_cast<Eigen::Index>(w.y.size());
   }
-};
 
-// Up to 200 iterations, nothing printed; throws drillkit::NoResultError when the solution
-// is unusable.
-ceres::Solver::Summary SolveQuietly(ceres::Problem& problem) {
-  ceres::Solver::Summary summary;
-  ceres::Solve(fitting::QuietSolverOptions(), &problem, &summary);
-  if (!summary.IsSolutionUsable()) throw NoResultError("the actuator fit did not converge");
-  return summary;
-}
+  void operator()(const Eigen::VectorXd& q, Eigen::VectorXd& r, Eigen::MatrixXd* jacobian) const {
+    const int p = LagParameters(lag_);
+    const double gain = q(p);
+    r.resize(rows_);
+    if (jacobian != nullptr) jacobian->resize(rows_, p + 1);
+    Eigen::Index at = 0;
+    for (const Window& w : windows_) {
+      const auto n = static_cast<Eigen::Index>(w.y.size());
+      const DelayedLag response(lag_, q.head(p), w.rate_hz);
+      auto x1 = r.segment(at, n);
+      if (jacobian != nullptr) {
+        response.Respond(w.v, x1, jacobian->block(at, 0, n, p));
+        jacobian->block(at, 0, n, p) *= -gain;
+        jacobian->col(p).segment(at, n) = -x1;
+      } else {
+        response.Respond(w.v, x1);
+      }
+      x1 = w.deviation - gain * x1;
+      at += n;
+    }
+  }
+
+  // The cost at the lag's parameters `lag_q` but the delay, for each delay of `delays`
+  // (whole samples), with the gain that minimises it (closed form: the response is linear in
+  // the gain), and that gain. Every delay from two runs of the undelayed lag per window, by
+  // linearity: the delayed input is v[0] throughout plus v - v[0] shifted by m samples, so
+  // x1_m[k] = v[0] S[k] + Z[k - m], S the response to 1 and Z to v - v[0] (0 before k = 1).
+  std::vector<double> ProfiledCosts(Eigen::VectorXd lag_q,
+                                    const std::vector<Eigen::Index>& delays,
+                                    std::vector<double>& gains) const {
+    const int p = LagParameters(lag_);
+    lag_q(p - 1) = 0.0;
+    std::vector<double> yy(delays.size()), yx(delays.size()), xx(delays.size());
+    for (const Window& w : windows_) {
+      const auto n = static_cast<Eigen::Index>(w.y.size());
+      const DelayedLag undelayed(lag_, lag_q, w.rate_hz);
+      std::vector<double> moved(w.v.size());
+      for (std::size_t k = 0; k < w.v.size(); ++k) moved[k] = w.v[k] - w.v[0];
+      Eigen::VectorXd unit(n), shifted(n);
+      undelayed.Respond(std::vector<double>(w.v.size(), 1.0), unit);
+      undelayed.Respond(moved, shifted);
+      const double v0 = w.v[0];
+      const double yy_w = w.deviation.squaredNorm(), yu = w.deviation.dot(unit),
+                   uu = unit.squaredNorm();
+      for (std::size_t i = 0; i < delays.size(); ++i) {
+        // x1 = v0 unit + (Z shifted by m): its products with y and itself, term by term.
+        const Eigen::Index m = std::min(delays[i], n);
+        const auto z = shifted.head(n - m);
+        yy[i] += yy_w;
+        yx[i] += v0 * yu + w.deviation.tail(n - m).dot(z);
+        xx[i] += v0 * v0 * uu + 2.0 * v0 * unit.tail(n - m).dot(z) + z.squaredNorm();
+      }
+    }
+    std::vector<double> costs(delays.size());
+    gains.assign(delays.size(), 1.0);
+    for (std::size_t i = 0; i < delays.size(); ++i) {
+      if (xx[i] > 0.0) gains[i] = yx[i] / xx[i];
+      costs[i] = xx[i] > 0.0 ? yy[i] - yx[i] * yx[i] / xx[i] : yy[i];
+    }
+    return costs;
+  }
+
+ private:
+  Lag lag_;
+  const std::vector<Window>& windows_;
+  Eigen::Index rows_ = 0;
+};
 
 std::vector<Window> Windows(const std::vector<double>& u,
                             const std::vector<double>& y,
@@ -106,109 +123,89 @@ std::vector<Window> Windows(const std::vector<double>& u,
     w.y.assign(y.begin() + static_cast<long>(s.start), y.begin() + static_cast<long>(s.end));
     w.u0 = Mean(w.u, 0, pre);
     w.y0 = Mean(w.y, 0, pre);
+    for (const double value : w.u) w.v.push_back(value - w.u0);
+    w.deviation = Eigen::Map<const Eigen::VectorXd>(w.y.data(), static_cast<Eigen::Index>(w.y.size()))
+                      .array() -
+                  w.y0;
     out.push_back(std::move(w));
   }
   return out;
 }
 
-// The window's residuals y - y_hat at `q`.
-template <bool kSecondOrder, int P>
-std::vector<double> Residuals(const Window& w, const std::array<double, P>& q) {
-  std::vector<double> r(w.y.size());
-  const double* blocks[] = {q.data()};
-  const ResponseCost<kSecondOrder> cost(&w);
-  cost(blocks, r.data());
-  return r;
-}
-
-// Fits the windows jointly from `start`; fills the statistics.
-template <bool kSecondOrder, int P>
-ActuatorFit Solve(const std::vector<Window>& windows,
-                  std::array<double, P> start,
-                  const std::array<std::string, P>& names,
-                  const std::array<double, P>& lower,
-                  const std::array<double, P>& upper) {
-  fitting::SilenceCeres();
-  ceres::Problem problem;
-  std::array<double, P> q = start;
-  for (const Window& w : windows) {
-    auto* cost = new ceres::DynamicAutoDiffCostFunction<ResponseCost<kSecondOrder>, 4>(
-        new ResponseCost<kSecondOrder>(&w));
-    cost->AddParameterBlock(P);
-    cost->SetNumResiduals(static_cast<int>(w.y.size()));
-    problem.AddResidualBlock(cost, nullptr, q.data());
-  }
-  for (int i = 0; i < P; ++i) {
-    problem.SetParameterLowerBound(q.data(), i, lower[static_cast<std::size_t>(i)]);
-    problem.SetParameterUpperBound(q.data(), i, upper[static_cast<std::size_t>(i)]);
-  }
-  SolveQuietly(problem);
+// Fits the windows jointly from `start` (the lag's parameters, then the gain) within the
+// box; fills the statistics. Throws drillkit::NoResultError when the solution is unusable.
+ActuatorFit Solve(Lag lag,
+                  const std::vector<Window>& windows,
+                  const Eigen::VectorXd& start,
+                  const std::vector<std::string>& names,
+                  const Eigen::VectorXd& lower,
+                  const Eigen::VectorXd& upper) {
+  const StepResiduals residuals(lag, windows);
+  const fitting::LeastSquaresSolution solution = fitting::SolveLeastSquares(
+      [&](const Eigen::VectorXd& q, Eigen::VectorXd& r, Eigen::MatrixXd* j) { residuals(q, r, j); },
+      start, lower, upper);
+  if (!solution.usable) throw NoResultError("the actuator fit did not converge");
+  const Eigen::VectorXd& q = solution.q;
+  const Eigen::VectorXd& r = solution.residuals;
 
   ActuatorFit fit;
   fit.steps = static_cast<int>(windows.size());
   // Residuals at the solution: fit %, lag-1 autocorrelation, the residual variance.
-  double rss = 0.0, total = 0.0, lag = 0.0, energy = 0.0;
-  int samples = 0;
+  double total = 0.0, lag1 = 0.0;
+  Eigen::Index at = 0;
   for (const Window& w : windows) {
-    const std::vector<double> r = Residuals<kSecondOrder, P>(w, q);
     StepResponse response;
-    for (std::size_t k = 0; k < r.size(); ++k) {
+    for (auto* column : {&response.time_s, &response.setpoint, &response.measured, &response.fitted})
+      column->reserve(w.y.size());
+    const double mean = Mean(w.y, 0, w.y.size());
+    for (std::size_t k = 0; k < w.y.size(); ++k, ++at) {
       response.time_s.push_back(static_cast<double>(k) / w.rate_hz);
       response.setpoint.push_back(w.u[k]);
       response.measured.push_back(w.y[k]);
-      response.fitted.push_back(w.y[k] - r[k]);
+      response.fitted.push_back(w.y[k] - r(at));
+      total += (w.y[k] - mean) * (w.y[k] - mean);
+      if (k > 0) lag1 += r(at) * r(at - 1);
     }
     fit.responses.push_back(std::move(response));
-    const double mean = Mean(w.y, 0, w.y.size());
-    for (std::size_t k = 0; k < r.size(); ++k) {
-      rss += r[k] * r[k];
-      total += (w.y[k] - mean) * (w.y[k] - mean);
-      if (k > 0) lag += r[k] * r[k - 1];
-      energy += r[k] * r[k];
-    }
-    samples += static_cast<int>(r.size());
   }
-  fit.samples = samples;
+  const auto p = static_cast<int>(q.size());
+  const double rss = r.squaredNorm();
+  fit.samples = static_cast<int>(r.size());
   fit.fit_percent = 100.0 * (1.0 - std::sqrt(rss / total));
-  fit.residual_lag1 = energy > 0.0 ? lag / energy : 0.0;
-  std::array<double, P * P> c{};
-  ceres::Covariance covariance(fitting::DenseCovariance());
-  const std::vector<std::pair<const double*, const double*>> block = {{q.data(), q.data()}};
-  const bool have = covariance.Compute(block, &problem) &&
-                    covariance.GetCovarianceBlock(q.data(), q.data(), c.data());
-  const double variance = rss / std::max(1, samples - P);
-  for (int i = 0; i < P; ++i) {
-    const std::size_t k = static_cast<std::size_t>(i);
+  fit.residual_lag1 = rss > 0.0 ? lag1 / rss : 0.0;
+  const double variance = rss / std::max(1, fit.samples - p);
+  for (int i = 0; i < p; ++i) {
     fit.parameters.push_back(fitting::MakeEstimate(
-        names[k], q[k], have ? std::sqrt(std::max(0.0, variance * c[k * P + k])) : std::nan(""),
-        samples - P));
+        names[static_cast<std::size_t>(i)], q(i),
+        std::sqrt(std::max(0.0, variance * solution.unscaled_covariance(i, i))),
+        fit.samples - p));
   }
   return fit;
 }
 
-// The cost of the windows at `q` (for the delay sweep).
-template <bool kSecondOrder, int P>
-double Cost(const std::vector<Window>& windows, const std::array<double, P>& q) {
-  double sum = 0.0;
-  for (const Window& w : windows) {
-    for (const double v : Residuals<kSecondOrder, P>(w, q)) sum += v * v;
+// The delay's profile: over 0-1 s in 50 ms steps (each the nearest whole sample), the lag's
+// other parameters held at `start`, the gain at its best for each delay, so that a bad first
+// crossing cannot trap the fit. Returns `start` (the lag's parameters, then the gain) moved
+// to the delay of least cost, if it costs less than `start` itself.
+Eigen::VectorXd ProfileDelay(Lag lag, const std::vector<Window>& windows, Eigen::VectorXd start) {
+  const StepResiduals residuals(lag, windows);
+  const int p = LagParameters(lag);
+  const double rate_hz = windows.front().rate_hz;
+  std::vector<Eigen::Index> delays;
+  for (int step = 0; step <= 20; ++step) delays.push_back(std::lround(0.05 * step * rate_hz));
+  std::vector<double> gains;
+  const std::vector<double> costs = residuals.ProfiledCosts(start.head(p), delays, gains);
+  Eigen::VectorXd r;
+  residuals(start, r, nullptr);
+  double best = r.squaredNorm();
+  for (std::size_t i = 0; i < delays.size(); ++i) {
+    if (costs[i] < best) {
+      best = costs[i];
+      start(p - 1) = static_cast<double>(delays[i]) / rate_hz;
+      start(p) = gains[i];
+    }
   }
-  return sum;
-}
-
-// A coarse delay sweep over 0-1 s in 50 ms steps, the other parameters held at `start`,
-// so that a bad first crossing cannot trap the fit: `start` moves to the best delay.
-template <bool kSecondOrder, int P>
-void SweepDelay(const std::vector<Window>& windows,
-                std::size_t delay,
-                std::array<double, P>& start) {
-  double best = Cost<kSecondOrder, P>(windows, start);
-  for (double d = 0.0; d <= 1.0 + 1e-9; d += 0.05) {
-    std::array<double, P> q = start;
-    q[delay] = d;
-    const double c = Cost<kSecondOrder, P>(windows, q);
-    if (c < best) best = c, start = q;
-  }
+  return start;
 }
 
 // From the first window: gain, the first crossing (2 % of the final change) after the
@@ -237,17 +234,37 @@ FirstLook Look(const Window& w, double step_offset_s) {
   return f;
 }
 
-// A first-order step response from its own start t0 and size A: W - W0 at time t.
-struct FreeResponse {
-  double t, y;
-  template <typename T>
-  bool operator()(const T* const tau, const T* const own, T* r) const {
-    const T dt = T(t) - own[0];
-    const T rise = dt > T(0.0) ? own[1] * (T(1.0) - exp(-dt / tau[0])) : T(0.0);
-    r[0] = T(y) - rise;
-    return true;
+// First-order step responses each from its own start t0_i and size A_i, one tau:
+// r = (W - W0) - A_i (1 - e^(-(t - t0_i) / tau)) after t0_i, W - W0 before, at
+// q = (tau, t0_1, A_1, t0_2, A_2, ...), with the Jacobian.
+void FreeResponses(const std::vector<Window>& windows,
+                   const Eigen::VectorXd& q,
+                   Eigen::VectorXd& r,
+                   Eigen::MatrixXd* jacobian) {
+  Eigen::Index rows = 0;
+  for (const Window& w : windows) rows += static_cast<Eigen::Index>(w.y.size());
+  r.resize(rows);
+  if (jacobian != nullptr) jacobian->setZero(rows, q.size());
+  const double tau = q(0);
+  Eigen::Index at = 0;
+  for (std::size_t i = 0; i < windows.size(); ++i) {
+    const Window& w = windows[i];
+    const auto own = static_cast<Eigen::Index>(1 + 2 * i);
+    const double t0 = q(own), size = q(own + 1);
+    for (std::size_t k = 0; k < w.y.size(); ++k, ++at) {
+      const double dt = static_cast<double>(k) / w.rate_hz - t0;
+      const double fall = dt > 0.0 ? std::exp(-dt / tau) : 1.0;
+      r(at) = w.deviation(static_cast<Eigen::Index>(k)) - size * (1.0 - fall);
+      if (jacobian != nullptr && dt > 0.0) {
+        (*jacobian)(at, 0) = size * fall * dt / (tau * tau);
+        (*jacobian)(at, own) = size * fall / tau;
+        (*jacobian)(at, own + 1) = -(1.0 - fall);
+      } else if (jacobian != nullptr) {
+        (*jacobian)(at, own + 1) = 0.0;
+      }
+    }
   }
-};
+}
 
 // The steps of a test of one actuator: to and from a running level (a step from or to
 // standstill crosses the friction's Coulomb term, no linear model's business), with the
@@ -312,10 +329,11 @@ ActuatorFit FitRotaryActuator(const DynamicsSeries& series, const StepSettings& 
   const double peak = std::max(f.peak_s - f.crossing_s, 0.05);
   const double wn = f.overshoot > 0.005 ? std::numbers::pi / (peak * std::sqrt(1.0 - zeta * zeta))
                                         : 2.0 / std::max(f.rise63_s - f.crossing_s, 0.05);
-  std::array<double, 4> start = {wn, zeta, f.crossing_s, f.gain};
-  SweepDelay<true, 4>(windows, 2, start);
-  ActuatorFit fit = Solve<true, 4>(windows, start, {"wn_rad_per_s", "zeta", "delay_s", "gain"},
-                                   {0.05, 0.01, 0.0, 0.01}, {200.0, 5.0, 2.0, 100.0});
+  const Eigen::VectorXd start = ProfileDelay(
+      Lag::kSecondOrder, windows, Eigen::Vector4d(wn, zeta, f.crossing_s, f.gain));
+  ActuatorFit fit = Solve(Lag::kSecondOrder, windows, start,
+                          {"wn_rad_per_s", "zeta", "delay_s", "gain"},
+                          Eigen::Vector4d(0.05, 0.01, 0.0, 0.01), Eigen::Vector4d(200.0, 5.0, 2.0, 100.0));
   fit.model = "second order plus delay (eq 6.2)";
   fit.notes.push_back(series.filters +
                       ", on the set-point and the response alike: the filter's "
@@ -338,10 +356,11 @@ ActuatorFit FitFeedActuator(const DynamicsSeries& series,
         Windows(series.feed_setpoint_psi, series.feed_psi, series.rate_hz, steps);
     const double offset_s = static_cast<double>(steps[0].at - steps[0].start) / series.rate_hz;
     const FirstLook f = Look(windows[0], offset_s);
-    std::array<double, 3> start = {std::max(f.rise63_s - f.crossing_s, 0.02), f.crossing_s, f.gain};
-    SweepDelay<false, 3>(windows, 1, start);
-    ActuatorFit fit = Solve<false, 3>(windows, start, {"tau_s", "delay_s", "gain"},
-                                      {0.005, 0.0, 0.01}, {60.0, 2.0, 100.0});
+    const Eigen::VectorXd start =
+        ProfileDelay(Lag::kFirstOrder, windows,
+                     Eigen::Vector3d(std::max(f.rise63_s - f.crossing_s, 0.02), f.crossing_s, f.gain));
+    ActuatorFit fit = Solve(Lag::kFirstOrder, windows, start, {"tau_s", "delay_s", "gain"},
+                            Eigen::Vector3d(0.005, 0.0, 0.01), Eigen::Vector3d(60.0, 2.0, 100.0));
     fit.model = "first order plus delay (eq 6.4)";
     fit.notes.push_back(series.filters +
                         ", on the set-point and the response alike: the "
@@ -352,38 +371,35 @@ ActuatorFit FitFeedActuator(const DynamicsSeries& series,
   // tau for all; the delay cannot be told from the unrecorded step time.
   const std::vector<Window> windows =
       Windows(series.feed_psi, series.feed_psi, series.rate_hz, steps);
-  fitting::SilenceCeres();
-  ceres::Problem problem;
-  double tau = 0.2;
-  std::vector<std::array<double, 2>> own(windows.size());  // t0, A per step
-  int samples = 0;
+  Eigen::VectorXd start(static_cast<Eigen::Index>(1 + 2 * windows.size()));
+  start(0) = 0.2;
   double total = 0.0;
   for (std::size_t i = 0; i < windows.size(); ++i) {
     const Window& w = windows[i];
-    const double offset_s = static_cast<double>(steps[i].at - steps[i].start) / series.rate_hz;
-    own[i] = {offset_s, w.y.back() - w.y0};
+    const auto own = static_cast<Eigen::Index>(1 + 2 * i);
+    start(own) = static_cast<double>(steps[i].at - steps[i].start) / series.rate_hz;
+    start(own + 1) = w.y.back() - w.y0;
     const double mean = Mean(w.y, 0, w.y.size());
-    for (std::size_t k = 0; k < w.y.size(); ++k) {
-      problem.AddResidualBlock(
-          new ceres::AutoDiffCostFunction<FreeResponse, 1, 1, 2>(
-              new FreeResponse{static_cast<double>(k) / w.rate_hz, w.y[k] - w.y0}),
-          nullptr, &tau, own[i].data());
-      total += (w.y[k] - mean) * (w.y[k] - mean);
-      ++samples;
-    }
+    for (const double y : w.y) total += (y - mean) * (y - mean);
   }
-  problem.SetParameterLowerBound(&tau, 0, 0.005);
-  const ceres::Solver::Summary summary = SolveQuietly(problem);
+  Eigen::VectorXd lower = Eigen::VectorXd::Constant(start.size(), -INFINITY);
+  lower(0) = 0.005;
+  const fitting::LeastSquaresSolution solution = fitting::SolveLeastSquares(
+      [&](const Eigen::VectorXd& q, Eigen::VectorXd& r, Eigen::MatrixXd* j) {
+        FreeResponses(windows, q, r, j);
+      },
+      start, lower, Eigen::VectorXd::Constant(start.size(), INFINITY));
+  if (!solution.usable) throw NoResultError("the actuator fit did not converge");
   ActuatorFit fit;
   fit.model = "first order plus delay (eq 6.4), time constant from the responses alone";
   fit.steps = static_cast<int>(windows.size());
+  int samples = 0;
+  for (const Window& w : windows) samples += static_cast<int>(w.y.size());
   fit.samples = samples;
-  const double rss = 2.0 * summary.final_cost;
+  const double rss = solution.rss;
   fit.fit_percent = 100.0 * (1.0 - std::sqrt(rss / total));
-  ceres::Covariance covariance(fitting::DenseCovariance());
-  double c = std::nan("");
-  const std::vector<std::pair<const double*, const double*>> block = {{&tau, &tau}};
-  if (covariance.Compute(block, &problem)) covariance.GetCovarianceBlock(&tau, &tau, &c);
+  const double tau = solution.q(0);
+  const double c = solution.unscaled_covariance(0, 0);
   fit.parameters = {
       fitting::MakeEstimate(
           "tau_s", tau, std::sqrt(std::max(0.0, c * rss / std::max(1, samples - 1))), samples - 1),

@@ -48,9 +48,11 @@ struct ActuatorFit {
 };
 
 // The rotary actuator N/N_ref = g wn^2 e^(-d s) / (s^2 + 2 zeta wn s + wn^2) (eq 6.2),
-// fitted by Ceres to every step of the speed set-point jointly, the delay a continuous
-// parameter (the set-point interpolated by Ceres' cubic interpolator) in [0, 2] s. Starts
-// from the rise, overshoot and first crossing of the first step, then a coarse delay sweep.
+// fitted to every step of the speed set-point jointly from its exact response to the
+// set-point held between samples (DelayedLag: zero-order hold, the delay a continuous
+// parameter in [0, 2] s), by Levenberg-Marquardt on the exact Jacobian. Starts from the rise,
+// overshoot and first crossing of the first step, then the delay's profile over 0-1 s in
+// 50 ms steps with the gain at its best for each.
 // Throws drillkit::NoResultError without a set-point or without steps.
 ActuatorFit FitRotaryActuator(const DynamicsSeries& series, const StepSettings& settings = {});
 

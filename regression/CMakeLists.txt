@@ -1,7 +1,5 @@
-find_package(Ceres REQUIRED)
-
 drillkit_add_library(regression
   SOURCES observation.cc analysis_series.cc segmentation.cc least_squares.cc friction.cc
     depth_intervals.cc observation_table.cc
     rock_fits.cc fit_support.cc log_linear_fit.cc rate_forms.cc fit_screens.cc
-  DEPENDS drillkit::acquisition drillkit::filters drillkit::model drillkit::fitting Ceres::ceres)
+  DEPENDS drillkit::acquisition drillkit::filters drillkit::model drillkit::fitting)

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 
+#include "fitting/levenberg_marquardt.h"
+
 namespace drillkit::regression {
 
 LinearFit FitLinear(const Eigen::MatrixXd& x, const Eigen::VectorXd& y) {
@@ -20,20 +22,13 @@ LinearFit FitLinear(const Eigen::MatrixXd& x, const Eigen::VectorXd& y) {
   fit.r2 = total > 0.0 ? 1.0 - fit.residual_sum_of_squares / total : 0.0;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   if (!fit.full_rank || fit.dof < 1) {
-    fit.covariance = Eigen::MatrixXd::Constant(p, p, nan);
+    fit.covariance = fit.inverse_gram = Eigen::MatrixXd::Constant(p, p, nan);
     fit.standard_errors = Eigen::VectorXd::Constant(p, nan);
     return fit;
   }
-  // (X^T X)^-1 = P R^-1 R^-T P^T from X P = Q R.
-  const Eigen::MatrixXd r =
-      qr.matrixR().topLeftCorner(p, p).template triangularView<Eigen::Upper>();
-  const Eigen::MatrixXd r_inverse =
-      r.triangularView<Eigen::Upper>().solve(Eigen::MatrixXd::Identity(p, p));
-  const Eigen::MatrixXd unpivoted = r_inverse * r_inverse.transpose();
-  const auto& permutation = qr.colsPermutation();
-  const Eigen::MatrixXd inverse = permutation * unpivoted * permutation.transpose();
+  fit.inverse_gram = fitting::InverseGram(qr);
   const double variance = fit.residual_sum_of_squares / fit.dof;
-  fit.covariance = variance * inverse;
+  fit.covariance = variance * fit.inverse_gram;
   fit.standard_errors = fit.covariance.diagonal().cwiseSqrt();
   return fit;
 }

@@ -10,6 +10,7 @@ struct LinearFit {
   Eigen::VectorXd coefficients;
   Eigen::VectorXd standard_errors;  // sqrt(diag(s^2 (X^T X)^-1)), s^2 = RSS / (n - p)
   Eigen::MatrixXd covariance;       // s^2 (X^T X)^-1
+  Eigen::MatrixXd inverse_gram;     // (X^T X)^-1
   double residual_sum_of_squares = 0.0;
   double r2 = 0.0;       // 1 - RSS / sum (y - mean y)^2 (eq 5.5 in the space fitted)
   int observations = 0;  // n

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "regression/fit_support.h"
 #include "regression/least_squares.h"
@@ -75,28 +76,32 @@ std::vector<int> RobustKeep(const LogLinearDesign& d,
   return keep;
 }
 
-// The hat values h_i = diag(X (X^T X)^-1 X^T) of a full-column-rank design, from its thin QR:
-// h_i is the squared norm of row i of Q.
-Eigen::VectorXd HatValues(const Eigen::MatrixXd& x) {
-  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(x);
-  const Eigen::MatrixXd q = qr.householderQ() * Eigen::MatrixXd::Identity(x.rows(), x.cols());
-  return q.rowwise().squaredNorm();
+// The hat values h_i = x_i^T (X^T X)^-1 x_i of a full-column-rank fit's design.
+Eigen::VectorXd HatValues(const Eigen::MatrixXd& x, const LinearFit& f) {
+  return ((x * f.inverse_gram).array() * x.array()).rowwise().sum();
 }
 
+// The fit on the rows an influence screen ended with, and their largest hat value.
+struct ScreenedFit {
+  LinearFit fit;
+  double max_leverage = 0.0;
+};
+
 // Cook's distance on the kept rows, the largest beyond the bound discarded and the fit redone
-// until none is beyond it (or too few would be left for a residual scale).
-void InfluenceScreen(const LogLinearDesign& d,
-                     const Eigen::VectorXd& y_all,
-                     const FitSettings& s,
-                     std::vector<int>& keep,
-                     std::vector<Discarded>& discarded) {
+// until none is beyond it (or too few would be left for a residual scale). Returns the last
+// fit when it is of the rows kept and of full rank.
+std::optional<ScreenedFit> InfluenceScreen(const LogLinearDesign& d,
+                                           const Eigen::VectorXd& y_all,
+                                           const FitSettings& s,
+                                           std::vector<int>& keep,
+                                           std::vector<Discarded>& discarded) {
   const auto p = d.x.cols();
   while (static_cast<Eigen::Index>(keep.size()) > p + 2) {
     const Eigen::MatrixXd x = Rows(d.x, keep);
     const Eigen::VectorXd y = Rows(y_all, keep);
-    const LinearFit f = FitLinear(x, y);
-    if (!f.full_rank) return;
-    const Eigen::VectorXd h = HatValues(x);
+    LinearFit f = FitLinear(x, y);
+    if (!f.full_rank) return std::nullopt;
+    const Eigen::VectorXd h = HatValues(x, f);
     const Eigen::VectorXd e = y - x * f.coefficients;
     const double s2 =
         std::max(f.residual_sum_of_squares / static_cast<double>(f.dof), s.min_scale * s.min_scale);
@@ -107,12 +112,13 @@ void InfluenceScreen(const LogLinearDesign& d,
           e(i) * e(i) * h(i) / (static_cast<double>(p) * s2 * std::pow(1.0 - h(i), 2));
       if (cook > worst_d) worst_d = cook, worst = i;
     }
-    if (!(worst_d > s.max_cooks_distance)) return;
+    if (!(worst_d > s.max_cooks_distance)) return ScreenedFit{std::move(f), h.maxCoeff()};
     discarded.push_back({d.rows[static_cast<std::size_t>(keep[static_cast<std::size_t>(worst)])],
                          "high influence: Cook's distance " + Number(worst_d, 3) + " (leverage " +
                              Number(h(worst), 3) + "), above " + Number(s.max_cooks_distance)});
     keep.erase(keep.begin() + worst);
   }
+  return std::nullopt;
 }
 
 }  // namespace
@@ -131,13 +137,17 @@ std::vector<int> FitLogLinear(const LogLinearDesign& d,
   std::vector<int> keep = RobustKeep(d, y, s, outliers);
   if (after_huber) after_huber(keep, outliers);
   fit.discarded.insert(fit.discarded.end(), outliers.begin(), outliers.end());
-  InfluenceScreen(d, y, s, keep, fit.discarded);
+  std::optional<ScreenedFit> screened = InfluenceScreen(d, y, s, keep, fit.discarded);
   std::sort(fit.discarded.begin(), fit.discarded.end(),
             [](const Discarded& a, const Discarded& b) { return a.row < b.row; });
   if (TooFew(fit, keep.size(), p)) return {};
-  const Eigen::MatrixXd x = Rows(d.x, keep);
-  const LinearFit f = FitLinear(x, Rows(y, keep));
-  if (f.full_rank) fit.max_leverage = HatValues(x).maxCoeff();
+  if (!screened) {
+    const Eigen::MatrixXd x = Rows(d.x, keep);
+    screened = ScreenedFit{FitLinear(x, Rows(y, keep)), 0.0};
+    if (screened->fit.full_rank) screened->max_leverage = HatValues(x, screened->fit).maxCoeff();
+  }
+  const LinearFit& f = screened->fit;
+  fit.max_leverage = screened->max_leverage;
   fit.parameters = Estimates(names, f.coefficients, f.standard_errors, f.dof);
   fit.r2 = f.r2;  // eq 5.5: (p A^T Y - n Ybar^2) / (Y^T Y - n Ybar^2) is this R^2
   fit.observations = f.observations;

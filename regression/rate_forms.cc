@@ -1,112 +1,104 @@
 #include "regression/rate_forms.h"
 
-#include <ceres/ceres.h>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
 
-#include "fitting/quiet_ceres.h"
+#include "fitting/levenberg_marquardt.h"
 #include "regression/fit_support.h"
 #include "regression/least_squares.h"
 
 namespace drillkit::regression {
 namespace {
 
-// Every observation's residual R - f(W, N; q) in one cost function (one residual block of
-// n residuals, not n blocks: Ceres' per-block overhead would dominate a 1e5-row fit).
-template <typename Law>
-struct LawResiduals {
-  const std::vector<double>* w;
-  const std::vector<double>* n;
-  const std::vector<double>* r;
-  template <typename T>
-  bool operator()(T const* const* q, T* out) const {
-    for (std::size_t i = 0; i < r->size(); ++i)
-      out[i] = T((*r)[i]) - Law::Eval(q[0], T((*w)[i]), T((*n)[i]));
-    return true;
-  }
+// The observations of an R-space fit: R and the logs of W and N, as arrays.
+struct Columns {
+  Eigen::ArrayXd r, ln_w, ln_n, inverse_n, inverse_w2;
 };
 
-// R-space least squares with Ceres for a law R = f(W, N; p): parameters start at `p`,
-// standard errors from the covariance scaled by the residual variance.
-template <typename Law, int P>
-bool CeresFit(const std::vector<double>& w,
-              const std::vector<double>& n,
-              const std::vector<double>& r,
-              std::array<double, P>& p,
-              std::array<double, P>& se,
-              double& rss) {
-  using Residuals = LawResiduals<Law>;
-  fitting::SilenceCeres();
-  ceres::Problem problem;
-  auto* cost = new ceres::DynamicAutoDiffCostFunction<Residuals, P>(new Residuals{&w, &n, &r});
-  cost->AddParameterBlock(P);
-  cost->SetNumResiduals(static_cast<int>(r.size()));
-  problem.AddResidualBlock(cost, nullptr, p.data());
-  // A rank-deficient covariance gives NaN standard errors, in the fit itself.
-  ceres::Solver::Options options = fitting::QuietSolverOptions();
-  options.function_tolerance = 1e-14;
-  options.parameter_tolerance = 1e-14;
-  options.gradient_tolerance = 1e-16;
-  ceres::Solver::Summary summary;
-  ceres::Solve(options, &problem, &summary);
-  if (!summary.IsSolutionUsable()) return false;
-  rss = 2.0 * summary.final_cost;
-  ceres::Covariance covariance(fitting::DenseCovariance());
-  std::vector<std::pair<const double*, const double*>> blocks = {{p.data(), p.data()}};
-  std::array<double, P * P> c{};
-  if (covariance.Compute(blocks, &problem) &&
-      covariance.GetCovarianceBlock(p.data(), p.data(), c.data())) {
-    const double variance = rss / std::max<double>(1.0, static_cast<double>(r.size()) - P);
-    for (int i = 0; i < P; ++i) se[i] = std::sqrt(std::max(0.0, variance * c[i * P + i]));
-  } else {
-    se.fill(std::nan(""));
-  }
-  return true;
-}
-
+// Each law gives f = R(W, N; q) for every observation and, when asked, df/dq in the
+// columns of `df`.
 struct PowerLaw {  // R = e^q0 W^q1 N^q2 (eq 5.2)
-  template <typename T>
-  static T Eval(const T* q, T w, T n) {
-    return exp(q[0] + q[1] * log(w) + q[2] * log(n));
+  static void Eval(const Eigen::VectorXd& q, const Columns& c, Eigen::ArrayXd& f, Eigen::MatrixXd* df) {
+    f = (q(0) + q(1) * c.ln_w + q(2) * c.ln_n).exp();
+    if (df == nullptr) return;
+    df->resize(f.size(), 3);
+    df->col(0) = f.matrix();
+    df->col(1) = (f * c.ln_w).matrix();
+    df->col(2) = (f * c.ln_n).matrix();
   }
 };
 struct Cunningham {  // R = c W^x N (eq 3.19, 1 / 0.424 sigma_d as c): q = (ln c, x)
-  template <typename T>
-  static T Eval(const T* q, T w, T n) {
-    return exp(q[0] + q[1] * log(w)) * n;
+  static void Eval(const Eigen::VectorXd& q, const Columns& c, Eigen::ArrayXd& f, Eigen::MatrixXd* df) {
+    f = (q(0) + q(1) * c.ln_w + c.ln_n).exp();
+    if (df == nullptr) return;
+    df->resize(f.size(), 2);
+    df->col(0) = f.matrix();
+    df->col(1) = (f * c.ln_w).matrix();
   }
 };
 struct Warren {  // R = (a / (N^b W^2) + c / N)^-1 (eq 3.21, S and D absorbed): q = (ln a, b, ln c)
-  template <typename T>
-  static T Eval(const T* q, T w, T n) {
-    return T(1.0) / (exp(q[0]) / (pow(n, q[1]) * w * w) + exp(q[2]) / n);
+  static void Eval(const Eigen::VectorXd& q, const Columns& c, Eigen::ArrayXd& f, Eigen::MatrixXd* df) {
+    // R = 1 / (A + C), A = e^q0 W^-2 e^(-q1 ln N), C = e^q2 / N.
+    const Eigen::ArrayXd a = std::exp(q(0)) * c.inverse_w2 * (-q(1) * c.ln_n).exp();
+    const Eigen::ArrayXd cc = std::exp(q(2)) * c.inverse_n;
+    f = (a + cc).inverse();
+    if (df == nullptr) return;
+    const Eigen::ArrayXd f2 = f * f;
+    df->resize(f.size(), 3);
+    df->col(0) = (-a * f2).matrix();
+    df->col(1) = (a * c.ln_n * f2).matrix();
+    df->col(2) = (-cc * f2).matrix();
   }
 };
 
+// R-space least squares for a law R = f(W, N; q) from `q`, by Levenberg-Marquardt on the
+// law's own Jacobian: the estimates and standard errors (the covariance scaled by the
+// residual variance; NaN where the Jacobian is rank-deficient), or false when unusable.
+template <typename Law>
+bool RSpaceSolve(const Columns& c, Eigen::VectorXd& q, Eigen::VectorXd& se, double& rss) {
+  fitting::LeastSquaresOptions options;
+  options.function_tolerance = 1e-14;
+  options.parameter_tolerance = 1e-14;
+  options.gradient_tolerance = 1e-16;
+  Eigen::ArrayXd f;
+  const fitting::LeastSquaresSolution solution = fitting::SolveLeastSquares(
+      [&](const Eigen::VectorXd& at, Eigen::VectorXd& r, Eigen::MatrixXd* jacobian) {
+        Law::Eval(at, c, f, jacobian);
+        r = (c.r - f).matrix();
+        if (jacobian != nullptr) *jacobian = -*jacobian;
+      },
+      q, Eigen::VectorXd::Constant(q.size(), -INFINITY),
+      Eigen::VectorXd::Constant(q.size(), INFINITY), options);
+  if (!solution.usable) return false;
+  q = solution.q;
+  rss = solution.rss;
+  const double variance =
+      rss / std::max<double>(1.0, static_cast<double>(c.r.size() - q.size()));
+  se = (variance * solution.unscaled_covariance.diagonal().array()).max(0.0).sqrt().matrix();
+  return true;
+}
+
 // A law fitted in R space from `start`: its estimates, R^2 and AIC, or why not.
-template <typename Law, int P>
+template <typename Law>
 LawFit RSpaceFit(const std::string& form,
                  const std::vector<std::string>& names,
-                 std::array<double, P> q,
-                 const std::vector<double>& w,
-                 const std::vector<double>& n,
+                 Eigen::VectorXd q,
+                 const Columns& c,
                  const std::vector<double>& r) {
   LawFit fit;
   fit.form = form;
-  std::array<double, P> se{};
+  Eigen::VectorXd se;
   double rss = 0.0;
-  if (!CeresFit<Law, P>(w, n, r, q, se, rss)) {
+  if (!RSpaceSolve<Law>(c, q, se, rss)) {
     fit.skipped = "the R-space solve did not converge";
     return fit;
   }
-  fit.parameters =
-      Estimates(names, Eigen::Map<const Eigen::VectorXd>(q.data(), P),
-                Eigen::Map<const Eigen::VectorXd>(se.data(), P), static_cast<int>(r.size()) - P);
+  const auto p = static_cast<int>(q.size());
+  fit.parameters = Estimates(names, q, se, static_cast<int>(r.size()) - p);
   fit.observations = static_cast<int>(r.size());
   fit.r2 = fit.r2_linear = R2(rss, r);
-  fit.aic = Aic(rss, r.size(), P);
+  fit.aic = Aic(rss, r.size(), static_cast<std::size_t>(p));
   return fit;
 }
 
@@ -140,12 +132,19 @@ RateForms FitRateForms(const std::vector<double>& w,
                        const std::vector<double>& r,
                        const PowerLawEstimates& log_fit) {
   RateForms out;
+  const auto rows = static_cast<Eigen::Index>(r.size());
+  Columns c;
+  c.r = Eigen::Map<const Eigen::ArrayXd>(r.data(), rows);
+  c.ln_w = Eigen::Map<const Eigen::ArrayXd>(w.data(), rows).log();
+  c.ln_n = Eigen::Map<const Eigen::ArrayXd>(n.data(), rows).log();
+  c.inverse_n = Eigen::Map<const Eigen::ArrayXd>(n.data(), rows).inverse();
+  c.inverse_w2 = Eigen::Map<const Eigen::ArrayXd>(w.data(), rows).square().inverse();
   const double ln_k = log_fit.ln_k.value, x = log_fit.x.value;
-  out.power_law = RSpaceFit<PowerLaw, 3>("R = K W^x N^y (R space)", {"ln_K", "x", "y"},
-                                         {ln_k, x, log_fit.y->value}, w, n, r);
+  out.power_law = RSpaceFit<PowerLaw>("R = K W^x N^y (R space)", {"ln_K", "x", "y"},
+                                      Eigen::Vector3d(ln_k, x, log_fit.y->value), c, r);
   out.alternatives.push_back(Maurer(w, n, r));
-  out.alternatives.push_back(
-      RSpaceFit<Cunningham, 2>("R = c W^x N (Cunningham)", {"ln_c", "x"}, {ln_k, x}, w, n, r));
+  out.alternatives.push_back(RSpaceFit<Cunningham>("R = c W^x N (Cunningham)", {"ln_c", "x"},
+                                                   Eigen::Vector2d(ln_k, x), c, r));
   // Warren's form starts from b = 1, where 1/R = a / (N W^2) + c / N is linear.
   Eigen::MatrixXd xw(static_cast<Eigen::Index>(r.size()), 2);
   Eigen::VectorXd yw(static_cast<Eigen::Index>(r.size()));
@@ -156,9 +155,10 @@ RateForms FitRateForms(const std::vector<double>& w,
     yw(row) = 1.0 / r[i];
   }
   const Eigen::VectorXd start = FitLinear(xw, yw).coefficients;
-  out.alternatives.push_back(RSpaceFit<Warren, 3>(
+  out.alternatives.push_back(RSpaceFit<Warren>(
       "R = (a / (N^b W^2) + c / N)^-1 (Warren)", {"ln_a", "b", "ln_c"},
-      {std::log(std::max(start(0), 1e-12)), 1.0, std::log(std::max(start(1), 1e-12))}, w, n, r));
+      Eigen::Vector3d(std::log(std::max(start(0), 1e-12)), 1.0, std::log(std::max(start(1), 1e-12))),
+      c, r));
   double best = out.power_law.ok() ? out.power_law.aic : INFINITY;
   out.best_form = out.power_law.ok() ? out.power_law.form : "";
   for (const LawFit& a : out.alternatives) {

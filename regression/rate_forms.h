@@ -8,7 +8,7 @@
 namespace drillkit::regression {
 
 // Chapter 3's penetration-rate forms fitted in R space to the observations the log fit kept
-// (w, n, r alike indexed; the log fit's y determined): the power law of eq 5.2 again (Ceres, from
+// (w, n, r alike indexed; the log fit's y determined): the power law of eq 5.2 again (from
 // the log fit's estimates), Maurer's R = k W^2 N (eq 3.17, linear in k), Cunningham's R = c W^x N
 // (eq 3.19) and Warren's R = (a / (N^b W^2) + c / N)^-1 (eq 3.21), with the lowest AIC's form
 // named.

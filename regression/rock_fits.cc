@@ -149,12 +149,12 @@ void FitWarrenTorque(const ObservationTable& t,
   LawFit& warren = out.warren_torque;
   warren.form = "P_dist = [K1 + K2 sqrt(R/N)] W";
   std::vector<std::size_t> both;
-  const auto dropped = [](const LawFit& f, std::size_t i) {
-    return std::any_of(f.discarded.begin(), f.discarded.end(),
-                       [&](const Discarded& d) { return d.row == i; });
-  };
+  std::vector<bool> dropped(t.rows.size(), false);
+  for (const LawFit* f : {&out.rate, &out.disturbance}) {
+    for (const Discarded& d : f->discarded) dropped[d.row] = true;
+  }
   for (const std::size_t i : rows) {
-    if (!dropped(out.rate, i) && !dropped(out.disturbance, i) &&
+    if (!dropped[i] &&
         std::isfinite(t.rows[i].rn_in_per_rev) && t.rows[i].rn_in_per_rev >= 0.0) {
       both.push_back(i);
     }

@@ -97,7 +97,7 @@ struct RockFits {
   std::string rock;
   int rows = 0;        // observations of the rock in the table
   LawFit rate;         // eqs 5.2-5.5: ln R = ln K + x ln W + y ln N by QR (the model's)
-  LawFit rate_linear;  // the same law fitted in R space (Ceres), from the log estimates
+  LawFit rate_linear;  // the same law fitted in R space, from the log estimates
   std::vector<LawFit> alternatives;  // chapter 3's forms, fitted in R space
   std::string best_form;  // lowest AIC among the power law (R space) and the alternatives
   LawFit disturbance;     // P_dist = a W^b (table 5.4)

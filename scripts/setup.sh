@@ -7,7 +7,7 @@ cd "$(dirname "$0")/.."
 
 packages=(
   build-essential cmake pkg-config git
-  libeigen3-dev libceres-dev libsndfile1-dev libfftw3-dev
+  libeigen3-dev libsndfile1-dev libfftw3-dev
   libgtest-dev libgmock-dev libcli11-dev nlohmann-json3-dev libpugixml-dev
   gnuplot-nox
   python3-numpy python3-scipy

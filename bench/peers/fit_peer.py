@@ -7,9 +7,8 @@ Prints "log_fit_s rock_fit_s step_fit_s x wn": the best of REPEATS runs of
   - the whole rock fit as drillkit does it (the Huber rule, the log fit, three forms in R
     space by least_squares and Maurer's in closed form, P_dist with its rule, Warren's
     torque model),
-  - least_squares of eq 6.2 simulated (scipy.signal.lsim) against the delayed set-point
-    (np.interp) for a 10 s step at 200 Hz, as drillkit simulates it (RK4, Ceres' cubic
-    interpolation).
+  - least_squares of eq 6.2's closed-form step response, delayed, for a 10 s step at 200 Hz
+    (easier than drillkit's job, which simulates the response to any recorded set-point).
 """
 import sys
 import time

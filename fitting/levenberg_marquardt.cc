@@ -1,0 +1,109 @@
+#include "fitting/levenberg_marquardt.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <utility>
+
+namespace drillkit::fitting {
+namespace {
+
+Eigen::VectorXd Clipped(Eigen::VectorXd q, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
+  return q.cwiseMax(lower).cwiseMin(upper);
+}
+
+}  // namespace
+
+Eigen::MatrixXd InverseGram(const Eigen::ColPivHouseholderQR<Eigen::MatrixXd>& qr) {
+  const auto p = qr.cols();
+  const Eigen::MatrixXd r =
+      qr.matrixR().topLeftCorner(p, p).template triangularView<Eigen::Upper>();
+  const Eigen::MatrixXd r_inverse =
+      r.triangularView<Eigen::Upper>().solve(Eigen::MatrixXd::Identity(p, p));
+  const Eigen::MatrixXd unpivoted = r_inverse * r_inverse.transpose();
+  const auto& permutation = qr.colsPermutation();
+  return permutation * unpivoted * permutation.transpose();
+}
+
+Eigen::MatrixXd InverseGram(const Eigen::MatrixXd& x, bool& full_rank) {
+  const auto p = x.cols();
+  const Eigen::VectorXd norms = x.colwise().norm().transpose();
+  full_rank = (norms.array() > 0.0).all() && norms.allFinite();
+  if (full_rank) {
+    const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(x * norms.cwiseInverse().asDiagonal());
+    full_rank = qr.rank() == p;
+    if (full_rank) {
+      return norms.cwiseInverse().asDiagonal() * InverseGram(qr) *
+             norms.cwiseInverse().asDiagonal();
+    }
+  }
+  return Eigen::MatrixXd::Constant(p, p, std::numeric_limits<double>::quiet_NaN());
+}
+
+LeastSquaresSolution SolveLeastSquares(const Residuals& residuals,
+                                       const Eigen::VectorXd& start,
+                                       const Eigen::VectorXd& lower,
+                                       const Eigen::VectorXd& upper,
+                                       const LeastSquaresOptions& options) {
+  LeastSquaresSolution out;
+  Eigen::VectorXd q = Clipped(start, lower, upper);
+  Eigen::VectorXd r, trial_r;
+  Eigen::MatrixXd jacobian, trial_jacobian;
+  residuals(q, r, &jacobian);
+  double cost = r.squaredNorm();
+  double lambda = 1e-3, grow = 2.0;
+  Eigen::MatrixXd gram = jacobian.transpose() * jacobian;
+  Eigen::VectorXd gradient = jacobian.transpose() * r;
+  for (out.iterations = 0; out.iterations < options.max_iterations && std::isfinite(cost);
+       ++out.iterations) {
+    if (gradient.cwiseAbs().maxCoeff() <= options.gradient_tolerance * std::max(cost, 1e-300)) break;
+    const Eigen::VectorXd scale = gram.diagonal().cwiseMax(1e-300);
+    Eigen::MatrixXd damped = gram;
+    damped.diagonal() += lambda * scale;
+    // A parameter at a bound that the descent would push past stays there: the step is
+    // solved for the others alone.
+    Eigen::VectorXd rhs = -gradient;
+    for (Eigen::Index i = 0; i < q.size(); ++i) {
+      if ((q(i) <= lower(i) && gradient(i) > 0.0) || (q(i) >= upper(i) && gradient(i) < 0.0)) {
+        damped.row(i).setZero();
+        damped.col(i).setZero();
+        damped(i, i) = 1.0;
+        rhs(i) = 0.0;
+      }
+    }
+    const Eigen::VectorXd step = Clipped(q + damped.ldlt().solve(rhs), lower, upper) - q;
+    const bool small_step =
+        step.norm() <= options.parameter_tolerance * (q.norm() + options.parameter_tolerance);
+    // The trial's Jacobian with its residuals: most steps are kept, and a kept step needs it.
+    const Eigen::VectorXd trial = q + step;
+    residuals(trial, trial_r, &trial_jacobian);
+    const double trial_cost = trial_r.squaredNorm();
+    if (std::isfinite(trial_cost) && trial_cost < cost) {
+      // The fall the linear model predicts: -2 g.dq - dq^T J^T J dq.
+      const double predicted = -(2.0 * gradient.dot(step) + step.dot(gram * step));
+      const double gain = predicted > 0.0 ? (cost - trial_cost) / predicted : 1.0;
+      const bool small_fall = cost - trial_cost <= options.function_tolerance * cost;
+      q = trial;
+      cost = trial_cost;
+      std::swap(r, trial_r);
+      std::swap(jacobian, trial_jacobian);
+      gram = jacobian.transpose() * jacobian;
+      gradient = jacobian.transpose() * r;
+      lambda *= std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * gain - 1.0, 3));
+      grow = 2.0;
+      if (small_fall || small_step) break;
+    } else {
+      if (small_step) break;
+      lambda *= grow;
+      grow *= 2.0;
+    }
+  }
+  out.q = q;
+  out.rss = r.squaredNorm();
+  out.residuals = std::move(r);
+  out.usable = std::isfinite(out.rss) && q.allFinite();
+  out.unscaled_covariance = InverseGram(jacobian, out.full_rank);
+  return out;
+}
+
+}  // namespace drillkit::fitting

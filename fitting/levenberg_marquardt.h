@@ -1,0 +1,53 @@
+#pragma once
+
+#include <Eigen/Dense>
+#include <functional>
+
+namespace drillkit::fitting {
+
+// The residuals r(q) of a least-squares problem and, when `jacobian` is not null, their
+// Jacobian dr/dq (rows: residuals, columns: parameters), both sized by the callee.
+using Residuals =
+    std::function<void(const Eigen::VectorXd& q, Eigen::VectorXd& r, Eigen::MatrixXd* jacobian)>;
+
+struct LeastSquaresOptions {
+  int max_iterations = 200;
+  double function_tolerance = 1e-12;   // stop when the cost falls by less than this share
+  double parameter_tolerance = 1e-12;  // ... or the step is this small beside |q|
+  double gradient_tolerance = 1e-14;   // ... or max |J^T r| is this small beside the cost
+};
+
+struct LeastSquaresSolution {
+  Eigen::VectorXd q;
+  Eigen::VectorXd residuals;  // r(q)
+  double rss = 0.0;           // sum of squared residuals at q
+  // (J^T J)^-1 at q, NaN where J's columns are dependent; times rss / (m - p) it is the
+  // parameters' covariance.
+  Eigen::MatrixXd unscaled_covariance;
+  bool full_rank = false;
+  int iterations = 0;
+  bool usable = false;  // finite cost and parameters
+};
+
+// Minimises ||r(q)||^2 from `start` within the box [lower, upper] by Levenberg-Marquardt with
+// Marquardt's diagonal scaling: each step solves (J^T J + lambda diag(J^T J)) dq = -J^T r
+// for the parameters not held at a bound by the descent, is clipped to the box, and is kept when the cost falls, lambda shrinking by the gain ratio
+// of Nielsen's rule and growing otherwise. Jacobians are the caller's (analytic), so a fit
+// costs one Jacobian and one or two residual evaluations per iteration.
+LeastSquaresSolution SolveLeastSquares(const Residuals& residuals,
+                                       const Eigen::VectorXd& start,
+                                       const Eigen::VectorXd& lower,
+                                       const Eigen::VectorXd& upper,
+                                       const LeastSquaresOptions& options = {});
+
+// (X^T X)^-1 from the column-pivoting Householder QR of a tall X: X P = Q R gives
+// P R^-1 R^-T P^T, no normal equations, so a badly scaled X loses no more digits than it
+// must. The caller checks the rank.
+Eigen::MatrixXd InverseGram(const Eigen::ColPivHouseholderQR<Eigen::MatrixXd>& qr);
+
+// The same of X itself, its columns scaled to unit norm first so that the rank is judged on
+// the columns' directions, not their units; NaN, with `full_rank` false, when they are
+// dependent.
+Eigen::MatrixXd InverseGram(const Eigen::MatrixXd& x, bool& full_rank);
+
+}  // namespace drillkit::fitting
