@@ -8,7 +8,9 @@
 namespace drillkit::fitting {
 namespace {
 
-Eigen::VectorXd Clipped(Eigen::VectorXd q, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
+Eigen::VectorXd Clipped(Eigen::VectorXd q,
+                        const Eigen::VectorXd& lower,
+                        const Eigen::VectorXd& upper) {
   return q.cwiseMax(lower).cwiseMin(upper);
 }
 
@@ -56,7 +58,8 @@ LeastSquaresSolution SolveLeastSquares(const Residuals& residuals,
   Eigen::VectorXd gradient = jacobian.transpose() * r;
   for (out.iterations = 0; out.iterations < options.max_iterations && std::isfinite(cost);
        ++out.iterations) {
-    if (gradient.cwiseAbs().maxCoeff() <= options.gradient_tolerance * std::max(cost, 1e-300)) break;
+    if (gradient.cwiseAbs().maxCoeff() <= options.gradient_tolerance * std::max(cost, 1e-300))
+      break;
     const Eigen::VectorXd scale = gram.diagonal().cwiseMax(1e-300);
     Eigen::MatrixXd damped = gram;
     damped.diagonal() += lambda * scale;

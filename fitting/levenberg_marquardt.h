@@ -31,9 +31,10 @@ struct LeastSquaresSolution {
 
 // Minimises ||r(q)||^2 from `start` within the box [lower, upper] by Levenberg-Marquardt with
 // Marquardt's diagonal scaling: each step solves (J^T J + lambda diag(J^T J)) dq = -J^T r
-// for the parameters not held at a bound by the descent, is clipped to the box, and is kept when the cost falls, lambda shrinking by the gain ratio
-// of Nielsen's rule and growing otherwise. Jacobians are the caller's (analytic), so a fit
-// costs one Jacobian and one or two residual evaluations per iteration.
+// for the parameters not held at a bound by the descent, is clipped to the box, and is kept when
+// the cost falls, lambda shrinking by the gain ratio of Nielsen's rule and growing otherwise.
+// Jacobians are the caller's (analytic), so a fit costs one Jacobian and one or two residual
+// evaluations per iteration.
 LeastSquaresSolution SolveLeastSquares(const Residuals& residuals,
                                        const Eigen::VectorXd& start,
                                        const Eigen::VectorXd& lower,

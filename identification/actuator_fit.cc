@@ -124,9 +124,10 @@ std::vector<Window> Windows(const std::vector<double>& u,
     w.u0 = Mean(w.u, 0, pre);
     w.y0 = Mean(w.y, 0, pre);
     for (const double value : w.u) w.v.push_back(value - w.u0);
-    w.deviation = Eigen::Map<const Eigen::VectorXd>(w.y.data(), static_cast<Eigen::Index>(w.y.size()))
-                      .array() -
-                  w.y0;
+    w.deviation =
+        Eigen::Map<const Eigen::VectorXd>(w.y.data(), static_cast<Eigen::Index>(w.y.size()))
+            .array() -
+        w.y0;
     out.push_back(std::move(w));
   }
   return out;
@@ -155,7 +156,8 @@ ActuatorFit Solve(Lag lag,
   Eigen::Index at = 0;
   for (const Window& w : windows) {
     StepResponse response;
-    for (auto* column : {&response.time_s, &response.setpoint, &response.measured, &response.fitted})
+    for (auto* column :
+         {&response.time_s, &response.setpoint, &response.measured, &response.fitted})
       column->reserve(w.y.size());
     const double mean = Mean(w.y, 0, w.y.size());
     for (std::size_t k = 0; k < w.y.size(); ++k, ++at) {
@@ -177,8 +179,7 @@ ActuatorFit Solve(Lag lag,
   for (int i = 0; i < p; ++i) {
     fit.parameters.push_back(fitting::MakeEstimate(
         names[static_cast<std::size_t>(i)], q(i),
-        std::sqrt(std::max(0.0, variance * solution.unscaled_covariance(i, i))),
-        fit.samples - p));
+        std::sqrt(std::max(0.0, variance * solution.unscaled_covariance(i, i))), fit.samples - p));
   }
   return fit;
 }
@@ -329,11 +330,11 @@ ActuatorFit FitRotaryActuator(const DynamicsSeries& series, const StepSettings& 
   const double peak = std::max(f.peak_s - f.crossing_s, 0.05);
   const double wn = f.overshoot > 0.005 ? std::numbers::pi / (peak * std::sqrt(1.0 - zeta * zeta))
                                         : 2.0 / std::max(f.rise63_s - f.crossing_s, 0.05);
-  const Eigen::VectorXd start = ProfileDelay(
-      Lag::kSecondOrder, windows, Eigen::Vector4d(wn, zeta, f.crossing_s, f.gain));
-  ActuatorFit fit = Solve(Lag::kSecondOrder, windows, start,
-                          {"wn_rad_per_s", "zeta", "delay_s", "gain"},
-                          Eigen::Vector4d(0.05, 0.01, 0.0, 0.01), Eigen::Vector4d(200.0, 5.0, 2.0, 100.0));
+  const Eigen::VectorXd start =
+      ProfileDelay(Lag::kSecondOrder, windows, Eigen::Vector4d(wn, zeta, f.crossing_s, f.gain));
+  ActuatorFit fit =
+      Solve(Lag::kSecondOrder, windows, start, {"wn_rad_per_s", "zeta", "delay_s", "gain"},
+            Eigen::Vector4d(0.05, 0.01, 0.0, 0.01), Eigen::Vector4d(200.0, 5.0, 2.0, 100.0));
   fit.model = "second order plus delay (eq 6.2)";
   fit.notes.push_back(series.filters +
                       ", on the set-point and the response alike: the filter's "
@@ -356,9 +357,9 @@ ActuatorFit FitFeedActuator(const DynamicsSeries& series,
         Windows(series.feed_setpoint_psi, series.feed_psi, series.rate_hz, steps);
     const double offset_s = static_cast<double>(steps[0].at - steps[0].start) / series.rate_hz;
     const FirstLook f = Look(windows[0], offset_s);
-    const Eigen::VectorXd start =
-        ProfileDelay(Lag::kFirstOrder, windows,
-                     Eigen::Vector3d(std::max(f.rise63_s - f.crossing_s, 0.02), f.crossing_s, f.gain));
+    const Eigen::VectorXd start = ProfileDelay(
+        Lag::kFirstOrder, windows,
+        Eigen::Vector3d(std::max(f.rise63_s - f.crossing_s, 0.02), f.crossing_s, f.gain));
     ActuatorFit fit = Solve(Lag::kFirstOrder, windows, start, {"tau_s", "delay_s", "gain"},
                             Eigen::Vector3d(0.005, 0.0, 0.01), Eigen::Vector3d(60.0, 2.0, 100.0));
     fit.model = "first order plus delay (eq 6.4)";
@@ -384,11 +385,10 @@ ActuatorFit FitFeedActuator(const DynamicsSeries& series,
   }
   Eigen::VectorXd lower = Eigen::VectorXd::Constant(start.size(), -INFINITY);
   lower(0) = 0.005;
-  const fitting::LeastSquaresSolution solution = fitting::SolveLeastSquares(
-      [&](const Eigen::VectorXd& q, Eigen::VectorXd& r, Eigen::MatrixXd* j) {
-        FreeResponses(windows, q, r, j);
-      },
-      start, lower, Eigen::VectorXd::Constant(start.size(), INFINITY));
+  const fitting::LeastSquaresSolution solution =
+      fitting::SolveLeastSquares([&](const Eigen::VectorXd& q, Eigen::VectorXd& r,
+                                     Eigen::MatrixXd* j) { FreeResponses(windows, q, r, j); },
+                                 start, lower, Eigen::VectorXd::Constant(start.size(), INFINITY));
   if (!solution.usable) throw NoResultError("the actuator fit did not converge");
   ActuatorFit fit;
   fit.model = "first order plus delay (eq 6.4), time constant from the responses alone";

@@ -1,10 +1,9 @@
 #include "identification/delayed_lag.h"
 
-#include <unsupported/Eigen/MatrixFunctions>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <unsupported/Eigen/MatrixFunctions>
 
 namespace drillkit::identification {
 namespace {
@@ -94,7 +93,9 @@ Continuous<N, K> Model(const Eigen::VectorXd& q) {
 
 }  // namespace
 
-int LagParameters(Lag lag) { return lag == Lag::kSecondOrder ? 3 : 2; }
+int LagParameters(Lag lag) {
+  return lag == Lag::kSecondOrder ? 3 : 2;
+}
 
 DelayedLag::DelayedLag(Lag lag, const Eigen::VectorXd& q, double rate_hz)
     : lag_(lag), q_(q), step_s_(1.0 / rate_hz) {}

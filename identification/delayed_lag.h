@@ -6,8 +6,8 @@
 namespace drillkit::identification {
 
 // The unit-gain lags of the actuator models, each with a delay d:
-//   second order (eq 6.2): wn^2 e^(-d s) / (s^2 + 2 zeta wn s + wn^2), q = (wn_rad_per_s, zeta, d_s);
-//   first order (eq 6.4): e^(-d s) / (tau s + 1), q = (tau_s, d_s).
+//   second order (eq 6.2): wn^2 e^(-d s) / (s^2 + 2 zeta wn s + wn^2), q = (wn_rad_per_s, zeta,
+//   d_s); first order (eq 6.4): e^(-d s) / (tau s + 1), q = (tau_s, d_s).
 enum class Lag { kSecondOrder, kFirstOrder };
 
 // The number of parameters q of `lag`.
@@ -18,7 +18,8 @@ int LagParameters(Lag lag);
 // is v[0]), exact for that input: with the delay d = m h + f (0 <= f < h), the state of
 // x' = A x + B u steps as
 //   x[k+1] = Phi x[k] + Gamma0 v[k-m] + Gamma1 v[k-m-1],
-//   Phi = e^(A h), Gamma0 = Psi(h - f), Gamma1 = Psi(h) - Psi(h - f), Psi(t) = int_0^t e^(A s) ds B,
+//   Phi = e^(A h), Gamma0 = Psi(h - f), Gamma1 = Psi(h) - Psi(h - f), Psi(t) = int_0^t e^(A s) ds
+//   B,
 // the matrices from the exponential of [A B; 0 0] (the modified z-transform of the delay).
 // The sensitivities dy/dq, when asked, step alongside: those of Phi and Psi from the block
 // exponential of Van Loan (1978), and dGamma0/df = -e^(A (h - f)) B exactly.

@@ -19,7 +19,10 @@ struct Columns {
 // Each law gives f = R(W, N; q) for every observation and, when asked, df/dq in the
 // columns of `df`.
 struct PowerLaw {  // R = e^q0 W^q1 N^q2 (eq 5.2)
-  static void Eval(const Eigen::VectorXd& q, const Columns& c, Eigen::ArrayXd& f, Eigen::MatrixXd* df) {
+  static void Eval(const Eigen::VectorXd& q,
+                   const Columns& c,
+                   Eigen::ArrayXd& f,
+                   Eigen::MatrixXd* df) {
     f = (q(0) + q(1) * c.ln_w + q(2) * c.ln_n).exp();
     if (df == nullptr) return;
     df->resize(f.size(), 3);
@@ -29,7 +32,10 @@ struct PowerLaw {  // R = e^q0 W^q1 N^q2 (eq 5.2)
   }
 };
 struct Cunningham {  // R = c W^x N (eq 3.19, 1 / 0.424 sigma_d as c): q = (ln c, x)
-  static void Eval(const Eigen::VectorXd& q, const Columns& c, Eigen::ArrayXd& f, Eigen::MatrixXd* df) {
+  static void Eval(const Eigen::VectorXd& q,
+                   const Columns& c,
+                   Eigen::ArrayXd& f,
+                   Eigen::MatrixXd* df) {
     f = (q(0) + q(1) * c.ln_w + c.ln_n).exp();
     if (df == nullptr) return;
     df->resize(f.size(), 2);
@@ -38,7 +44,10 @@ struct Cunningham {  // R = c W^x N (eq 3.19, 1 / 0.424 sigma_d as c): q = (ln c
   }
 };
 struct Warren {  // R = (a / (N^b W^2) + c / N)^-1 (eq 3.21, S and D absorbed): q = (ln a, b, ln c)
-  static void Eval(const Eigen::VectorXd& q, const Columns& c, Eigen::ArrayXd& f, Eigen::MatrixXd* df) {
+  static void Eval(const Eigen::VectorXd& q,
+                   const Columns& c,
+                   Eigen::ArrayXd& f,
+                   Eigen::MatrixXd* df) {
     // R = 1 / (A + C), A = e^q0 W^-2 e^(-q1 ln N), C = e^q2 / N.
     const Eigen::ArrayXd a = std::exp(q(0)) * c.inverse_w2 * (-q(1) * c.ln_n).exp();
     const Eigen::ArrayXd cc = std::exp(q(2)) * c.inverse_n;
@@ -73,8 +82,7 @@ bool RSpaceSolve(const Columns& c, Eigen::VectorXd& q, Eigen::VectorXd& se, doub
   if (!solution.usable) return false;
   q = solution.q;
   rss = solution.rss;
-  const double variance =
-      rss / std::max<double>(1.0, static_cast<double>(c.r.size() - q.size()));
+  const double variance = rss / std::max<double>(1.0, static_cast<double>(c.r.size() - q.size()));
   se = (variance * solution.unscaled_covariance.diagonal().array()).max(0.0).sqrt().matrix();
   return true;
 }
@@ -155,10 +163,11 @@ RateForms FitRateForms(const std::vector<double>& w,
     yw(row) = 1.0 / r[i];
   }
   const Eigen::VectorXd start = FitLinear(xw, yw).coefficients;
-  out.alternatives.push_back(RSpaceFit<Warren>(
-      "R = (a / (N^b W^2) + c / N)^-1 (Warren)", {"ln_a", "b", "ln_c"},
-      Eigen::Vector3d(std::log(std::max(start(0), 1e-12)), 1.0, std::log(std::max(start(1), 1e-12))),
-      c, r));
+  out.alternatives.push_back(
+      RSpaceFit<Warren>("R = (a / (N^b W^2) + c / N)^-1 (Warren)", {"ln_a", "b", "ln_c"},
+                        Eigen::Vector3d(std::log(std::max(start(0), 1e-12)), 1.0,
+                                        std::log(std::max(start(1), 1e-12))),
+                        c, r));
   double best = out.power_law.ok() ? out.power_law.aic : INFINITY;
   out.best_form = out.power_law.ok() ? out.power_law.form : "";
   for (const LawFit& a : out.alternatives) {

@@ -154,8 +154,7 @@ void FitWarrenTorque(const ObservationTable& t,
     for (const Discarded& d : f->discarded) dropped[d.row] = true;
   }
   for (const std::size_t i : rows) {
-    if (!dropped[i] &&
-        std::isfinite(t.rows[i].rn_in_per_rev) && t.rows[i].rn_in_per_rev >= 0.0) {
+    if (!dropped[i] && std::isfinite(t.rows[i].rn_in_per_rev) && t.rows[i].rn_in_per_rev >= 0.0) {
       both.push_back(i);
     }
   }

@@ -151,18 +151,19 @@ echo "== Control beyond the thesis: the thesis's loop margins per rock and speed
   --scenario samples/scenarios/fig8-4.json -o "$out/fig8-4.margins.csv" --plot "$out/fig8-4.margins.svg"
 echo
 echo "== The gain-scheduled R/N loop tuned on the re-fitted plant over the robustness grid"
+echo "   (the demo's tune is coarse: the 48-point grid and 8 Nelder-Mead steps, not 40)"
 "$drillkit" tune --model "$out/fitted-model.json" --scenarios samples/scenarios/robust \
   --template samples/scenarios/fig8-3.json -o "$out/fig8-3-tuned.json" \
-  --report "$out/tune.costs.csv" 2>/dev/null
+  --report "$out/tune.costs.csv" --refine 8 2>/dev/null
 "$drillkit" margins --model "$out/fitted-model.json" --scenario "$out/fig8-3-tuned.json" \
   -o "$out/fig8-3-tuned.margins.csv" --plot "$out/fig8-3-tuned.margins.svg"
 "$drillkit" simulate --model "$out/fitted-model.json" --scenario "$out/fig8-3-tuned.json" \
   -o "$out/fig8-3-tuned.csv" --plot "$out/fig8-3-tuned.svg"
 echo
-echo "== The tuned loop on 200 plants drawn around the re-fitted model that it was not tuned on"
+echo "== The tuned loop on 100 plants drawn around the re-fitted model that it was not tuned on"
 gains=$(python3 -c 'import json, sys; loop = json.load(open(sys.argv[1]))["controller"]["rn_loop"]; print(",".join(str(loop[k]) for k in ("kp", "ki", "kv")))' "$out/fig8-3-tuned.json")
 "$drillkit" tune --model "$out/fitted-model.json" --scenarios samples/scenarios/fig8-3.json \
-  --gains "$gains" --ensemble 1 --holdout 200 --perturb rpm=20:130 \
+  --gains "$gains" --ensemble 1 --holdout 100 --perturb rpm=20:130 \
   --report "$out/ensemble.costs.csv" --write-misses "$out/ensemble-misses" | grep -v "^  missed:"
 echo
 echo "== Figure 8.5's speeds with the tuned scheduled loop, and strata feed-forward on fig 8.3"
@@ -179,6 +180,6 @@ echo "spectra $out/actuator-steps.psd.csv, the re-fitted model $out/fitted-model
 echo "fig 8.3 run $out/fig8-3-fitted.csv, and its validation against the feed-steps log"
 echo "$out/feed-steps-five-rocks.validation.csv, and the report $out/report.html;"
 echo "the margins of figure 8.4's gains $out/fig8-4.margins.{csv,svg}, the tuned scheduled"
-echo "controller $out/fig8-3-tuned.json with its costs, margins and run, its costs on 200"
+echo "controller $out/fig8-3-tuned.json with its costs, margins and run, its costs on 100"
 echo "plants drawn around the model $out/ensemble.costs.csv (each miss in $out/ensemble-misses),"
 echo "and the scheduled fig 8.5 and feed-forward fig 8.3 figures."

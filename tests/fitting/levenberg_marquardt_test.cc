@@ -10,7 +10,9 @@
 namespace drillkit::fitting {
 namespace {
 
-Eigen::VectorXd Times() { return Eigen::VectorXd::LinSpaced(50, 0.0, 4.9); }
+Eigen::VectorXd Times() {
+  return Eigen::VectorXd::LinSpaced(50, 0.0, 4.9);
+}
 
 // y = a e^(-b t), q = (a, b).
 void Decay(const Eigen::VectorXd& y,

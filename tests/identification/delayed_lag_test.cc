@@ -67,8 +67,8 @@ std::vector<double> Wavy() {
   std::vector<double> v(kSamples);
   for (int k = 0; k < kSamples; ++k) {
     const double t = k / kRateHz;
-    v[static_cast<std::size_t>(k)] = (t > 0.5 ? 1.0 - std::exp(-(t - 0.5) / 0.05) : 0.0) +
-                                     0.1 * std::sin(7.0 * t);
+    v[static_cast<std::size_t>(k)] =
+        (t > 0.5 ? 1.0 - std::exp(-(t - 0.5) / 0.05) : 0.0) + 0.1 * std::sin(7.0 * t);
   }
   return v;
 }
