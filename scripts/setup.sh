@@ -14,6 +14,7 @@ packages=(
   pybind11-dev python3-dev python3-pandas python3-pytest python3-matplotlib
   chromium
   clang libclang-rt-14-dev
+  slurm-wlm munge
 )
 
 missing=()

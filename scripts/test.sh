@@ -29,13 +29,16 @@ ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:ha
 echo "== fuzzing the file readers (libFuzzer, build-asan/)"
 scripts/fuzz.sh
 
-# ctest's summaries read "100% tests passed, 0 tests failed out of 165"; pytest's closing line
-# "12 passed in 2.31s" (or "1 failed, 11 passed in 2.4s").
+# ctest's summaries read "100% tests passed, 0 tests failed out of 165", and list a test that
+# skipped itself as "  412 - NAME (Skipped)" (ctest counts it as passed: here it is not);
+# pytest's closing line "12 passed in 2.31s" (or "1 failed, 11 passed in 2.4s").
 awk '/tests passed, [0-9]+ tests failed out of/ { failed += $4; total += $NF }
+     /^[ \t]*[0-9]+ - .* \(Skipped\)$/ { skipped += 1 }
      /^[0-9]+ (passed|failed).* in [0-9.]+s/ {
        for (i = 1; i < NF; ++i) {
          if ($(i + 1) ~ /^passed/) { total += $i }
          if ($(i + 1) ~ /^failed/) { total += $i; failed += $i }
        }
      }
-     END { printf "tests: %d passed, %d failed\n", total - failed, failed }' "$log"
+     END { printf "tests: %d passed, %d failed, %d skipped\n", total - failed - skipped, failed,
+                 skipped }' "$log"

@@ -50,6 +50,10 @@ if(NOT DRILLKIT_SANITIZE)
   add_test(NAME fixtures.IndependentLogsFitToTheirTruthFor20Seeds
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/check_independent_fits.py
                    $<TARGET_FILE:drillkit> ${PROJECT_SOURCE_DIR})
+  add_test(NAME cluster.SlurmJobArrayEqualsOneMachineBatch
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cluster/slurm_fleet_test.sh $<TARGET_FILE:drillkit>
+                   ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cluster.SlurmJobArrayEqualsOneMachineBatch PROPERTIES SKIP_RETURN_CODE 77)
   add_test(NAME install.FindPackageConsumer
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.sh ${PROJECT_BINARY_DIR}
                    ${PROJECT_SOURCE_DIR})
