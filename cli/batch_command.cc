@@ -14,8 +14,8 @@
 #include <vector>
 
 #include "cli/commands.h"
+#include "cli/step_worker.h"
 #include "core/atomic_file.h"
-#include "core/cleanup.h"
 #include "core/csv.h"
 #include "core/error.h"
 #include "core/json_reader.h"
@@ -286,7 +286,7 @@ std::string WhyRedo(const StepPlan& plan, Digests& digests) {
   return "";
 }
 
-std::vector<StepResult> RunHole(const Manifest& m, const Hole& h) {
+std::vector<StepResult> RunHole(const Manifest& m, const Hole& h, StepWorker& worker) {
   const fs::path dir = fs::path(m.output_dir) / h.id;
   fs::create_directories(dir);
   const std::string stem = fs::path(h.log).stem().string();
@@ -326,10 +326,7 @@ std::vector<StepResult> RunHole(const Manifest& m, const Hole& h) {
       r.status = "skipped";
     } else {
       const auto start = std::chrono::steady_clock::now();
-      std::vector<std::string> argv = {"/proc/self/exe"};
-      argv.insert(argv.end(), plan.args.begin(), plan.args.end());
-      const std::string log = (dir / (step + ".log")).string();
-      r.exit_code = RunChildProcess(argv, "", log, log);
+      r.exit_code = worker.Run(plan.args, (dir / (step + ".log")).string());
       r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       if (r.exit_code == 3) r.status = "partial";
       if (r.exit_code != 0 && r.exit_code != 3) r.status = "failed";
@@ -371,9 +368,10 @@ void RunBatch(const BatchOptions& o) {
   std::atomic<int> done{0}, failed{0}, partial{0};
   std::mutex print;
   const auto work = [&] {
+    StepWorker worker("/proc/self/exe");
     for (std::size_t i; (i = next++) < mine.size();) {
       const Hole& h = *mine[i];
-      const std::vector<StepResult> results = RunHole(m, h);
+      const std::vector<StepResult> results = RunHole(m, h, worker);
       const std::lock_guard<std::mutex> lock(print);
       bool ok = true;
       bool whole = true;

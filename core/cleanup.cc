@@ -152,10 +152,12 @@ void SweepStaleTemporaries(const std::filesystem::path& folder) {
   }
 }
 
-int RunChildProcess(const std::vector<std::string>& argv,
-                    const std::string& stdin_path,
-                    const std::string& stdout_path,
-                    const std::string& stderr_path) {
+pid_t StartChildProcess(const std::vector<std::string>& argv,
+                        const std::string& stdin_path,
+                        const std::string& stdout_path,
+                        const std::string& stderr_path,
+                        const std::vector<InheritedFd>& inherited) {
+  if (inherited.size() > kMaxInheritedFds) return -1;
   std::vector<char*> args;
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
@@ -171,7 +173,7 @@ int RunChildProcess(const std::vector<std::string>& argv,
   if (pid < 0) {
     g_forking.fetch_sub(1, std::memory_order_acq_rel);
     ::pthread_sigmask(SIG_SETMASK, &previous_mask, nullptr);
-    return 127;
+    return -1;
   }
   if (pid == 0) {
     ::prctl(PR_SET_PDEATHSIG, SIGTERM);
@@ -196,12 +198,26 @@ int RunChildProcess(const std::vector<std::string>& argv,
     } else {
       redirect(stderr_path, 2, O_WRONLY | O_CREAT | O_TRUNC);
     }
+    // Each inherited descriptor first to a free one above them all, so that none lands on
+    // another before it has moved, then to its place (dup2 clears close-on-exec). No
+    // allocation here: another thread may have held malloc's lock at the fork.
+    std::array<int, kMaxInheritedFds> moved{};
+    for (std::size_t i = 0; i < inherited.size(); ++i)
+      moved[i] = ::fcntl(inherited[i].fd, F_DUPFD, 64);
+    for (std::size_t i = 0; i < inherited.size(); ++i) {
+      if (moved[i] < 0 || ::dup2(moved[i], inherited[i].child_fd) < 0) ::_exit(127);
+      ::close(moved[i]);
+    }
     ::execvp(args[0], args.data());
     ::_exit(127);
   }
   RegisterChild(pid);
   g_forking.fetch_sub(1, std::memory_order_acq_rel);
   ::pthread_sigmask(SIG_SETMASK, &previous_mask, nullptr);
+  return pid;
+}
+
+int WaitChildProcess(pid_t pid) {
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
@@ -209,6 +225,14 @@ int RunChildProcess(const std::vector<std::string>& argv,
   if (WIFEXITED(status)) return WEXITSTATUS(status);
   if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
   return 127;
+}
+
+int RunChildProcess(const std::vector<std::string>& argv,
+                    const std::string& stdin_path,
+                    const std::string& stdout_path,
+                    const std::string& stderr_path) {
+  const pid_t pid = StartChildProcess(argv, stdin_path, stdout_path, stderr_path, {});
+  return pid < 0 ? 127 : WaitChildProcess(pid);
 }
 
 }  // namespace drillkit

@@ -58,4 +58,23 @@ int RunChildProcess(const std::vector<std::string>& argv,
                     const std::string& stdout_path,
                     const std::string& stderr_path);
 
+// A descriptor of this process that a child gets as `child_fd` (3 to 63); at most
+// kMaxInheritedFds of them.
+struct InheritedFd {
+  int fd;
+  int child_fd;
+};
+inline constexpr std::size_t kMaxInheritedFds = 8;
+
+// RunChildProcess in two halves, for a child that lives while this process talks to it:
+// starts it as a registered child with `inherited` descriptors besides the standard three
+// (every other descriptor opened close-on-exec stays closed to it), returning its pid or -1;
+// then waits for it to end and releases it, returning what RunChildProcess returns.
+pid_t StartChildProcess(const std::vector<std::string>& argv,
+                        const std::string& stdin_path,
+                        const std::string& stdout_path,
+                        const std::string& stderr_path,
+                        const std::vector<InheritedFd>& inherited);
+int WaitChildProcess(pid_t pid);
+
 }  // namespace drillkit
