@@ -27,16 +27,20 @@ Eigen::MatrixXd InverseGram(const Eigen::ColPivHouseholderQR<Eigen::MatrixXd>& q
   return permutation * unpivoted * permutation.transpose();
 }
 
-Eigen::MatrixXd InverseGram(const Eigen::MatrixXd& x, bool& full_rank) {
-  const auto p = x.cols();
-  const Eigen::VectorXd norms = x.colwise().norm().transpose();
-  full_rank = (norms.array() > 0.0).all() && norms.allFinite();
+Eigen::MatrixXd InverseOfGram(const Eigen::MatrixXd& gram, bool& full_rank) {
+  const auto p = gram.cols();
+  const Eigen::VectorXd norms = gram.diagonal().cwiseSqrt();
+  full_rank = (norms.array() > 0.0).all() && gram.allFinite();
   if (full_rank) {
-    const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(x * norms.cwiseInverse().asDiagonal());
-    full_rank = qr.rank() == p;
+    const Eigen::MatrixXd scaled =
+        norms.cwiseInverse().asDiagonal() * gram * norms.cwiseInverse().asDiagonal();
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(scaled);
+    const Eigen::VectorXd& values = eigen.eigenvalues();  // ascending
+    full_rank = eigen.info() == Eigen::Success && values(0) > 1e-14 * values(p - 1);
     if (full_rank) {
-      return norms.cwiseInverse().asDiagonal() * InverseGram(qr) *
-             norms.cwiseInverse().asDiagonal();
+      const Eigen::MatrixXd inverse = eigen.eigenvectors() * values.cwiseInverse().asDiagonal() *
+                                      eigen.eigenvectors().transpose();
+      return norms.cwiseInverse().asDiagonal() * inverse * norms.cwiseInverse().asDiagonal();
     }
   }
   return Eigen::MatrixXd::Constant(p, p, std::numeric_limits<double>::quiet_NaN());
@@ -105,7 +109,7 @@ LeastSquaresSolution SolveLeastSquares(const Residuals& residuals,
   out.rss = r.squaredNorm();
   out.residuals = std::move(r);
   out.usable = std::isfinite(out.rss) && q.allFinite();
-  out.unscaled_covariance = InverseGram(jacobian, out.full_rank);
+  out.unscaled_covariance = InverseOfGram(gram, out.full_rank);
   return out;
 }
 

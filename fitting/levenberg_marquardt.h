@@ -46,9 +46,9 @@ LeastSquaresSolution SolveLeastSquares(const Residuals& residuals,
 // must. The caller checks the rank.
 Eigen::MatrixXd InverseGram(const Eigen::ColPivHouseholderQR<Eigen::MatrixXd>& qr);
 
-// The same of X itself, its columns scaled to unit norm first so that the rank is judged on
-// the columns' directions, not their units; NaN, with `full_rank` false, when they are
-// dependent.
-Eigen::MatrixXd InverseGram(const Eigen::MatrixXd& x, bool& full_rank);
+// The inverse of a Gram matrix G = J^T J of few columns, scaled to unit diagonal first so that
+// the rank is judged on the columns' directions, not their units: NaN, with `full_rank`
+// false, when the scaled matrix's condition number passes 1e14 (J's passes 1e7).
+Eigen::MatrixXd InverseOfGram(const Eigen::MatrixXd& gram, bool& full_rank);
 
 }  // namespace drillkit::fitting

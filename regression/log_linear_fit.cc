@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <utility>
 
 #include "regression/fit_support.h"
 #include "regression/least_squares.h"
@@ -41,7 +42,8 @@ std::vector<int> RobustKeep(const LogLinearDesign& d,
   std::vector<int> all(static_cast<std::size_t>(n));
   for (Eigen::Index i = 0; i < n; ++i) all[static_cast<std::size_t>(i)] = static_cast<int>(i);
   if (n <= d.x.cols() + 1) return all;  // no residual scale to judge by
-  Eigen::VectorXd beta = FitLinear(d.x, y).coefficients;
+  const Eigen::VectorXd unweighted = FitLinear(d.x, y).coefficients;
+  Eigen::VectorXd beta = unweighted;
   double scale = s.min_scale;
   Eigen::VectorXd residual;
   for (int iteration = 0; iteration < 100; ++iteration) {
@@ -49,14 +51,18 @@ std::vector<int> RobustKeep(const LogLinearDesign& d,
     std::vector<double> r(residual.data(), residual.data() + n);
     const double centre = Median(r);
     for (double& v : r) v = std::abs(v - centre);
-    scale = std::max(1.4826 * Median(r), s.min_scale);
+    scale = std::max(1.4826 * Median(std::move(r)), s.min_scale);
     Eigen::VectorXd root_w(n);
+    bool all_one = true;
     for (Eigen::Index i = 0; i < n; ++i) {
       const double a = std::abs(residual(i));
+      all_one = all_one && a <= s.huber_k * scale;
       root_w(i) = std::sqrt(a <= s.huber_k * scale ? 1.0 : s.huber_k * scale / a);
     }
+    // Every weight 1 is the unweighted fit again, to the bit.
     const Eigen::VectorXd next =
-        FitLinear(root_w.asDiagonal() * d.x, root_w.asDiagonal() * y).coefficients;
+        all_one ? unweighted
+                : FitLinear(root_w.asDiagonal() * d.x, root_w.asDiagonal() * y).coefficients;
     const bool converged = (next - beta).norm() <= 1e-12 * (1.0 + beta.norm());
     beta = next;
     if (converged) break;
@@ -129,10 +135,10 @@ std::vector<int> FitLogLinear(const LogLinearDesign& d,
                               LawFit& fit,
                               const AfterHuber& after_huber) {
   const auto p = static_cast<std::size_t>(d.x.cols());
-  Eigen::VectorXd y(static_cast<Eigen::Index>(d.value.size()));
-  for (std::size_t k = 0; k < d.value.size(); ++k) {
-    y(static_cast<Eigen::Index>(k)) = std::log(d.value[k]);
-  }
+  const Eigen::VectorXd y =
+      Eigen::Map<const Eigen::ArrayXd>(d.value.data(), static_cast<Eigen::Index>(d.value.size()))
+          .log()
+          .matrix();
   std::vector<Discarded> outliers;
   std::vector<int> keep = RobustKeep(d, y, s, outliers);
   if (after_huber) after_huber(keep, outliers);
@@ -154,17 +160,12 @@ std::vector<int> FitLogLinear(const LogLinearDesign& d,
   // Back in the law's space: its own R^2 and AIC, and Duan's smearing factor (the log fit
   // estimates the median, E[v] = smearing x the law).
   std::vector<double> values;
-  double rss = 0.0, smear = 0.0;
-  for (const int k : keep) {
-    const auto row = static_cast<Eigen::Index>(k);
-    double predicted = f.coefficients(0);
-    for (Eigen::Index j = 1; j < d.x.cols(); ++j) predicted += f.coefficients(j) * d.x(row, j);
-    const double v = d.value[static_cast<std::size_t>(k)];
-    values.push_back(v);
-    rss += std::pow(v - std::exp(predicted), 2);
-    smear += std::exp(std::log(v) - predicted);
-  }
-  fit.smearing = smear / static_cast<double>(keep.size());
+  values.reserve(keep.size());
+  for (const int k : keep) values.push_back(d.value[static_cast<std::size_t>(k)]);
+  const Eigen::ArrayXd law = (Rows(d.x, keep) * f.coefficients).array().exp();
+  const Eigen::Map<const Eigen::ArrayXd> v(values.data(), static_cast<Eigen::Index>(values.size()));
+  const double rss = (v - law).square().sum();
+  fit.smearing = (v / law).mean();
   fit.r2_linear = R2(rss, values);
   fit.aic = Aic(rss, values.size(), p);
   return keep;

@@ -16,48 +16,53 @@ struct Columns {
   Eigen::ArrayXd r, ln_w, ln_n, inverse_n, inverse_w2;
 };
 
-// Each law gives f = R(W, N; q) for every observation and, when asked, df/dq in the
-// columns of `df`.
+// Each law gives f = R(W, N; q) for every observation and, when asked, the residuals'
+// Jacobian d(R - f)/dq = -df/dq in the columns of `jacobian`, all written into storage the
+// caller keeps between iterations (no temporaries of the observations' length).
 struct PowerLaw {  // R = e^q0 W^q1 N^q2 (eq 5.2)
   static void Eval(const Eigen::VectorXd& q,
                    const Columns& c,
                    Eigen::ArrayXd& f,
-                   Eigen::MatrixXd* df) {
+                   Eigen::MatrixXd* jacobian) {
     f = (q(0) + q(1) * c.ln_w + q(2) * c.ln_n).exp();
-    if (df == nullptr) return;
-    df->resize(f.size(), 3);
-    df->col(0) = f.matrix();
-    df->col(1) = (f * c.ln_w).matrix();
-    df->col(2) = (f * c.ln_n).matrix();
+    if (jacobian == nullptr) return;
+    jacobian->resize(f.size(), 3);
+    jacobian->col(0) = -f.matrix();
+    jacobian->col(1) = -(f * c.ln_w).matrix();
+    jacobian->col(2) = -(f * c.ln_n).matrix();
   }
 };
 struct Cunningham {  // R = c W^x N (eq 3.19, 1 / 0.424 sigma_d as c): q = (ln c, x)
   static void Eval(const Eigen::VectorXd& q,
                    const Columns& c,
                    Eigen::ArrayXd& f,
-                   Eigen::MatrixXd* df) {
+                   Eigen::MatrixXd* jacobian) {
     f = (q(0) + q(1) * c.ln_w + c.ln_n).exp();
-    if (df == nullptr) return;
-    df->resize(f.size(), 2);
-    df->col(0) = f.matrix();
-    df->col(1) = (f * c.ln_w).matrix();
+    if (jacobian == nullptr) return;
+    jacobian->resize(f.size(), 2);
+    jacobian->col(0) = -f.matrix();
+    jacobian->col(1) = -(f * c.ln_w).matrix();
   }
 };
 struct Warren {  // R = (a / (N^b W^2) + c / N)^-1 (eq 3.21, S and D absorbed): q = (ln a, b, ln c)
   static void Eval(const Eigen::VectorXd& q,
                    const Columns& c,
                    Eigen::ArrayXd& f,
-                   Eigen::MatrixXd* df) {
-    // R = 1 / (A + C), A = e^q0 W^-2 e^(-q1 ln N), C = e^q2 / N.
-    const Eigen::ArrayXd a = std::exp(q(0)) * c.inverse_w2 * (-q(1) * c.ln_n).exp();
-    const Eigen::ArrayXd cc = std::exp(q(2)) * c.inverse_n;
-    f = (a + cc).inverse();
-    if (df == nullptr) return;
-    const Eigen::ArrayXd f2 = f * f;
-    df->resize(f.size(), 3);
-    df->col(0) = (-a * f2).matrix();
-    df->col(1) = (a * c.ln_n * f2).matrix();
-    df->col(2) = (-cc * f2).matrix();
+                   Eigen::MatrixXd* jacobian) {
+    // R = 1 / (A + C), A = e^q0 W^-2 e^(-q1 ln N), C = e^q2 / N; dR/dq0 = -A R^2,
+    // dR/dq1 = A ln N R^2, dR/dq2 = -C R^2. A waits in the Jacobian's first column.
+    const double e0 = std::exp(q(0)), e2 = std::exp(q(2));
+    if (jacobian == nullptr) {
+      f = (e0 * c.inverse_w2 * (-q(1) * c.ln_n).exp() + e2 * c.inverse_n).inverse();
+      return;
+    }
+    jacobian->resize(c.r.size(), 3);
+    auto a = jacobian->col(0).array();
+    a = e0 * c.inverse_w2 * (-q(1) * c.ln_n).exp();
+    f = (a + e2 * c.inverse_n).inverse();
+    jacobian->col(1) = -(a * c.ln_n * f.square()).matrix();
+    jacobian->col(2) = (e2 * c.inverse_n * f.square()).matrix();
+    a = a * f.square();
   }
 };
 
@@ -75,7 +80,6 @@ bool RSpaceSolve(const Columns& c, Eigen::VectorXd& q, Eigen::VectorXd& se, doub
       [&](const Eigen::VectorXd& at, Eigen::VectorXd& r, Eigen::MatrixXd* jacobian) {
         Law::Eval(at, c, f, jacobian);
         r = (c.r - f).matrix();
-        if (jacobian != nullptr) *jacobian = -*jacobian;
       },
       q, Eigen::VectorXd::Constant(q.size(), -INFINITY),
       Eigen::VectorXd::Constant(q.size(), INFINITY), options);

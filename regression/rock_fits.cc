@@ -26,15 +26,19 @@ LogLinearDesign LogDesign(const ObservationTable& t,
                           double Observation::*value) {
   LogLinearDesign d;
   d.rows = rows;
-  d.x.resize(static_cast<Eigen::Index>(rows.size()), with_speed ? 3 : 2);
+  const auto n = static_cast<Eigen::Index>(rows.size());
+  d.x.resize(n, with_speed ? 3 : 2);
+  d.value.reserve(rows.size());
   for (std::size_t k = 0; k < rows.size(); ++k) {
     const Observation& o = t.rows[rows[k]];
     const auto r = static_cast<Eigen::Index>(k);
-    d.x(r, 0) = 1.0;
-    d.x(r, 1) = std::log(o.w);
-    if (with_speed) d.x(r, 2) = std::log(o.rpm);
+    d.x(r, 1) = o.w;
+    if (with_speed) d.x(r, 2) = o.rpm;
     d.value.push_back(o.*value);
   }
+  // The logs a column at a time, in vector lanes.
+  d.x.col(0).setOnes();
+  d.x.rightCols(d.x.cols() - 1) = d.x.rightCols(d.x.cols() - 1).array().log().matrix();
   return d;
 }
 
