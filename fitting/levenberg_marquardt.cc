@@ -46,20 +46,17 @@ Eigen::MatrixXd InverseOfGram(const Eigen::MatrixXd& gram, bool& full_rank) {
   return Eigen::MatrixXd::Constant(p, p, std::numeric_limits<double>::quiet_NaN());
 }
 
-LeastSquaresSolution SolveLeastSquares(const Residuals& residuals,
-                                       const Eigen::VectorXd& start,
-                                       const Eigen::VectorXd& lower,
-                                       const Eigen::VectorXd& upper,
-                                       const LeastSquaresOptions& options) {
+LeastSquaresSolution MinimizeSumOfSquares(const NormalEquations& normal,
+                                          const Eigen::VectorXd& start,
+                                          const Eigen::VectorXd& lower,
+                                          const Eigen::VectorXd& upper,
+                                          const LeastSquaresOptions& options) {
   LeastSquaresSolution out;
   Eigen::VectorXd q = Clipped(start, lower, upper);
-  Eigen::VectorXd r, trial_r;
-  Eigen::MatrixXd jacobian, trial_jacobian;
-  residuals(q, r, &jacobian);
-  double cost = r.squaredNorm();
+  Eigen::MatrixXd gram, trial_gram;
+  Eigen::VectorXd gradient, trial_gradient;
+  double cost = normal(q, &gram, &gradient);
   double lambda = 1e-3, grow = 2.0;
-  Eigen::MatrixXd gram = jacobian.transpose() * jacobian;
-  Eigen::VectorXd gradient = jacobian.transpose() * r;
   for (out.iterations = 0; out.iterations < options.max_iterations && std::isfinite(cost);
        ++out.iterations) {
     if (gradient.cwiseAbs().maxCoeff() <= options.gradient_tolerance * std::max(cost, 1e-300))
@@ -81,10 +78,10 @@ LeastSquaresSolution SolveLeastSquares(const Residuals& residuals,
     const Eigen::VectorXd step = Clipped(q + damped.ldlt().solve(rhs), lower, upper) - q;
     const bool small_step =
         step.norm() <= options.parameter_tolerance * (q.norm() + options.parameter_tolerance);
-    // The trial's Jacobian with its residuals: most steps are kept, and a kept step needs it.
+    // The trial's normal equations with its cost: most steps are kept, and a kept step
+    // needs them.
     const Eigen::VectorXd trial = q + step;
-    residuals(trial, trial_r, &trial_jacobian);
-    const double trial_cost = trial_r.squaredNorm();
+    const double trial_cost = normal(trial, &trial_gram, &trial_gradient);
     if (std::isfinite(trial_cost) && trial_cost < cost) {
       // The fall the linear model predicts: -2 g.dq - dq^T J^T J dq.
       const double predicted = -(2.0 * gradient.dot(step) + step.dot(gram * step));
@@ -92,10 +89,8 @@ LeastSquaresSolution SolveLeastSquares(const Residuals& residuals,
       const bool small_fall = cost - trial_cost <= options.function_tolerance * cost;
       q = trial;
       cost = trial_cost;
-      std::swap(r, trial_r);
-      std::swap(jacobian, trial_jacobian);
-      gram = jacobian.transpose() * jacobian;
-      gradient = jacobian.transpose() * r;
+      std::swap(gram, trial_gram);
+      std::swap(gradient, trial_gradient);
       lambda *= std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * gain - 1.0, 3));
       grow = 2.0;
       if (small_fall || small_step) break;
@@ -106,10 +101,30 @@ LeastSquaresSolution SolveLeastSquares(const Residuals& residuals,
     }
   }
   out.q = q;
-  out.rss = r.squaredNorm();
-  out.residuals = std::move(r);
+  out.rss = cost;
   out.usable = std::isfinite(out.rss) && q.allFinite();
   out.unscaled_covariance = InverseOfGram(gram, out.full_rank);
+  return out;
+}
+
+LeastSquaresSolution SolveLeastSquares(const Residuals& residuals,
+                                       const Eigen::VectorXd& start,
+                                       const Eigen::VectorXd& lower,
+                                       const Eigen::VectorXd& upper,
+                                       const LeastSquaresOptions& options) {
+  Eigen::VectorXd r;
+  Eigen::MatrixXd jacobian;
+  LeastSquaresSolution out = MinimizeSumOfSquares(
+      [&](const Eigen::VectorXd& q, Eigen::MatrixXd* gram, Eigen::VectorXd* gradient) {
+        residuals(q, r, gram != nullptr ? &jacobian : nullptr);
+        if (gram != nullptr) {
+          *gram = jacobian.transpose() * jacobian;
+          *gradient = jacobian.transpose() * r;
+        }
+        return r.squaredNorm();
+      },
+      start, lower, upper, options);
+  residuals(out.q, out.residuals, nullptr);
   return out;
 }
 

@@ -10,6 +10,12 @@ namespace drillkit::fitting {
 using Residuals =
     std::function<void(const Eigen::VectorXd& q, Eigen::VectorXd& r, Eigen::MatrixXd* jacobian)>;
 
+// The same problem told by its normal equations: the sum of squared residuals at q and, when
+// `gram` is not null, J^T J and J^T r there (sized by the callee). For a problem of many
+// residuals that can form them in one pass without keeping J.
+using NormalEquations = std::function<double(
+    const Eigen::VectorXd& q, Eigen::MatrixXd* gram, Eigen::VectorXd* gradient)>;
+
 struct LeastSquaresOptions {
   int max_iterations = 200;
   double function_tolerance = 1e-12;   // stop when the cost falls by less than this share
@@ -19,7 +25,7 @@ struct LeastSquaresOptions {
 
 struct LeastSquaresSolution {
   Eigen::VectorXd q;
-  Eigen::VectorXd residuals;  // r(q)
+  Eigen::VectorXd residuals;  // r(q) (empty from MinimizeSumOfSquares)
   double rss = 0.0;           // sum of squared residuals at q
   // (J^T J)^-1 at q, NaN where J's columns are dependent; times rss / (m - p) it is the
   // parameters' covariance.
@@ -40,6 +46,13 @@ LeastSquaresSolution SolveLeastSquares(const Residuals& residuals,
                                        const Eigen::VectorXd& lower,
                                        const Eigen::VectorXd& upper,
                                        const LeastSquaresOptions& options = {});
+
+// The same solver on the problem's normal equations (SolveLeastSquares forms them from J).
+LeastSquaresSolution MinimizeSumOfSquares(const NormalEquations& normal,
+                                          const Eigen::VectorXd& start,
+                                          const Eigen::VectorXd& lower,
+                                          const Eigen::VectorXd& upper,
+                                          const LeastSquaresOptions& options = {});
 
 // (X^T X)^-1 from the column-pivoting Householder QR of a tall X: X P = Q R gives
 // P R^-1 R^-T P^T, no normal equations, so a badly scaled X loses no more digits than it

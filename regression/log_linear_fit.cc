@@ -135,10 +135,10 @@ std::vector<int> FitLogLinear(const LogLinearDesign& d,
                               LawFit& fit,
                               const AfterHuber& after_huber) {
   const auto p = static_cast<std::size_t>(d.x.cols());
-  const Eigen::VectorXd y =
-      Eigen::Map<const Eigen::ArrayXd>(d.value.data(), static_cast<Eigen::Index>(d.value.size()))
-          .log()
-          .matrix();
+  Eigen::VectorXd y(static_cast<Eigen::Index>(d.value.size()));
+  for (std::size_t k = 0; k < d.value.size(); ++k) {
+    y(static_cast<Eigen::Index>(k)) = std::log(d.value[k]);
+  }
   std::vector<Discarded> outliers;
   std::vector<int> keep = RobustKeep(d, y, s, outliers);
   if (after_huber) after_huber(keep, outliers);
@@ -162,7 +162,8 @@ std::vector<int> FitLogLinear(const LogLinearDesign& d,
   std::vector<double> values;
   values.reserve(keep.size());
   for (const int k : keep) values.push_back(d.value[static_cast<std::size_t>(k)]);
-  const Eigen::ArrayXd law = (Rows(d.x, keep) * f.coefficients).array().exp();
+  Eigen::ArrayXd law = (Rows(d.x, keep) * f.coefficients).array();
+  for (double& v : law) v = std::exp(v);
   const Eigen::Map<const Eigen::ArrayXd> v(values.data(), static_cast<Eigen::Index>(values.size()));
   const double rss = (v - law).square().sum();
   fit.smearing = (v / law).mean();

@@ -11,60 +11,113 @@
 namespace drillkit::regression {
 namespace {
 
-// The observations of an R-space fit: R and the logs of W and N, as arrays.
+// The observations of an R-space fit: R and what the laws take of W and N, as arrays.
 struct Columns {
   Eigen::ArrayXd r, ln_w, ln_n, inverse_n, inverse_w2;
 };
 
-// Each law gives f = R(W, N; q) for every observation and, when asked, the residuals'
-// Jacobian d(R - f)/dq = -df/dq in the columns of `jacobian`, all written into storage the
-// caller keeps between iterations (no temporaries of the observations' length).
+// A run of consecutive observations of Columns, without a copy.
+struct Slice {
+  Eigen::Ref<const Eigen::ArrayXd> r, ln_w, ln_n, inverse_n, inverse_w2;
+};
+
+// e^x of every element in place, by libm's exp one at a time: glibc picks its FMA variant at
+// run time, which beats Eigen's SSE2 packet exp of the x86-64 baseline build (3.3 against
+// 5.3 ns an element on the BENCHMARKS.md machine).
+void ExpInPlace(Eigen::Ref<Eigen::ArrayXd> x) {
+  for (double& v : x) v = std::exp(v);
+}
+
+// Each law gives f = R(W, N; q) for a slice's observations and, when `derivatives`, the
+// residuals' Jacobian d(R - f)/dq = -df/dq in the columns of `jacobian`, all into storage the
+// caller keeps (no temporaries).
 struct PowerLaw {  // R = e^q0 W^q1 N^q2 (eq 5.2)
   static void Eval(const Eigen::VectorXd& q,
-                   const Columns& c,
-                   Eigen::ArrayXd& f,
-                   Eigen::MatrixXd* jacobian) {
-    f = (q(0) + q(1) * c.ln_w + q(2) * c.ln_n).exp();
-    if (jacobian == nullptr) return;
-    jacobian->resize(f.size(), 3);
-    jacobian->col(0) = -f.matrix();
-    jacobian->col(1) = -(f * c.ln_w).matrix();
-    jacobian->col(2) = -(f * c.ln_n).matrix();
+                   const Slice& c,
+                   Eigen::Ref<Eigen::ArrayXd> f,
+                   bool derivatives,
+                   Eigen::Ref<Eigen::MatrixXd> jacobian) {
+    f = q(0) + q(1) * c.ln_w + q(2) * c.ln_n;
+    ExpInPlace(f);
+    if (!derivatives) return;
+    jacobian.col(0) = -f.matrix();
+    jacobian.col(1) = -(f * c.ln_w).matrix();
+    jacobian.col(2) = -(f * c.ln_n).matrix();
   }
 };
 struct Cunningham {  // R = c W^x N (eq 3.19, 1 / 0.424 sigma_d as c): q = (ln c, x)
   static void Eval(const Eigen::VectorXd& q,
-                   const Columns& c,
-                   Eigen::ArrayXd& f,
-                   Eigen::MatrixXd* jacobian) {
-    f = (q(0) + q(1) * c.ln_w + c.ln_n).exp();
-    if (jacobian == nullptr) return;
-    jacobian->resize(f.size(), 2);
-    jacobian->col(0) = -f.matrix();
-    jacobian->col(1) = -(f * c.ln_w).matrix();
+                   const Slice& c,
+                   Eigen::Ref<Eigen::ArrayXd> f,
+                   bool derivatives,
+                   Eigen::Ref<Eigen::MatrixXd> jacobian) {
+    f = q(0) + q(1) * c.ln_w + c.ln_n;
+    ExpInPlace(f);
+    if (!derivatives) return;
+    jacobian.col(0) = -f.matrix();
+    jacobian.col(1) = -(f * c.ln_w).matrix();
   }
 };
 struct Warren {  // R = (a / (N^b W^2) + c / N)^-1 (eq 3.21, S and D absorbed): q = (ln a, b, ln c)
   static void Eval(const Eigen::VectorXd& q,
-                   const Columns& c,
-                   Eigen::ArrayXd& f,
-                   Eigen::MatrixXd* jacobian) {
+                   const Slice& c,
+                   Eigen::Ref<Eigen::ArrayXd> f,
+                   bool derivatives,
+                   Eigen::Ref<Eigen::MatrixXd> jacobian) {
     // R = 1 / (A + C), A = e^q0 W^-2 e^(-q1 ln N), C = e^q2 / N; dR/dq0 = -A R^2,
     // dR/dq1 = A ln N R^2, dR/dq2 = -C R^2. A waits in the Jacobian's first column.
     const double e0 = std::exp(q(0)), e2 = std::exp(q(2));
-    if (jacobian == nullptr) {
-      f = (e0 * c.inverse_w2 * (-q(1) * c.ln_n).exp() + e2 * c.inverse_n).inverse();
+    f = -q(1) * c.ln_n;
+    ExpInPlace(f);
+    if (!derivatives) {
+      f = (e0 * c.inverse_w2 * f + e2 * c.inverse_n).inverse();
       return;
     }
-    jacobian->resize(c.r.size(), 3);
-    auto a = jacobian->col(0).array();
-    a = e0 * c.inverse_w2 * (-q(1) * c.ln_n).exp();
+    auto a = jacobian.col(0).array();
+    a = e0 * c.inverse_w2 * f;
     f = (a + e2 * c.inverse_n).inverse();
-    jacobian->col(1) = -(a * c.ln_n * f.square()).matrix();
-    jacobian->col(2) = (e2 * c.inverse_n * f.square()).matrix();
+    jacobian.col(1) = -(a * c.ln_n * f.square()).matrix();
+    jacobian.col(2) = (e2 * c.inverse_n * f.square()).matrix();
     a = a * f.square();
   }
 };
+
+// A law's sum of squared residuals at q and, when `gram` is not null, J^T J and J^T r: in one
+// pass over the observations, a slice at a time small enough to stay in cache, so that J
+// (as long as the table) is never kept.
+template <typename Law>
+double NormalEquationsOf(const Columns& c,
+                         const Eigen::VectorXd& q,
+                         Eigen::MatrixXd* gram,
+                         Eigen::VectorXd* gradient) {
+  constexpr Eigen::Index kSlice = 512;
+  const Eigen::Index n = c.r.size(), p = q.size();
+  Eigen::ArrayXd f(kSlice), r(kSlice);
+  Eigen::MatrixXd jacobian(kSlice, p);
+  if (gram != nullptr) gram->setZero(p, p), gradient->setZero(p);
+  double cost = 0.0;
+  for (Eigen::Index at = 0; at < n; at += kSlice) {
+    const Eigen::Index m = std::min(kSlice, n - at);
+    const Slice slice{c.r.segment(at, m), c.ln_w.segment(at, m), c.ln_n.segment(at, m),
+                      c.inverse_n.segment(at, m), c.inverse_w2.segment(at, m)};
+    Law::Eval(q, slice, f.head(m), gram != nullptr, jacobian.topRows(m));
+    r.head(m) = slice.r - f.head(m);
+    cost += r.head(m).square().sum();
+    if (gram != nullptr) {
+      // Column by column: p(p + 1)/2 + p dot products beat a general product of a
+      // slice-by-p matrix (its packing costs more than the sums).
+      for (Eigen::Index i = 0; i < p; ++i) {
+        const auto column = jacobian.col(i).head(m);
+        (*gradient)(i) += column.dot(r.head(m).matrix());
+        for (Eigen::Index j = 0; j <= i; ++j) (*gram)(i, j) += column.dot(jacobian.col(j).head(m));
+      }
+    }
+  }
+  for (Eigen::Index i = 0; gram != nullptr && i < p; ++i) {
+    for (Eigen::Index j = i + 1; j < p; ++j) (*gram)(i, j) = (*gram)(j, i);
+  }
+  return cost;
+}
 
 // R-space least squares for a law R = f(W, N; q) from `q`, by Levenberg-Marquardt on the
 // law's own Jacobian: the estimates and standard errors (the covariance scaled by the
@@ -75,11 +128,9 @@ bool RSpaceSolve(const Columns& c, Eigen::VectorXd& q, Eigen::VectorXd& se, doub
   options.function_tolerance = 1e-14;
   options.parameter_tolerance = 1e-14;
   options.gradient_tolerance = 1e-16;
-  Eigen::ArrayXd f;
-  const fitting::LeastSquaresSolution solution = fitting::SolveLeastSquares(
-      [&](const Eigen::VectorXd& at, Eigen::VectorXd& r, Eigen::MatrixXd* jacobian) {
-        Law::Eval(at, c, f, jacobian);
-        r = (c.r - f).matrix();
+  const fitting::LeastSquaresSolution solution = fitting::MinimizeSumOfSquares(
+      [&](const Eigen::VectorXd& at, Eigen::MatrixXd* gram, Eigen::VectorXd* gradient) {
+        return NormalEquationsOf<Law>(c, at, gram, gradient);
       },
       q, Eigen::VectorXd::Constant(q.size(), -INFINITY),
       Eigen::VectorXd::Constant(q.size(), INFINITY), options);
@@ -147,8 +198,11 @@ RateForms FitRateForms(const std::vector<double>& w,
   const auto rows = static_cast<Eigen::Index>(r.size());
   Columns c;
   c.r = Eigen::Map<const Eigen::ArrayXd>(r.data(), rows);
-  c.ln_w = Eigen::Map<const Eigen::ArrayXd>(w.data(), rows).log();
-  c.ln_n = Eigen::Map<const Eigen::ArrayXd>(n.data(), rows).log();
+  c.ln_w.resize(rows), c.ln_n.resize(rows);
+  for (Eigen::Index i = 0; i < rows; ++i) {
+    c.ln_w(i) = std::log(w[static_cast<std::size_t>(i)]);
+    c.ln_n(i) = std::log(n[static_cast<std::size_t>(i)]);
+  }
   c.inverse_n = Eigen::Map<const Eigen::ArrayXd>(n.data(), rows).inverse();
   c.inverse_w2 = Eigen::Map<const Eigen::ArrayXd>(w.data(), rows).square().inverse();
   const double ln_k = log_fit.ln_k.value, x = log_fit.x.value;

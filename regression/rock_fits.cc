@@ -32,13 +32,11 @@ LogLinearDesign LogDesign(const ObservationTable& t,
   for (std::size_t k = 0; k < rows.size(); ++k) {
     const Observation& o = t.rows[rows[k]];
     const auto r = static_cast<Eigen::Index>(k);
-    d.x(r, 1) = o.w;
-    if (with_speed) d.x(r, 2) = o.rpm;
+    d.x(r, 0) = 1.0;
+    d.x(r, 1) = std::log(o.w);
+    if (with_speed) d.x(r, 2) = std::log(o.rpm);
     d.value.push_back(o.*value);
   }
-  // The logs a column at a time, in vector lanes.
-  d.x.col(0).setOnes();
-  d.x.rightCols(d.x.cols() - 1) = d.x.rightCols(d.x.cols() - 1).array().log().matrix();
   return d;
 }
 
