@@ -5,6 +5,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <iostream>
@@ -47,7 +48,13 @@ int ServeSteps(int requests, int replies) {
   for (std::string line; ReadLine(requests, line);) {
     int code = 127;
     const nlohmann::json request = nlohmann::json::parse(line, nullptr, false);
-    if (request.is_object() && request.contains("args") && request.contains("log")) {
+    // A request not of this shape (none of batch's) is answered 127, as a step not started.
+    const bool well_formed =
+        request.is_object() && request.contains("args") && request["args"].is_array() &&
+        std::all_of(request["args"].begin(), request["args"].end(),
+                    [](const nlohmann::json& arg) { return arg.is_string(); }) &&
+        request.contains("log") && request["log"].is_string();
+    if (well_formed) {
       std::vector<std::string> argv = {"drillkit"};
       for (const auto& arg : request["args"]) argv.push_back(arg.get<std::string>());
       const std::string log = request["log"].get<std::string>();

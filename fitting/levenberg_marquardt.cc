@@ -57,8 +57,7 @@ LeastSquaresSolution MinimizeSumOfSquares(const NormalEquations& normal,
   Eigen::VectorXd gradient, trial_gradient;
   double cost = normal(q, &gram, &gradient);
   double lambda = 1e-3, grow = 2.0;
-  for (out.iterations = 0; out.iterations < options.max_iterations && std::isfinite(cost);
-       ++out.iterations) {
+  for (int iteration = 0; iteration < options.max_iterations && std::isfinite(cost); ++iteration) {
     if (gradient.cwiseAbs().maxCoeff() <= options.gradient_tolerance * std::max(cost, 1e-300))
       break;
     const Eigen::VectorXd scale = gram.diagonal().cwiseMax(1e-300);
@@ -105,6 +104,17 @@ LeastSquaresSolution MinimizeSumOfSquares(const NormalEquations& normal,
   out.usable = std::isfinite(out.rss) && q.allFinite();
   out.unscaled_covariance = InverseOfGram(gram, out.full_rank);
   return out;
+}
+
+Eigen::VectorXd StandardErrors(const LeastSquaresSolution& solution, Eigen::Index observations) {
+  const auto p = solution.q.size();
+  if (!solution.full_rank)
+    return Eigen::VectorXd::Constant(p, std::numeric_limits<double>::quiet_NaN());
+  const double variance =
+      solution.rss / static_cast<double>(std::max<Eigen::Index>(1, observations - p));
+  // A diagonal element of the inverse of a positive definite matrix is positive; rounding
+  // may leave a tiny negative one, read as 0.
+  return (variance * solution.unscaled_covariance.diagonal().array()).cwiseMax(0.0).sqrt().matrix();
 }
 
 LeastSquaresSolution SolveLeastSquares(const Residuals& residuals,

@@ -31,9 +31,13 @@ struct LeastSquaresSolution {
   // parameters' covariance.
   Eigen::MatrixXd unscaled_covariance;
   bool full_rank = false;
-  int iterations = 0;
   bool usable = false;  // finite cost and parameters
 };
+
+// The parameters' standard errors from `observations` residuals:
+// sqrt(diag((J^T J)^-1) rss / (observations - p)), NaN for every parameter where J's columns
+// are dependent (an undetermined parameter never reads as known exactly).
+Eigen::VectorXd StandardErrors(const LeastSquaresSolution& solution, Eigen::Index observations);
 
 // Minimises ||r(q)||^2 from `start` within the box [lower, upper] by Levenberg-Marquardt with
 // Marquardt's diagonal scaling: each step solves (J^T J + lambda diag(J^T J)) dq = -J^T r

@@ -175,11 +175,10 @@ ActuatorFit Solve(Lag lag,
   fit.samples = static_cast<int>(r.size());
   fit.fit_percent = 100.0 * (1.0 - std::sqrt(rss / total));
   fit.residual_lag1 = rss > 0.0 ? lag1 / rss : 0.0;
-  const double variance = rss / std::max(1, fit.samples - p);
+  const Eigen::VectorXd se = fitting::StandardErrors(solution, r.size());
   for (int i = 0; i < p; ++i) {
-    fit.parameters.push_back(fitting::MakeEstimate(
-        names[static_cast<std::size_t>(i)], q(i),
-        std::sqrt(std::max(0.0, variance * solution.unscaled_covariance(i, i))), fit.samples - p));
+    fit.parameters.push_back(
+        fitting::MakeEstimate(names[static_cast<std::size_t>(i)], q(i), se(i), fit.samples - p));
   }
   return fit;
 }
@@ -256,12 +255,10 @@ void FreeResponses(const std::vector<Window>& windows,
       const double dt = static_cast<double>(k) / w.rate_hz - t0;
       const double fall = dt > 0.0 ? std::exp(-dt / tau) : 1.0;
       r(at) = w.deviation(static_cast<Eigen::Index>(k)) - size * (1.0 - fall);
-      if (jacobian != nullptr && dt > 0.0) {
+      if (jacobian != nullptr && dt > 0.0) {  // before t0_i the row is 0
         (*jacobian)(at, 0) = size * fall * dt / (tau * tau);
         (*jacobian)(at, own) = size * fall / tau;
         (*jacobian)(at, own + 1) = -(1.0 - fall);
-      } else if (jacobian != nullptr) {
-        (*jacobian)(at, own + 1) = 0.0;
       }
     }
   }
@@ -398,13 +395,11 @@ ActuatorFit FitFeedActuator(const DynamicsSeries& series,
   fit.samples = samples;
   const double rss = solution.rss;
   fit.fit_percent = 100.0 * (1.0 - std::sqrt(rss / total));
-  const double tau = solution.q(0);
-  const double c = solution.unscaled_covariance(0, 0);
-  fit.parameters = {
-      fitting::MakeEstimate(
-          "tau_s", tau, std::sqrt(std::max(0.0, c * rss / std::max(1, samples - 1))), samples - 1),
-      fitting::MakeEstimate("delay_s", assumed_delay_s, 0.0, samples - 1),
-      fitting::MakeEstimate("gain", 1.0, 0.0, samples - 1)};
+  const auto dof = samples - static_cast<int>(solution.q.size());
+  fit.parameters = {fitting::MakeEstimate("tau_s", solution.q(0),
+                                          fitting::StandardErrors(solution, samples)(0), dof),
+                    fitting::MakeEstimate("delay_s", assumed_delay_s, 0.0, dof),
+                    fitting::MakeEstimate("gain", 1.0, 0.0, dof)};
   fit.delay_assumed = true;
   fit.residual_lag1 = std::nan("");
   std::ostringstream assumed;

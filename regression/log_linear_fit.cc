@@ -87,8 +87,10 @@ Eigen::VectorXd HatValues(const Eigen::MatrixXd& x, const LinearFit& f) {
   return ((x * f.inverse_gram).array() * x.array()).rowwise().sum();
 }
 
-// The fit on the rows an influence screen ended with, and their largest hat value.
+// The rows an influence screen ended with (their design), the fit on them and their largest
+// hat value.
 struct ScreenedFit {
+  Eigen::MatrixXd x;
   LinearFit fit;
   double max_leverage = 0.0;
 };
@@ -103,7 +105,7 @@ std::optional<ScreenedFit> InfluenceScreen(const LogLinearDesign& d,
                                            std::vector<Discarded>& discarded) {
   const auto p = d.x.cols();
   while (static_cast<Eigen::Index>(keep.size()) > p + 2) {
-    const Eigen::MatrixXd x = Rows(d.x, keep);
+    Eigen::MatrixXd x = Rows(d.x, keep);
     const Eigen::VectorXd y = Rows(y_all, keep);
     LinearFit f = FitLinear(x, y);
     if (!f.full_rank) return std::nullopt;
@@ -118,7 +120,9 @@ std::optional<ScreenedFit> InfluenceScreen(const LogLinearDesign& d,
           e(i) * e(i) * h(i) / (static_cast<double>(p) * s2 * std::pow(1.0 - h(i), 2));
       if (cook > worst_d) worst_d = cook, worst = i;
     }
-    if (!(worst_d > s.max_cooks_distance)) return ScreenedFit{std::move(f), h.maxCoeff()};
+    if (!(worst_d > s.max_cooks_distance)) {
+      return ScreenedFit{std::move(x), std::move(f), h.maxCoeff()};
+    }
     discarded.push_back({d.rows[static_cast<std::size_t>(keep[static_cast<std::size_t>(worst)])],
                          "high influence: Cook's distance " + Number(worst_d, 3) + " (leverage " +
                              Number(h(worst), 3) + "), above " + Number(s.max_cooks_distance)});
@@ -148,9 +152,10 @@ std::vector<int> FitLogLinear(const LogLinearDesign& d,
             [](const Discarded& a, const Discarded& b) { return a.row < b.row; });
   if (TooFew(fit, keep.size(), p)) return {};
   if (!screened) {
-    const Eigen::MatrixXd x = Rows(d.x, keep);
-    screened = ScreenedFit{FitLinear(x, Rows(y, keep)), 0.0};
-    if (screened->fit.full_rank) screened->max_leverage = HatValues(x, screened->fit).maxCoeff();
+    Eigen::MatrixXd x = Rows(d.x, keep);
+    LinearFit f = FitLinear(x, Rows(y, keep));
+    const double max_leverage = f.full_rank ? HatValues(x, f).maxCoeff() : 0.0;
+    screened = ScreenedFit{std::move(x), std::move(f), max_leverage};
   }
   const LinearFit& f = screened->fit;
   fit.max_leverage = screened->max_leverage;
@@ -162,7 +167,7 @@ std::vector<int> FitLogLinear(const LogLinearDesign& d,
   std::vector<double> values;
   values.reserve(keep.size());
   for (const int k : keep) values.push_back(d.value[static_cast<std::size_t>(k)]);
-  Eigen::ArrayXd law = (Rows(d.x, keep) * f.coefficients).array();
+  Eigen::ArrayXd law = (screened->x * f.coefficients).array();
   for (double& v : law) v = std::exp(v);
   const Eigen::Map<const Eigen::ArrayXd> v(values.data(), static_cast<Eigen::Index>(values.size()));
   const double rss = (v - law).square().sum();

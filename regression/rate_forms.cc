@@ -137,8 +137,7 @@ bool RSpaceSolve(const Columns& c, Eigen::VectorXd& q, Eigen::VectorXd& se, doub
   if (!solution.usable) return false;
   q = solution.q;
   rss = solution.rss;
-  const double variance = rss / std::max<double>(1.0, static_cast<double>(c.r.size() - q.size()));
-  se = (variance * solution.unscaled_covariance.diagonal().array()).max(0.0).sqrt().matrix();
+  se = fitting::StandardErrors(solution, c.r.size());
   return true;
 }
 

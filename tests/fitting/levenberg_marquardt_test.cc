@@ -68,6 +68,11 @@ TEST(SolveLeastSquares, CovarianceOfALineIsTheInverseGram) {
   EXPECT_NEAR(solution.unscaled_covariance(1, 1), 1.0 / sxx, 1e-12);
   EXPECT_NEAR(solution.unscaled_covariance(0, 0), 1.0 / n + mean_t * mean_t / sxx, 1e-12);
   EXPECT_NEAR(solution.unscaled_covariance(0, 1), -mean_t / sxx, 1e-12);
+  // Simple regression's standard error of the slope, s / sqrt(Sxx), s^2 = RSS / (n - 2); the
+  // RSS at the solver's line is the least-squares RSS to well within 1e-9 of itself.
+  const double s2 = (y - x * exact).squaredNorm() / (n - 2.0);
+  EXPECT_NEAR(StandardErrors(solution, y.size())(1), std::sqrt(s2 / sxx),
+              1e-9 * std::sqrt(s2 / sxx));
 }
 
 TEST(SolveLeastSquares, TheBoxHoldsTheOptimumAtItsBound) {
@@ -96,6 +101,9 @@ TEST(SolveLeastSquares, DependentColumnsGiveNaNCovariance) {
   EXPECT_NEAR(solution.q(0) + solution.q(1), 1.5, 1e-12);
   EXPECT_FALSE(solution.full_rank);
   EXPECT_TRUE(std::isnan(solution.unscaled_covariance(0, 0)));
+  // Neither parameter is known: NaN, not a standard error of 0.
+  const Eigen::VectorXd se = StandardErrors(solution, y.size());
+  EXPECT_TRUE(std::isnan(se(0)) && std::isnan(se(1)));
 }
 
 }  // namespace
