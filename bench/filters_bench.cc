@@ -18,14 +18,17 @@
 #include <fstream>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "acquisition/recording.h"
 #include "bench/bench_support.h"
 #include "bench/long_log.h"
+#include "core/simd.h"
 #include "filters/decimator.h"
 #include "filters/fir.h"
 #include "filters/iir.h"
+#include "filters/kernels.h"
 #include "model/model_file.h"
 #include "pipeline/synth_recording.h"
 #include "regression/analysis_series.h"
@@ -52,14 +55,28 @@ struct ChannelRun {
   double chain_s = 0.0;   // time in the filters, the blocks' generation left out
 };
 
-// One channel through the chain, streamed in blocks.
-ChannelRun RunChannel(std::size_t c, std::size_t samples) {
+// Four partial sums, as NumPy's pairwise sum does not wait on one running total either.
+double Sum(const std::vector<double>& v) {
+  double s[4] = {};
+  std::size_t k = 0;
+  for (; k + 4 <= v.size(); k += 4) {
+    for (std::size_t j = 0; j < 4; ++j) s[j] += v[k + j];
+  }
+  for (; k < v.size(); ++k) s[0] += v[k];
+  return (s[0] + s[1]) + (s[2] + s[3]);
+}
+
+// One channel through the chain in `kernels`, streamed in blocks.
+ChannelRun RunChannel(std::size_t c,
+                      std::size_t samples,
+                      const drillkit::filters::FilterKernels& kernels) {
   drillkit::filters::Decimator decimate(kFactor, drillkit::filters::AntiAliasPreset(kRateHz),
-                                        kRateHz);
+                                        kRateHz, kernels);
   drillkit::filters::FirFilter fir(
       drillkit::filters::FirLowPass(drillkit::filters::kDepthFilterOrder,
-                                    drillkit::filters::kDepthFilterCutoffHz, kRateHz / kFactor));
-  std::vector<double> in(kBlock), low, smooth;
+                                    drillkit::filters::kDepthFilterCutoffHz, kRateHz / kFactor),
+      kernels);
+  std::vector<double> in(kBlock), low, smooth, rate;
   ChannelRun run;
   double previous = 0.0;
   bool first = true;
@@ -75,12 +92,16 @@ ChannelRun RunChannel(std::size_t c, std::size_t samples) {
       if (first) fir.SetSteadyState(low[0]);
       smooth.resize(low.size());
       fir.ProcessBlock(low, smooth);
-      for (const double z : smooth) {
-        if (!first) run.checksum += (z - previous) * kRateHz / kFactor * 3600.0;  // ft/hr
-        run.checksum += z;
-        previous = z;
-        first = false;
+      // The rate by first difference (ft/hr) into its own series, as the peer's np.diff,
+      // and both series summed, as its .sum().
+      rate.resize(smooth.size());
+      for (std::size_t k = 0; k < smooth.size(); ++k) {
+        rate[k] = (smooth[k] - previous) * kRateHz / kFactor * 3600.0;
+        previous = smooth[k];
       }
+      if (first) rate[0] = 0.0;
+      first = false;
+      run.checksum += Sum(rate) + Sum(smooth);
     }
     run.chain_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
@@ -89,14 +110,18 @@ ChannelRun RunChannel(std::size_t c, std::size_t samples) {
 
 // The chain over every channel, `threads` channels at a time: the checksums' sum, and the
 // filter time of the busiest thread (the parallel run's critical path).
-ChannelRun RunChain(std::size_t channels, std::size_t samples, unsigned threads) {
+ChannelRun RunChain(
+    std::size_t channels,
+    std::size_t samples,
+    unsigned threads,
+    const drillkit::filters::FilterKernels& kernels = drillkit::filters::ActiveKernels()) {
   std::vector<ChannelRun> runs(channels);
   std::vector<double> busy(threads, 0.0);
   std::vector<std::thread> pool;
   for (unsigned t = 0; t < threads; ++t) {
     pool.emplace_back([&, t] {
       for (std::size_t c = t; c < channels; c += threads) {
-        runs[c] = RunChannel(c, samples);
+        runs[c] = RunChannel(c, samples, kernels);
         busy[t] += runs[c].chain_s;
       }
     });
@@ -150,13 +175,26 @@ int main(int argc, char** argv) {
   Row("drillkit chain, 1 thread, 1/10 length", total / 10, tenth, "");
   const Measurement one = InChild([&] { return RunChain(channels, samples, 1).chain_s; });
   const Measurement all = InChild([&] { return RunChain(channels, samples, cores).chain_s; });
+  // Every vector target this CPU runs, one thread each (the active one is the run above).
+  std::vector<std::pair<std::string, Measurement>> targets;
+  for (const drillkit::SimdTarget target : drillkit::SupportedSimdTargets()) {
+    const auto& kernels = drillkit::filters::KernelsFor(target);
+    targets.emplace_back(std::string(drillkit::SimdTargetName(target)),
+                         InChild([&] { return RunChain(channels, samples, 1, kernels).chain_s; }));
+  }
   const Peer scipy = RunPeer("chain " + std::to_string(samples) + " " + std::to_string(channels));
-  Row("drillkit chain, 1 thread", total, one, "");
-  Row("drillkit chain, all threads", total, all, "");
+  const std::string active(drillkit::SimdTargetName(drillkit::ActiveSimdTarget()));
+  Row(("drillkit chain, 1 thread (" + active + ")").c_str(), total, one, "");
+  Row(("drillkit chain, all threads (" + active + ")").c_str(), total, all, "");
+  for (const auto& [name, m] : targets)
+    Row(("drillkit chain, 1 thread, " + name + " kernels").c_str(), total, m, "");
   if (scipy.ok) {
     Row("SciPy sosfilt/lfilter chain", total, scipy.m, "");
     std::printf("  ratio: %.1fx SciPy's throughput on 1 thread, %.1fx on all\n",
                 scipy.m.wall_s / one.wall_s, scipy.m.wall_s / all.wall_s);
+    for (const auto& [name, m] : targets)
+      std::printf("  ratio with the %s kernels: %.1fx on 1 thread\n", name.c_str(),
+                  scipy.m.wall_s / m.wall_s);
     const double ours = RunChain(channels, std::min<std::size_t>(samples, 200000), 1).checksum;
     const Peer check = RunPeer("chain " + std::to_string(std::min<std::size_t>(samples, 200000)) +
                                " " + std::to_string(channels));

@@ -10,6 +10,7 @@
 #include "cli/commands.h"
 #include "cli/help.h"
 #include "core/exit_code.h"
+#include "core/simd.h"
 #include "core/standard_io.h"
 #include "core/suggest.h"
 #include "core/version.h"
@@ -51,11 +52,21 @@ std::string NamingStandardInput(std::string line, const std::string& standard_in
   return line;
 }
 
+// The version, and which of the vector kernels this CPU runs (core/simd.h).
+std::string VersionText() {
+  std::string supported;
+  for (const SimdTarget target : SupportedSimdTargets())
+    supported += (supported.empty() ? "" : ", ") + std::string(SimdTargetName(target));
+  return std::string("drillkit ") + kVersion +
+         "\nvector kernels: " + std::string(SimdTargetName(ActiveSimdTarget())) +
+         " (this CPU runs " + supported + "; DRILLKIT_SIMD chooses)";
+}
+
 }  // namespace
 
 int RunDrillkit(const std::vector<std::string>& argv) {
   CLI::App app("drillkit: models of rotary blasthole drills from field data", "drillkit");
-  app.set_version_flag("--version", std::string("drillkit ") + kVersion);
+  app.set_version_flag("--version", VersionText);
   app.require_subcommand(1);
   AddModelCommands(app);
   AddStrataCommands(app);

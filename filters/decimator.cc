@@ -4,7 +4,6 @@
 #include <string>
 
 #include "core/error.h"
-#include "filters/dot.h"
 #include "filters/response.h"
 
 namespace drillkit::filters {
@@ -21,8 +20,11 @@ std::vector<double> RowMajor(const Eigen::MatrixXd& m) {
 
 }  // namespace
 
-Decimator::Decimator(int factor, SosCoefficients anti_alias, double sample_rate_hz)
-    : factor_(factor), states_(2 * anti_alias.size()) {
+Decimator::Decimator(int factor,
+                     SosCoefficients anti_alias,
+                     double sample_rate_hz,
+                     const FilterKernels& kernels)
+    : factor_(factor), states_(2 * anti_alias.size()), kernels_(&kernels) {
   if (factor < 1) throw Error("the decimation factor must be at least 1");
   const double new_nyquist_hz = 0.5 * sample_rate_hz / factor;
   const double corner_hz = Summarize(anti_alias, sample_rate_hz).minus3db_hz;
@@ -58,20 +60,26 @@ Decimator::Decimator(int factor, SosCoefficients anti_alias, double sample_rate_
   power[0] = Eigen::MatrixXd::Identity(n, n);
   for (Eigen::Index k = 1; k <= m; ++k)
     power[static_cast<std::size_t>(k)] = a * power[static_cast<std::size_t>(k - 1)];
-  Eigen::MatrixXd weights(n + 1, m);
+  // Rows: the output, then the states; columns: the inputs, then the states before.
+  Eigen::MatrixXd form(n + 1, m + n);
   for (Eigen::Index j = 0; j < m; ++j) {
-    weights(0, j) =
+    form(0, j) =
         j + 1 < m ? (u_state * power[static_cast<std::size_t>(m - 2 - j)] * b)(0) : u_input;
-    weights.col(j).tail(n) = power[static_cast<std::size_t>(m - 1 - j)] * b;
+    form.col(j).tail(n) = power[static_cast<std::size_t>(m - 1 - j)] * b;
   }
+  form.block(0, m, 1, n) = u_state * power[static_cast<std::size_t>(m - 1)];
+  form.block(1, m, n, n) = power[static_cast<std::size_t>(m)];
+  const std::size_t stride = (states_ + 1 + 7) / 8 * 8;
+  columns_.assign(stride * static_cast<std::size_t>(m + n), 0.0);
+  for (Eigen::Index c = 0; c < form.cols(); ++c) {
+    for (Eigen::Index r = 0; r <= n; ++r)
+      columns_[static_cast<std::size_t>(c) * stride + static_cast<std::size_t>(r)] = form(r, c);
+  }
+  stride_ = stride;
   step_a_ = RowMajor(a);
   step_b_.assign(b.data(), b.data() + n);
-  advance_ = RowMajor(power[static_cast<std::size_t>(m)]);
-  input_weights_ = RowMajor(weights);
-  const Eigen::RowVectorXd out_state = u_state * power[static_cast<std::size_t>(m - 1)];
-  out_state_.assign(out_state.data(), out_state.data() + n);
   state_.assign(states_, 0.0);
-  next_state_.assign(states_, 0.0);
+  scratch_.assign(stride, 0.0);
   pending_.reserve(static_cast<std::size_t>(factor));
 }
 
@@ -90,79 +98,11 @@ void Decimator::SetSteadyState(double level) {
   state_.assign(s.data(), s.data() + n);
 }
 
-namespace {
-
-// Blocks of M inputs through the block state-space form with N states, both known at
-// compile time (the thesis's filters and factors), so that the loops unroll: the inputs'
-// n + 1 dot products run in two interleaved partial sums each, which keeps the adder busy.
-template <std::size_t M, std::size_t N>
-void AdvanceFixed(const double* x,
-                  std::size_t blocks,
-                  const double* weights,
-                  const double* out_state,
-                  const double* advance,
-                  double* state,
-                  std::vector<double>& out) {
-  double s[N];
-  std::copy(state, state + N, s);
-  for (std::size_t k = 0; k < blocks; ++k, x += M) {
-    double even[N + 1] = {}, odd[N + 1] = {};
-    for (std::size_t j = 0; j + 1 < M; j += 2) {
-      for (std::size_t r = 0; r <= N; ++r) {
-        even[r] += weights[r * M + j] * x[j];
-        odd[r] += weights[r * M + j + 1] * x[j + 1];
-      }
-    }
-    if constexpr (M % 2 == 1) {
-      for (std::size_t r = 0; r <= N; ++r) even[r] += weights[r * M + M - 1] * x[M - 1];
-    }
-    double y = even[0] + odd[0];
-    for (std::size_t c = 0; c < N; ++c) y += out_state[c] * s[c];
-    out.push_back(y);
-    double next[N];
-    for (std::size_t r = 0; r < N; ++r) {
-      next[r] = even[r + 1] + odd[r + 1];
-      for (std::size_t c = 0; c < N; ++c) next[r] += advance[r * N + c] * s[c];
-    }
-    std::copy(next, next + N, s);
-  }
-  std::copy(s, s + N, state);
-}
-
-// Any factor and order.
-void AdvanceAny(const double* x,
-                std::size_t blocks,
-                std::size_t m,
-                std::size_t n,
-                const double* weights,
-                const double* out_state,
-                const double* advance,
-                double* state,
-                double* next,
-                std::vector<double>& out) {
-  for (std::size_t k = 0; k < blocks; ++k, x += m) {
-    out.push_back(Dot(weights, x, m) + Dot(out_state, state, n));
-    for (std::size_t r = 0; r < n; ++r)
-      next[r] = Dot(weights + (r + 1) * m, x, m) + Dot(advance + r * n, state, n);
-    std::copy(next, next + n, state);
-  }
-}
-
-}  // namespace
-
 void Decimator::Advance(const double* x, std::size_t blocks, std::vector<double>& out) {
-  out.reserve(out.size() + blocks);
-  const double* w = input_weights_.data();
-  const double* c = out_state_.data();
-  const double* a = advance_.data();
-  double* s = state_.data();
-  // The thesis's chains: the 2-pole anti-alias filter from 100 Hz or 1 kHz to 10 Hz (5.1),
-  // the 4th-order 50 Hz filter from 1 kHz to 200 Hz (6.2).
-  if (states_ == 2 && factor_ == 10) return AdvanceFixed<10, 2>(x, blocks, w, c, a, s, out);
-  if (states_ == 2 && factor_ == 100) return AdvanceFixed<100, 2>(x, blocks, w, c, a, s, out);
-  if (states_ == 4 && factor_ == 5) return AdvanceFixed<5, 4>(x, blocks, w, c, a, s, out);
-  AdvanceAny(x, blocks, static_cast<std::size_t>(factor_), states_, w, c, a, s, next_state_.data(),
-             out);
+  const std::size_t at = out.size();
+  out.resize(at + blocks);
+  const BlockForm form{static_cast<std::size_t>(factor_), states_, stride_, columns_.data()};
+  kernels_->advance_blocks(form, x, blocks, state_.data(), scratch_.data(), out.data() + at);
 }
 
 void Decimator::ProcessBlock(std::span<const double> in, std::vector<double>& out) {

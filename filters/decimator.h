@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "filters/iir.h"
+#include "filters/kernels.h"
 #include "filters/resampler.h"
 
 namespace drillkit::filters {
@@ -20,11 +21,16 @@ namespace drillkit::filters {
 // 1e-15 relative) with no sample-to-sample dependency chain: the inputs' share of a block is
 // n + 1 independent dot products, and only the n-state recurrence from block to block is
 // sequential, so it runs about twice as fast as filtering every sample and keeping one in M.
+// The products run in the vector kernels of filters/kernels.h, rows in lanes.
 class Decimator final : public Resampler {
  public:
   // Throws drillkit::Error for a factor below 1, or when the anti-alias filter's -3 dB
   // point lies at or above the new Nyquist frequency (fs / (2 factor)).
-  Decimator(int factor, SosCoefficients anti_alias, double sample_rate_hz);
+  // The block products run in `kernels` (the active target's unless a test or bench chooses).
+  Decimator(int factor,
+            SosCoefficients anti_alias,
+            double sample_rate_hz,
+            const FilterKernels& kernels = ActiveKernels());
 
   void Reset();
   // Starts the filter in its steady state for `level`.
@@ -45,13 +51,14 @@ class Decimator final : public Resampler {
   std::size_t states_;          // n = 2 x sections
   std::vector<double> step_a_;  // A, n x n row-major, and B, n: the single step
   std::vector<double> step_b_;
-  std::vector<double> advance_;  // A^M, n x n row-major
-  // (n + 1) x M row-major: row 0 the output's input weights (C A^(M-2-j) B for j < M-1,
-  // D for j = M-1), row 1 + r state r's (row r of A^(M-1-j) B).
-  std::vector<double> input_weights_;
-  std::vector<double> out_state_;  // C A^(M-1), n
+  // The block form's columns (BlockForm): input j's weights, row 0 the output's
+  // (C A^(M-2-j) B for j < M-1, D for j = M-1) and row 1 + r state r's (row r of
+  // A^(M-1-j) B); then state c's, row 0 C A^(M-1) and row 1 + r A^M.
+  std::vector<double> columns_;
+  std::size_t stride_ = 0;  // BlockForm::stride
+  const FilterKernels* kernels_;
   std::vector<double> state_;
-  std::vector<double> next_state_;
+  std::vector<double> scratch_;
   std::vector<double> pending_;  // inputs since the last output, fewer than factor
 };
 

@@ -7,7 +7,6 @@
 #include <utility>
 
 #include "core/error.h"
-#include "filters/dot.h"
 
 namespace drillkit::filters {
 namespace {
@@ -107,8 +106,11 @@ std::vector<double> FirLowPass(
   return h;
 }
 
-FirFilter::FirFilter(std::vector<double> taps)
-    : taps_(std::move(taps)), reversed_(taps_.rbegin(), taps_.rend()), history_(taps_.size(), 0.0) {
+FirFilter::FirFilter(std::vector<double> taps, const FilterKernels& kernels)
+    : taps_(std::move(taps)),
+      reversed_(taps_.rbegin(), taps_.rend()),
+      history_(taps_.size(), 0.0),
+      kernels_(&kernels) {
   if (taps_.empty()) throw Error("a FIR filter needs at least one tap");
 }
 
@@ -137,15 +139,13 @@ void FirFilter::ProcessBlock(std::span<const double> in, std::span<double> out) 
   if (out.size() < in.size()) throw std::logic_error("the output block is shorter than the input");
   if (in.empty()) return;
   // On a straight line, [the taps - 1 newest inputs, oldest first, then the block], each
-  // output is one contiguous dot product with the reversed taps, which the compiler
-  // vectorises; the circular history Process uses is rebuilt from the line's end.
+  // output is one contiguous dot product with the reversed taps (the vector kernels'
+  // correlate); the circular history Process uses is rebuilt from the line's end.
   const std::size_t m = taps_.size();
   line_.resize(m - 1 + in.size());
   for (std::size_t k = 0; k + 1 < m; ++k) line_[k] = history_[(position_ + m - 2 - k) % m];
   std::copy(in.begin(), in.end(), line_.begin() + static_cast<long>(m - 1));
-  for (std::size_t i = 0; i < in.size(); ++i) {
-    out[i] = Dot(reversed_.data(), line_.data() + i, m);
-  }
+  kernels_->correlate(reversed_.data(), m, line_.data(), in.size(), out.data());
   for (std::size_t j = 0; j < m; ++j) history_[j] = line_[line_.size() - 1 - j];
   position_ = 0;
 }

@@ -6,6 +6,8 @@
 #include <string_view>
 #include <vector>
 
+#include "filters/kernels.h"
+
 namespace drillkit::filters {
 
 // Windows for FIR design, symmetric over N taps (n = 0 .. N-1).
@@ -51,10 +53,11 @@ std::vector<double> FirLowPass(int order,
                                double kaiser_beta = 0.0);
 
 // Causal FIR filtering in direct form, per sample or per block, with its history in the
-// object.
+// object. ProcessBlock runs in `kernels` (the active target's unless a test or bench
+// chooses).
 class FirFilter {
  public:
-  explicit FirFilter(std::vector<double> taps);
+  explicit FirFilter(std::vector<double> taps, const FilterKernels& kernels = ActiveKernels());
   void Reset();
   // History as if the input had been `level` forever.
   void SetSteadyState(double level);
@@ -70,6 +73,7 @@ class FirFilter {
   std::vector<double> history_;   // circular, newest at position_
   std::vector<double> line_;      // ProcessBlock's straight copy of history and block
   std::size_t position_ = 0;
+  const FilterKernels* kernels_;
 };
 
 }  // namespace drillkit::filters

@@ -1,7 +1,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+
 #include "core/json_reader.h"
+#include "core/simd.h"
 #include "tests/test_support.h"
 
 namespace drillkit::cli {
@@ -26,6 +29,25 @@ TEST(Cli, VersionAndHelp) {
     EXPECT_EQ(help.exit_code, 0) << args.back();
     EXPECT_THAT(help.out, HasSubstr("Usage"));
   }
+}
+
+// --version names the vector kernels in use: the widest this CPU runs, or DRILLKIT_SIMD's; a
+// target that is unknown (or that the CPU lacks) is one line naming the variable, exit 2.
+TEST(Cli, VersionNamesTheVectorKernels) {
+  std::string widest;
+  for (const SimdTarget target : SupportedSimdTargets()) widest = SimdTargetName(target);
+  EXPECT_THAT(RunDrillkit({"--version"}).out, HasSubstr("vector kernels: " + widest + " ("));
+  setenv("DRILLKIT_SIMD", "baseline", 1);
+  const auto baseline = RunDrillkit({"--version"});
+  setenv("DRILLKIT_SIMD", "avx9", 1);
+  const auto unknown = RunDrillkit({"--version"});
+  unsetenv("DRILLKIT_SIMD");
+  EXPECT_EQ(baseline.exit_code, 0);
+  EXPECT_THAT(baseline.out, HasSubstr("vector kernels: baseline ("));
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_THAT(unknown.err, HasSubstr("drillkit: DRILLKIT_SIMD: avx9: expected a vector target "
+                                     "this CPU runs: baseline"));
+  EXPECT_EQ(LineCount(unknown.err), 1);
 }
 
 TEST(Cli, BadUsageExitsTwo) {
