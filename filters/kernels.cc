@@ -5,23 +5,10 @@
 #include <string>
 
 #include "core/error.h"
+#include "core/vector_lanes.h"
 
 namespace drillkit::filters {
 namespace {
-
-// L doubles in one vector (GCC's vector extension): the compiler lowers it to the
-// instructions of the function it is inlined into, so one body serves every target.
-template <std::size_t L>
-struct VectorOf {
-  typedef double type __attribute__((vector_size(L * sizeof(double))));
-};
-template <std::size_t L>
-using Vector = typename VectorOf<L>::type;
-
-template <std::size_t L>
-[[gnu::always_inline]] inline void Load(Vector<L>& v, const double* from) {
-  std::memcpy(&v, from, sizeof v);
-}
 
 // Lanes over outputs: L consecutive outputs share each tap, two groups of them at a time and
 // the taps in two partial sums, so that four multiply-adds are in flight.

@@ -1,0 +1,23 @@
+#pragma once
+
+#include <cstddef>
+#include <cstring>
+
+namespace drillkit {
+
+// L doubles in one vector (GCC's and Clang's vector extension). The compiler lowers it to
+// the instructions of the function it is inlined into, so one body, inlined into functions
+// compiled for each SimdTarget (core/simd.h), serves every target.
+template <std::size_t L>
+struct VectorOf {
+  typedef double type __attribute__((vector_size(L * sizeof(double))));
+};
+template <std::size_t L>
+using Vector = typename VectorOf<L>::type;
+
+template <std::size_t L>
+[[gnu::always_inline]] inline void Load(Vector<L>& v, const double* from) {
+  std::memcpy(&v, from, sizeof v);
+}
+
+}  // namespace drillkit
