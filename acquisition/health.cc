@@ -1,10 +1,102 @@
 #include "acquisition/health.h"
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
+#include <string>
 
+#include "core/error.h"
 #include "core/settings_check.h"
+#include "core/vector_lanes.h"
 
 namespace drillkit::acquisition {
+namespace {
+
+constexpr std::size_t kChunk = 8;
+// The chunk kernel's state.
+enum State { kTypical, kQuantum, kSpikeFactor, kClip };
+// The chunk weights (ChannelHealth's chunk_weights_), for the typical jump t_i before chunk
+// sample i from t before the chunk and the absolute jumps a_j: t_i = (1 - w)^i t +
+// sum_{j<i} w (1 - w)^(i-1-j) a_j. They hold (1 - w)^i for i < 8, then for each j < 8 the
+// column w (1 - w)^(i-1-j) over i (0 for i <= j), then the weights of t_8, w (1 - w)^(7-j),
+// and (1 - w)^8.
+constexpr std::size_t kAfter = kChunk * (kChunk + 1);
+constexpr std::size_t kAfterPower = kAfter + kChunk;
+
+// Whether the 8 samples values[0..8) (values[-1] and values[-2] the two before, already
+// judged) are all as AddBlock's scalar loop finds an ordinary sample: finite, within full
+// scale, a jump of 0 or at least the quantum, and no spike (the jump before and this one both
+// beyond spike_factor times the typical jump). The typical jumps come from the closed form,
+// so that from chunk to chunk only one multiply-add waits on the one before, and no branch
+// depends on the data. L lanes a vector, 8 / L vectors. `repeats` has bit i set where sample
+// i repeats the one before (for the flat runs, which the caller follows).
+template <std::size_t L>
+[[gnu::always_inline]] inline bool OrdinaryChunk(const double* weights,
+                                                 const double* values,
+                                                 const double* normalised,
+                                                 const double* state,
+                                                 double* typical_after,
+                                                 unsigned* repeats) {
+  using Lanes = Vector<L>;
+  using Mask = drillkit::Mask<L>;
+  constexpr long long kMagnitude = 0x7fffffffffffffff;
+  double sizes[kChunk];
+  double shares[2] = {0.0, 0.0};  // the jumps' share of t_8, in two partial sums
+  unsigned repeat = 0;
+  for (std::size_t j = 0; j < kChunk; ++j) {
+    sizes[j] = std::abs(values[j] - values[j - 1]);
+    shares[j % 2] += weights[kAfter + j] * sizes[j];
+    repeat |= static_cast<unsigned>(sizes[j] == 0.0) << j;
+  }
+  const double quantum = state[kQuantum];
+  Mask all = ~Mask{};
+  for (std::size_t h = 0; h < kChunk; h += L) {
+    Lanes x, before, twice_before, norm, typical, column;
+    Load<L>(x, values + h);
+    Load<L>(before, values + h - 1);
+    Load<L>(twice_before, values + h - 2);
+    Load<L>(norm, normalised + h);
+    Load<L>(typical, weights + h);
+    typical *= state[kTypical];
+    for (std::size_t j = 0; j < h + L - 1; ++j) {
+      Load<L>(column, weights + kChunk * (j + 1) + h);
+      typical += column * sizes[j];
+    }
+    const Lanes size = reinterpret_cast<Lanes>(reinterpret_cast<Mask>(x - before) & kMagnitude);
+    const Lanes size_before =
+        reinterpret_cast<Lanes>(reinterpret_cast<Mask>(before - twice_before) & kMagnitude);
+    const Lanes norm_size = reinterpret_cast<Lanes>(reinterpret_cast<Mask>(norm) & kMagnitude);
+    const Mask larger = typical > quantum;
+    const Lanes floor =
+        reinterpret_cast<Lanes>((larger & reinterpret_cast<Mask>(typical)) |
+                                (~larger & reinterpret_cast<Mask>(quantum - Lanes{})));
+    const Lanes limit = state[kSpikeFactor] * floor;
+    all &= (x - x == 0.0) & (norm_size < state[kClip]) & ((size == 0.0) | (size >= quantum)) &
+           ~((size_before > limit) & (size > limit));
+  }
+  long long every = -1;
+  for (std::size_t i = 0; i < L; ++i) every &= all[i];
+  *typical_after = (shares[0] + shares[1]) + weights[kAfterPower] * state[kTypical];
+  *repeats = repeat;
+  return every != 0;
+}
+
+bool OrdinaryChunkBaseline(
+    const double* w, const double* v, const double* n, const double* s, double* t, unsigned* r) {
+  return OrdinaryChunk<2>(w, v, n, s, t, r);
+}
+#if defined(__x86_64__)
+[[gnu::target("avx2,fma")]] bool OrdinaryChunkAvx2(
+    const double* w, const double* v, const double* n, const double* s, double* t, unsigned* r) {
+  return OrdinaryChunk<4>(w, v, n, s, t, r);
+}
+[[gnu::target("avx512f")]] bool OrdinaryChunkAvx512(
+    const double* w, const double* v, const double* n, const double* s, double* t, unsigned* r) {
+  return OrdinaryChunk<4>(w, v, n, s, t, r);
+}
+#endif
+
+}  // namespace
 
 const char* ProblemName(Problem problem) {
   switch (problem) {
@@ -22,10 +114,30 @@ const char* ProblemName(Problem problem) {
   return "unknown";
 }
 
-ChannelHealth::ChannelHealth(HealthSettings settings, bool detect_flat)
+ChannelHealth::ChannelHealth(HealthSettings settings, bool detect_flat, SimdTarget target)
     : settings_(settings),
       detect_flat_(detect_flat),
-      steady_weight_(1.0 / settings.spike_memory_samples) {}
+      steady_weight_(1.0 / settings.spike_memory_samples),
+      chunk_kernel_(OrdinaryChunkBaseline) {
+  const double keep = 1.0 - steady_weight_;
+  double power = 1.0;
+  for (std::size_t i = 0; i < kChunk; ++i, power *= keep) chunk_weights_[i] = power;
+  chunk_weights_[kAfterPower] = power;
+  for (std::size_t j = 0; j < kChunk; ++j) {
+    double share = steady_weight_;
+    for (std::size_t i = j + 1; i < kChunk; ++i, share *= keep)
+      chunk_weights_[kChunk * (j + 1) + i] = share;
+    chunk_weights_[kAfter + j] = share;
+  }
+  const std::vector<SimdTarget> supported = SupportedSimdTargets();
+  if (std::find(supported.begin(), supported.end(), target) == supported.end()) {
+    throw Error("this CPU does not run the " + std::string(SimdTargetName(target)) + " kernels");
+  }
+#if defined(__x86_64__)
+  if (target == SimdTarget::kAvx2) chunk_kernel_ = OrdinaryChunkAvx2;
+  if (target == SimdTarget::kAvx512) chunk_kernel_ = OrdinaryChunkAvx512;
+#endif
+}
 
 void ChannelHealth::Record(Problem problem, std::int64_t sample, double index) {
   if (!spans_.empty()) {
@@ -122,7 +234,40 @@ void ChannelHealth::AddBlock(std::span<const double> values,
     finite_run_ = run;
     count_ = k;
   };
+  double chunk_state[] = {0.0, 0.0, factor, clip};
   for (std::size_t i = 0; i < values.size(); ++i) {
+    // kChunk samples at once, each judged as below, when they are all ordinary and no flat
+    // run can reach flat_min_s inside them; otherwise they go one by one below.
+    while (i >= 2 && i + kChunk <= values.size() && run >= 2 && run >= memory &&
+           last_spike_ < k - 1 && !flat_reported_) {
+      chunk_state[kTypical] = typical;
+      chunk_state[kQuantum] = quantum_;
+      double typical_after = 0.0;
+      unsigned repeats = 0;
+      if (!chunk_kernel_(chunk_weights_.data(), values.data() + i, normalised.data() + i,
+                         chunk_state, &typical_after, &repeats) ||
+          (repeats != 0 && detect_flat_ &&
+           index[i + kChunk - 1] - flat_start_ >= settings_.flat_min_s)) {
+        break;
+      }
+      // The flat run is the last changed sample's, or goes on through the chunk.
+      const unsigned changed = ~repeats & ((1u << kChunk) - 1);
+      if (changed != 0) {
+        const auto lane = static_cast<std::size_t>(std::bit_width(changed) - 1);
+        flat_value_ = values[i + lane];
+        flat_first_ = k + static_cast<std::int64_t>(lane);
+        flat_start_ = index[i + lane];
+      }
+      typical = typical_after;
+      before_previous = values[i + kChunk - 2];
+      previous = values[i + kChunk - 1];
+      previous_jump = previous - before_previous;
+      previous_index_ = index[i + kChunk - 1];
+      run += static_cast<std::int64_t>(kChunk);
+      k += static_cast<std::int64_t>(kChunk);
+      i += kChunk;
+    }
+    if (i >= values.size()) break;
     const double value = values[i];
     const double jump = value - previous;
     const double limit = factor * std::max(typical, quantum_);

@@ -1,10 +1,13 @@
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <span>
 #include <string>
 #include <vector>
+
+#include "core/simd.h"
 
 namespace drillkit::acquisition {
 
@@ -42,12 +45,18 @@ struct HealthSettings {
 // recording is never called a spike.
 class ChannelHealth {
  public:
-  // `detect_flat` false for channels that are constant by design (set-points).
-  explicit ChannelHealth(HealthSettings settings = {}, bool detect_flat = true);
+  // `detect_flat` false for channels that are constant by design (set-points). AddBlock's
+  // vector kernel is `target`'s (the active one unless a test chooses); throws
+  // drillkit::Error when this CPU lacks it.
+  explicit ChannelHealth(HealthSettings settings = {},
+                         bool detect_flat = true,
+                         SimdTarget target = ActiveSimdTarget());
 
   void Add(double value, double normalised, double index);
-  // The same for a block: values[k], normalised[k], index[k]. Keeps the state in locals
-  // over the block, which is several times faster than sample by sample.
+  // The same for a block: values[k], normalised[k], index[k], with the same spans. Keeps the
+  // state in locals over the block, and judges runs of kChunk ordinary samples (finite,
+  // within full scale, changing or not yet flat for long, no spike) in vector lanes, the
+  // typical jump's recurrence over them in closed form.
   void AddBlock(std::span<const double> values,
                 std::span<const double> normalised,
                 std::span<const double> index);
@@ -60,6 +69,16 @@ class ChannelHealth {
 
  private:
   void Record(Problem problem, std::int64_t sample, double index);
+
+  // AddBlock's chunks: kChunk samples judged at once by a vector kernel (health.cc), with
+  // the weights of the closed form of the typical jump's recurrence over a chunk.
+  static constexpr std::size_t kChunk = 8;
+  using ChunkKernel = bool (*)(const double* weights,
+                               const double* values,
+                               const double* normalised,
+                               const double* state,
+                               double* typical_after,
+                               unsigned* repeats);
 
   HealthSettings settings_;
   bool detect_flat_;
@@ -82,6 +101,8 @@ class ChannelHealth {
   double quantum_ = std::numeric_limits<double>::infinity();
   std::int64_t last_spike_ = -2;
   std::int64_t finite_run_ = 0;
+  std::array<double, kChunk*(kChunk + 2) + 1> chunk_weights_{};
+  ChunkKernel chunk_kernel_;
 };
 
 }  // namespace drillkit::acquisition

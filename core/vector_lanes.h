@@ -15,6 +15,14 @@ struct VectorOf {
 template <std::size_t L>
 using Vector = typename VectorOf<L>::type;
 
+// The result of comparing two Vector<L>: -1 in a lane where it holds, 0 where not.
+template <std::size_t L>
+struct MaskOf {
+  typedef long long type __attribute__((vector_size(L * sizeof(long long))));
+};
+template <std::size_t L>
+using Mask = typename MaskOf<L>::type;
+
 template <std::size_t L>
 [[gnu::always_inline]] inline void Load(Vector<L>& v, const double* from) {
   std::memcpy(&v, from, sizeof v);

@@ -1,10 +1,16 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <random>
+#include <span>
+#include <string>
+#include <vector>
 
 #include "acquisition/depth.h"
 #include "acquisition/health.h"
+#include "core/simd.h"
 
 namespace drillkit::acquisition {
 namespace {
@@ -135,6 +141,53 @@ TEST(ChannelHealth, OneStepTogglesAreNotSpikes) {
   health.Add(10.0, 0.1, 5.001);
   ASSERT_EQ(health.spans().size(), 1u);
   EXPECT_EQ(health.spans()[0].problem, Problem::kSpike);
+}
+
+// AddBlock (its vector chunks on every target this CPU runs, its scalar loop between them)
+// finds exactly the spans that Add finds sample by sample, over a 1 kHz channel that has all
+// of it: A/D steps that repeat, noise, spikes, a gap, clipping, a transducer that dies flat
+// and comes back, a hold shorter than flat_min_s, and blocks of awkward sizes. The chunks'
+// typical jump is the recurrence's closed form, equal to it to rounding; no jump here lies
+// within rounding of a spike limit, so the spans are equal exactly.
+TEST(ChannelHealth, BlocksFindTheSpansSampleBySampleFindsOnEveryTarget) {
+  std::mt19937 random(7);
+  std::normal_distribution<double> noise(0.0, 3.0);
+  const double step = 0.5;  // the A/D step: the channel is quantised, so jumps of 0 abound
+  std::vector<double> values, normalised, index;
+  for (int i = 0; i < 60000; ++i) {
+    const double t = 0.001 * i;
+    double v = 800.0 + 200.0 * std::sin(0.7 * t) + noise(random);
+    if (i % 4999 == 17) v += 400.0;                                             // spikes
+    if (i >= 20000 && i < 27000) v = 612.0;                                     // dead for 7 s
+    if (i >= 31000 && i < 34000) v = 700.0;                                     // held for 3 s
+    if (i >= 40000 && i < 40003) v = std::numeric_limits<double>::quiet_NaN();  // a gap
+    values.push_back(std::round(v / step) * step);
+    normalised.push_back(i >= 50000 && i < 50040 ? 1.0 : values.back() / 4000.0);  // clipped
+    index.push_back(t);
+  }
+  ChannelHealth one_by_one;
+  for (std::size_t k = 0; k < values.size(); ++k)
+    one_by_one.Add(values[k], normalised[k], index[k]);
+  ASSERT_GE(one_by_one.spans().size(), 10u);
+  for (const SimdTarget target : SupportedSimdTargets()) {
+    SCOPED_TRACE(std::string(SimdTargetName(target)));
+    ChannelHealth blocks(HealthSettings{}, true, target);
+    for (std::size_t at = 0, size = 1; at < values.size(); at += size, size = size * 3 % 4093 + 1) {
+      size = std::min(size, values.size() - at);
+      blocks.AddBlock(std::span(values).subspan(at, size), std::span(normalised).subspan(at, size),
+                      std::span(index).subspan(at, size));
+    }
+    ASSERT_EQ(blocks.spans().size(), one_by_one.spans().size());
+    for (std::size_t s = 0; s < blocks.spans().size(); ++s) {
+      const InvalidSpan& a = blocks.spans()[s];
+      const InvalidSpan& b = one_by_one.spans()[s];
+      EXPECT_EQ(a.problem, b.problem) << s;
+      EXPECT_EQ(a.first_sample, b.first_sample) << s;
+      EXPECT_EQ(a.last_sample, b.last_sample) << s;
+      EXPECT_EQ(a.start_s, b.start_s) << s;
+      EXPECT_EQ(a.end_s, b.end_s) << s;
+    }
+  }
 }
 
 TEST(ChannelHealth, SetPointsAreNotFlat) {
