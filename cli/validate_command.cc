@@ -38,7 +38,7 @@ void WriteOverlay(const validation::Replay& r, std::ostream& out) {
     out << ",recorded_" << name << ",simulated_" << name;
   out << '\n' << std::setprecision(8);
   for (std::size_t k = 0; k < r.time_s.size(); ++k) {
-    out << r.time_s[k] << ',' << r.depth_ft[k] << ',' << CsvField(r.rock[k]);
+    out << r.time_s[k] << ',' << r.depth_ft[k] << ',' << CsvField(r.RockAt(k));
     for (std::size_t c = 0; c < 4; ++c) {
       out << ',';
       if (std::isfinite(r.recorded[c][k])) out << r.recorded[c][k];

@@ -124,6 +124,43 @@ AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
   double previous_hole_ft = kNaN;
   const auto position = [&](std::size_t m) { return static_cast<double>(m + 1) * ratio - 1.0; };
   bool window_on_bottom = true;
+  // The rows are made as their instants' values come out of the filters, and those values
+  // dropped, so that the series is not held twice. Column c's values (and unknown flags)
+  // from instant `consumed` on.
+  if (info.frames > 0) {
+    series.rows.reserve(static_cast<std::size_t>(static_cast<double>(info.frames) / ratio) + 1);
+  }
+  std::size_t consumed = 0;
+  std::vector<std::size_t> filtered_slot(channels, 0);
+  for (std::size_t i = 0; i < filtered.size(); ++i) filtered_slot[filtered[i]] = i;
+  const auto column = [&](std::size_t c) -> std::vector<double>& {
+    return vibration[c] ? decimated[c] : decimated_filtered[filtered_slot[c]];
+  };
+  const auto emit_rows = [&](std::size_t instants) {
+    std::size_t ready = instants;
+    for (std::size_t c = 0; c < channels; ++c) {
+      ready = std::min(ready, consumed + std::min(column(c).size(), unknown[c].size()));
+    }
+    for (std::size_t m = consumed; m < ready; ++m) {
+      const std::size_t at = m - consumed;
+      const auto value = [&](std::size_t c) { return unknown[c][at] ? kNaN : column(c)[at]; };
+      SeriesRow row;
+      row.feed_psi = value(feed);
+      row.rpm = value(speed);
+      row.rot_psi = value(rot);
+      row.others.reserve(series.other_names.size());
+      for (std::size_t c = 0; c < channels; ++c) {
+        if (c != feed && c != speed && c != rot) row.others.push_back(value(c));
+      }
+      series.rows.push_back(std::move(row));
+    }
+    const auto taken = static_cast<long>(ready - consumed);
+    for (std::size_t c = 0; c < channels; ++c) {
+      column(c).erase(column(c).begin(), column(c).begin() + taken);
+      unknown[c].erase(unknown[c].begin(), unknown[c].begin() + taken);
+    }
+    consumed = ready;
+  };
   acquisition::Block block;
   while (reader.Next(block)) {
     if (also) also(block);
@@ -158,16 +195,10 @@ AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
       }
       previous_hole_ft = hole_ft;
     }
+    emit_rows(hole.size());
   }
   decimator.Flush(decimated_filtered);
-  for (std::size_t i = 0; i < filtered.size(); ++i) {
-    decimated[filtered[i]] = std::move(decimated_filtered[i]);
-  }
-  for (std::size_t c = 0; c < channels; ++c) {
-    for (std::size_t m = 0; m < unknown[c].size() && m < decimated[c].size(); ++m) {
-      if (unknown[c][m]) decimated[c][m] = kNaN;
-    }
-  }
+  emit_rows(hole.size());
   series.warnings = reader.warnings();
   const std::size_t n = hole.size();
   if (n == 0) return series;
@@ -200,15 +231,11 @@ AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
                            off_prefix[static_cast<std::size_t>(from)];
   };
   const double per_hour = analysis_rate_hz * 3600.0;
-  series.rows.reserve(n);
-  for (std::size_t m = 0; m < n; ++m) {
-    SeriesRow row;
+  for (std::size_t m = 0; m < series.rows.size(); ++m) {
+    SeriesRow& row = series.rows[m];
     row.time_s = position(m) / info.sample_rate_hz;
     row.depth_ft = depth[m];
     row.hole_depth_ft = hole[m];
-    row.feed_psi = decimated[feed][m];
-    row.rpm = decimated[speed][m];
-    row.rot_psi = decimated[rot][m];
     row.dist_psi = kNaN;
     row.on_bottom = on_bottom[m];
     const long i = static_cast<long>(m);
@@ -217,10 +244,6 @@ AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
     row.rn_in_per_rev = std::isfinite(row.rate_ft_per_hr) && row.rpm >= settings.min_rpm_for_rn
                             ? row.rate_ft_per_hr / (5.0 * row.rpm)
                             : kNaN;
-    for (std::size_t c = 0; c < channels; ++c) {
-      if (c != feed && c != speed && c != rot) row.others.push_back(decimated[c][m]);
-    }
-    series.rows.push_back(std::move(row));
   }
   // The other channels are unknown inside their invalid spans (a dead bailing-air
   // transducer, say), when the reader watched their health.

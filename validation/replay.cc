@@ -75,6 +75,11 @@ std::vector<Parting> Partings(Channel c, const Replay& r, double rate_hz) {
 
 }  // namespace
 
+const std::string& Replay::RockAt(std::size_t k) const {
+  static const std::string kNone;
+  return rock[k] < 0 ? kNone : rock_ids[static_cast<std::size_t>(rock[k])];
+}
+
 Replay ReplayLog(const regression::AnalysisSeries& series,
                  const model::DrillModel& model,
                  const model::Strata& strata) {
@@ -101,7 +106,14 @@ Replay ReplayLog(const regression::AnalysisSeries& series,
     r.time_s.push_back(row.time_s);
     r.depth_ft.push_back(row.depth_ft);
     const bool inside = row.depth_ft >= strata.top_ft() && row.depth_ft <= strata.bottom_ft();
-    r.rock.push_back(inside ? strata.LayerAt(row.depth_ft).rock_id : "");
+    int rock = -1;
+    if (inside) {
+      const std::string& id = strata.LayerAt(row.depth_ft).rock_id;
+      const auto known = std::find(r.rock_ids.begin(), r.rock_ids.end(), id);
+      rock = static_cast<int>(known - r.rock_ids.begin());
+      if (known == r.rock_ids.end()) r.rock_ids.push_back(id);
+    }
+    r.rock.push_back(rock);
     r.recorded[kFeed].push_back(row.feed_psi);
     r.recorded[kRot].push_back(row.rot_psi);
     r.recorded[kRpm].push_back(row.rpm);
@@ -128,7 +140,7 @@ Replay ReplayLog(const regression::AnalysisSeries& series,
   for (std::size_t k = 0; k < rows.size(); ++k) all[k] = k;
   std::map<std::string, std::vector<std::size_t>> by_rock;
   for (std::size_t k = 0; k < rows.size(); ++k) {
-    if (!r.rock[k].empty()) by_rock[r.rock[k]].push_back(k);
+    if (r.rock[k] >= 0) by_rock[r.RockAt(k)].push_back(k);
   }
   for (int c = 0; c < 4; ++c)
     r.overall[static_cast<std::size_t>(c)] =

@@ -43,7 +43,12 @@ struct Replay {
   bool used_feed_setpoint = false;   // else the measured W drove the feed actuator
   bool used_speed_setpoint = false;  // else the measured N drove the rotary actuator
   std::vector<double> time_s, depth_ft;
-  std::vector<std::string> rock;  // at the log's depth
+  // The rock at the log's depth: an index into rock_ids, -1 outside the strata (a small
+  // number a sample, not a name, so that a long log's replay stays small).
+  std::vector<std::string> rock_ids;
+  std::vector<int> rock;
+  // Sample k's rock id, "" outside the strata.
+  const std::string& RockAt(std::size_t k) const;
   std::array<std::vector<double>, 4> recorded, simulated;
   std::array<ChannelFit, 4> overall;
   std::vector<RockFit> per_rock;
