@@ -241,13 +241,21 @@ bool RecordingReader::Next(Block& block, std::size_t frames) {
   for (std::size_t c = 0; c < outputs_.size(); ++c) {
     if (!minus_inputs_[c] && inputs_[c].affine) affine_.push_back(c);
   }
-  for (std::size_t k = 0; k < got && !affine_.empty(); ++k) {
-    const double* frame = raw_.data() + k * width;  // no channel parsed: no frame to index
+  // In tiles of frames that stay in the first-level cache, a channel at a time within the
+  // tile, so that each output is written in runs, not one value in every stream in turn.
+  constexpr std::size_t kTile = 256;
+  for (std::size_t first = 0; first < got; first += kTile) {
+    const std::size_t last = std::min(got, first + kTile);
     for (const std::size_t c : affine_) {
       const Input& input = inputs_[c];
-      const double raw = frame[input.source_column];
-      block.channels[c][k] = input.scale * raw + input.shift;
-      if (watch_health_) normalised_[c][k] = raw * input.normalised_per_raw;
+      const double* in = raw_.data() + static_cast<std::size_t>(input.source_column);
+      double* value = block.channels[c].data();
+      for (std::size_t k = first; k < last; ++k)
+        value[k] = input.scale * in[k * width] + input.shift;
+      if (!watch_health_) continue;
+      double* normalised = normalised_[c].data();
+      for (std::size_t k = first; k < last; ++k)
+        normalised[k] = in[k * width] * input.normalised_per_raw;
     }
   }
   for (std::size_t c = 0; c < outputs_.size(); ++c) {
