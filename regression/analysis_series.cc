@@ -161,20 +161,18 @@ AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
     }
     consumed = ready;
   };
+  // The block's samples that close an instant's window, and each window's length.
+  std::vector<std::size_t> closes;
+  std::vector<std::int64_t> close_samples;
   acquisition::Block block;
   while (reader.Next(block)) {
     if (also) also(block);
     decimator.ProcessBlock(block.channels, decimated_filtered);
+    closes.clear();
+    close_samples.clear();
     for (std::size_t k = 0; k < block.index.size(); ++k, ++input) {
       window_on_bottom = window_on_bottom && block.on_bottom[k];
       ++window_samples;
-      for (std::size_t c = 0; c < channels; ++c) {
-        const double v = block.channels[c][k];
-        if (vibration[c]) squares[c] += v * v;
-        if (!std::isfinite(v)) settle_left[c] = settle_samples + 1;
-        window_unknown[c] = window_unknown[c] || settle_left[c] > 0;
-        if (settle_left[c] > 0) --settle_left[c];
-      }
       const double hole_ft = block.hole_depth_ft[k];
       const double t = position(hole.size());
       if (static_cast<double>(input) >= t - 1e-9) {
@@ -183,17 +181,51 @@ AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
                            ? hole_ft
                            : previous_hole_ft + after * (hole_ft - previous_hole_ft));
         on_bottom.push_back(window_on_bottom);
-        for (std::size_t c = 0; c < channels; ++c) {
-          unknown[c].push_back(window_unknown[c]);
-          window_unknown[c] = false;
-          if (!vibration[c]) continue;
-          decimated[c].push_back(std::sqrt(squares[c] / static_cast<double>(window_samples)));
-          squares[c] = 0.0;
-        }
+        closes.push_back(k);
+        close_samples.push_back(window_samples);
         window_samples = 0;
         window_on_bottom = true;
       }
       previous_hole_ft = hole_ft;
+    }
+    // Each channel over the block, window by window; a channel with every sample known and
+    // no gap still settling (nearly always) only closes its windows.
+    for (std::size_t c = 0; c < channels; ++c) {
+      const std::vector<double>& v = block.channels[c];
+      const bool rms = vibration[c];
+      int settle = settle_left[c];
+      bool window = window_unknown[c];
+      const bool all_known =
+          settle == 0 && std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
+      const auto judge = [&](std::size_t from, std::size_t to) {  // [from, to)
+        if (all_known) return;
+        for (std::size_t k = from; k < to; ++k) {
+          if (!std::isfinite(v[k])) settle = settle_samples + 1;
+          window = window || settle > 0;
+          if (settle > 0) --settle;
+        }
+      };
+      double sum = squares[c];
+      std::size_t from = 0;
+      for (std::size_t i = 0; i < closes.size(); ++i) {
+        judge(from, closes[i] + 1);
+        unknown[c].push_back(window);
+        window = false;
+        if (rms) {
+          for (std::size_t k = from; k <= closes[i]; ++k) sum += v[k] * v[k];
+          decimated[c].push_back(std::sqrt(sum / static_cast<double>(close_samples[i])));
+          sum = 0.0;
+        }
+        from = closes[i] + 1;
+      }
+      // The samples after the block's last close open the next window.
+      judge(from, v.size());
+      if (rms) {
+        for (std::size_t k = from; k < v.size(); ++k) sum += v[k] * v[k];
+      }
+      settle_left[c] = settle;
+      window_unknown[c] = window;
+      squares[c] = sum;
     }
     emit_rows(hole.size());
   }
