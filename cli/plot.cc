@@ -190,46 +190,50 @@ std::string DataBlock(const std::string& name, const std::vector<std::pair<doubl
 }
 
 std::string ValidationOverlaySvg(const std::string& path, const std::string& title) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, "", "cannot open the validation series");
-  CsvReader csv(in, path);
-  std::vector<std::string> cells;
-  if (!csv.Next(cells) || cells.size() < 11 || cells[0] != "time_s" || cells[1] != "depth_ft" ||
-      cells[2] != "rock" || cells[3] != "recorded_feed_psi") {
-    throw InputError(
-        path, "header",
-        "expected a drillkit validate series (time_s,depth_ft,rock,recorded_feed_psi,...)");
-  }
-  const auto number = [&](std::size_t column) {
-    const std::optional<double> value = acquisition::ParseDecimal(cells[column], false);
-    if (!value) {
+  // Each point of the eight curves (recorded and simulated, four channels) in order, by one
+  // pass over the file: two passes, one to count a curve's points and one to keep every
+  // k-th, hold only the points drawn however long the log.
+  const auto each_point = [&](const auto& visit) {
+    std::ifstream in(path);
+    if (!in) throw InputError(path, "", "cannot open the validation series");
+    CsvReader csv(in, path);
+    std::vector<std::string> cells;
+    if (!csv.Next(cells) || cells.size() < 11 || cells[0] != "time_s" || cells[1] != "depth_ft" ||
+        cells[2] != "rock" || cells[3] != "recorded_feed_psi") {
       throw InputError(
-          path, "line " + std::to_string(csv.line()) + ", column " + std::to_string(column + 1),
-          "expected a number, got \"" + cells[column] + "\"");
+          path, "header",
+          "expected a drillkit validate series (time_s,depth_ft,rock,recorded_feed_psi,...)");
     }
-    return *value;
+    const auto number = [&](std::size_t column) {
+      const std::optional<double> value = acquisition::ParseDecimal(cells[column], false);
+      if (!value) {
+        throw InputError(
+            path, "line " + std::to_string(csv.line()) + ", column " + std::to_string(column + 1),
+            "expected a number, got \"" + cells[column] + "\"");
+      }
+      return *value;
+    };
+    while (csv.Next(cells)) {
+      if (cells.size() != 11) {
+        throw InputError(path, "line " + std::to_string(csv.line()),
+                         "expected 11 cells as in the header, got " + std::to_string(cells.size()));
+      }
+      const double t = number(0);
+      for (std::size_t curve = 0; curve < 8; ++curve) {  // recorded c is 2c, simulated 2c + 1
+        if (!cells[3 + curve].empty()) visit(curve, t, number(3 + curve));
+      }
+    }
   };
-  std::vector<std::vector<std::pair<double, double>>> recorded(4), simulated(4);
-  while (csv.Next(cells)) {
-    if (cells.size() != 11) {
-      throw InputError(path, "line " + std::to_string(csv.line()),
-                       "expected 11 cells as in the header, got " + std::to_string(cells.size()));
-    }
-    const double t = number(0);
-    for (std::size_t c = 0; c < 4; ++c) {
-      if (!cells[3 + 2 * c].empty()) recorded[c].emplace_back(t, number(3 + 2 * c));
-      if (!cells[4 + 2 * c].empty()) simulated[c].emplace_back(t, number(4 + 2 * c));
-    }
-  }
+  std::vector<std::size_t> points(8, 0);
+  each_point([&](std::size_t curve, double, double) { ++points[curve]; });
   // At most about 3000 points a curve: the figure's width cannot show more.
-  for (auto* series : {&recorded, &simulated}) {
-    for (auto& curve : *series) {
-      const std::size_t every = std::max<std::size_t>(1, curve.size() / 3000);
-      std::vector<std::pair<double, double>> thin;
-      for (std::size_t k = 0; k < curve.size(); k += every) thin.push_back(curve[k]);
-      curve = std::move(thin);
-    }
-  }
+  std::vector<std::size_t> seen(8, 0);
+  std::vector<std::vector<std::pair<double, double>>> recorded(4), simulated(4);
+  each_point([&](std::size_t curve, double t, double value) {
+    const std::size_t every = std::max<std::size_t>(1, points[curve] / 3000);
+    if (seen[curve]++ % every != 0) return;
+    (curve % 2 == 0 ? recorded : simulated)[curve / 2].emplace_back(t, value);
+  });
   const char* names[] = {"feed W (psi)", "rotation P_rot (psi)", "rotary speed N (rev/min)",
                          "R (ft/hr)"};
   std::string script = "set terminal svg size 900,1000 dynamic font 'Sans,11'\nset grid\n";

@@ -11,6 +11,9 @@ validation::Replay ValidateLog(const std::string& log,
                                const model::Strata& strata) {
   regression::SeriesSettings settings;
   settings.friction = model.rotation_friction;
+  // The replay reads no other channel than the set-points.
+  settings.others = {acquisition::Quantity::kFeedSetpoint,
+                     acquisition::Quantity::kRotarySpeedSetpoint};
   return validation::ReplayLog(regression::DeriveSeriesOfFile(log, map_path, settings), model,
                                strata);
 }

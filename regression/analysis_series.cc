@@ -79,9 +79,14 @@ AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
   series.rate_hz = analysis_rate_hz;
   series.depth_source = reader.depth_source();
   series.anti_alias_minus3db_hz = filters::Summarize(anti_alias, info.sample_rate_hz).minus3db_hz;
+  std::vector<bool> kept(channels, false);  // the channels SeriesRow::others holds
   for (std::size_t c = 0; c < channels; ++c) {
     if (c == feed || c == speed || c == rot) continue;
     const Quantity q = reader.channels()[c].quantity;
+    if (settings.others &&
+        std::find(settings.others->begin(), settings.others->end(), q) == settings.others->end())
+      continue;
+    kept[c] = true;
     const bool rms = q == Quantity::kVibrationAxial || q == Quantity::kVibrationTransverse ||
                      q == Quantity::kVibrationLongitudinal;
     series.other_names.push_back(reader.channels()[c].name + (rms ? "_rms" : ""));
@@ -150,7 +155,7 @@ AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
       row.rot_psi = value(rot);
       row.others.reserve(series.other_names.size());
       for (std::size_t c = 0; c < channels; ++c) {
-        if (c != feed && c != speed && c != rot) row.others.push_back(value(c));
+        if (kept[c]) row.others.push_back(value(c));
       }
       series.rows.push_back(std::move(row));
     }
@@ -281,7 +286,7 @@ AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
   // transducer, say), when the reader watched their health.
   std::size_t other = 0;
   for (std::size_t c = 0; c < channels; ++c) {
-    if (c == feed || c == speed || c == rot) continue;
+    if (!kept[c]) continue;
     for (const acquisition::InvalidSpan& span : reader.health()[c].spans()) {
       for (SeriesRow& row : series.rows) {
         if (row.time_s >= span.start_s && row.time_s <= span.end_s) row.others[other] = kNaN;

@@ -26,6 +26,9 @@ struct SeriesSettings {
   // P_dist = P_rot - (offset + per_rpm N) (eq. 5.9); without it dist_psi is NaN.
   std::optional<model::RotationFriction> friction;
   double min_rpm_for_rn = 1.0;  // R/N is NaN below this speed (section 7.2.3's guard)
+  // The other channels the rows keep, by what they measure; every one when unset. A stage
+  // that needs only a few (validate: the set-points) keeps a long log's series smaller.
+  std::optional<std::vector<acquisition::Quantity>> others;
 
   // Throws drillkit::Error naming the first setting out of range.
   void Validate() const;

@@ -74,6 +74,40 @@ TEST(AnalysisSeries, SteadyValuesMatchTheSynthTruth) {
   }
 }
 
+// SeriesSettings::others keeps only the named channels, each equal to the full series'
+// column (the same filters, the same unknown samples), the series' own values unchanged.
+TEST(AnalysisSeries, OthersKeepsOnlyTheNamedChannels) {
+  const std::string log = testing::SourcePath("samples/logs/feed-steps-five-rocks.flac");
+  const AnalysisSeries all = DeriveSeriesOfFile(log, "");
+  SeriesSettings settings;
+  settings.others = {acquisition::Quantity::kBailingAirPressure};
+  const AnalysisSeries some = DeriveSeriesOfFile(log, "", settings);
+  const int from = all.OtherColumn(acquisition::Quantity::kBailingAirPressure);
+  ASSERT_GE(from, 0);
+  ASSERT_GT(all.other_names.size(), 1u);
+  ASSERT_EQ(some.other_quantities,
+            std::vector<acquisition::Quantity>{acquisition::Quantity::kBailingAirPressure});
+  EXPECT_EQ(some.other_names[0], all.other_names[static_cast<std::size_t>(from)]);
+  ASSERT_EQ(some.rows.size(), all.rows.size());
+  std::size_t unknown = 0;
+  for (std::size_t m = 0; m < all.rows.size(); ++m) {
+    ASSERT_EQ(some.rows[m].others.size(), 1u);
+    const double a = all.rows[m].others[static_cast<std::size_t>(from)];
+    const double b = some.rows[m].others[0];
+    if (std::isnan(a)) {
+      ++unknown;
+      EXPECT_TRUE(std::isnan(b)) << m;
+    } else {
+      EXPECT_EQ(a, b) << m;
+    }
+    const double feed = all.rows[m].feed_psi;
+    EXPECT_TRUE(feed == some.rows[m].feed_psi ||
+                (std::isnan(feed) && std::isnan(some.rows[m].feed_psi)))
+        << m;
+  }
+  EXPECT_GT(unknown, 0u);  // the dying transducer's span is unknown in both
+}
+
 // A 25 Hz logger export (2.5 inputs an analysis instant: resampled by interpolation), drilling
 // 0.01 ft/s at constant W, N and P_rot with its times rounded to the microsecond: instant m
 // is at ((m + 1) 5 - 2) / 50 s, the constants pass exactly (the resampler's taps sum to 1),
