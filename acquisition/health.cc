@@ -43,8 +43,9 @@ template <std::size_t L>
   double sizes[kChunk];
   double shares[2] = {0.0, 0.0};  // the jumps' share of t_8, in two partial sums
   unsigned repeat = 0;
+  const double* previous = values - 1;  // previous[j] is the sample before values[j]
   for (std::size_t j = 0; j < kChunk; ++j) {
-    sizes[j] = std::abs(values[j] - values[j - 1]);
+    sizes[j] = std::abs(values[j] - previous[j]);
     shares[j % 2] += weights[kAfter + j] * sizes[j];
     repeat |= static_cast<unsigned>(sizes[j] == 0.0) << j;
   }
