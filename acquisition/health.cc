@@ -5,7 +5,6 @@
 #include <cmath>
 #include <string>
 
-#include "core/error.h"
 #include "core/settings_check.h"
 #include "core/vector_lanes.h"
 
@@ -130,10 +129,7 @@ ChannelHealth::ChannelHealth(HealthSettings settings, bool detect_flat, SimdTarg
       chunk_weights_[kChunk * (j + 1) + i] = share;
     chunk_weights_[kAfter + j] = share;
   }
-  const std::vector<SimdTarget> supported = SupportedSimdTargets();
-  if (std::find(supported.begin(), supported.end(), target) == supported.end()) {
-    throw Error("this CPU does not run the " + std::string(SimdTargetName(target)) + " kernels");
-  }
+  RequireSimdTarget(target);
 #if defined(__x86_64__)
   if (target == SimdTarget::kAvx2) chunk_kernel_ = OrdinaryChunkAvx2;
   if (target == SimdTarget::kAvx512) chunk_kernel_ = OrdinaryChunkAvx512;

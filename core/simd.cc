@@ -60,6 +60,11 @@ std::vector<SimdTarget> SupportedSimdTargets() {
   return out;
 }
 
+void RequireSimdTarget(SimdTarget target) {
+  if (!Supported(target))
+    throw Error("this CPU does not run the " + std::string(SimdTargetName(target)) + " kernels");
+}
+
 SimdTarget ActiveSimdTarget() {
   static const SimdTarget target = Choose();
   return target;

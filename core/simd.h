@@ -23,4 +23,8 @@ std::vector<SimdTarget> SupportedSimdTargets();
 // when DRILLKIT_SIMD names a target that is unknown or that this CPU lacks.
 SimdTarget ActiveSimdTarget();
 
+// Throws drillkit::Error when this CPU does not run `target`: a kernel chosen by a caller (a
+// bench, a test) must be one the machine can execute.
+void RequireSimdTarget(SimdTarget target);
+
 }  // namespace drillkit

@@ -4,7 +4,6 @@
 #include <cstring>
 #include <string>
 
-#include "core/error.h"
 #include "core/vector_lanes.h"
 
 namespace drillkit::filters {
@@ -177,10 +176,7 @@ constexpr FilterKernels kAvx512{SimdTarget::kAvx512, CorrelateAvx512, AdvanceAvx
 }  // namespace
 
 const FilterKernels& KernelsFor(SimdTarget target) {
-  const auto supported = SupportedSimdTargets();
-  if (std::find(supported.begin(), supported.end(), target) == supported.end()) {
-    throw Error("this CPU does not run the " + std::string(SimdTargetName(target)) + " kernels");
-  }
+  RequireSimdTarget(target);
   switch (target) {
 #if defined(__x86_64__)
     case SimdTarget::kAvx2:
