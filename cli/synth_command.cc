@@ -1,6 +1,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "cli/commands.h"
@@ -11,6 +12,7 @@
 #include "model/model_file.h"
 #include "pipeline/synth_recording.h"
 #include "sim/protocol.h"
+#include "sim/random_strata.h"
 #include "sim/synth.h"
 
 namespace drillkit::cli {
@@ -24,12 +26,15 @@ struct SynthOptions {
   std::string layout = "field";
   std::uint64_t seed = 1;
   double deck_height_ft = 3.0;
+  std::optional<std::uint64_t> random_strata_seed;
+  sim::RandomColumnSettings column;
 };
 
 nlohmann::json TruthJson(const SynthOptions& o,
                          const sim::Protocol& protocol,
                          const sim::SynthTruth& truth,
-                         const std::string& recording) {
+                         const std::string& recording,
+                         const std::string& strata) {
   nlohmann::json states = nlohmann::json::array();
   for (const sim::StateTruth& s : truth.states) {
     states.push_back({{"test", s.test},
@@ -69,7 +74,7 @@ nlohmann::json TruthJson(const SynthOptions& o,
       {"schema", "drillkit.truth/1"},
       {"recording", std::filesystem::path(recording).filename().string()},
       {"model", o.model_path},
-      {"strata", o.strata_path},
+      {"strata", strata},
       {"protocol", o.protocol_path},
       {"seed", o.seed},
       {"layout", o.layout},
@@ -93,16 +98,46 @@ nlohmann::json TruthJson(const SynthOptions& o,
         "the set-point channels record the set-points exactly"}}};
 }
 
-void RunSynth(const SynthOptions& o) {
+// What the plant drills, and the column the truth names: the strata file's, or a random
+// column's (its plant rocks varied per layer, its truth written beside the recording).
+struct SynthColumn {
+  model::DrillModel plant_model;
+  model::Strata plant_strata;
+  std::optional<model::Strata> truth;
+};
+
+SynthColumn ReadColumn(const SynthOptions& o, const sim::Protocol& protocol) {
   const model::DrillModel model = ReadModelInFeedPressure(o.model_path, "the synth");
-  const model::Strata strata = model::ReadStrataFile(o.strata_path);
-  const sim::Protocol protocol = sim::ReadProtocolFile(o.protocol_path);
+  if (o.random_strata_seed) {
+    sim::RandomColumnSettings settings = o.column;
+    settings.seed = *o.random_strata_seed;
+    settings.top_ft = protocol.start_depth_ft;
+    sim::RandomColumn column = sim::DrawRandomColumn(model, settings);
+    return {std::move(column.plant_model), std::move(column.plant_strata), std::move(column.truth)};
+  }
+  model::Strata strata = model::ReadStrataFile(o.strata_path);
   for (const model::Layer& layer : strata.layers()) {
     if (!model.rocks.contains(layer.rock_id)) {
       throw InputError(o.strata_path, "layers",
                        "unknown rock id \"" + layer.rock_id + "\" (the model has no such rock)");
     }
   }
+  return {model, std::move(strata), std::nullopt};
+}
+
+void RunSynth(const SynthOptions& o) {
+  if (o.random_strata_seed.has_value() == !o.strata_path.empty()) {
+    throw CLI::ValidationError("--strata",
+                               "synth needs one of --strata FILE and --random-strata SEED");
+  }
+  sim::Protocol protocol = sim::ReadProtocolFile(o.protocol_path);
+  const SynthColumn column = ReadColumn(o, protocol);
+  // A random column is drilled to its bottom unless the protocol says where to stop.
+  if (column.truth && protocol.end_depth_ft < 0.0) {
+    protocol.end_depth_ft = column.truth->bottom_ft();
+  }
+  const model::DrillModel& model = column.plant_model;
+  const model::Strata& strata = column.plant_strata;
   pipeline::SynthRecordingOptions options;
   options.layout =
       o.layout == "full" ? acquisition::FieldLayout::kFull : acquisition::FieldLayout::kField;
@@ -116,8 +151,17 @@ void RunSynth(const SynthOptions& o) {
   outputs.Write(acquisition::SidecarMapPath(o.output_path), [&](std::ostream& out) { out << map; });
   std::filesystem::path truth_path(o.output_path);
   truth_path.replace_extension(".truth.json");
-  const nlohmann::json document = TruthJson(o, protocol, truth, o.output_path);
+  std::filesystem::path strata_path(o.output_path);
+  strata_path.replace_extension(".strata.json");
+  const nlohmann::json document =
+      TruthJson(o, protocol, truth, o.output_path,
+                column.truth ? strata_path.filename().string() : o.strata_path);
   outputs.Write(truth_path.string(), [&](std::ostream& out) { out << document.dump(2) << '\n'; });
+  if (column.truth) {
+    const nlohmann::json strata_document = model::StrataToJson(*column.truth);
+    outputs.Write(strata_path.string(),
+                  [&](std::ostream& out) { out << strata_document.dump(2) << '\n'; });
+  }
   outputs.Commit();
   std::cout << "Wrote " << o.output_path << " (" << acquisition::ChannelCount(options.layout)
             << " channels, " << Fixed(protocol.sample_rate_hz, 0) << " Hz, "
@@ -126,6 +170,12 @@ void RunSynth(const SynthOptions& o) {
             << " -> " << Fixed(truth.end_depth_ft, 1) << " ft)\n"
             << "Wrote " << acquisition::SidecarMapPath(o.output_path) << " and "
             << truth_path.string() << "\n";
+  if (column.truth) {
+    std::cout << "Wrote " << strata_path.string()
+              << " (the random column: " << column.truth->layers().size() << " layers, "
+              << Fixed(column.truth->top_ft(), 2) << " -> " << Fixed(column.truth->bottom_ft(), 2)
+              << " ft)\n";
+  }
   for (const std::string& skipped : truth.skipped) std::cout << "Skipped " << skipped << "\n";
 }
 
@@ -137,7 +187,18 @@ void AddSynthCommand(CLI::App& app) {
       "synth",
       "Write a synthetic field-test recording with known truth (plant driven by a protocol)");
   synth->add_option("--model", o->model_path, "Model file (drillkit.model/1)")->required();
-  synth->add_option("--strata", o->strata_path, "Strata file (drillkit.strata/1)")->required();
+  auto* strata = synth->add_option("--strata", o->strata_path, "Strata file (drillkit.strata/1)");
+  auto* random =
+      synth->add_option("--random-strata", o->random_strata_seed,
+                        "Drill a random column of this seed instead of --strata: 3-8 layers of "
+                        "0.3-10 ft, rocks drawn from the model, varied per layer; written beside "
+                        "the recording as .strata.json");
+  strata->excludes(random);
+  synth->add_option("--foreign-share", o->column.foreign_share,
+                    "With --random-strata: the chance that one layer is a rock the model lacks");
+  synth->add_option(
+      "--layer-sd", o->column.layer_sd_ln,
+      "With --random-strata: ln-unit spread of each layer's K and a about its rock's");
   synth->add_option("--protocol", o->protocol_path, "Protocol file (drillkit.protocol/1)")
       ->required();
   synth

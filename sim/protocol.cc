@@ -25,7 +25,8 @@ Protocol ProtocolFromJson(const nlohmann::json& document, const std::string& fil
   const JsonNode root(document, file);
   root.CheckSchema("protocol", 1);
   root.ExpectOnlyKeys({"schema", "name", "description", "sample_rate_hz", "start_depth_ft",
-                       "drilling", "rock_margin_ft", "bailing_air_dies_at_s", "tests"});
+                       "drilling", "rock_margin_ft", "bailing_air_dies_at_s", "tests",
+                       "end_depth_ft"});
   Protocol p;
   p.name = root.StringOr("name", "");
   if (const auto v = root.Find("sample_rate_hz")) {
@@ -40,6 +41,13 @@ Protocol ProtocolFromJson(const nlohmann::json& document, const std::string& fil
     d->ExpectOnlyKeys({"feed_psi", "rpm"});
     p.drilling_feed_psi = d->At("feed_psi").NumberInHalfOpen(0.0, 1e5);
     p.drilling_rpm = d->At("rpm").NumberInHalfOpen(0.0, 1e3);
+  }
+  if (const auto v = root.Find("end_depth_ft")) {
+    p.end_depth_ft = v->NumberIn(0.0, 1e4);
+    if (p.end_depth_ft <= p.start_depth_ft) {
+      v->Fail("expected a depth below start_depth_ft (" + std::to_string(p.start_depth_ft) +
+              " ft)");
+    }
   }
   if (const auto v = root.Find("rock_margin_ft")) p.rock_margin_ft = v->NumberIn(0.0, 100.0);
   if (const auto v = root.Find("bailing_air_dies_at_s"))

@@ -33,6 +33,9 @@ struct Protocol {
   double drilling_rpm = 80.0;
   double rock_margin_ft = 0.3;          // a test starts this far inside its rock
   double bailing_air_dies_at_s = -1.0;  // the bailing air transducer dies here (< 0: never)
+  // After the tests the rig drills normally until the bit reaches this depth (< 0: 5 s more),
+  // as in a production hole.
+  double end_depth_ft = -1.0;
   std::vector<ProtocolTest> tests;
 };
 

@@ -5,6 +5,7 @@
 #include <random>
 
 #include "core/error.h"
+#include "core/limits.h"
 #include "core/settings_check.h"
 #include "filters/state_space.h"
 #include "sim/plant.h"
@@ -60,6 +61,7 @@ class Run {
 
   SynthTruth Go() {
     for (std::size_t t = 0; t < protocol_.tests.size(); ++t) RunTest(static_cast<int>(t));
+    if (protocol_.end_depth_ft >= 0.0) DrillTo(protocol_.end_depth_ft);
     DrillFor(5.0);
     truth_.duration_s = time_s_;
     truth_.end_depth_ft = state_.depth_ft;
@@ -138,6 +140,20 @@ class Run {
     inputs_ = {protocol_.drilling_rpm, protocol_.drilling_feed_psi, true};
     const long samples = std::lround(seconds * protocol_.sample_rate_hz);
     for (long k = 0; k < samples; ++k) {
+      if (Travel() >= model_.rig.rod_length_ft) RodChange();
+      Sample();
+    }
+  }
+
+  void DrillTo(double depth_ft) {
+    inputs_ = {protocol_.drilling_rpm, protocol_.drilling_feed_psi, true};
+    while (state_.depth_ft < depth_ft) {
+      if (time_s_ > kMaxRunSeconds) {
+        throw Error("the protocol's end_depth_ft of " + std::to_string(depth_ft) +
+                    " ft is not reached within drillkit's limit of " +
+                    std::to_string(kMaxRunSeconds) + " s for one run (the bit is at " +
+                    std::to_string(state_.depth_ft) + " ft)");
+      }
       if (Travel() >= model_.rig.rod_length_ft) RodChange();
       Sample();
     }
