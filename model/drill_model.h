@@ -13,6 +13,9 @@ struct FitStats {
   std::optional<double> r2;                  // eq. 5.5, in [-inf, 1]
   std::optional<int> observations;           // observations used in the fit, >= 0
   std::optional<double> discarded_fraction;  // outliers not used, in [0, 1]
+  // Power laws fitted in logs: the standard deviation of the ln residuals of the observations
+  // used, sqrt(RSS / (n - p)), >= 0. Rock recognition scores an interval with it.
+  std::optional<double> residual_sd_ln;
 };
 
 // Penetration rate R = K W^x N^y (eq. 5.2, table 5.1), R in ft/hr, W feed pressure in psi,

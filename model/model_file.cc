@@ -43,6 +43,7 @@ FitStats ReadFitStats(const JsonNode& node) {
       discarded->Fail("expected a fraction in [0, 1], got " + discarded->raw().dump());
     fit.discarded_fraction = value;
   }
+  if (const auto sd = node.Find("residual_sd_ln")) fit.residual_sd_ln = sd->NonNegativeNumber();
   return fit;
 }
 
@@ -50,6 +51,7 @@ void WriteFitStats(const FitStats& fit, nlohmann::json& out) {
   if (fit.r2) out["r2"] = *fit.r2;
   if (fit.observations) out["observations"] = *fit.observations;
   if (fit.discarded_fraction) out["discarded_fraction"] = *fit.discarded_fraction;
+  if (fit.residual_sd_ln) out["residual_sd_ln"] = *fit.residual_sd_ln;
 }
 
 Rock ReadRock(const JsonNode& node) {
@@ -58,7 +60,8 @@ Rock ReadRock(const JsonNode& node) {
   rock.display_name = node.StringOr("name", "");
 
   const JsonNode rate = node.At("penetration_rate");
-  rate.ExpectOnlyKeys({"K", "x", "y", "r2", "observations", "discarded_fraction"});
+  rate.ExpectOnlyKeys(
+      {"K", "x", "y", "r2", "observations", "discarded_fraction", "residual_sd_ln"});
   rock.penetration_rate.K = rate.At("K").NumberIn(kMinCoefficient, kMaxCoefficient);
   rock.penetration_rate.x = rate.At("x").NumberIn(kMinExponent, kMaxExponent);
   rock.penetration_rate.y = rate.At("y").NumberIn(kMinExponent, kMaxExponent);
@@ -76,7 +79,7 @@ Rock ReadRock(const JsonNode& node) {
           "penetration-rate law alone");
     }
     const JsonNode dist = node.At("disturbance_pressure");
-    dist.ExpectOnlyKeys({"a", "b", "r2", "observations", "discarded_fraction"});
+    dist.ExpectOnlyKeys({"a", "b", "r2", "observations", "discarded_fraction", "residual_sd_ln"});
     DisturbancePressureLaw law;
     law.a = dist.At("a").NumberIn(kMinCoefficient, kMaxCoefficient);
     law.b = dist.At("b").NumberIn(kMinExponent, kMaxExponent);

@@ -88,7 +88,8 @@ Strata StrataFromJson(const JsonNode& root) {
   std::vector<Layer> layers;
   const JsonNode list = root.At("layers");
   list.ForEachElement([&](const JsonNode& node) {
-    node.ExpectOnlyKeys({"top_ft", "bottom_ft", "top_m", "bottom_m", "rock", "note"});
+    node.ExpectOnlyKeys({"top_ft", "bottom_ft", "top_m", "bottom_m", "rock", "note", "confidence"});
+    if (const auto confidence = node.Find("confidence")) confidence->NumberIn(0.0, 1.0);
     Layer layer;
     // Depths in ft or, as a layer's pair, in m. Blastholes are tens of feet deep; 1e5 ft is
     // deeper than any well drilled.

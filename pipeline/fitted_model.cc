@@ -56,15 +56,17 @@ std::set<std::string> PlaceRocks(const regression::SteadyStateFits& fits,
     }
     model::Rock rock = in_base ? m.rocks.at(id) : model::Rock{};
     if (r.rock != id && r.rock != model::DisplayName(id, model::Rock{})) rock.display_name = r.rock;
-    rock.penetration_rate = {regression::RateK(r.rate, s.smearing),  // eq 5.2
-                             law->x.value,
-                             law->y->value,
-                             {r.rate.r2, r.rate.observations, r.rate.discarded_fraction}};
+    rock.penetration_rate = {
+        regression::RateK(r.rate, s.smearing),  // eq 5.2
+        law->x.value,
+        law->y->value,
+        {r.rate.r2, r.rate.observations, r.rate.discarded_fraction, r.rate.residual_sd}};
     if (const auto dist = r.Disturbance()) {
       rock.disturbance_pressure = model::DisturbancePressureLaw{
           std::exp(dist->ln_a.value),
           dist->b.value,
-          {r.disturbance.r2, r.disturbance.observations, r.disturbance.discarded_fraction}};
+          {r.disturbance.r2, r.disturbance.observations, r.disturbance.discarded_fraction,
+           r.disturbance.residual_sd}};
     } else if (in_base && rock.disturbance_pressure) {
       out.from_base.push_back("rock " + id + " disturbance-pressure law (" + r.disturbance.skipped +
                               ")");
@@ -73,9 +75,10 @@ std::set<std::string> PlaceRocks(const regression::SteadyStateFits& fits,
       out.rate_only.push_back(id + " (" + r.disturbance.skipped + ")");
     }
     if (const auto warren = r.Warren()) {
-      rock.warren = model::WarrenTorqueLaw{warren->k1.value,
-                                           warren->k2.value,
-                                           {r.warren_torque.r2, r.warren_torque.observations, 0.0}};
+      rock.warren = model::WarrenTorqueLaw{
+          warren->k1.value,
+          warren->k2.value,
+          {r.warren_torque.r2, r.warren_torque.observations, 0.0, std::nullopt}};
     } else {
       rock.warren.reset();
     }

@@ -162,6 +162,7 @@ std::vector<int> FitLogLinear(const LogLinearDesign& d,
   fit.parameters = Estimates(names, f.coefficients, f.standard_errors, f.dof);
   fit.r2 = f.r2;  // eq 5.5: (p A^T Y - n Ybar^2) / (Y^T Y - n Ybar^2) is this R^2
   fit.observations = f.observations;
+  fit.residual_sd = f.dof > 0 ? std::sqrt(f.residual_sum_of_squares / f.dof) : 0.0;
   // Back in the law's space: its own R^2 and AIC, and Duan's smearing factor (the log fit
   // estimates the median, E[v] = smearing x the law).
   std::vector<double> values;

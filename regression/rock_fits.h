@@ -64,10 +64,11 @@ struct LawFit {
   std::string form;     // e.g. "R = K W^x N^y"
   std::string skipped;  // empty when fitted
   std::vector<Estimate> parameters;
-  double r2 = 0.0;         // eq 5.5 in the space fitted (ln R for the log-linear fits)
-  double r2_linear = 0.0;  // 1 - RSS / TSS of the law itself (R, P_dist)
-  double aic = 0.0;        // n ln(RSS / n) + 2 p, RSS of the law itself
-  double smearing = 1.0;   // log fits: Duan's factor mean(exp(residual)), E[R] = smearing K ...
+  double r2 = 0.0;           // eq 5.5 in the space fitted (ln R for the log-linear fits)
+  double r2_linear = 0.0;    // 1 - RSS / TSS of the law itself (R, P_dist)
+  double aic = 0.0;          // n ln(RSS / n) + 2 p, RSS of the law itself
+  double residual_sd = 0.0;  // sqrt(RSS / (n - p)) in the space fitted (ln R for the log fits)
+  double smearing = 1.0;     // log fits: Duan's factor mean(exp(residual)), E[R] = smearing K ...
   double max_leverage =
       0.0;               // log fits: the largest hat value h_i of the rows used (p / n on average)
   int observations = 0;  // used
