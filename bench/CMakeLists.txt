@@ -26,3 +26,7 @@ add_dependencies(batch_bench drillkit)
 add_executable(tune_bench tune_bench.cc)
 target_link_libraries(tune_bench PRIVATE drillkit::control)
 target_compile_definitions(tune_bench PRIVATE DRILLKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(recognize_bench recognize_bench.cc)
+target_link_libraries(recognize_bench PRIVATE drillkit::pipeline)
+target_compile_definitions(recognize_bench PRIVATE DRILLKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -28,11 +28,15 @@ void AddBatchCommands(CLI::App& app);
 void AddReportCommand(CLI::App& app);
 void AddMarginsCommand(CLI::App& app);
 void AddTuneCommand(CLI::App& app);
+void AddRecognizeCommand(CLI::App& app);
 
 // An option check: a finite number above zero, its message one short line.
 CLI::Validator Positive();
 
 void AddObservingOptions(CLI::App& command, pipeline::ObservingSettings& choice);
+// "0.25 m", "0.25m", "3" (ft) into `choice`: the problem, or "" when the interval is good.
+std::string ParseInterval(const std::vector<std::string>& tokens,
+                          pipeline::ObservingSettings& choice);
 // --units drillkit|si: the units a command's CSVs are written in (core/units.h).
 void AddUnitsOption(CLI::App& command, UnitSystem& units);
 

@@ -57,6 +57,9 @@ const std::map<std::string, std::string>& Examples() {
       {"tune",
        "drillkit tune --model fitted.json --scenarios samples/scenarios/robust --template "
        "samples/scenarios/fig8-3.json -o tuned.json"},
+      {"recognize",
+       "drillkit recognize hole.flac --model samples/models/delta-mine-1990.json --interval 0.25 "
+       "ft -o strata.json --table strata.csv"},
       {"completion",
        "drillkit completion bash -o ~/.local/share/bash-completion/completions/drillkit"},
       {"man", "drillkit man > drillkit.1"},

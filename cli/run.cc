@@ -84,6 +84,7 @@ int RunDrillkit(const std::vector<std::string>& argv) {
   AddReportCommand(app);
   AddMarginsCommand(app);
   AddTuneCommand(app);
+  AddRecognizeCommand(app);
   AddHelpCommands(app);
   std::string standard_input;
   try {

@@ -5,8 +5,8 @@
 # truth, inspect it and derive its 10 Hz analysis series; survey a third-party log without a
 # map and draft its map, fit it as a weight-on-bit model and simulate it; a 1 Hz auger log in
 # SI; observe, fit (and the same fit from Python), validate, report; the
-# loop's margins, and a gain-scheduled controller tuned on the re-fitted plant. Outputs go to
-# out/ (or $1).
+# loop's margins, and a gain-scheduled controller tuned on the re-fitted plant; a production
+# hole's rock column recognised from its log. Outputs go to out/ (or $1).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -172,6 +172,13 @@ echo "== Figure 8.5's speeds with the tuned scheduled loop, and strata feed-forw
 "$drillkit" simulate --model samples/models/delta-mine-1990.json \
   --scenario samples/scenarios/fig8-3-feed-forward.json --plot "$out/fig8-3-feed-forward.svg"
 echo
+echo "== Beyond the thesis: the rock column of a production hole recognised from its log"
+echo "   (a random column the synth drilled; the model's laws, an HMM over depth; its truth beside)"
+"$drillkit" synth --model samples/models/delta-mine-1990.json --random-strata 7 \
+  --protocol samples/protocols/production-drilling.json -o "$out/random-column.flac"
+"$drillkit" recognize "$out/random-column.flac" --model samples/models/delta-mine-1990.json \
+  --interval 0.25 ft -o "$out/random-column.recognized.json" --table "$out/random-column.recognized.csv"
+echo
 echo "Wrote $out/fig8-3.csv (10 Hz time series), $out/fig8-3.svg (figure),"
 echo "$out/feed-steps.flac with its channel map and truth file, and its analysis series"
 echo "$out/feed-steps.series.csv, and its observations $out/feed-steps.observations.csv"
@@ -182,4 +189,6 @@ echo "$out/feed-steps-five-rocks.validation.csv, and the report $out/report.html
 echo "the margins of figure 8.4's gains $out/fig8-4.margins.{csv,svg}, the tuned scheduled"
 echo "controller $out/fig8-3-tuned.json with its costs, margins and run, its costs on 100"
 echo "plants drawn around the model $out/ensemble.costs.csv (each miss in $out/ensemble-misses),"
-echo "and the scheduled fig 8.5 and feed-forward fig 8.3 figures."
+echo "the scheduled fig 8.5 and feed-forward fig 8.3 figures, and a random column's log"
+echo "$out/random-column.flac with its truth $out/random-column.strata.json and the column"
+echo "recognised from it $out/random-column.recognized.{json,csv}."

@@ -199,9 +199,10 @@ namespace {
 // completion are generated from the same commands.
 TEST(Help, EveryCommandHasAnExampleAndTheExitCodes) {
   for (const std::string command :
-       {"model check", "strata check", "simulate", "synth", "inspect", "map draft", "filter-info",
-        "derive", "observe", "spectrum", "fit", "validate", "batch", "merge", "report", "margins",
-        "tune", "completion", "man"}) {
+       {"model check", "strata check", "simulate",  "synth",      "inspect",
+        "map draft",   "filter-info",  "derive",    "observe",    "spectrum",
+        "fit",         "validate",     "batch",     "merge",      "report",
+        "margins",     "tune",         "recognize", "completion", "man"}) {
     SCOPED_TRACE(command);
     std::vector<std::string> args;
     std::istringstream words(command);

@@ -1,0 +1,159 @@
+#include "pipeline/recognize.h"
+
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <numbers>
+
+#include "acquisition/channel_map.h"
+#include "acquisition/depth.h"
+#include "acquisition/sources.h"
+#include "core/csv.h"
+#include "core/error.h"
+#include "core/number_format.h"
+#include "pipeline/synth_recording.h"
+
+namespace drillkit::pipeline {
+namespace {
+
+// The series recognition reads: P_dist from the model's friction line, no other channels.
+regression::SeriesSettings SeriesFor(const model::DrillModel& model) {
+  regression::SeriesSettings settings;
+  settings.friction = model.rotation_friction;
+  settings.others = std::vector<acquisition::Quantity>{};
+  return settings;
+}
+
+}  // namespace
+
+std::vector<regression::DrillingSample> DrillingSamples(const regression::AnalysisSeries& series) {
+  std::vector<regression::DrillingSample> out;
+  for (const regression::SeriesRow& row : series.rows) {
+    if (!row.on_bottom || !(row.hole_depth_ft >= 0.0) ||
+        !(row.rpm >= acquisition::kMinDrillingRpm) || !(row.feed_psi > 0.0) ||
+        !(row.rate_ft_per_hr > 0.0) || !std::isfinite(row.rate_ft_per_hr)) {
+      continue;
+    }
+    out.push_back({row.hole_depth_ft, row.feed_psi, row.rpm, row.rate_ft_per_hr, row.dist_psi});
+  }
+  return out;
+}
+
+SynthesizedColumn SynthesizeRandomColumn(const model::DrillModel& model,
+                                         const sim::RandomColumnSettings& column,
+                                         sim::Protocol protocol,
+                                         const std::string& path) {
+  sim::RandomColumnSettings settings = column;
+  settings.top_ft = protocol.start_depth_ft;
+  sim::RandomColumn drawn = sim::DrawRandomColumn(model, settings);
+  protocol.end_depth_ft = drawn.truth.bottom_ft();
+  SynthRecordingOptions options;
+  options.seed = column.seed;
+  const SynthRecording recording =
+      WriteSyntheticRecording(drawn.plant_model, drawn.plant_strata, protocol, options, path);
+  const auto reader = regression::OpenSeriesReader(path, recording.map, path);
+  const regression::AnalysisSeries series =
+      regression::DeriveSeries(*reader, path, SeriesFor(model));
+  return {std::move(drawn.truth), DrillingSamples(series)};
+}
+
+RecognizedLogs RecognizeLogs(const model::DrillModel& model,
+                             const std::vector<std::string>& logs,
+                             const std::string& map_path,
+                             const regression::RecognitionSettings& settings) {
+  RecognizedLogs out;
+  std::vector<std::vector<regression::DrillingSample>> holes;
+  for (const std::string& log : logs) {
+    const std::string map_file = acquisition::ResolveChannelMap(log, map_path);
+    const acquisition::ChannelMap map = acquisition::ReadChannelMap(map_file);
+    // A LAS file says itself how it is indexed; a text export's map says so.
+    if (acquisition::IsLas(log) || map.csv.index == acquisition::CsvLayout::Index::kDepth) {
+      const acquisition::RecordingReader reader(log, map, map_file, {}, "recognition");
+      if (reader.info().depth_indexed) {
+        throw InputError(log, "index",
+                         "expected a time-indexed log: recognize places interfaces by the "
+                         "samples of the 10 Hz series, which a depth-indexed log does not have");
+      }
+    }
+    const regression::AnalysisSeries series =
+        regression::DeriveSeriesOfFile(log, map_file, SeriesFor(model));
+    for (const std::string& warning : series.warnings) {
+      out.messages.push_back(log + ": warning: " + warning);
+    }
+    holes.push_back(DrillingSamples(series));
+    if (holes.back().empty()) {
+      throw InputError(log, "samples",
+                       "expected drilling samples (on bottom, turning at least " +
+                           std::to_string(static_cast<int>(acquisition::kMinDrillingRpm)) +
+                           " rev/min, R known), found none");
+    }
+    out.messages.push_back(log + ": " + std::to_string(holes.back().size()) +
+                           " drilling samples at " + Significant(series.rate_hz) + " Hz, " +
+                           Fixed(holes.back().front().depth_ft, 2) + " to " +
+                           Fixed(holes.back().back().depth_ft, 2) + " ft");
+  }
+  out.recognition = regression::RecognizeRock(model, holes, settings);
+  return out;
+}
+
+nlohmann::json RecognizedStrataJson(const regression::Recognition& recognition,
+                                    const std::string& description) {
+  nlohmann::json layers = nlohmann::json::array();
+  for (const regression::RecognizedLayer& layer : recognition.layers) {
+    layers.push_back({{"top_ft", layer.top_ft},
+                      {"bottom_ft", layer.bottom_ft},
+                      {"rock", layer.rock},
+                      {"confidence", layer.confidence}});
+  }
+  return {{"schema", "drillkit.strata/1"}, {"description", description}, {"layers", layers}};
+}
+
+double TealeSpecificEnergyPsi(const model::Hydraulics& hydraulics,
+                              double bit_diameter_in,
+                              double feed_psi,
+                              double rpm,
+                              double dist_psi,
+                              double rate_ft_per_hr) {
+  const double area_in2 = std::numbers::pi * bit_diameter_in * bit_diameter_in / 4.0;
+  const double thrust_lbf = hydraulics.feed_area_in2 * feed_psi;
+  const double torque_in_lbf = 12.0 * hydraulics.torque_ft_lbf_per_psi * dist_psi;
+  const double rate_in_per_min = rate_ft_per_hr * 12.0 / 60.0;
+  return thrust_lbf / area_in2 +
+         2.0 * std::numbers::pi * rpm * torque_in_lbf / (area_in2 * rate_in_per_min);
+}
+
+double DrillabilityInPerRevPerKpsi(double feed_psi, double rpm, double rate_ft_per_hr) {
+  return rate_ft_per_hr / (5.0 * rpm) / (feed_psi / 1000.0);
+}
+
+void WriteRecognitionCsv(const regression::Recognition& recognition,
+                         const model::DrillModel& model,
+                         std::ostream& out) {
+  const bool teale = model.rig.hydraulics.has_value() && model.rig.bit_diameter_in > 0.0;
+  out << "depth_from_ft,depth_to_ft,samples,feed_psi,rpm,rate_ft_per_hr,dist_psi,rock,"
+         "probability,layer_rock";
+  for (const std::string& state : recognition.states) out << ",p_" << state;
+  out << ",specific_energy_psi,drillability_in_per_rev_per_kpsi\n" << std::setprecision(8);
+  auto number = [&](double v) {
+    out << ',';
+    if (std::isfinite(v)) out << v;
+  };
+  for (const regression::RecognizedInterval& r : recognition.intervals) {
+    out << r.from_ft << ',' << r.to_ft << ',' << r.samples;
+    number(r.w);
+    number(r.rpm);
+    number(r.rate_ft_per_hr);
+    number(r.dist_psi);
+    out << ',' << CsvField(recognition.states[static_cast<std::size_t>(r.best)]);
+    number(r.posterior[static_cast<std::size_t>(r.best)]);
+    out << ',' << CsvField(recognition.states[static_cast<std::size_t>(r.layer_state)]);
+    for (const double p : r.posterior) number(p);
+    number(teale ? TealeSpecificEnergyPsi(*model.rig.hydraulics, model.rig.bit_diameter_in, r.w,
+                                          r.rpm, r.dist_psi, r.rate_ft_per_hr)
+                 : std::numeric_limits<double>::quiet_NaN());
+    number(DrillabilityInPerRevPerKpsi(r.w, r.rpm, r.rate_ft_per_hr));
+    out << '\n';
+  }
+}
+
+}  // namespace drillkit::pipeline

@@ -1,0 +1,410 @@
+#include "regression/recognition.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+#include "core/error.h"
+#include "core/number_format.h"
+#include "core/settings_check.h"
+
+namespace drillkit::regression {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// The laws of one rock in logs: ln R = ln K + x ln W + y ln N (eq 5.2) and
+// ln P_dist = ln a + b ln W (table 5.4), with their spreads.
+struct ScoredRock {
+  double ln_k = 0.0, x = 0.0, y = 0.0, rate_sd = 0.0;
+  double ln_a = 0.0, b = 0.0, dist_sd = 0.0;
+  bool has_dist = false;
+
+  double RateZ(double w, double rpm, double rate) const {
+    return (std::log(rate) - (ln_k + x * std::log(w) + y * std::log(rpm))) / rate_sd;
+  }
+  double DistZ(double w, double dist) const {
+    return (std::log(dist) - (ln_a + b * std::log(w))) / dist_sd;
+  }
+};
+
+double Spread(const std::optional<double>& fitted, const RecognitionSettings& s) {
+  return std::max(fitted.value_or(s.default_sd_ln), s.min_sd_ln);
+}
+
+// Sums of one hole's samples in one interval.
+struct Sums {
+  int samples = 0, dist_samples = 0;
+  double w = 0.0, rpm = 0.0, rate = 0.0, dist = 0.0;
+
+  void Add(const DrillingSample& d) {
+    ++samples;
+    w += d.w;
+    rpm += d.rpm;
+    rate += d.rate_ft_per_hr;
+    if (std::isfinite(d.dist_psi) && d.dist_psi > 0.0) {
+      ++dist_samples;
+      dist += d.dist_psi;
+    }
+  }
+};
+
+double Mean(double sum, int count) {
+  return count > 0 ? sum / count : kNaN;
+}
+
+// The refined depth of the interface between states `above` and `below` among `window`'s
+// samples (sorted by depth): the split that least squares the residuals, each side against
+// its law (or, for the unknown rock, about its own mean in logs). `cost` gives a sample's
+// squared z against a rock; NaN when the window holds fewer than two samples.
+double SplitDepth(const std::vector<const DrillingSample*>& window,
+                  int above,
+                  int below,
+                  int unknown,
+                  const std::vector<ScoredRock>& rocks,
+                  bool scored_dist,
+                  double unknown_rate_sd,
+                  double unknown_dist_sd) {
+  const std::size_t n = window.size();
+  if (n < 2) return kNaN;
+  // Cost of samples [0, i) as `state`, for every i: a law's summed squared z, or the unknown
+  // rock's sum of squares about the segment's own mean.
+  auto prefix_cost = [&](int state, bool reverse) {
+    std::vector<double> cost(n + 1, 0.0);
+    double s_rate = 0.0, ss_rate = 0.0, s_dist = 0.0, ss_dist = 0.0, law = 0.0;
+    int dist_count = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const DrillingSample& d = *window[reverse ? n - 1 - i : i];
+      const bool with_dist = scored_dist && std::isfinite(d.dist_psi) && d.dist_psi > 0.0;
+      if (state == unknown) {
+        const double lr = std::log(d.rate_ft_per_hr);
+        s_rate += lr;
+        ss_rate += lr * lr;
+        if (with_dist) {
+          const double ld = std::log(d.dist_psi);
+          s_dist += ld;
+          ss_dist += ld * ld;
+          ++dist_count;
+        }
+        const double m = static_cast<double>(i + 1);
+        double c = (ss_rate - s_rate * s_rate / m) / (unknown_rate_sd * unknown_rate_sd);
+        if (dist_count > 0) {
+          c += (ss_dist - s_dist * s_dist / dist_count) / (unknown_dist_sd * unknown_dist_sd);
+        }
+        cost[i + 1] = c;
+      } else {
+        const ScoredRock& r = rocks[static_cast<std::size_t>(state)];
+        const double z = r.RateZ(d.w, d.rpm, d.rate_ft_per_hr);
+        law += z * z;
+        if (with_dist) {
+          const double zd = r.DistZ(d.w, d.dist_psi);
+          law += zd * zd;
+        }
+        cost[i + 1] = law;
+      }
+    }
+    return cost;
+  };
+  const std::vector<double> top = prefix_cost(above, false);
+  const std::vector<double> bottom = prefix_cost(below, true);
+  std::size_t best = 1;
+  double best_cost = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 1; i < n; ++i) {
+    const double c = top[i] + bottom[n - i];
+    if (c < best_cost) {
+      best_cost = c;
+      best = i;
+    }
+  }
+  return 0.5 * (window[best - 1]->depth_ft + window[best]->depth_ft);
+}
+
+}  // namespace
+
+void RecognitionSettings::Validate() const {
+  SettingsCheck("recognition")
+      .Positive(interval_ft, "interval_ft")
+      .Positive(mean_layer_ft, "mean_layer_ft")
+      .Positive(unknown_z, "unknown_z")
+      .That(unknown_prior > 0.0 && unknown_prior < 1.0, "unknown_prior", "a share in (0, 1)")
+      .Positive(default_sd_ln, "default_sd_ln")
+      .Positive(min_sd_ln, "min_sd_ln")
+      .That(min_samples >= 1, "min_samples", "at least 1");
+}
+
+HmmResult RunDepthHmm(const std::vector<std::vector<double>>& log_likelihood,
+                      const std::vector<double>& prior,
+                      double stay_probability) {
+  const std::size_t steps = log_likelihood.size();
+  const std::size_t states = prior.size();
+  HmmResult out;
+  if (steps == 0) return out;
+  // A[i][j]: stay, or change to j in proportion to j's prior share among the others.
+  std::vector<double> change(states * states, 0.0);
+  for (std::size_t i = 0; i < states; ++i) {
+    for (std::size_t j = 0; j < states; ++j) {
+      change[i * states + j] =
+          i == j ? stay_probability : (1.0 - stay_probability) * prior[j] / (1.0 - prior[i]);
+    }
+  }
+  // Emissions scaled by each interval's largest likelihood; the scale cancels in the
+  // normalised forward and backward passes.
+  std::vector<double> emission(steps * states);
+  for (std::size_t t = 0; t < steps; ++t) {
+    const double top = *std::max_element(log_likelihood[t].begin(), log_likelihood[t].end());
+    for (std::size_t s = 0; s < states; ++s) {
+      emission[t * states + s] = std::exp(log_likelihood[t][s] - top);
+    }
+  }
+  std::vector<double> alpha(steps * states), beta(steps * states, 1.0), scale(steps);
+  for (std::size_t t = 0; t < steps; ++t) {
+    double total = 0.0;
+    for (std::size_t j = 0; j < states; ++j) {
+      double in = 0.0;
+      if (t == 0) {
+        in = prior[j];
+      } else {
+        for (std::size_t i = 0; i < states; ++i) {
+          in += alpha[(t - 1) * states + i] * change[i * states + j];
+        }
+      }
+      alpha[t * states + j] = in * emission[t * states + j];
+      total += alpha[t * states + j];
+    }
+    scale[t] = total;
+    for (std::size_t j = 0; j < states; ++j) alpha[t * states + j] /= total;
+  }
+  for (std::size_t t = steps - 1; t-- > 0;) {
+    for (std::size_t i = 0; i < states; ++i) {
+      double sum = 0.0;
+      for (std::size_t j = 0; j < states; ++j) {
+        sum += change[i * states + j] * emission[(t + 1) * states + j] * beta[(t + 1) * states + j];
+      }
+      beta[t * states + i] = sum / scale[t + 1];
+    }
+  }
+  out.posterior.assign(steps, std::vector<double>(states));
+  for (std::size_t t = 0; t < steps; ++t) {
+    double total = 0.0;
+    for (std::size_t s = 0; s < states; ++s) {
+      out.posterior[t][s] = alpha[t * states + s] * beta[t * states + s];
+      total += out.posterior[t][s];
+    }
+    for (double& p : out.posterior[t]) p /= total;
+  }
+  // Viterbi in logs.
+  std::vector<double> delta(states), next(states);
+  std::vector<int> from(steps * states, 0);
+  for (std::size_t s = 0; s < states; ++s) delta[s] = std::log(prior[s]) + log_likelihood[0][s];
+  for (std::size_t t = 1; t < steps; ++t) {
+    for (std::size_t j = 0; j < states; ++j) {
+      double best = -std::numeric_limits<double>::infinity();
+      for (std::size_t i = 0; i < states; ++i) {
+        const double v = delta[i] + std::log(change[i * states + j]);
+        if (v > best) {
+          best = v;
+          from[t * states + j] = static_cast<int>(i);
+        }
+      }
+      next[j] = best + log_likelihood[t][j];
+    }
+    delta.swap(next);
+  }
+  out.path.assign(steps, 0);
+  out.path[steps - 1] =
+      static_cast<int>(std::max_element(delta.begin(), delta.end()) - delta.begin());
+  for (std::size_t t = steps - 1; t > 0; --t) {
+    out.path[t - 1] = from[t * states + static_cast<std::size_t>(out.path[t])];
+  }
+  return out;
+}
+
+Recognition RecognizeRock(const model::DrillModel& model,
+                          const std::vector<std::vector<DrillingSample>>& holes,
+                          const RecognitionSettings& settings) {
+  settings.Validate();
+  if (model.rocks.empty()) throw Error("the model has no rock to recognise");
+  Recognition out;
+  std::vector<ScoredRock> rocks;
+  std::vector<std::string> assumed;
+  out.scored_dist = true;
+  for (const auto& [id, rock] : model.rocks) {
+    out.states.push_back(id);
+    const model::PenetrationRateLaw& rate = rock.penetration_rate;
+    ScoredRock r;
+    r.ln_k = std::log(rate.K);
+    r.x = rate.x;
+    r.y = rate.y;
+    r.rate_sd = Spread(rate.fit.residual_sd_ln, settings);
+    if (!rate.fit.residual_sd_ln) assumed.push_back(id + " R");
+    if (const auto& dist = rock.disturbance_pressure) {
+      r.has_dist = true;
+      r.ln_a = std::log(dist->a);
+      r.b = dist->b;
+      r.dist_sd = Spread(dist->fit.residual_sd_ln, settings);
+      if (!dist->fit.residual_sd_ln) assumed.push_back(id + " P_dist");
+    }
+    out.scored_dist = out.scored_dist && r.has_dist;
+    out.rate_sd_ln.push_back(r.rate_sd);
+    out.dist_sd_ln.push_back(r.has_dist ? r.dist_sd : kNaN);
+    rocks.push_back(r);
+  }
+  out.states.push_back(kUnknownRock);
+  const int unknown = static_cast<int>(rocks.size());
+  const std::size_t state_count = out.states.size();
+  if (!assumed.empty()) {
+    std::string list;
+    for (const std::string& a : assumed) list += (list.empty() ? "" : ", ") + a;
+    const std::size_t laws = rocks.size() * (out.scored_dist ? 2 : 1);
+    out.notes.push_back("the model gives no residual spread for " +
+                        (assumed.size() == laws ? std::string("any law") : list) + ": ln spread " +
+                        Significant(settings.default_sd_ln) + " assumed");
+  }
+  if (!out.scored_dist) {
+    out.notes.push_back("P_dist not scored: a rock of the model has no disturbance-pressure law");
+  }
+  // The unknown rock explains an interval as well as a law missing it by unknown_z of the
+  // rocks' typical (geometric mean) spread in each law scored.
+  double mean_ln_rate_sd = 0.0, mean_ln_dist_sd = 0.0;
+  for (const ScoredRock& r : rocks) {
+    mean_ln_rate_sd += std::log(r.rate_sd) / static_cast<double>(rocks.size());
+    if (out.scored_dist) mean_ln_dist_sd += std::log(r.dist_sd) / static_cast<double>(rocks.size());
+  }
+  const double z2 = settings.unknown_z * settings.unknown_z;
+
+  double top_ft = std::numeric_limits<double>::infinity();
+  double bottom_ft = -top_ft;
+  for (const auto& hole : holes) {
+    for (const DrillingSample& d : hole) {
+      top_ft = std::min(top_ft, d.depth_ft);
+      bottom_ft = std::max(bottom_ft, d.depth_ft);
+    }
+  }
+  if (!(bottom_ft > top_ft)) {
+    throw Error("no depth drilled: the logs hold no drilling samples over a depth range");
+  }
+  const double interval = settings.interval_ft;
+  const auto first = static_cast<long>(std::floor(top_ft / interval));
+  const auto count = static_cast<std::size_t>(std::floor(bottom_ft / interval) - first) + 1;
+  auto index_of = [&](double depth_ft) {
+    const long k = static_cast<long>(std::floor(depth_ft / interval)) - first;
+    return static_cast<std::size_t>(std::clamp(k, 0L, static_cast<long>(count) - 1));
+  };
+
+  out.intervals.resize(count);
+  std::vector<std::vector<double>> log_likelihood(count, std::vector<double>(state_count, 0.0));
+  std::vector<Sums> pooled(count);
+  for (const auto& hole : holes) {
+    std::vector<Sums> sums(count);
+    for (const DrillingSample& d : hole) sums[index_of(d.depth_ft)].Add(d);
+    for (std::size_t t = 0; t < count; ++t) {
+      const Sums& s = sums[t];
+      Sums& p = pooled[t];
+      p.samples += s.samples;
+      p.dist_samples += s.dist_samples;
+      p.w += s.w;
+      p.rpm += s.rpm;
+      p.rate += s.rate;
+      p.dist += s.dist;
+      if (s.samples < settings.min_samples) continue;
+      const double w = s.w / s.samples, rpm = s.rpm / s.samples, rate = s.rate / s.samples;
+      const bool with_dist = out.scored_dist && s.dist_samples >= settings.min_samples;
+      const double dist = with_dist ? s.dist / s.dist_samples : kNaN;
+      for (std::size_t r = 0; r < rocks.size(); ++r) {
+        const double zr = rocks[r].RateZ(w, rpm, rate);
+        double ll = -0.5 * zr * zr - std::log(rocks[r].rate_sd);
+        if (with_dist) {
+          const double zd = rocks[r].DistZ(w, dist);
+          ll += -0.5 * zd * zd - std::log(rocks[r].dist_sd);
+        }
+        log_likelihood[t][r] += ll;
+      }
+      log_likelihood[t][static_cast<std::size_t>(unknown)] +=
+          -0.5 * z2 - mean_ln_rate_sd + (with_dist ? -0.5 * z2 - mean_ln_dist_sd : 0.0);
+    }
+  }
+
+  std::vector<double> prior(state_count,
+                            (1.0 - settings.unknown_prior) / static_cast<double>(rocks.size()));
+  prior[static_cast<std::size_t>(unknown)] = settings.unknown_prior;
+  const HmmResult hmm =
+      RunDepthHmm(log_likelihood, prior, std::exp(-interval / settings.mean_layer_ft));
+
+  int empty = 0;
+  for (std::size_t t = 0; t < count; ++t) {
+    RecognizedInterval& r = out.intervals[t];
+    const Sums& p = pooled[t];
+    r.from_ft = static_cast<double>(first + static_cast<long>(t)) * interval;
+    r.to_ft = r.from_ft + interval;
+    r.samples = p.samples;
+    r.w = Mean(p.w, p.samples);
+    r.rpm = Mean(p.rpm, p.samples);
+    r.rate_ft_per_hr = Mean(p.rate, p.samples);
+    r.dist_psi = Mean(p.dist, p.dist_samples);
+    r.log_likelihood = log_likelihood[t];
+    r.posterior = hmm.posterior[t];
+    r.best = static_cast<int>(std::max_element(r.posterior.begin(), r.posterior.end()) -
+                              r.posterior.begin());
+    r.layer_state = hmm.path[t];
+    if (p.samples < settings.min_samples) ++empty;
+  }
+  if (empty > 0) {
+    out.notes.push_back(std::to_string(empty) + " of " + std::to_string(count) +
+                        " intervals hold fewer than " + std::to_string(settings.min_samples) +
+                        " drilling samples: the prior alone carries them");
+  }
+
+  // Runs of Viterbi's column, then each interface moved to where the samples change law.
+  std::vector<std::size_t> starts = {0};
+  for (std::size_t t = 1; t < count; ++t) {
+    if (hmm.path[t] != hmm.path[t - 1]) starts.push_back(t);
+  }
+  std::vector<const DrillingSample*> all;
+  for (const auto& hole : holes) {
+    for (const DrillingSample& d : hole) all.push_back(&d);
+  }
+  std::sort(all.begin(), all.end(), [](const DrillingSample* a, const DrillingSample* b) {
+    return a->depth_ft < b->depth_ft;
+  });
+  const double unknown_rate_sd = std::exp(mean_ln_rate_sd);
+  const double unknown_dist_sd = std::exp(mean_ln_dist_sd);
+  double layer_top = top_ft;
+  for (std::size_t l = 0; l < starts.size(); ++l) {
+    const std::size_t begin = starts[l];
+    const std::size_t end = l + 1 < starts.size() ? starts[l + 1] : count;
+    const int state = hmm.path[begin];
+    double layer_bottom = bottom_ft;
+    if (end < count) {
+      const double edge = out.intervals[end].from_ft;
+      const double low = std::max(layer_top, edge - interval);
+      const double high = std::min(out.intervals[end].to_ft, edge + interval);
+      const auto from =
+          std::lower_bound(all.begin(), all.end(), low,
+                           [](const DrillingSample* d, double v) { return d->depth_ft < v; });
+      const auto to = std::lower_bound(
+          from, all.end(), high, [](const DrillingSample* d, double v) { return d->depth_ft < v; });
+      const std::vector<const DrillingSample*> window(from, to);
+      const double split = SplitDepth(window, state, hmm.path[end], unknown, rocks, out.scored_dist,
+                                      unknown_rate_sd, unknown_dist_sd);
+      layer_bottom = std::isfinite(split) && split > layer_top ? split
+                     : edge > layer_top                        ? edge
+                                        : 0.5 * (layer_top + out.intervals[end].to_ft);
+    }
+    RecognizedLayer layer;
+    layer.top_ft = layer_top;
+    layer.bottom_ft = layer_bottom;
+    layer.rock = out.states[static_cast<std::size_t>(state)];
+    layer.intervals = static_cast<int>(end - begin);
+    double confidence = 0.0;
+    for (std::size_t t = begin; t < end; ++t) {
+      confidence += hmm.posterior[t][static_cast<std::size_t>(state)];
+    }
+    layer.confidence = confidence / static_cast<double>(end - begin);
+    out.layers.push_back(layer);
+    layer_top = layer_bottom;
+  }
+  return out;
+}
+
+}  // namespace drillkit::regression

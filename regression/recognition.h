@@ -1,0 +1,91 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "model/drill_model.h"
+
+namespace drillkit::regression {
+
+// Rock recognition while drilling (docs/recognition.md): each depth interval scored against
+// every rock's fitted laws, a hidden Markov model over depth with a layer-thickness prior,
+// forward-backward for each interval's posterior and Viterbi for the layer column.
+struct RecognitionSettings {
+  double interval_ft = 1.0;
+  // The layer-thickness prior: thickness geometric in intervals with this mean, so that a
+  // layer continues into the next interval with probability exp(-interval / mean).
+  double mean_layer_ft = 5.0;
+  // A law missing the interval by this many of its residual standard deviations, in each of
+  // the laws scored, explains it as well as the unknown rock does.
+  double unknown_z = 3.0;
+  // The unknown rock's share of the prior, at the top of the hole and at each change of rock.
+  double unknown_prior = 0.05;
+  // The ln residual spread for a law whose model gives none (a transcribed model), and the
+  // smallest spread used (a fit to a clean synthetic log can give almost none).
+  double default_sd_ln = 0.1;
+  double min_sd_ln = 0.02;
+  int min_samples = 5;  // an interval with fewer drilling samples carries no evidence
+
+  // Throws drillkit::Error naming the first setting out of range.
+  void Validate() const;
+};
+
+// The state the recognition gives an interval that none of the model's laws explains.
+inline constexpr const char* kUnknownRock = "unknown";
+
+// One drilling sample: on bottom, the bit turning, R known and positive. W in the laws'
+// unit (psi of feed pressure here), P_dist in psi, NaN where unknown.
+struct DrillingSample {
+  double depth_ft = 0.0;
+  double w = 0.0;
+  double rpm = 0.0;
+  double rate_ft_per_hr = 0.0;
+  double dist_psi = 0.0;
+};
+
+// One interval's means over the samples of one or more holes, and its evidence.
+struct RecognizedInterval {
+  double from_ft = 0.0, to_ft = 0.0;
+  int samples = 0;
+  double w = 0.0, rpm = 0.0, rate_ft_per_hr = 0.0, dist_psi = 0.0;  // NaN without samples
+  std::vector<double> log_likelihood;  // per state; all 0 when the interval has no evidence
+  std::vector<double> posterior;       // per state, forward-backward
+  int best = 0;                        // the state of largest posterior
+  int layer_state = 0;                 // the state Viterbi's column gives it
+};
+
+struct RecognizedLayer {
+  double top_ft = 0.0, bottom_ft = 0.0;
+  std::string rock;         // a model rock id or kUnknownRock
+  double confidence = 0.0;  // the mean posterior of `rock` over the layer's intervals
+  int intervals = 0;
+};
+
+struct Recognition {
+  std::vector<std::string> states;             // the model's rock ids in order, then kUnknownRock
+  bool scored_dist = false;                    // P_dist scored beside R (every rock has its law)
+  std::vector<double> rate_sd_ln, dist_sd_ln;  // per rock, as used
+  std::vector<RecognizedInterval> intervals;
+  std::vector<RecognizedLayer> layers;
+  std::vector<std::string> notes;  // one line each: the spreads assumed, intervals without data
+};
+
+// Recognises the rock column from the drilling samples of one hole, or of neighbouring holes
+// on one bench (their evidence pooled per interval). `model` has its laws in the samples' W
+// unit. Throws drillkit::Error when no sample is given or the model has no rock.
+Recognition RecognizeRock(const model::DrillModel& model,
+                          const std::vector<std::vector<DrillingSample>>& holes,
+                          const RecognitionSettings& settings = {});
+
+// The HMM alone, for tests and other evidence: log_likelihood[t][s] of each interval and
+// state, the prior share of each state, the probability of staying in a state from one
+// interval to the next. Posteriors per interval, and the Viterbi path.
+struct HmmResult {
+  std::vector<std::vector<double>> posterior;
+  std::vector<int> path;
+};
+HmmResult RunDepthHmm(const std::vector<std::vector<double>>& log_likelihood,
+                      const std::vector<double>& prior,
+                      double stay_probability);
+
+}  // namespace drillkit::regression
