@@ -131,7 +131,7 @@ void WriteRecognitionCsv(const regression::Recognition& recognition,
                          std::ostream& out) {
   const bool teale = model.rig.hydraulics.has_value() && model.rig.bit_diameter_in > 0.0;
   out << "depth_from_ft,depth_to_ft,samples,feed_psi,rpm,rate_ft_per_hr,dist_psi,rock,"
-         "probability,layer_rock";
+         "probability,interval_rock,interval_probability";
   for (const std::string& state : recognition.states) out << ",p_" << state;
   out << ",specific_energy_psi,drillability_in_per_rev_per_kpsi\n" << std::setprecision(8);
   auto number = [&](double v) {
@@ -146,7 +146,8 @@ void WriteRecognitionCsv(const regression::Recognition& recognition,
     number(r.dist_psi);
     out << ',' << CsvField(recognition.states[static_cast<std::size_t>(r.best)]);
     number(r.posterior[static_cast<std::size_t>(r.best)]);
-    out << ',' << CsvField(recognition.states[static_cast<std::size_t>(r.layer_state)]);
+    out << ',' << CsvField(recognition.states[static_cast<std::size_t>(r.interval_best)]);
+    number(r.interval_posterior[static_cast<std::size_t>(r.interval_best)]);
     for (const double p : r.posterior) number(p);
     number(teale ? TealeSpecificEnergyPsi(*model.rig.hydraulics, model.rig.bit_diameter_in, r.w,
                                           r.rpm, r.dist_psi, r.rate_ft_per_hr)

@@ -54,55 +54,63 @@ double Mean(double sum, int count) {
   return count > 0 ? sum / count : kNaN;
 }
 
+// Sums of ln residuals (ln R less each rock's law, ln P_dist less its law) over the interval
+// means of one or more holes.
+struct Residuals {
+  explicit Residuals(std::size_t rocks) : rate(rocks, 0.0), dist(rocks, 0.0) {}
+  std::vector<double> rate, dist;
+  int rate_count = 0, dist_count = 0;
+
+  void Add(const Residuals& o) {
+    for (std::size_t r = 0; r < rate.size(); ++r) {
+      rate[r] += o.rate[r];
+      dist[r] += o.dist[r];
+    }
+    rate_count += o.rate_count;
+    dist_count += o.dist_count;
+  }
+};
+
+// One law's evidence from a layer's mean residual e over n interval means: the layer's own
+// offset from its rock's law has the law's spread s, shared by all its intervals, and each
+// interval's mean scatters about the layer by interval_sd. So e ~ N(0, s^2 + interval_sd^2/n).
+double LayerLogLikelihood(double e, double sd, double interval_sd, int n) {
+  const double variance = sd * sd + interval_sd * interval_sd / n;
+  return -0.5 * e * e / variance - 0.5 * std::log(variance);
+}
+
 // The refined depth of the interface between states `above` and `below` among `window`'s
 // samples (sorted by depth): the split that least squares the residuals, each side against
-// its law (or, for the unknown rock, about its own mean in logs). `cost` gives a sample's
-// squared z against a rock; NaN when the window holds fewer than two samples.
+// its law's spread. The unknown rock costs unknown_z^2 a law a sample, as it scores an
+// interval. NaN when the window holds fewer than two samples.
 double SplitDepth(const std::vector<const DrillingSample*>& window,
                   int above,
                   int below,
                   int unknown,
                   const std::vector<ScoredRock>& rocks,
                   bool scored_dist,
-                  double unknown_rate_sd,
-                  double unknown_dist_sd) {
+                  double unknown_z) {
   const std::size_t n = window.size();
   if (n < 2) return kNaN;
-  // Cost of samples [0, i) as `state`, for every i: a law's summed squared z, or the unknown
-  // rock's sum of squares about the segment's own mean.
+  // Cost of the first i samples (the last i with `reverse`) as `state`, for every i.
   auto prefix_cost = [&](int state, bool reverse) {
     std::vector<double> cost(n + 1, 0.0);
-    double s_rate = 0.0, ss_rate = 0.0, s_dist = 0.0, ss_dist = 0.0, law = 0.0;
-    int dist_count = 0;
     for (std::size_t i = 0; i < n; ++i) {
       const DrillingSample& d = *window[reverse ? n - 1 - i : i];
       const bool with_dist = scored_dist && std::isfinite(d.dist_psi) && d.dist_psi > 0.0;
+      double c = 0.0;
       if (state == unknown) {
-        const double lr = std::log(d.rate_ft_per_hr);
-        s_rate += lr;
-        ss_rate += lr * lr;
-        if (with_dist) {
-          const double ld = std::log(d.dist_psi);
-          s_dist += ld;
-          ss_dist += ld * ld;
-          ++dist_count;
-        }
-        const double m = static_cast<double>(i + 1);
-        double c = (ss_rate - s_rate * s_rate / m) / (unknown_rate_sd * unknown_rate_sd);
-        if (dist_count > 0) {
-          c += (ss_dist - s_dist * s_dist / dist_count) / (unknown_dist_sd * unknown_dist_sd);
-        }
-        cost[i + 1] = c;
+        c = unknown_z * unknown_z * (with_dist ? 2.0 : 1.0);
       } else {
         const ScoredRock& r = rocks[static_cast<std::size_t>(state)];
         const double z = r.RateZ(d.w, d.rpm, d.rate_ft_per_hr);
-        law += z * z;
+        c = z * z;
         if (with_dist) {
           const double zd = r.DistZ(d.w, d.dist_psi);
-          law += zd * zd;
+          c += zd * zd;
         }
-        cost[i + 1] = law;
       }
+      cost[i + 1] = cost[i] + c;
     }
     return cost;
   };
@@ -130,6 +138,7 @@ void RecognitionSettings::Validate() const {
       .That(unknown_prior > 0.0 && unknown_prior < 1.0, "unknown_prior", "a share in (0, 1)")
       .Positive(default_sd_ln, "default_sd_ln")
       .Positive(min_sd_ln, "min_sd_ln")
+      .Positive(interval_sd_ln, "interval_sd_ln")
       .That(min_samples >= 1, "min_samples", "at least 1");
 }
 
@@ -295,6 +304,9 @@ Recognition RecognizeRock(const model::DrillModel& model,
   out.intervals.resize(count);
   std::vector<std::vector<double>> log_likelihood(count, std::vector<double>(state_count, 0.0));
   std::vector<Sums> pooled(count);
+  // Each interval's ln residuals against every rock, summed over the holes that score it,
+  // for the layers' evidence below.
+  std::vector<Residuals> residuals(count, Residuals(rocks.size()));
   for (const auto& hole : holes) {
     std::vector<Sums> sums(count);
     for (const DrillingSample& d : hole) sums[index_of(d.depth_ft)].Add(d);
@@ -311,11 +323,16 @@ Recognition RecognizeRock(const model::DrillModel& model,
       const double w = s.w / s.samples, rpm = s.rpm / s.samples, rate = s.rate / s.samples;
       const bool with_dist = out.scored_dist && s.dist_samples >= settings.min_samples;
       const double dist = with_dist ? s.dist / s.dist_samples : kNaN;
+      Residuals& e = residuals[t];
+      ++e.rate_count;
+      if (with_dist) ++e.dist_count;
       for (std::size_t r = 0; r < rocks.size(); ++r) {
         const double zr = rocks[r].RateZ(w, rpm, rate);
+        e.rate[r] += zr * rocks[r].rate_sd;
         double ll = -0.5 * zr * zr - std::log(rocks[r].rate_sd);
         if (with_dist) {
           const double zd = rocks[r].DistZ(w, dist);
+          e.dist[r] += zd * rocks[r].dist_sd;
           ll += -0.5 * zd * zd - std::log(rocks[r].dist_sd);
         }
         log_likelihood[t][r] += ll;
@@ -343,10 +360,10 @@ Recognition RecognizeRock(const model::DrillModel& model,
     r.rate_ft_per_hr = Mean(p.rate, p.samples);
     r.dist_psi = Mean(p.dist, p.dist_samples);
     r.log_likelihood = log_likelihood[t];
-    r.posterior = hmm.posterior[t];
-    r.best = static_cast<int>(std::max_element(r.posterior.begin(), r.posterior.end()) -
-                              r.posterior.begin());
-    r.layer_state = hmm.path[t];
+    r.interval_posterior = hmm.posterior[t];
+    r.interval_best = static_cast<int>(
+        std::max_element(r.interval_posterior.begin(), r.interval_posterior.end()) -
+        r.interval_posterior.begin());
     if (p.samples < settings.min_samples) ++empty;
   }
   if (empty > 0) {
@@ -367,42 +384,123 @@ Recognition RecognizeRock(const model::DrillModel& model,
   std::sort(all.begin(), all.end(), [](const DrillingSample* a, const DrillingSample* b) {
     return a->depth_ft < b->depth_ft;
   });
-  const double unknown_rate_sd = std::exp(mean_ln_rate_sd);
-  const double unknown_dist_sd = std::exp(mean_ln_dist_sd);
-  double layer_top = top_ft;
+  auto samples_before = [&](double depth_ft) {
+    return std::lower_bound(all.begin(), all.end(), depth_ft,
+                            [](const DrillingSample* d, double v) { return d->depth_ft < v; });
+  };
+  struct Run {
+    std::size_t begin, end;  // its intervals
+    int state;
+    double top_ft, bottom_ft;
+  };
+  std::vector<Run> runs;
+  double run_top = top_ft;
   for (std::size_t l = 0; l < starts.size(); ++l) {
     const std::size_t begin = starts[l];
     const std::size_t end = l + 1 < starts.size() ? starts[l + 1] : count;
     const int state = hmm.path[begin];
-    double layer_bottom = bottom_ft;
+    double run_bottom = bottom_ft;
     if (end < count) {
       const double edge = out.intervals[end].from_ft;
-      const double low = std::max(layer_top, edge - interval);
-      const double high = std::min(out.intervals[end].to_ft, edge + interval);
-      const auto from =
-          std::lower_bound(all.begin(), all.end(), low,
-                           [](const DrillingSample* d, double v) { return d->depth_ft < v; });
-      const auto to = std::lower_bound(
-          from, all.end(), high, [](const DrillingSample* d, double v) { return d->depth_ft < v; });
-      const std::vector<const DrillingSample*> window(from, to);
-      const double split = SplitDepth(window, state, hmm.path[end], unknown, rocks, out.scored_dist,
-                                      unknown_rate_sd, unknown_dist_sd);
-      layer_bottom = std::isfinite(split) && split > layer_top ? split
-                     : edge > layer_top                        ? edge
-                                        : 0.5 * (layer_top + out.intervals[end].to_ft);
+      const auto from = samples_before(std::max(run_top, edge - interval));
+      const auto to = samples_before(edge + interval);
+      const double split = SplitDepth({from, to}, state, hmm.path[end], unknown, rocks,
+                                      out.scored_dist, settings.unknown_z);
+      run_bottom = std::isfinite(split) && split > run_top ? split
+                   : edge > run_top                        ? edge
+                                    : 0.5 * (run_top + out.intervals[end].to_ft);
     }
+    runs.push_back({begin, end, state, run_top, run_bottom});
+    run_top = run_bottom;
+  }
+  // A run left with fewer than min_samples samples once its interfaces are placed (an
+  // interval that straddled an interface, fitting neither side) is no layer: its neighbours
+  // meet in its middle.
+  for (std::size_t l = 0; l < runs.size() && runs.size() > 1;) {
+    Run& run = runs[l];
+    if (samples_before(run.bottom_ft) - samples_before(run.top_ft) >= settings.min_samples) {
+      ++l;
+      continue;
+    }
+    const double middle = 0.5 * (run.top_ft + run.bottom_ft);
+    if (l > 0) {
+      runs[l - 1].bottom_ft = l + 1 < runs.size() ? middle : run.bottom_ft;
+      runs[l - 1].end = run.end;
+    }
+    if (l + 1 < runs.size()) {
+      runs[l + 1].top_ft = l > 0 ? middle : run.top_ft;
+      if (l == 0) runs[l + 1].begin = run.begin;
+    }
+    runs.erase(runs.begin() + static_cast<std::ptrdiff_t>(l));
+  }
+  for (const Run& run : runs) {
+    const std::size_t begin = run.begin, end = run.end;
+    const double layer_top = run.top_ft, layer_bottom = run.bottom_ft;
     RecognizedLayer layer;
     layer.top_ft = layer_top;
     layer.bottom_ft = layer_bottom;
-    layer.rock = out.states[static_cast<std::size_t>(state)];
     layer.intervals = static_cast<int>(end - begin);
-    double confidence = 0.0;
+    // The layer's evidence: the intervals wholly inside it (all of its run when none is).
+    Residuals e(rocks.size());
     for (std::size_t t = begin; t < end; ++t) {
-      confidence += hmm.posterior[t][static_cast<std::size_t>(state)];
+      if (out.intervals[t].from_ft >= layer_top && out.intervals[t].to_ft <= layer_bottom) {
+        e.Add(residuals[t]);
+      }
     }
-    layer.confidence = confidence / static_cast<double>(end - begin);
-    out.layers.push_back(layer);
-    layer_top = layer_bottom;
+    if (e.rate_count == 0) {
+      for (std::size_t t = begin; t < end; ++t) e.Add(residuals[t]);
+    }
+    std::vector<double> posterior(state_count);
+    if (e.rate_count == 0) {
+      posterior = prior;
+    } else {
+      std::vector<double> ll(state_count, 0.0);
+      const double unknown_rate = std::exp(mean_ln_rate_sd);
+      const double unknown_dist = std::exp(mean_ln_dist_sd);
+      for (std::size_t r = 0; r < rocks.size(); ++r) {
+        ll[r] = LayerLogLikelihood(e.rate[r] / e.rate_count, rocks[r].rate_sd,
+                                   settings.interval_sd_ln, e.rate_count);
+        if (e.dist_count > 0) {
+          ll[r] += LayerLogLikelihood(e.dist[r] / e.dist_count, rocks[r].dist_sd,
+                                      settings.interval_sd_ln, e.dist_count);
+        }
+      }
+      // The unknown rock: a law missing the layer by unknown_z of its typical spread.
+      ll[static_cast<std::size_t>(unknown)] =
+          LayerLogLikelihood(settings.unknown_z * unknown_rate, unknown_rate,
+                             settings.interval_sd_ln, e.rate_count) +
+          (e.dist_count > 0 ? LayerLogLikelihood(settings.unknown_z * unknown_dist, unknown_dist,
+                                                 settings.interval_sd_ln, e.dist_count)
+                            : 0.0);
+      const double top = *std::max_element(ll.begin(), ll.end());
+      double total = 0.0;
+      for (std::size_t k = 0; k < state_count; ++k) {
+        posterior[k] = prior[k] * std::exp(ll[k] - top);
+        total += posterior[k];
+      }
+      for (double& p : posterior) p /= total;
+    }
+    const auto chosen = static_cast<std::size_t>(
+        std::max_element(posterior.begin(), posterior.end()) - posterior.begin());
+    layer.rock = out.states[chosen];
+    layer.confidence = posterior[chosen];
+    for (std::size_t t = begin; t < end; ++t) {
+      RecognizedInterval& r = out.intervals[t];
+      r.posterior = posterior;
+      r.best = static_cast<int>(chosen);
+    }
+    // A layer given the rock of the one above joins it.
+    if (!out.layers.empty() && out.layers.back().rock == layer.rock) {
+      RecognizedLayer& above = out.layers.back();
+      const double above_ft = above.bottom_ft - above.top_ft;
+      const double this_ft = layer.bottom_ft - layer.top_ft;
+      above.confidence =
+          (above.confidence * above_ft + layer.confidence * this_ft) / (above_ft + this_ft);
+      above.bottom_ft = layer.bottom_ft;
+      above.intervals += layer.intervals;
+    } else {
+      out.layers.push_back(layer);
+    }
   }
   return out;
 }

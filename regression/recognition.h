@@ -9,7 +9,8 @@ namespace drillkit::regression {
 
 // Rock recognition while drilling (docs/recognition.md): each depth interval scored against
 // every rock's fitted laws, a hidden Markov model over depth with a layer-thickness prior,
-// forward-backward for each interval's posterior and Viterbi for the layer column.
+// forward-backward for each interval's posterior and Viterbi for the layer column; then each
+// layer's interfaces placed on the samples and its rock judged from its evidence as a whole.
 struct RecognitionSettings {
   double interval_ft = 1.0;
   // The layer-thickness prior: thickness geometric in intervals with this mean, so that a
@@ -24,6 +25,9 @@ struct RecognitionSettings {
   // smallest spread used (a fit to a clean synthetic log can give almost none).
   double default_sd_ln = 0.1;
   double min_sd_ln = 0.02;
+  // How far one interval's mean scatters about its own layer's law, in ln units: the
+  // instruments and the rate's ripple, not the rock (whose layer-to-layer spread is the law's).
+  double interval_sd_ln = 0.02;
   int min_samples = 5;  // an interval with fewer drilling samples carries no evidence
 
   // Throws drillkit::Error naming the first setting out of range.
@@ -49,9 +53,15 @@ struct RecognizedInterval {
   int samples = 0;
   double w = 0.0, rpm = 0.0, rate_ft_per_hr = 0.0, dist_psi = 0.0;  // NaN without samples
   std::vector<double> log_likelihood;  // per state; all 0 when the interval has no evidence
-  std::vector<double> posterior;       // per state, forward-backward
-  int best = 0;                        // the state of largest posterior
-  int layer_state = 0;                 // the state Viterbi's column gives it
+  // Forward-backward's posterior, each interval's evidence taken as independent, and its
+  // most probable state: overconfident within a layer, whose offset from its rock's law every
+  // interval shares (docs/recognition.md).
+  std::vector<double> interval_posterior;
+  int interval_best = 0;
+  // The posterior of the layer holding the interval, from the layer's evidence as a whole,
+  // and the layer's rock.
+  std::vector<double> posterior;
+  int best = 0;
 };
 
 struct RecognizedLayer {

@@ -47,7 +47,12 @@ TEST(RecognizeCommand, RecognisesTheRandomColumnTheSynthDrew) {
   std::ifstream csv(table);
   std::string header;
   std::getline(csv, header);
-  EXPECT_THAT(header, HasSubstr("rock,probability,layer_rock,p_anvil_rock_sandstone"));
+  EXPECT_THAT(header, HasSubstr("rock,probability,interval_rock,interval_probability,"
+                                "p_anvil_rock_sandstone"));
+  for (const auto& layer : ReadJsonFile(strata)["layers"]) {
+    EXPECT_GE(layer["confidence"].get<double>(), 0.0);
+    EXPECT_LE(layer["confidence"].get<double>(), 1.0);
+  }
   EXPECT_THAT(header, HasSubstr("p_unknown,specific_energy_psi,drillability_in_per_rev_per_kpsi"));
 }
 

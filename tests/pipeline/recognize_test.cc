@@ -89,9 +89,8 @@ model::DrillModel SeparableModel(double spread_ln) {
 // Six random columns drilled by the synth, recorded at 100 Hz through the field instruments
 // and read back through the signal chain, recognised at 0.25 ft. The layers vary by 2 % (ln)
 // about their rock: the four rocks then lie at least 4 spreads apart in R or P_dist, and the
-// bars below hold with room (measured: 32 of 32 interfaces, 99.7 % of the depth, 99.9 % of
-// the foreign rock flagged). Two of the
-// seeds hold a rock the model lacks.
+// bars below hold with room (measured: 32 of 32 interfaces, 99.5 % of the depth, all of the
+// foreign rock flagged). Two of the seeds hold a rock the model lacks.
 TEST(Recognition, FindsRandomColumnsFromTheirSyntheticLogs) {
   const model::DrillModel model = SeparableModel(0.02);
   testing::TempDir dir;
