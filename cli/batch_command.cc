@@ -19,27 +19,16 @@
 #include "core/csv.h"
 #include "core/error.h"
 #include "core/json_reader.h"
+#include "core/number_format.h"
 #include "core/sha256.h"
 #include "core/standard_io.h"
+#include "pipeline/batch_manifest.h"
 #include "regression/observation_table.h"
 
 namespace drillkit::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-// One hole of a fleet: its log, and the map and strata it is read with.
-struct Hole {
-  std::string id;  // its output folder: the log's name without extension (AssignHoleIds)
-  std::string log, channels, strata;
-};
-
-struct Manifest {
-  std::vector<Hole> holes;
-  std::vector<std::string> run;  // observe, fit, validate, in that order
-  std::string model;             // the base for fit, the model for validate without fit
-  std::string output_dir;
-};
 
 struct BatchOptions {
   std::string manifest_path;
@@ -52,74 +41,7 @@ struct BatchOptions {
   std::string strata;
 };
 
-// drillkit.batch/1 (docs/formats.md): {"schema", "output_dir", "run": ["observe", "fit",
-// "validate"], "model", "strata" and "channels" (the defaults), "holes": [{"log",
-// "channels", "strata"}], or "holes_csv": a CSV with a header line and one hole a line,
-// log[,channels[,strata]]}; paths relative to the manifest's folder.
-// The steps a manifest or --run names: observe, fit, validate.
-std::string Step(const std::string& name, const JsonNode* where) {
-  if (name == "observe" || name == "fit" || name == "validate") return name;
-  if (where) where->Fail("expected \"observe\", \"fit\" or \"validate\"");
-  throw InputError("--run", name, "expected observe, fit or validate, comma separated");
-}
-
-Manifest ManifestFromJson(const nlohmann::json& json, const std::string& path);
-
-// A folder name made of letters, digits, '_', '-' and '.', never hidden, "." or "..".
-std::string SafeName(const std::string& text) {
-  std::string name;
-  for (const char c : text) {
-    const bool plain = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
-                       c == '_' || c == '-' || c == '.';
-    name += plain ? c : '_';
-  }
-  const auto first = name.find_first_not_of('.');
-  return first == std::string::npos ? "hole" : name.substr(first);
-}
-
-// Each hole's output folder: the log's name without extension; where two logs share it,
-// the folders that tell them apart are put in front ("bench1_hole7"), and a number after
-// any that still collide.
-void AssignHoleIds(std::vector<Hole>& holes) {
-  std::map<std::string, std::vector<std::size_t>> by_stem;
-  for (std::size_t i = 0; i < holes.size(); ++i) {
-    by_stem[SafeName(fs::path(holes[i].log).stem().string())].push_back(i);
-  }
-  for (const auto& [stem, group] : by_stem) {
-    if (group.size() == 1) {
-      holes[group.front()].id = stem;
-      continue;
-    }
-    std::vector<std::vector<std::string>> folders;
-    for (const std::size_t i : group) {
-      std::vector<std::string> parts;
-      for (const auto& part : fs::absolute(holes[i].log).lexically_normal().parent_path()) {
-        parts.push_back(part.string());
-      }
-      folders.push_back(parts);
-    }
-    std::size_t common = 0;
-    const auto same_at = [&](std::size_t k) {
-      for (const auto& f : folders) {
-        if (k >= f.size() || f[k] != folders.front()[k]) return false;
-      }
-      return true;
-    };
-    while (same_at(common)) ++common;
-    for (std::size_t g = 0; g < group.size(); ++g) {
-      std::string id;
-      for (std::size_t k = common; k < folders[g].size(); ++k) id += folders[g][k] + "_";
-      holes[group[g]].id = SafeName(id + stem);
-    }
-  }
-  std::map<std::string, int> seen;
-  for (Hole& h : holes) {
-    const int n = ++seen[h.id];
-    if (n > 1) h.id += "_" + std::to_string(n);
-  }
-}
-
-Manifest ReadManifest(const std::string& path, const BatchOptions& o) {
+pipeline::Manifest ReadManifest(const std::string& path, const BatchOptions& o) {
   if (std::filesystem::path(path).extension() == ".csv") {
     // A CSV manifest lists the holes; the rest comes from the options, as a JSON
     // manifest's "holes_csv" does.
@@ -131,82 +53,12 @@ Manifest ReadManifest(const std::string& path, const BatchOptions& o) {
                            {"holes_csv", fs::absolute(path).string()}};
     std::stringstream steps(o.run);
     for (std::string step; std::getline(steps, step, ',');)
-      json["run"].push_back(Step(step, nullptr));
+      json["run"].push_back(pipeline::BatchStep(step, nullptr));
     if (!o.model.empty()) json["model"] = fs::absolute(o.model).string();
     if (!o.strata.empty()) json["strata"] = fs::absolute(o.strata).string();
-    return ManifestFromJson(json, path);
+    return pipeline::ManifestFromJson(json, path);
   }
-  return ManifestFromJson(ReadJsonFile(path), path);
-}
-
-Manifest ManifestFromJson(const nlohmann::json& json, const std::string& path) {
-  const JsonNode root(json, path);
-  root.CheckSchema("batch", 1);
-  root.ExpectOnlyKeys({"schema", "description", "output_dir", "run", "model", "strata", "channels",
-                       "holes", "holes_csv"});
-  const fs::path base = fs::path(path).parent_path();
-  const auto resolve = [&](const std::string& p) {
-    return p.empty() || fs::path(p).is_absolute() ? p : (base / p).lexically_normal().string();
-  };
-  Manifest m;
-  m.output_dir = resolve(root.At("output_dir").String());
-  m.model = resolve(root.StringOr("model", ""));
-  const std::string strata = resolve(root.StringOr("strata", ""));
-  const std::string channels = resolve(root.StringOr("channels", ""));
-  root.At("run").ForEachElement(
-      [&](const JsonNode& step) { m.run.push_back(Step(step.String(), &step)); });
-  const auto add = [&](std::string log, std::string map, std::string hole_strata) {
-    Hole h;
-    h.log = resolve(log);
-    h.channels = map.empty() ? channels : resolve(map);
-    h.strata = hole_strata.empty() ? strata : resolve(hole_strata);
-    m.holes.push_back(h);
-  };
-  if (const auto holes = root.Find("holes")) {
-    holes->ForEachElement([&](const JsonNode& hole) {
-      hole.ExpectOnlyKeys({"log", "channels", "strata"});
-      add(hole.At("log").String(), hole.StringOr("channels", ""), hole.StringOr("strata", ""));
-    });
-  }
-  if (const auto csv = root.Find("holes_csv")) {
-    // One hole a record: log[,channels[,strata]] after a header record.
-    const std::string csv_path = resolve(csv->String());
-    std::ifstream in(csv_path, std::ios::binary);
-    if (!in) csv->Fail("expected a readable CSV of holes, " + csv_path);
-    CsvReader reader(in, csv_path);
-    std::vector<std::string> cells;
-    reader.Next(cells);
-    while (reader.Next(cells)) {
-      if (cells.size() == 1 && cells[0].empty()) continue;
-      if (cells.size() > 3) {
-        throw InputError(
-            csv_path, "line " + std::to_string(reader.line()),
-            "expected log[,channels[,strata]], got " + std::to_string(cells.size()) + " cells");
-      }
-      cells.resize(3);
-      add(cells[0], cells[1], cells[2]);
-    }
-  }
-  if (m.holes.empty()) root.Fail("expected holes (\"holes\" or \"holes_csv\")");
-  if (m.run.empty()) root.At("run").Fail("expected at least one step: observe, fit or validate");
-  for (std::size_t i = 0; i < m.run.size(); ++i) {
-    for (std::size_t j = 0; j < i; ++j) {
-      if (m.run[i] == m.run[j]) {
-        root.At("run").Fail("expected each step once, got \"" + m.run[i] + "\" as step " +
-                            std::to_string(j + 1) + " and step " + std::to_string(i + 1));
-      }
-    }
-  }
-  AssignHoleIds(m.holes);
-  for (const Hole& h : m.holes) {
-    if (h.strata.empty()) root.Fail("expected a strata file for " + h.log);
-  }
-  const bool fits = std::find(m.run.begin(), m.run.end(), "fit") != m.run.end();
-  const bool validates = std::find(m.run.begin(), m.run.end(), "validate") != m.run.end();
-  if ((fits || validates) && m.model.empty()) {
-    root.Fail("expected \"model\": fit needs a base, validate a model");
-  }
-  return m;
+  return pipeline::ManifestFromJson(ReadJsonFile(path), path);
 }
 
 struct StepResult {
@@ -286,7 +138,9 @@ std::string WhyRedo(const StepPlan& plan, Digests& digests) {
   return "";
 }
 
-std::vector<StepResult> RunHole(const Manifest& m, const Hole& h, StepWorker& worker) {
+std::vector<StepResult> RunHole(const pipeline::Manifest& m,
+                                const pipeline::Hole& h,
+                                StepWorker& worker) {
   const fs::path dir = fs::path(m.output_dir) / h.id;
   fs::create_directories(dir);
   const std::string stem = fs::path(h.log).stem().string();
@@ -306,6 +160,10 @@ std::vector<StepResult> RunHole(const Manifest& m, const Hole& h, StepWorker& wo
     plan.record = (dir / (step + ".record.json")).string();
     if (step == "observe") {
       plan.args.insert(plan.args.end(), {h.log, "--strata", h.strata, "-o", observations});
+      if (m.observe_by_depth) {
+        plan.args.insert(plan.args.end(),
+                         {"--by", "depth", "--interval-ft", Significant(m.interval_ft, 17)});
+      }
       plan.outputs = {observations};
     } else if (step == "fit") {
       plan.args.insert(plan.args.end(),
@@ -355,9 +213,9 @@ std::pair<int, int> ParseShard(const std::string& text) {
 }
 
 void RunBatch(const BatchOptions& o) {
-  const Manifest m = ReadManifest(o.manifest_path, o);
+  const pipeline::Manifest m = ReadManifest(o.manifest_path, o);
   const auto [index, count] = o.shard.empty() ? std::pair<int, int>{0, 1} : ParseShard(o.shard);
-  std::vector<const Hole*> mine;
+  std::vector<const pipeline::Hole*> mine;
   for (std::size_t i = 0; i < m.holes.size(); ++i) {
     if (static_cast<int>(i % static_cast<std::size_t>(count)) == index) mine.push_back(&m.holes[i]);
   }
@@ -370,7 +228,7 @@ void RunBatch(const BatchOptions& o) {
   const auto work = [&] {
     StepWorker worker("/proc/self/exe");
     for (std::size_t i; (i = next++) < mine.size();) {
-      const Hole& h = *mine[i];
+      const pipeline::Hole& h = *mine[i];
       const std::vector<StepResult> results = RunHole(m, h, worker);
       const std::lock_guard<std::mutex> lock(print);
       bool ok = true;

@@ -29,6 +29,7 @@ void AddReportCommand(CLI::App& app);
 void AddMarginsCommand(CLI::App& app);
 void AddTuneCommand(CLI::App& app);
 void AddRecognizeCommand(CLI::App& app);
+void AddTrackCommand(CLI::App& app);
 
 // An option check: a finite number above zero, its message one short line.
 CLI::Validator Positive();

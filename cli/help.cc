@@ -60,6 +60,8 @@ const std::map<std::string, std::string>& Examples() {
       {"recognize",
        "drillkit recognize hole.flac --model samples/models/delta-mine-1990.json --interval 0.25 "
        "ft -o strata.json --table strata.csv"},
+      {"track",
+       "drillkit track fleet.batch.json --model fitted.json -o track.json --plot-dir plots"},
       {"completion",
        "drillkit completion bash -o ~/.local/share/bash-completion/completions/drillkit"},
       {"man", "drillkit man > drillkit.1"},

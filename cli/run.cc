@@ -85,6 +85,7 @@ int RunDrillkit(const std::vector<std::string>& argv) {
   AddMarginsCommand(app);
   AddTuneCommand(app);
   AddRecognizeCommand(app);
+  AddTrackCommand(app);
   AddHelpCommands(app);
   std::string standard_input;
   try {

@@ -27,6 +27,7 @@ struct SynthOptions {
   std::uint64_t seed = 1;
   double deck_height_ft = 3.0;
   std::optional<std::uint64_t> random_strata_seed;
+  double k_scale = 1.0;
   sim::RandomColumnSettings column;
 };
 
@@ -107,7 +108,8 @@ struct SynthColumn {
 };
 
 SynthColumn ReadColumn(const SynthOptions& o, const sim::Protocol& protocol) {
-  const model::DrillModel model = ReadModelInFeedPressure(o.model_path, "the synth");
+  model::DrillModel model = ReadModelInFeedPressure(o.model_path, "the synth");
+  for (auto& [id, rock] : model.rocks) rock.penetration_rate.K *= o.k_scale;
   if (o.random_strata_seed) {
     sim::RandomColumnSettings settings = o.column;
     settings.seed = *o.random_strata_seed;
@@ -194,6 +196,11 @@ void AddSynthCommand(CLI::App& app) {
                         "0.3-10 ft, rocks drawn from the model, varied per layer; written beside "
                         "the recording as .strata.json");
   strata->excludes(random);
+  synth
+      ->add_option("--k-scale", o->k_scale,
+                   "Every rock's K times this: a worn bit drills slower (a sequence of holes "
+                   "at 0.99, 0.98, ... is a bit losing 1 % a hole)")
+      ->check(Positive());
   synth->add_option("--foreign-share", o->column.foreign_share,
                     "With --random-strata: the chance that one layer is a rock the model lacks");
   synth->add_option(

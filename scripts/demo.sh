@@ -6,7 +6,8 @@
 # map and draft its map, fit it as a weight-on-bit model and simulate it; a 1 Hz auger log in
 # SI; observe, fit (and the same fit from Python), validate, report; the
 # loop's margins, and a gain-scheduled controller tuned on the re-fitted plant; a production
-# hole's rock column recognised from its log. Outputs go to out/ (or $1).
+# hole's rock column recognised from its log; a bit's wear tracked across holes. Outputs go
+# to out/ (or $1).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -179,6 +180,26 @@ echo "   (a random column the synth drilled; the model's laws, an HMM over depth
 "$drillkit" recognize "$out/random-column.flac" --model samples/models/delta-mine-1990.json \
   --interval 0.25 ft -o "$out/random-column.recognized.json" --table "$out/random-column.recognized.csv"
 echo
+echo "== A bit that wears: six production holes, K falling 5 % a hole from the fourth, batch"
+echo "   observes them by depth and track follows each rock's K and alarms"
+printf '%s\n' '{"schema": "drillkit.strata/1", "layers": [' \
+  ' {"top_ft": 0, "bottom_ft": 4.5, "rock": "lawson_shale"},' \
+  ' {"top_ft": 4.5, "bottom_ft": 9, "rock": "anvil_rock_sandstone"}]}' >"$out/bench.strata.json"
+printf '%s\n' '{"schema": "drillkit.protocol/1", "sample_rate_hz": 100, "start_depth_ft": 1,' \
+  ' "drilling": {"feed_psi": 1200, "rpm": 80}, "tests": [], "end_depth_ft": 8.5}' >"$out/bench.protocol.json"
+holes=""
+for h in 1 2 3 4 5 6; do
+  scale=$(python3 -c "print(1.0 if $h <= 3 else 0.95 ** ($h - 3))")
+  "$drillkit" synth --model samples/models/delta-mine-1990.json --strata "$out/bench.strata.json" \
+    --protocol "$out/bench.protocol.json" --seed "$h" --k-scale "$scale" -o "$out/bench-h$h.flac" >/dev/null
+  holes="$holes${holes:+,} {\"log\": \"bench-h$h.flac\", \"rig\": \"D75K-1\", \"bit\": \"Q2J-7\"}"
+done
+printf '%s\n' '{"schema": "drillkit.batch/1", "output_dir": "fleet", "run": ["observe"],' \
+  ' "observe_by": "depth", "strata": "bench.strata.json", "holes": ['"$holes"']}' >"$out/fleet.batch.json"
+"$drillkit" batch "$out/fleet.batch.json" --jobs 2 | tail -n 1
+"$drillkit" track "$out/fleet.batch.json" --model samples/models/delta-mine-1990.json \
+  -o "$out/track.json" --table "$out/track.csv" --plot-dir "$out/track-plots"
+echo
 echo "Wrote $out/fig8-3.csv (10 Hz time series), $out/fig8-3.svg (figure),"
 echo "$out/feed-steps.flac with its channel map and truth file, and its analysis series"
 echo "$out/feed-steps.series.csv, and its observations $out/feed-steps.observations.csv"
@@ -191,4 +212,5 @@ echo "controller $out/fig8-3-tuned.json with its costs, margins and run, its cos
 echo "plants drawn around the model $out/ensemble.costs.csv (each miss in $out/ensemble-misses),"
 echo "the scheduled fig 8.5 and feed-forward fig 8.3 figures, and a random column's log"
 echo "$out/random-column.flac with its truth $out/random-column.strata.json and the column"
-echo "recognised from it $out/random-column.recognized.{json,csv}."
+echo "recognised from it $out/random-column.recognized.{json,csv}, and the worn bit's track"
+echo "$out/track.{json,csv} with its plots in $out/track-plots."

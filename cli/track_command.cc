@@ -1,0 +1,157 @@
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "cli/commands.h"
+#include "cli/plot.h"
+#include "cli/table.h"
+#include "core/error.h"
+#include "core/json_reader.h"
+#include "core/output_set.h"
+#include "core/standard_io.h"
+#include "pipeline/track_fleet.h"
+
+namespace drillkit::cli {
+namespace {
+
+struct TrackOptions {
+  std::string manifest_path;
+  std::string model_path;
+  std::string output_path;
+  std::string table_path;
+  std::string plot_dir;
+  regression::TrackSettings settings;
+};
+
+// K per hole with its 95 % interval, the filtered level with its band of two standard
+// deviations, and the alarms, against the hole's place in the bit's life.
+std::string TrackSvg(const pipeline::BitTrack& bit, const pipeline::RockTrack& rock) {
+  std::vector<std::pair<double, double>> k, level, upper, lower, alarms;
+  std::string bars = "$bars << EOD\n";
+  for (std::size_t i = 0; i < rock.points.size(); ++i) {
+    const regression::TrackPoint& p = rock.points[i];
+    const double x = static_cast<double>(i + 1);
+    k.emplace_back(x, std::exp(p.hole.ln_k));
+    bars += Significant(x) + ' ' + Significant(std::exp(p.hole.ln_k)) + ' ' +
+            Significant(std::exp(p.hole.ln_k - 1.96 * p.hole.se)) + ' ' +
+            Significant(std::exp(p.hole.ln_k + 1.96 * p.hole.se)) + '\n';
+    level.emplace_back(x, std::exp(p.level));
+    upper.emplace_back(x, std::exp(p.level + 2.0 * p.level_sd));
+    lower.emplace_back(x, std::exp(p.level - 2.0 * p.level_sd));
+    if (p.alarm) alarms.emplace_back(x, std::exp(p.hole.ln_k));
+  }
+  bars += "EOD\n";
+  std::string script = "set terminal svg size 900,420 font 'Sans,11' background '#ffffff'\n";
+  script += DataBlock("k", k) + DataBlock("level", level) + DataBlock("upper", upper) +
+            DataBlock("lower", lower) + DataBlock("alarms", alarms.empty() ? k : alarms) + bars;
+  script += "set title 'K of " + rock.rock + ", rig " + (bit.rig.empty() ? "-" : bit.rig) +
+            ", bit " + (bit.bit.empty() ? "-" : bit.bit) + "' noenhanced\n";
+  script += "set xlabel 'hole of the bit, in drilling order'\nset ylabel 'K (eq 5.2)'\n";
+  script += "set key top right\nset grid\n";
+  script +=
+      "plot $upper with lines lc rgb '#9ecae1' title 'level +- 2 sd', "
+      "$lower with lines lc rgb '#9ecae1' notitle, "
+      "$level with lines lw 2 lc rgb '#08519c' title 'Kalman level', "
+      "$bars using 1:2:3:4 with yerrorbars pt 7 ps 0.6 lc rgb 'black' title 'hole (95 %)'";
+  script += alarms.empty() ? "\n"
+                           : ", $alarms with points pt 6 ps 2.5 lw 2 lc rgb '#cb181d' "
+                             "title 'wear alarm'\n";
+  return GnuplotSvg(script);
+}
+
+void RunTrack(const TrackOptions& o) {
+  if (std::filesystem::path(o.manifest_path).extension() == ".csv") {
+    throw InputError(o.manifest_path, "",
+                     "expected a drillkit.batch/1 manifest (JSON): a CSV of holes has no "
+                     "output_dir to find their observations in");
+  }
+  const pipeline::Manifest manifest =
+      pipeline::ManifestFromJson(ReadJsonFile(o.manifest_path), o.manifest_path);
+  const model::DrillModel model = ReadModelInFeedPressure(o.model_path, "tracking");
+  const pipeline::FleetTrack track = pipeline::TrackFleet(manifest, model, o.settings);
+  OutputSet outputs;
+  const nlohmann::json document = pipeline::FleetTrackJson(track, o.settings);
+  outputs.Write(o.output_path, [&](std::ostream& out) { out << document.dump(2) << '\n'; });
+  if (!o.table_path.empty()) {
+    outputs.Write(o.table_path,
+                  [&](std::ostream& out) { pipeline::WriteFleetTrackCsv(track, out); });
+  }
+  int plots = 0;
+  if (!o.plot_dir.empty()) {
+    std::filesystem::create_directories(o.plot_dir);
+    for (const pipeline::BitTrack& bit : track.bits) {
+      for (const pipeline::RockTrack& rock : bit.rocks) {
+        const std::string name =
+            pipeline::SafeName((bit.rig.empty() ? "" : bit.rig + "_") +
+                               (bit.bit.empty() ? "" : bit.bit + "_") + rock.rock + ".svg");
+        const std::string svg = TrackSvg(bit, rock);
+        outputs.Write((std::filesystem::path(o.plot_dir) / name).string(),
+                      [&](std::ostream& out) { out << svg; });
+        ++plots;
+      }
+    }
+  }
+  outputs.Commit();
+  int alarms = 0;
+  for (const pipeline::BitTrack& bit : track.bits) {
+    std::cout << "rig " << (bit.rig.empty() ? "-" : bit.rig) << ", bit "
+              << (bit.bit.empty() ? "-" : bit.bit) << ": " << bit.holes.size() << " holes\n";
+    for (const pipeline::RockTrack& rock : bit.rocks) {
+      const regression::TrackPoint& last = rock.points.back();
+      std::cout << "  " << rock.rock << ": " << rock.points.size() << " holes, K "
+                << Significant(std::exp(rock.points.front().level), 4) << " -> "
+                << Significant(std::exp(last.level), 4) << " (+- "
+                << Fixed(100.0 * 2.0 * last.level_sd, 1) << " %)";
+      for (const std::string& hole : rock.alarms) std::cout << ", WEAR ALARM at " << hole;
+      std::cout << "\n";
+      alarms += static_cast<int>(rock.alarms.size());
+    }
+  }
+  for (const std::string& s : track.skipped) std::cout << "Skipped " << s << "\n";
+  std::cout << "Wrote " << DisplayPath(o.output_path);
+  if (!o.table_path.empty()) std::cout << ", " << DisplayPath(o.table_path);
+  if (plots > 0) std::cout << " and the plots in " << o.plot_dir << " (" << plots << ")";
+  std::cout << " (" << alarms << " wear alarms)\n";
+  bool missing = false;
+  for (const std::string& s : track.skipped) missing = missing || s.rfind("hole ", 0) == 0;
+  if (missing) throw NoResultError("some holes were not tracked (above): their tracks are partial");
+}
+
+}  // namespace
+
+void AddTrackCommand(CLI::App& app) {
+  auto o = std::make_shared<TrackOptions>();
+  CLI::App* command = app.add_subcommand(
+      "track",
+      "Follow each rock's K across each rig and bit's holes of a batch (Kalman filter) and "
+      "alarm when it keeps falling (CUSUM: bit wear)");
+  command
+      ->add_option("manifest", o->manifest_path,
+                   "The drillkit.batch/1 manifest batch ran (holes in drilling order, "
+                   "each hole's rig and bit)")
+      ->required();
+  command->add_option("--model", o->model_path, "Model whose exponents x, y are held")->required();
+  command->add_option("-o,--output", o->output_path, "Track to write (drillkit.track/1)")
+      ->required();
+  command->add_option("--table", o->table_path, "One CSV row per rig, bit, rock and hole");
+  command->add_option("--plot-dir", o->plot_dir, "Folder for one SVG per rig, bit and rock");
+  command
+      ->add_option("--process-sd", o->settings.process_sd_ln,
+                   "ln K's random walk per hole without wear")
+      ->check(Positive())
+      ->capture_default_str();
+  command
+      ->add_option("--hole-sd", o->settings.hole_sd_ln,
+                   "ln K's scatter from hole to hole beyond each hole's standard error")
+      ->capture_default_str();
+  command->add_option("--cusum-k", o->settings.cusum_k, "CUSUM allowance, in standard deviations")
+      ->capture_default_str();
+  command->add_option("--cusum-h", o->settings.cusum_h, "CUSUM threshold, in standard deviations")
+      ->check(Positive())
+      ->capture_default_str();
+  command->callback([o] { RunTrack(*o); });
+}
+
+}  // namespace drillkit::cli

@@ -1,0 +1,158 @@
+#include "pipeline/batch_manifest.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include "core/csv.h"
+#include "core/error.h"
+
+namespace drillkit::pipeline {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Each hole's output folder: the log's name without extension; where two logs share it,
+// the folders that tell them apart are put in front ("bench1_hole7"), and a number after
+// any that still collide.
+void AssignHoleIds(std::vector<Hole>& holes) {
+  std::map<std::string, std::vector<std::size_t>> by_stem;
+  for (std::size_t i = 0; i < holes.size(); ++i) {
+    by_stem[SafeName(fs::path(holes[i].log).stem().string())].push_back(i);
+  }
+  for (const auto& [stem, group] : by_stem) {
+    if (group.size() == 1) {
+      holes[group.front()].id = stem;
+      continue;
+    }
+    std::vector<std::vector<std::string>> folders;
+    for (const std::size_t i : group) {
+      std::vector<std::string> parts;
+      for (const auto& part : fs::absolute(holes[i].log).lexically_normal().parent_path()) {
+        parts.push_back(part.string());
+      }
+      folders.push_back(parts);
+    }
+    std::size_t common = 0;
+    const auto same_at = [&](std::size_t k) {
+      for (const auto& f : folders) {
+        if (k >= f.size() || f[k] != folders.front()[k]) return false;
+      }
+      return true;
+    };
+    while (same_at(common)) ++common;
+    for (std::size_t g = 0; g < group.size(); ++g) {
+      std::string id;
+      for (std::size_t k = common; k < folders[g].size(); ++k) id += folders[g][k] + "_";
+      holes[group[g]].id = SafeName(id + stem);
+    }
+  }
+  std::map<std::string, int> seen;
+  for (Hole& h : holes) {
+    const int n = ++seen[h.id];
+    if (n > 1) h.id += "_" + std::to_string(n);
+  }
+}
+
+}  // namespace
+
+std::string SafeName(const std::string& text) {
+  std::string name;
+  for (const char c : text) {
+    const bool plain = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                       c == '_' || c == '-' || c == '.';
+    name += plain ? c : '_';
+  }
+  const auto first = name.find_first_not_of('.');
+  return first == std::string::npos ? "hole" : name.substr(first);
+}
+
+std::string BatchStep(const std::string& name, const JsonNode* where) {
+  if (name == "observe" || name == "fit" || name == "validate") return name;
+  if (where) where->Fail("expected \"observe\", \"fit\" or \"validate\"");
+  throw InputError("--run", name, "expected observe, fit or validate, comma separated");
+}
+
+Manifest ManifestFromJson(const nlohmann::json& json, const std::string& path) {
+  const JsonNode root(json, path);
+  root.CheckSchema("batch", 1);
+  root.ExpectOnlyKeys({"schema", "description", "output_dir", "run", "model", "strata", "channels",
+                       "holes", "holes_csv", "observe_by", "interval_ft"});
+  const fs::path base = fs::path(path).parent_path();
+  const auto resolve = [&](const std::string& p) {
+    return p.empty() || fs::path(p).is_absolute() ? p : (base / p).lexically_normal().string();
+  };
+  Manifest m;
+  m.output_dir = resolve(root.At("output_dir").String());
+  m.model = resolve(root.StringOr("model", ""));
+  if (const auto by = root.Find("observe_by")) {
+    m.observe_by_depth = by->Choice<bool>({{"state", false}, {"depth", true}});
+  }
+  if (const auto interval = root.Find("interval_ft")) {
+    if (!m.observe_by_depth) interval->Fail("expected \"observe_by\": \"depth\" with an interval");
+    m.interval_ft = interval->NumberInHalfOpen(0.0, 1e4);
+  }
+  const std::string strata = resolve(root.StringOr("strata", ""));
+  const std::string channels = resolve(root.StringOr("channels", ""));
+  root.At("run").ForEachElement(
+      [&](const JsonNode& step) { m.run.push_back(BatchStep(step.String(), &step)); });
+  const auto add = [&](std::string log, std::string map, std::string hole_strata, std::string rig,
+                       std::string bit) {
+    Hole h;
+    h.log = resolve(log);
+    h.channels = map.empty() ? channels : resolve(map);
+    h.strata = hole_strata.empty() ? strata : resolve(hole_strata);
+    h.rig = std::move(rig);
+    h.bit = std::move(bit);
+    m.holes.push_back(h);
+  };
+  if (const auto holes = root.Find("holes")) {
+    holes->ForEachElement([&](const JsonNode& hole) {
+      hole.ExpectOnlyKeys({"log", "channels", "strata", "rig", "bit"});
+      add(hole.At("log").String(), hole.StringOr("channels", ""), hole.StringOr("strata", ""),
+          hole.StringOr("rig", ""), hole.StringOr("bit", ""));
+    });
+  }
+  if (const auto csv = root.Find("holes_csv")) {
+    // One hole a record: log[,channels[,strata[,rig[,bit]]]] after a header record.
+    const std::string csv_path = resolve(csv->String());
+    std::ifstream in(csv_path, std::ios::binary);
+    if (!in) csv->Fail("expected a readable CSV of holes, " + csv_path);
+    CsvReader reader(in, csv_path);
+    std::vector<std::string> cells;
+    reader.Next(cells);
+    while (reader.Next(cells)) {
+      if (cells.size() == 1 && cells[0].empty()) continue;
+      if (cells.size() > 5) {
+        throw InputError(csv_path, "line " + std::to_string(reader.line()),
+                         "expected log[,channels[,strata[,rig[,bit]]]], got " +
+                             std::to_string(cells.size()) + " cells");
+      }
+      cells.resize(5);
+      add(cells[0], cells[1], cells[2], cells[3], cells[4]);
+    }
+  }
+  if (m.holes.empty()) root.Fail("expected holes (\"holes\" or \"holes_csv\")");
+  if (m.run.empty()) root.At("run").Fail("expected at least one step: observe, fit or validate");
+  for (std::size_t i = 0; i < m.run.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if (m.run[i] == m.run[j]) {
+        root.At("run").Fail("expected each step once, got \"" + m.run[i] + "\" as step " +
+                            std::to_string(j + 1) + " and step " + std::to_string(i + 1));
+      }
+    }
+  }
+  AssignHoleIds(m.holes);
+  for (const Hole& h : m.holes) {
+    if (h.strata.empty()) root.Fail("expected a strata file for " + h.log);
+  }
+  const bool fits = std::find(m.run.begin(), m.run.end(), "fit") != m.run.end();
+  const bool validates = std::find(m.run.begin(), m.run.end(), "validate") != m.run.end();
+  if ((fits || validates) && m.model.empty()) {
+    root.Fail("expected \"model\": fit needs a base, validate a model");
+  }
+  return m;
+}
+
+}  // namespace drillkit::pipeline
