@@ -100,7 +100,7 @@ void AddRecognizeCommand(CLI::App& app) {
       ->check(Positive())
       ->capture_default_str();
   command
-      ->add_option("--default-sd", o->settings.default_sd_ln,
+      ->add_option("--default-sd", o->settings.spreads.default_sd_ln,
                    "ln residual spread of a law whose model gives none")
       ->check(Positive())
       ->capture_default_str();

@@ -8,30 +8,14 @@
 #include "core/error.h"
 #include "core/number_format.h"
 #include "core/settings_check.h"
+#include "model/rock_likelihood.h"
 
 namespace drillkit::regression {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// The laws of one rock in logs: ln R = ln K + x ln W + y ln N (eq 5.2) and
-// ln P_dist = ln a + b ln W (table 5.4), with their spreads.
-struct ScoredRock {
-  double ln_k = 0.0, x = 0.0, y = 0.0, rate_sd = 0.0;
-  double ln_a = 0.0, b = 0.0, dist_sd = 0.0;
-  bool has_dist = false;
-
-  double RateZ(double w, double rpm, double rate) const {
-    return (std::log(rate) - (ln_k + x * std::log(w) + y * std::log(rpm))) / rate_sd;
-  }
-  double DistZ(double w, double dist) const {
-    return (std::log(dist) - (ln_a + b * std::log(w))) / dist_sd;
-  }
-};
-
-double Spread(const std::optional<double>& fitted, const RecognitionSettings& s) {
-  return std::max(fitted.value_or(s.default_sd_ln), s.min_sd_ln);
-}
+using ScoredRock = model::RockLikelihood;
 
 // Sums of one hole's samples in one interval.
 struct Sums {
@@ -136,8 +120,8 @@ void RecognitionSettings::Validate() const {
       .Positive(mean_layer_ft, "mean_layer_ft")
       .Positive(unknown_z, "unknown_z")
       .That(unknown_prior > 0.0 && unknown_prior < 1.0, "unknown_prior", "a share in (0, 1)")
-      .Positive(default_sd_ln, "default_sd_ln")
-      .Positive(min_sd_ln, "min_sd_ln")
+      .Positive(spreads.default_sd_ln, "default_sd_ln")
+      .Positive(spreads.min_sd_ln, "min_sd_ln")
       .Positive(interval_sd_ln, "interval_sd_ln")
       .That(min_samples >= 1, "min_samples", "at least 1");
 }
@@ -149,12 +133,10 @@ HmmResult RunDepthHmm(const std::vector<std::vector<double>>& log_likelihood,
   const std::size_t states = prior.size();
   HmmResult out;
   if (steps == 0) return out;
-  // A[i][j]: stay, or change to j in proportion to j's prior share among the others.
   std::vector<double> change(states * states, 0.0);
   for (std::size_t i = 0; i < states; ++i) {
     for (std::size_t j = 0; j < states; ++j) {
-      change[i * states + j] =
-          i == j ? stay_probability : (1.0 - stay_probability) * prior[j] / (1.0 - prior[i]);
+      change[i * states + j] = model::TransitionProbability(i, j, stay_probability, prior);
     }
   }
   // Emissions scaled by each interval's largest likelihood; the scale cancels in the
@@ -167,22 +149,10 @@ HmmResult RunDepthHmm(const std::vector<std::vector<double>>& log_likelihood,
     }
   }
   std::vector<double> alpha(steps * states), beta(steps * states, 1.0), scale(steps);
+  model::DepthForward forward(prior);
   for (std::size_t t = 0; t < steps; ++t) {
-    double total = 0.0;
-    for (std::size_t j = 0; j < states; ++j) {
-      double in = 0.0;
-      if (t == 0) {
-        in = prior[j];
-      } else {
-        for (std::size_t i = 0; i < states; ++i) {
-          in += alpha[(t - 1) * states + i] * change[i * states + j];
-        }
-      }
-      alpha[t * states + j] = in * emission[t * states + j];
-      total += alpha[t * states + j];
-    }
-    scale[t] = total;
-    for (std::size_t j = 0; j < states; ++j) alpha[t * states + j] /= total;
+    scale[t] = forward.Step(log_likelihood[t], stay_probability);
+    std::copy(forward.posterior().begin(), forward.posterior().end(), alpha.begin() + t * states);
   }
   for (std::size_t t = steps - 1; t-- > 0;) {
     for (std::size_t i = 0; i < states; ++i) {
@@ -235,29 +205,18 @@ Recognition RecognizeRock(const model::DrillModel& model,
   settings.Validate();
   if (model.rocks.empty()) throw Error("the model has no rock to recognise");
   Recognition out;
-  std::vector<ScoredRock> rocks;
+  const std::vector<ScoredRock> rocks = model::RockLikelihoods(model, settings.spreads);
   std::vector<std::string> assumed;
   out.scored_dist = true;
+  std::size_t r_index = 0;
   for (const auto& [id, rock] : model.rocks) {
+    const ScoredRock& r = rocks[r_index++];
     out.states.push_back(id);
-    const model::PenetrationRateLaw& rate = rock.penetration_rate;
-    ScoredRock r;
-    r.ln_k = std::log(rate.K);
-    r.x = rate.x;
-    r.y = rate.y;
-    r.rate_sd = Spread(rate.fit.residual_sd_ln, settings);
-    if (!rate.fit.residual_sd_ln) assumed.push_back(id + " R");
-    if (const auto& dist = rock.disturbance_pressure) {
-      r.has_dist = true;
-      r.ln_a = std::log(dist->a);
-      r.b = dist->b;
-      r.dist_sd = Spread(dist->fit.residual_sd_ln, settings);
-      if (!dist->fit.residual_sd_ln) assumed.push_back(id + " P_dist");
-    }
+    if (r.rate_sd_assumed) assumed.push_back(id + " R");
+    if (r.dist_sd_assumed) assumed.push_back(id + " P_dist");
     out.scored_dist = out.scored_dist && r.has_dist;
     out.rate_sd_ln.push_back(r.rate_sd);
     out.dist_sd_ln.push_back(r.has_dist ? r.dist_sd : kNaN);
-    rocks.push_back(r);
   }
   out.states.push_back(kUnknownRock);
   const int unknown = static_cast<int>(rocks.size());
@@ -268,19 +227,12 @@ Recognition RecognizeRock(const model::DrillModel& model,
     const std::size_t laws = rocks.size() * (out.scored_dist ? 2 : 1);
     out.notes.push_back("the model gives no residual spread for " +
                         (assumed.size() == laws ? std::string("any law") : list) + ": ln spread " +
-                        Significant(settings.default_sd_ln) + " assumed");
+                        Significant(settings.spreads.default_sd_ln) + " assumed");
   }
   if (!out.scored_dist) {
     out.notes.push_back("P_dist not scored: a rock of the model has no disturbance-pressure law");
   }
-  // The unknown rock explains an interval as well as a law missing it by unknown_z of the
-  // rocks' typical (geometric mean) spread in each law scored.
-  double mean_ln_rate_sd = 0.0, mean_ln_dist_sd = 0.0;
-  for (const ScoredRock& r : rocks) {
-    mean_ln_rate_sd += std::log(r.rate_sd) / static_cast<double>(rocks.size());
-    if (out.scored_dist) mean_ln_dist_sd += std::log(r.dist_sd) / static_cast<double>(rocks.size());
-  }
-  const double z2 = settings.unknown_z * settings.unknown_z;
+  const model::UnknownRock unknown_rock = model::UnknownRockOf(rocks, settings.unknown_z);
 
   double top_ft = std::numeric_limits<double>::infinity();
   double bottom_ft = -top_ft;
@@ -327,18 +279,12 @@ Recognition RecognizeRock(const model::DrillModel& model,
       ++e.rate_count;
       if (with_dist) ++e.dist_count;
       for (std::size_t r = 0; r < rocks.size(); ++r) {
-        const double zr = rocks[r].RateZ(w, rpm, rate);
-        e.rate[r] += zr * rocks[r].rate_sd;
-        double ll = -0.5 * zr * zr - std::log(rocks[r].rate_sd);
-        if (with_dist) {
-          const double zd = rocks[r].DistZ(w, dist);
-          e.dist[r] += zd * rocks[r].dist_sd;
-          ll += -0.5 * zd * zd - std::log(rocks[r].dist_sd);
-        }
-        log_likelihood[t][r] += ll;
+        e.rate[r] += rocks[r].RateZ(w, rpm, rate) * rocks[r].rate_sd;
+        if (with_dist) e.dist[r] += rocks[r].DistZ(w, dist) * rocks[r].dist_sd;
       }
-      log_likelihood[t][static_cast<std::size_t>(unknown)] +=
-          -0.5 * z2 - mean_ln_rate_sd + (with_dist ? -0.5 * z2 - mean_ln_dist_sd : 0.0);
+      const std::vector<double> ll =
+          model::StateLogLikelihoods(rocks, unknown_rock, w, rpm, rate, dist, with_dist);
+      for (std::size_t k = 0; k < state_count; ++k) log_likelihood[t][k] += ll[k];
     }
   }
 
@@ -455,8 +401,8 @@ Recognition RecognizeRock(const model::DrillModel& model,
       posterior = prior;
     } else {
       std::vector<double> ll(state_count, 0.0);
-      const double unknown_rate = std::exp(mean_ln_rate_sd);
-      const double unknown_dist = std::exp(mean_ln_dist_sd);
+      const double unknown_rate = unknown_rock.rate_sd;
+      const double unknown_dist = unknown_rock.dist_sd;
       for (std::size_t r = 0; r < rocks.size(); ++r) {
         ll[r] = LayerLogLikelihood(e.rate[r] / e.rate_count, rocks[r].rate_sd,
                                    settings.interval_sd_ln, e.rate_count);

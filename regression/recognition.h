@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "model/drill_model.h"
+#include "model/rock_likelihood.h"
 
 namespace drillkit::regression {
 
@@ -21,10 +22,8 @@ struct RecognitionSettings {
   double unknown_z = 3.0;
   // The unknown rock's share of the prior, at the top of the hole and at each change of rock.
   double unknown_prior = 0.05;
-  // The ln residual spread for a law whose model gives none (a transcribed model), and the
-  // smallest spread used (a fit to a clean synthetic log can give almost none).
-  double default_sd_ln = 0.1;
-  double min_sd_ln = 0.02;
+  // The ln residual spread for a law whose model gives none, and the smallest used.
+  model::LawSpreads spreads;
   // How far one interval's mean scatters about its own layer's law, in ln units: the
   // instruments and the rate's ripple, not the rock (whose layer-to-layer spread is the law's).
   double interval_sd_ln = 0.02;
