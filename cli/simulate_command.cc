@@ -60,6 +60,14 @@ void PrintSummary(const sim::Scenario& scenario,
                      s.to == sim::Mode::kRotationPressure ? "regulate P_rot" : "regulate R/N"});
   }
   switches.Print(out);
+  if (!summary.rock_changes.empty()) {
+    out << "\nThe rock at the bit as the controller recognised it (rock_source recognized)\n";
+    TextTable changes({"time (s)", "depth (ft)", "believed rock", "probability"});
+    for (const sim::RockChange& c : summary.rock_changes) {
+      changes.AddRow({Fixed(c.time_s, 1), Fixed(c.depth_ft, 3), c.rock, Fixed(c.probability, 3)});
+    }
+    changes.Print(out);
+  }
   out << "\nLayers (settled: means over the last third of each layer's time after its first "
          "10%; W p-p: mean 2 s peak-to-peak feed in the first -> last third)\n";
   TextTable layers({"rock", "top (ft)", "peak R/N", "at (ft)", "settled R/N", "W (psi)",

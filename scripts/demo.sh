@@ -173,6 +173,10 @@ echo "== Figure 8.5's speeds with the tuned scheduled loop, and strata feed-forw
 "$drillkit" simulate --model samples/models/delta-mine-1990.json \
   --scenario samples/scenarios/fig8-3-feed-forward.json --plot "$out/fig8-3-feed-forward.svg"
 echo
+echo "== The scheduled loop on figure 8.3's column, its rock recognised on line, not read"
+"$drillkit" simulate --model samples/models/delta-mine-1990.json \
+  --scenario samples/scenarios/fig8-3-recognized.json | sed -n '/recognised it/,/^$/p'
+echo
 echo "== Beyond the thesis: the rock column of a production hole recognised from its log"
 echo "   (a random column the synth drilled; the model's laws, an HMM over depth; its truth beside)"
 "$drillkit" synth --model samples/models/delta-mine-1990.json --random-strata 7 \

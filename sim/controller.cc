@@ -101,6 +101,15 @@ void ControllerSettings::Validate() const {
           "a positive time");
   Require(std::isfinite(feed_forward.depth_margin_ft) && feed_forward.depth_margin_ft >= 0.0,
           "feed_forward.depth_margin_ft", "a depth >= 0");
+  const OnlineRecognitionSettings& r = recognition;
+  Require(std::isfinite(r.mean_layer_ft) && r.mean_layer_ft > 0.0, "recognition.mean_layer_ft",
+          "a positive depth");
+  Require(std::isfinite(r.unknown_z) && r.unknown_z > 0.0, "recognition.unknown_z",
+          "a positive number");
+  Require(r.unknown_prior > 0.0 && r.unknown_prior < 1.0, "recognition.unknown_prior",
+          "a share in (0, 1)");
+  Require(std::isfinite(r.spreads.default_sd_ln) && r.spreads.default_sd_ln > 0.0,
+          "recognition.default_sd_ln", "a positive spread");
 }
 
 Mode NextMode(Mode current, double rn_in_per_rev, double rot_psi, const ControllerSettings& s) {

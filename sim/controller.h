@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "model/rock_likelihood.h"
+
 namespace drillkit::sim {
 
 // The two regulation modes of section 7.2.
@@ -119,6 +121,20 @@ struct FeedForwardSettings {
   double depth_margin_ft = 0.0;
 };
 
+// Where the scheduled kinds learn the rock at the bit: the column the controller believes (the
+// scenario's known strata, or its strata), or recognised on-line from the loop's own
+// measurements against the model's laws (docs/recognition.md, "On line").
+enum class RockSource { kStrata, kRecognized };
+
+// The on-line recognition: the forward filter of the depth HMM over the model's rocks and an
+// unknown rock, advanced at each controller sample while the bit drills.
+struct OnlineRecognitionSettings {
+  double mean_layer_ft = 5.0;   // the layer-thickness prior, > 0
+  double unknown_z = 3.0;       // > 0
+  double unknown_prior = 0.05;  // in (0, 1)
+  model::LawSpreads spreads;
+};
+
 // The controller of sections 7.2-7.3 and 8.2.
 struct ControllerSettings {
   ControllerKind kind = ControllerKind::kThesis;
@@ -141,6 +157,8 @@ struct ControllerSettings {
   ScheduleSettings schedule;
   AdaptiveSettings adaptive;
   FeedForwardSettings feed_forward;
+  RockSource rock_source = RockSource::kStrata;
+  OnlineRecognitionSettings recognition;
 
   // Throws drillkit::Error naming the first invalid field.
   void Validate() const;

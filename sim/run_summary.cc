@@ -64,6 +64,7 @@ RunSummary Summarize(const SimulationResult& result,
   summary.end_time_s = result.end_time_s;
   summary.end_depth_ft = result.end_depth_ft;
   summary.switches = result.switches;
+  summary.rock_changes = result.rock_changes;
   const auto& samples = result.samples;
   std::size_t begin = 0;
   while (begin < samples.size()) {

@@ -54,7 +54,8 @@ struct RunSummary {
   double end_time_s = 0.0;
   double end_depth_ft = 0.0;
   std::vector<ModeSwitch> switches;
-  std::vector<LayerSummary> layers;  // the layers the run entered, top down
+  std::vector<RockChange> rock_changes;  // with rock_source recognized
+  std::vector<LayerSummary> layers;      // the layers the run entered, top down
 };
 
 RunSummary Summarize(const SimulationResult& result,

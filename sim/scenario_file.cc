@@ -96,8 +96,26 @@ ControllerSettings ReadController(const JsonNode& node) {
   node.ExpectOnlyKeys({"kind", "period_s", "rn_preset_in_per_rev", "rn_hysteresis_in_per_rev",
                        "rot_max_psi", "rot_preset_psi", "feed_max_psi", "feed_min_psi", "rn_loop",
                        "rot_loop", "minor_loop", "integral_gain", "computation_delay_samples",
-                       "schedule", "adaptive", "feed_forward"});
+                       "schedule", "adaptive", "feed_forward", "rock_source", "recognition"});
   ControllerSettings c;
+  if (const auto v = node.Find("rock_source")) {
+    c.rock_source = v->Choice<RockSource>(
+        {{"strata", RockSource::kStrata}, {"recognized", RockSource::kRecognized}});
+  }
+  if (const auto v = node.Find("recognition")) {
+    v->ExpectOnlyKeys({"mean_layer_ft", "unknown_z", "unknown_prior", "default_sd_ln"});
+    if (const auto f = v->Find("mean_layer_ft"))
+      c.recognition.mean_layer_ft = f->NumberInHalfOpen(0.0, 1e4);
+    if (const auto f = v->Find("unknown_z"))
+      c.recognition.unknown_z = f->NumberInHalfOpen(0.0, 100.0);
+    if (const auto f = v->Find("unknown_prior")) {
+      c.recognition.unknown_prior = f->NumberInHalfOpen(0.0, 1.0);
+      if (c.recognition.unknown_prior >= 1.0) f->Fail("expected a share in (0, 1)");
+    }
+    if (const auto f = v->Find("default_sd_ln")) {
+      c.recognition.spreads.default_sd_ln = f->NumberInHalfOpen(0.0, 10.0);
+    }
+  }
   if (const auto v = node.Find("kind")) {
     c.kind = v->Choice<ControllerKind>({{"thesis", ControllerKind::kThesis},
                                         {"scheduled", ControllerKind::kScheduled},

@@ -9,6 +9,7 @@
 #include "core/error.h"
 #include "core/limits.h"
 #include "sim/feed_forward.h"
+#include "sim/online_recognition.h"
 
 namespace drillkit::sim {
 namespace {
@@ -96,6 +97,10 @@ SimulationResult Simulate(const model::DrillModel& plant_model,
                                                    believed_model.DisturbanceLaw(layer.rock_id).b)
                                   : std::make_pair(kUnknown, kUnknown));
   }
+  std::optional<OnlineRecognizer> recognizer;
+  if (settings.rock_source == RockSource::kRecognized) {
+    recognizer.emplace(believed_model, settings.recognition);
+  }
   const long steps_per_period = std::lround(scenario.controller.period_s / scenario.plant.step_s);
   const long max_periods =
       static_cast<long>(std::ceil(scenario.stop_time_s / scenario.controller.period_s));
@@ -115,7 +120,22 @@ SimulationResult Simulate(const model::DrillModel& plant_model,
     const double time_s = static_cast<double>(period) * scenario.controller.period_s;
     rpm_setpoint = scenario.schedule.RpmAt(time_s, deepest_ft);
     const Measurement m = plant.Measure(state);
-    const auto& [x, b] = layer_exponents[believed.LayerIndexAt(state.depth_ft)];
+    auto [x, b] = layer_exponents[believed.LayerIndexAt(state.depth_ft)];
+    if (recognizer) {
+      recognizer->Update(state.depth_ft, state.feed_psi, m.speed_rpm, m.rate_ft_per_hr,
+                         state.measured_dist_psi);
+      const std::size_t rock = recognizer->believed();
+      const std::string& id = recognizer->states()[rock];
+      if (result.rock_changes.empty() || result.rock_changes.back().rock != id) {
+        result.rock_changes.push_back({time_s, state.depth_ft, id, recognizer->probability()});
+      }
+      constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
+      const bool known = !recognizer->IsUnknown(rock) && settings.schedule.rock_known;
+      x = known ? believed_model.RockById(id).penetration_rate.x : kUnknown;
+      b = known && believed_model.RockById(id).disturbance_pressure
+              ? believed_model.RockById(id).disturbance_pressure->b
+              : kUnknown;
+    }
     ControllerInputs inputs{m.rn_in_per_rev, m.rot_psi, state.feed_psi, x, b};
     inputs.dist_psi = state.measured_dist_psi;
     if (feed_forward) {
@@ -139,6 +159,10 @@ SimulationResult Simulate(const model::DrillModel& plant_model,
           state.rate_ft_per_hr / (5.0 * std::max(state.speed_rpm, scenario.plant.min_speed_rpm));
       sample.mode = control.mode;
       sample.gain_scale = control.gain.scale;
+      if (recognizer) {
+        sample.believed_rock = static_cast<int>(recognizer->believed());
+        sample.believed_probability = recognizer->probability();
+      }
       result.samples.push_back(sample);
     }
     const bool done = (scenario.stop_depth_ft && state.depth_ft >= *scenario.stop_depth_ft) ||

@@ -48,6 +48,18 @@ struct Sample {
   double rn_in_per_rev = 0.0;  // R / (5 N) of the plant (not the filtered measurement)
   Mode mode = Mode::kPenetrationPerRev;
   double gain_scale = 1.0;  // the R/N gains' multiplier in force (1 for the thesis kind)
+  // With rock_source recognized: the believed rock (an index into the believed model's rocks
+  // in id order, their count for the unknown rock) and its probability; -1 and NaN otherwise.
+  int believed_rock = -1;
+  double believed_probability = std::numeric_limits<double>::quiet_NaN();
+};
+
+// With rock_source recognized: where the believed rock changed.
+struct RockChange {
+  double time_s = 0.0;
+  double depth_ft = 0.0;
+  std::string rock;  // a rock id of the believed model, or "unknown"
+  double probability = 0.0;
 };
 
 struct ModeSwitch {
@@ -59,6 +71,7 @@ struct ModeSwitch {
 struct SimulationResult {
   std::vector<Sample> samples;
   std::vector<ModeSwitch> switches;
+  std::vector<RockChange> rock_changes;  // with rock_source recognized, the first one at the start
   bool reached_stop_depth = false;
   double end_time_s = 0.0;
   double end_depth_ft = 0.0;

@@ -149,6 +149,15 @@ TEST_F(BadScenario, ControllerKindAndItsSettings) {
   doc = Fig83();
   doc["controller"]["schedule"] = {{"gain", 1.0}};
   EXPECT_THAT(ErrorOf(doc), HasSubstr("controller.schedule.gain: unknown key"));
+  doc = Fig83();
+  doc["controller"]["rock_source"] = "psychic";
+  EXPECT_THAT(ErrorOf(doc), HasSubstr("controller.rock_source: expected \"strata\""));
+  doc = Fig83();
+  doc["controller"]["recognition"] = {{"unknown_prior", 1.0}};
+  EXPECT_THAT(ErrorOf(doc), HasSubstr("controller.recognition.unknown_prior: expected"));
+  doc = Fig83();
+  doc["controller"]["recognition"] = {{"mean_layer", 5.0}};
+  EXPECT_THAT(ErrorOf(doc), HasSubstr("controller.recognition.mean_layer: unknown key"));
 }
 
 TEST_F(BadScenario, UnknownRockInTheKnownStrata) {
