@@ -88,7 +88,8 @@ Strata StrataFromJson(const JsonNode& root) {
   std::vector<Layer> layers;
   const JsonNode list = root.At("layers");
   list.ForEachElement([&](const JsonNode& node) {
-    node.ExpectOnlyKeys({"top_ft", "bottom_ft", "top_m", "bottom_m", "rock", "note", "confidence"});
+    node.ExpectOnlyKeys(
+        {"top_ft", "bottom_ft", "top_m", "bottom_m", "rock", "note", "confidence", "top_sd_ft"});
     if (const auto confidence = node.Find("confidence")) confidence->NumberIn(0.0, 1.0);
     Layer layer;
     // Depths in ft or, as a layer's pair, in m. Blastholes are tens of feet deep; 1e5 ft is
@@ -108,6 +109,7 @@ Strata StrataFromJson(const JsonNode& root) {
                                1e-12 * std::max(1.0, std::abs(layer.top_ft))) {
       layer.top_ft = layers.back().bottom_ft;
     }
+    if (const auto sd = node.Find("top_sd_ft")) layer.top_sd_ft = sd->NumberIn(0.0, 1e4);
     layer.rock_id = node.At("rock").String();
     if (layer.rock_id.empty()) node.At("rock").Fail("expected a rock id, got an empty string");
     layers.push_back(layer);
@@ -127,8 +129,10 @@ Strata ReadStrataFile(const std::string& path) {
 nlohmann::json StrataToJson(const Strata& strata) {
   nlohmann::json layers = nlohmann::json::array();
   for (const Layer& layer : strata.layers()) {
-    layers.push_back(
-        {{"top_ft", layer.top_ft}, {"bottom_ft", layer.bottom_ft}, {"rock", layer.rock_id}});
+    nlohmann::json entry = {
+        {"top_ft", layer.top_ft}, {"bottom_ft", layer.bottom_ft}, {"rock", layer.rock_id}};
+    if (layer.top_sd_ft > 0.0) entry["top_sd_ft"] = layer.top_sd_ft;
+    layers.push_back(entry);
   }
   nlohmann::json out = {{"schema", "drillkit.strata/" + std::to_string(kMajorVersion)}};
   if (!strata.description().empty()) out["description"] = strata.description();

@@ -8,12 +8,19 @@
 
 namespace drillkit::model {
 
+// The rock id of a layer recognised as a rock the model lacks (drillkit recognize): a believed
+// column may hold it; a plant's may not.
+inline constexpr const char* kUnknownRockId = "unknown";
+
 // One rock layer, from top_ft (inclusive) down to bottom_ft (exclusive), depths below the
 // collar in ft.
 struct Layer {
   double top_ft = 0.0;
   double bottom_ft = 0.0;
   std::string rock_id;
+  // The standard deviation of the interface at the top, in ft, where the column comes from
+  // several holes (drillkit recognize over a bench's holes); 0 where not known.
+  double top_sd_ft = 0.0;
 };
 
 // A stratigraphic column: contiguous layers ordered by depth, no gaps, no overlaps.

@@ -93,6 +93,28 @@ RecognizedLogs RecognizeLogs(const model::DrillModel& model,
                            Fixed(holes.back().back().depth_ft, 2) + " ft");
   }
   out.recognition = regression::RecognizeRock(model, holes, settings);
+  if (holes.size() > 1) {
+    // Neighbouring holes: each recognised alone too. Where they agree on the column, its
+    // interfaces go at their mean depth with their spread; the pooled column stands where not.
+    std::vector<regression::Recognition> each;
+    for (const auto& hole : holes)
+      each.push_back(regression::RecognizeRock(model, {hole}, settings));
+    if (auto agreed = regression::AgreedColumn(each)) {
+      out.recognition.layers = std::move(*agreed);
+      out.recognition.notes.push_back(
+          "the " + std::to_string(holes.size()) + " logs agree on a column of " +
+          std::to_string(out.recognition.layers.size()) +
+          " layers: each interface at its mean depth over them, top_sd_ft its spread");
+    } else {
+      std::string columns;
+      for (std::size_t h = 0; h < each.size(); ++h) {
+        columns += (h ? "; " : "") + logs[h] + ":";
+        for (const regression::RecognizedLayer& l : each[h].layers) columns += " " + l.rock;
+      }
+      out.recognition.notes.push_back("the logs' columns differ (" + columns +
+                                      "): the column of their pooled evidence is written");
+    }
+  }
   return out;
 }
 
@@ -100,10 +122,12 @@ nlohmann::json RecognizedStrataJson(const regression::Recognition& recognition,
                                     const std::string& description) {
   nlohmann::json layers = nlohmann::json::array();
   for (const regression::RecognizedLayer& layer : recognition.layers) {
-    layers.push_back({{"top_ft", layer.top_ft},
-                      {"bottom_ft", layer.bottom_ft},
-                      {"rock", layer.rock},
-                      {"confidence", layer.confidence}});
+    nlohmann::json entry = {{"top_ft", layer.top_ft},
+                            {"bottom_ft", layer.bottom_ft},
+                            {"rock", layer.rock},
+                            {"confidence", layer.confidence}};
+    if (layer.top_sd_ft > 0.0) entry["top_sd_ft"] = layer.top_sd_ft;
+    layers.push_back(entry);
   }
   return {{"schema", "drillkit.strata/1"}, {"description", description}, {"layers", layers}};
 }

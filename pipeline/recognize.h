@@ -36,9 +36,11 @@ struct RecognizedLogs {
 
 // `drillkit recognize`: each time-indexed log through the signal chain (P_dist from the
 // model's friction line, eq 5.9), then the rock recognised from all of them, pooled per
-// interval. `model` has its laws in feed pressure (InFeedPressure). Throws
-// drillkit::InputError naming a depth-indexed log (its rows are interval means already,
-// without the samples the interfaces are placed by) and a log without drilling samples.
+// interval. Logs of neighbouring holes that, each recognised alone, agree on the column give
+// it with each interface at its mean depth and its spread (regression::AgreedColumn). `model` has
+// its laws in feed pressure (InFeedPressure). Throws drillkit::InputError naming a depth-indexed
+// log (its rows are interval means already, without the samples the interfaces are placed by) and a
+// log without drilling samples.
 RecognizedLogs RecognizeLogs(const model::DrillModel& model,
                              const std::vector<std::string>& logs,
                              const std::string& map_path,

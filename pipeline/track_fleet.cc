@@ -44,9 +44,10 @@ FleetTrack TrackFleet(const Manifest& manifest,
         estimates[at->second][id].push_back(*e);
         continue;
       }
+      const std::string& rock_id = id;  // a structured binding, which a lambda cannot capture
       const auto seen =
           std::count_if(table.rows.begin(), table.rows.end(),
-                        [&](const regression::Observation& o) { return o.rock == id; });
+                        [&](const regression::Observation& o) { return o.rock == rock_id; });
       if (seen > 0) {
         out.skipped.push_back("rock " + id + " in hole " + h.id + ": " + std::to_string(seen) +
                               " observations, fewer than " +

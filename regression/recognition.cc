@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <optional>
 
 #include "core/error.h"
 #include "core/number_format.h"
@@ -123,7 +124,8 @@ void RecognitionSettings::Validate() const {
       .Positive(spreads.default_sd_ln, "default_sd_ln")
       .Positive(spreads.min_sd_ln, "min_sd_ln")
       .Positive(interval_sd_ln, "interval_sd_ln")
-      .That(min_samples >= 1, "min_samples", "at least 1");
+      .That(min_samples >= 1, "min_samples", "at least 1")
+      .That(min_layer_samples >= 1, "min_layer_samples", "at least 1");
 }
 
 HmmResult RunDepthHmm(const std::vector<std::vector<double>>& log_likelihood,
@@ -348,10 +350,11 @@ Recognition RecognizeRock(const model::DrillModel& model,
     double run_bottom = bottom_ft;
     if (end < count) {
       const double edge = out.intervals[end].from_ft;
-      const auto from = samples_before(std::max(run_top, edge - interval));
-      const auto to = samples_before(edge + interval);
-      const double split = SplitDepth({from, to}, state, hmm.path[end], unknown, rocks,
-                                      out.scored_dist, settings.unknown_z);
+      const double low = std::max(run_top, edge - interval);
+      const double high = edge + interval;
+      const double split =
+          SplitDepth({samples_before(low), samples_before(high)}, state, hmm.path[end], unknown,
+                     rocks, out.scored_dist, settings.unknown_z);
       run_bottom = std::isfinite(split) && split > run_top ? split
                    : edge > run_top                        ? edge
                                     : 0.5 * (run_top + out.intervals[end].to_ft);
@@ -359,12 +362,11 @@ Recognition RecognizeRock(const model::DrillModel& model,
     runs.push_back({begin, end, state, run_top, run_bottom});
     run_top = run_bottom;
   }
-  // A run left with fewer than min_samples samples once its interfaces are placed (an
-  // interval that straddled an interface, fitting neither side) is no layer: its neighbours
-  // meet in its middle.
+  // A run left with fewer than min_layer_samples samples once its interfaces are placed (the
+  // blend at an interface, fitting neither side) is no layer: its neighbours meet in its middle.
   for (std::size_t l = 0; l < runs.size() && runs.size() > 1;) {
     Run& run = runs[l];
-    if (samples_before(run.bottom_ft) - samples_before(run.top_ft) >= settings.min_samples) {
+    if (samples_before(run.bottom_ft) - samples_before(run.top_ft) >= settings.min_layer_samples) {
       ++l;
       continue;
     }
@@ -448,6 +450,39 @@ Recognition RecognizeRock(const model::DrillModel& model,
       out.layers.push_back(layer);
     }
   }
+  return out;
+}
+
+std::optional<std::vector<RecognizedLayer>> AgreedColumn(const std::vector<Recognition>& holes) {
+  if (holes.size() < 2) return std::nullopt;
+  const std::vector<RecognizedLayer>& first = holes.front().layers;
+  for (const Recognition& h : holes) {
+    if (h.layers.size() != first.size()) return std::nullopt;
+    for (std::size_t l = 0; l < first.size(); ++l) {
+      if (h.layers[l].rock != first[l].rock) return std::nullopt;
+    }
+  }
+  const auto n = static_cast<double>(holes.size());
+  std::vector<RecognizedLayer> out = first;
+  for (std::size_t l = 0; l < out.size(); ++l) {
+    double top = 0.0, bottom = 0.0, confidence = 1.0;
+    int intervals = 0;
+    for (const Recognition& h : holes) {
+      top += h.layers[l].top_ft / n;
+      bottom += h.layers[l].bottom_ft / n;
+      confidence = std::min(confidence, h.layers[l].confidence);
+      intervals += h.layers[l].intervals;
+    }
+    double squares = 0.0;
+    for (const Recognition& h : holes) squares += std::pow(h.layers[l].top_ft - top, 2);
+    out[l].top_ft = top;
+    out[l].bottom_ft = bottom;
+    out[l].confidence = confidence;
+    out[l].intervals = intervals;
+    out[l].top_sd_ft = l == 0 ? 0.0 : std::sqrt(squares / (n - 1.0));
+  }
+  // Adjacent layers meet: the mean bottom of one is the mean top of the next.
+  for (std::size_t l = 0; l + 1 < out.size(); ++l) out[l].bottom_ft = out[l + 1].top_ft;
   return out;
 }
 

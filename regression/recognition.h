@@ -1,10 +1,12 @@
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "model/drill_model.h"
 #include "model/rock_likelihood.h"
+#include "model/strata.h"
 
 namespace drillkit::regression {
 
@@ -28,13 +30,17 @@ struct RecognitionSettings {
   // instruments and the rate's ripple, not the rock (whose layer-to-layer spread is the law's).
   double interval_sd_ln = 0.02;
   int min_samples = 5;  // an interval with fewer drilling samples carries no evidence
+  // A layer of fewer samples, once its interfaces are placed, is the blend at an interface and
+  // no layer: the rate at the 10 Hz rows is the depth FIR's difference, which reaches 16 rows
+  // each side, so the rows within 33 of an interface mix both rocks.
+  int min_layer_samples = 33;
 
   // Throws drillkit::Error naming the first setting out of range.
   void Validate() const;
 };
 
 // The state the recognition gives an interval that none of the model's laws explains.
-inline constexpr const char* kUnknownRock = "unknown";
+inline constexpr const char* kUnknownRock = model::kUnknownRockId;
 
 // One drilling sample: on bottom, the bit turning, R known and positive. W in the laws'
 // unit (psi of feed pressure here), P_dist in psi, NaN where unknown.
@@ -66,8 +72,11 @@ struct RecognizedInterval {
 struct RecognizedLayer {
   double top_ft = 0.0, bottom_ft = 0.0;
   std::string rock;         // a model rock id or kUnknownRock
-  double confidence = 0.0;  // the mean posterior of `rock` over the layer's intervals
+  double confidence = 0.0;  // the posterior of `rock` from the layer's evidence as a whole
   int intervals = 0;
+  // The standard deviation over the holes of the interface at its top (AgreedColumn); 0 from
+  // one hole, and for the first layer.
+  double top_sd_ft = 0.0;
 };
 
 struct Recognition {
@@ -85,6 +94,12 @@ struct Recognition {
 Recognition RecognizeRock(const model::DrillModel& model,
                           const std::vector<std::vector<DrillingSample>>& holes,
                           const RecognitionSettings& settings = {});
+
+// The bench's column from neighbouring holes each recognised alone, where they agree on the
+// rocks and their order: each interface at its mean depth over the holes with its standard
+// deviation (top_sd_ft), each layer's confidence the least of the holes'. None when fewer than
+// two holes are given or their columns differ.
+std::optional<std::vector<RecognizedLayer>> AgreedColumn(const std::vector<Recognition>& holes);
 
 // The HMM alone, for tests and other evidence: log_likelihood[t][s] of each interval and
 // state, the prior share of each state, the probability of staying in a state from one

@@ -101,6 +101,9 @@ void ControllerSettings::Validate() const {
           "a positive time");
   Require(std::isfinite(feed_forward.depth_margin_ft) && feed_forward.depth_margin_ft >= 0.0,
           "feed_forward.depth_margin_ft", "a depth >= 0");
+  Require(
+      std::isfinite(feed_forward.interface_sd_margin) && feed_forward.interface_sd_margin >= 0.0,
+      "feed_forward.interface_sd_margin", "a number >= 0");
   const OnlineRecognitionSettings& r = recognition;
   Require(std::isfinite(r.mean_layer_ft) && r.mean_layer_ft > 0.0, "recognition.mean_layer_ft",
           "a positive depth");

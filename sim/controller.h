@@ -119,6 +119,9 @@ struct FeedForwardSettings {
   // How far the known interfaces may be off, ft (>= 0): the cap starts this much earlier
   // and holds this much longer.
   double depth_margin_ft = 0.0;
+  // And by this many of each interface's standard deviation where the known column gives one
+  // (its layers' top_sd_ft, from drillkit recognize over neighbouring holes), >= 0.
+  double interface_sd_margin = 2.0;
 };
 
 // Where the scheduled kinds learn the rock at the bit: the column the controller believes (the

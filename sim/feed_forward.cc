@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 namespace drillkit::sim {
 
@@ -19,14 +20,18 @@ FeedForward::FeedForward(const model::DrillModel& model,
       rn_preset_in_per_rev_(settings.rn_preset_in_per_rev),
       feed_max_psi_(settings.feed_max_psi),
       lead_s_(settings.feed_forward.lead_s),
-      depth_margin_ft_(settings.feed_forward.depth_margin_ft) {
+      depth_margin_ft_(settings.feed_forward.depth_margin_ft),
+      interface_sd_margin_(settings.feed_forward.interface_sd_margin) {
   for (const model::Layer& layer : strata.layers()) {
-    laws_.push_back(model.RockById(layer.rock_id).penetration_rate);
+    laws_.push_back(layer.rock_id == model::kUnknownRockId
+                        ? std::nullopt
+                        : std::optional(model.RockById(layer.rock_id).penetration_rate));
   }
 }
 
 double FeedForward::Needed(std::size_t layer, double speed_rpm) const {
-  return std::min(FeedForPresetPsi(laws_[layer], rn_preset_in_per_rev_, speed_rpm), feed_max_psi_);
+  if (!laws_[layer]) return std::numeric_limits<double>::quiet_NaN();
+  return std::min(FeedForPresetPsi(*laws_[layer], rn_preset_in_per_rev_, speed_rpm), feed_max_psi_);
 }
 
 double FeedForward::CapPsi(double depth_ft, double rate_ft_per_hr, double speed_rpm) const {
@@ -35,13 +40,16 @@ double FeedForward::CapPsi(double depth_ft, double rate_ft_per_hr, double speed_
   const double lead_ft = lead_s_ * rate_ft_per_hr / 3600.0 + depth_margin_ft_;
   const std::size_t here = strata_.LayerIndexAt(depth_ft);
   const auto& layers = strata_.layers();
-  // Approaching the interface below: cap at the next rock's feed if it needs less.
-  if (here + 1 < layers.size() && layers[here].bottom_ft - depth_ft <= lead_ft) {
+  // Approaching the interface below: cap at the next rock's feed if it needs less (a rock the
+  // model lacks needs an unknown feed, NaN: no cap).
+  if (here + 1 < layers.size() && layers[here].bottom_ft - depth_ft <=
+                                      lead_ft + interface_sd_margin_ * layers[here + 1].top_sd_ft) {
     const double next = Needed(here + 1, speed_rpm);
     if (next < Needed(here, speed_rpm)) return next;
   }
   // Just through the interface above: hold the cap for the same lead.
-  if (here > 0 && depth_ft - layers[here].top_ft <= lead_ft) {
+  if (here > 0 &&
+      depth_ft - layers[here].top_ft <= lead_ft + interface_sd_margin_ * layers[here].top_sd_ft) {
     const double needed = Needed(here, speed_rpm);
     if (needed < Needed(here - 1, speed_rpm)) return needed;
   }

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <optional>
 #include <vector>
 
 #include "model/drill_model.h"
@@ -30,12 +31,13 @@ class FeedForward {
   // The feed the layer's rock needs for the preset at `speed_rpm`, capped at the feed limit.
   double Needed(std::size_t layer, double speed_rpm) const;
 
-  std::vector<model::PenetrationRateLaw> laws_;  // per layer of the strata
+  std::vector<std::optional<model::PenetrationRateLaw>> laws_;  // per layer; none: unknown
   model::Strata strata_;
   double rn_preset_in_per_rev_;
   double feed_max_psi_;
   double lead_s_;
   double depth_margin_ft_;
+  double interface_sd_margin_;
 };
 
 }  // namespace drillkit::sim

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "model/strata.h"
 
 namespace drillkit::sim {
 namespace {
@@ -24,7 +25,7 @@ OnlineRecognizer::OnlineRecognizer(const model::DrillModel& model,
       forward_(Prior(model.rocks.size(), settings.unknown_prior)) {
   if (model.rocks.empty()) throw Error("on-line recognition needs a model with rocks");
   for (const auto& [id, rock] : model.rocks) states_.push_back(id);
-  states_.push_back("unknown");
+  states_.push_back(model::kUnknownRockId);
   for (const model::RockLikelihood& r : rocks_) scores_dist_ = scores_dist_ && r.has_dist;
   believed_ = states_.size() - 1;
 }

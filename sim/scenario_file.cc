@@ -84,11 +84,14 @@ AdaptiveSettings ReadAdaptive(const JsonNode& node) {
 }
 
 FeedForwardSettings ReadFeedForward(const JsonNode& node) {
-  node.ExpectOnlyKeys({"enabled", "lead_s", "depth_margin_ft"});
+  node.ExpectOnlyKeys({"enabled", "lead_s", "depth_margin_ft", "interface_sd_margin"});
   FeedForwardSettings f;
   f.enabled = node.At("enabled").Boolean();
   if (const auto v = node.Find("lead_s")) f.lead_s = v->NumberInHalfOpen(0.0, 600.0);
   if (const auto v = node.Find("depth_margin_ft")) f.depth_margin_ft = v->NumberIn(0.0, 100.0);
+  if (const auto v = node.Find("interface_sd_margin")) {
+    f.interface_sd_margin = v->NumberIn(0.0, 100.0);
+  }
   return f;
 }
 
@@ -274,10 +277,13 @@ Scenario ReadScenarioFile(const std::string& path) {
 
 Scenario ReadScenarioForModel(const std::string& path, const model::DrillModel& model) {
   Scenario scenario = ReadScenarioFile(path);
+  // The believed column may hold a rock the model lacks, as drillkit recognize writes it
+  // ("unknown"); the plant's may not.
   const auto check = [&](const model::Strata& strata, const std::string& key) {
     for (std::size_t i = 0; i < strata.layers().size(); ++i) {
       const std::string& rock = strata.layers()[i].rock_id;
-      if (!model.rocks.contains(rock)) {
+      if (!model.rocks.contains(rock) &&
+          !(key == "known_strata" && rock == model::kUnknownRockId)) {
         throw InputError(path, key + " layers[" + std::to_string(i) + "].rock",
                          "unknown rock id \"" + rock + "\" (the model has no such rock)");
       }

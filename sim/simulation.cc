@@ -90,12 +90,13 @@ SimulationResult Simulate(const model::DrillModel& plant_model,
   // What the scheduled kinds know of the rock at the bit: eq. 5.2's x and table 5.4's b.
   std::vector<std::pair<double, double>> layer_exponents;
   for (const model::Layer& layer : believed.layers()) {
-    const model::Rock& rock = believed_model.RockById(layer.rock_id);
     constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
-    layer_exponents.push_back(settings.schedule.rock_known
-                                  ? std::make_pair(rock.penetration_rate.x,
-                                                   believed_model.DisturbanceLaw(layer.rock_id).b)
-                                  : std::make_pair(kUnknown, kUnknown));
+    if (!settings.schedule.rock_known || layer.rock_id == model::kUnknownRockId) {
+      layer_exponents.emplace_back(kUnknown, kUnknown);
+      continue;
+    }
+    layer_exponents.emplace_back(believed_model.RockById(layer.rock_id).penetration_rate.x,
+                                 believed_model.DisturbanceLaw(layer.rock_id).b);
   }
   std::optional<OnlineRecognizer> recognizer;
   if (settings.rock_source == RockSource::kRecognized) {

@@ -13,6 +13,7 @@
 
 #include "core/error.h"
 #include "model/model_file.h"
+#include "pipeline/synth_recording.h"
 #include "regression/recognition_score.h"
 #include "tests/test_support.h"
 
@@ -89,7 +90,7 @@ model::DrillModel SeparableModel(double spread_ln) {
 // Six random columns drilled by the synth, recorded at 100 Hz through the field instruments
 // and read back through the signal chain, recognised at 0.25 ft. The layers vary by 2 % (ln)
 // about their rock: the four rocks then lie at least 4 spreads apart in R or P_dist, and the
-// bars below hold with room (measured: 32 of 32 interfaces, 99.5 % of the depth, all of the
+// bars below hold with room (measured: 32 of 32 interfaces, 99.8 % of the depth, all of the
 // foreign rock flagged). Two of the seeds hold a rock the model lacks.
 TEST(Recognition, FindsRandomColumnsFromTheirSyntheticLogs) {
   const model::DrillModel model = SeparableModel(0.02);
@@ -118,6 +119,51 @@ TEST(Recognition, FindsRandomColumnsFromTheirSyntheticLogs) {
   EXPECT_GE(score.interfaces_found, score.interfaces - 1);
   EXPECT_GE(score.depth_right_ft, 0.97 * score.depth_ft);
   EXPECT_GE(score.foreign_flagged_ft, 0.9 * score.foreign_depth_ft);
+}
+
+// Three neighbouring holes through one column, its interfaces 0.2 ft higher, level and 0.2 ft
+// lower from hole to hole (a standard deviation of 0.2 ft). Each recognised alone, they agree
+// on the column: each interface at its mean depth, 3.0 and 5.5 ft, and its top_sd_ft the
+// spread, 0.2 ft, each to within 0.02 ft (one hole places an interface to about 0.01 ft). The
+// column reads back as a scenario's known strata. Pooled instead, the holes' evidence mixes
+// rocks where their interfaces differ.
+TEST(Recognition, NeighbouringHolesGiveEachInterfaceItsSpread) {
+  const model::DrillModel model = SeparableModel(0.02);
+  testing::TempDir dir;
+  sim::Protocol protocol;
+  protocol.start_depth_ft = 1.0;
+  protocol.end_depth_ft = 7.5;
+  std::vector<regression::Recognition> each;
+  regression::RecognitionSettings settings;
+  settings.interval_ft = 0.25;
+  for (const double shift : {-0.2, 0.0, 0.2}) {
+    const model::Strata strata({{0.0, 3.0 + shift, "anvil_rock_sandstone"},
+                                {3.0 + shift, 5.5 + shift, "brereton_limestone"},
+                                {5.5 + shift, 8.0, "lawson_shale"}});
+    const std::string path = (dir.path() / ("h" + std::to_string(each.size()) + ".flac")).string();
+    const SynthRecording recording =
+        WriteSyntheticRecording(model, strata, protocol, SynthRecordingOptions{}, path);
+    const auto reader = regression::OpenSeriesReader(path, recording.map, path);
+    regression::SeriesSettings series;
+    series.friction = model.rotation_friction;
+    const auto samples = DrillingSamples(regression::DeriveSeries(*reader, path, series));
+    each.push_back(regression::RecognizeRock(model, {samples}, settings));
+  }
+  const auto column = regression::AgreedColumn(each);
+  ASSERT_TRUE(column.has_value());
+  ASSERT_EQ(column->size(), 3u);
+  EXPECT_EQ((*column)[1].rock, "brereton_limestone");
+  EXPECT_NEAR((*column)[1].top_ft, 3.0, 0.02);
+  EXPECT_NEAR((*column)[2].top_ft, 5.5, 0.02);
+  EXPECT_NEAR((*column)[1].top_sd_ft, 0.2, 0.02);
+  EXPECT_NEAR((*column)[2].top_sd_ft, 0.2, 0.02);
+  regression::Recognition r;
+  r.layers = *column;
+  const model::Strata read =
+      model::StrataFromJson(RecognizedStrataJson(r, "three holes"), "recognized.json");
+  EXPECT_DOUBLE_EQ(read.layers()[1].top_sd_ft, (*column)[1].top_sd_ft);
+  each[1].layers.pop_back();
+  EXPECT_FALSE(regression::AgreedColumn(each).has_value());
 }
 
 // A perfect recognition scores perfectly, and one called wrong over a known share scores that.

@@ -162,6 +162,19 @@ TEST_F(BadScenario, ControllerKindAndItsSettings) {
 
 TEST_F(BadScenario, UnknownRockInTheKnownStrata) {
   auto doc = Fig83();
+  // A recognised column's rock the model lacks is allowed in the believed column only.
+  doc["known_strata"] = {{"schema", "drillkit.strata/1"},
+                         {"layers",
+                          {{{"top_ft", 0}, {"bottom_ft", 2}, {"rock", "sandy_shale"}},
+                           {{"top_ft", 2}, {"bottom_ft", 5}, {"rock", "unknown"}}}}};
+  EXPECT_NO_THROW(ReadScenarioForModel(
+      dir_.Write("known.json", doc.dump()),
+      model::ReadModelFile(testing::SourcePath("samples/models/delta-mine-1990.json"))));
+  doc = Fig83();
+  doc["strata"] = {{"schema", "drillkit.strata/1"},
+                   {"layers", {{{"top_ft", 0}, {"bottom_ft", 5}, {"rock", "unknown"}}}}};
+  EXPECT_THAT(ErrorOf(doc), HasSubstr("strata layers[0].rock: unknown rock id \"unknown\""));
+  doc = Fig83();
   doc["known_strata"] = {{"schema", "drillkit.strata/1"},
                          {"layers", {{{"top_ft", 0}, {"bottom_ft", 5}, {"rock", "granite"}}}}};
   EXPECT_THAT(ErrorOf(doc), HasSubstr("known_strata layers[0].rock: unknown rock id \"granite\""));

@@ -222,6 +222,15 @@ TEST(FeedForward, CapsOnlyNearAnInterfaceIntoASofterRock) {
   EXPECT_TRUE(std::isinf(ff.CapPsi(1.99, rate, rpm)));
 }
 
+// At 90 ft/hr 1 s of drilling is 0.025 ft: with 0.1 ft more the window is 1 -+ 0.125 ft.
+void ExpectWindowOfOneEighthFootAboutOneFoot(const FeedForward& ff) {
+  const double rate = 90.0;
+  EXPECT_TRUE(std::isinf(ff.CapPsi(0.87, rate, 118.0)));
+  EXPECT_TRUE(std::isfinite(ff.CapPsi(0.88, rate, 118.0)));
+  EXPECT_TRUE(std::isfinite(ff.CapPsi(1.12, rate, 118.0)));
+  EXPECT_TRUE(std::isinf(ff.CapPsi(1.13, rate, 118.0)));
+}
+
 // The depth margin widens the window on both sides by its depth.
 TEST(FeedForward, DepthMarginWidensTheWindow) {
   const model::DrillModel model =
@@ -232,11 +241,28 @@ TEST(FeedForward, DepthMarginWidensTheWindow) {
   s.feed_forward.lead_s = 1.0;
   s.feed_forward.depth_margin_ft = 0.1;
   const FeedForward ff(model, strata, s);
-  const double rate = 90.0;  // 1 s of drilling is 0.025 ft: the window is 1 -+ 0.125 ft
-  EXPECT_TRUE(std::isinf(ff.CapPsi(0.87, rate, 118.0)));
-  EXPECT_TRUE(std::isfinite(ff.CapPsi(0.88, rate, 118.0)));
-  EXPECT_TRUE(std::isfinite(ff.CapPsi(1.12, rate, 118.0)));
-  EXPECT_TRUE(std::isinf(ff.CapPsi(1.13, rate, 118.0)));
+  ExpectWindowOfOneEighthFootAboutOneFoot(ff);
+}
+
+// An interface's standard deviation (a column recognised from neighbouring holes) widens the
+// window by interface_sd_margin of it: 0.05 ft at 2 sd is 0.1 ft, the margin of the test above.
+// A rock the model lacks ("unknown") gets no cap, and no cap is made into it.
+TEST(FeedForward, InterfaceSpreadWidensTheWindowAndAnUnknownRockIsLeftAlone) {
+  const model::DrillModel model =
+      model::ReadModelFile(testing::SourcePath("samples/models/delta-mine-1990.json"));
+  const model::Strata strata({{0.0, 1.0, "bankston_fork_limestone"},
+                              {1.0, 2.0, "sandy_shale", 0.05},
+                              {2.0, 3.0, "unknown", 0.2},
+                              {3.0, 4.0, "sandy_shale"}});
+  ControllerSettings s = Scheduled(ControllerKind::kThesis);
+  s.feed_forward.enabled = true;
+  s.feed_forward.lead_s = 1.0;
+  const FeedForward ff(model, strata, s);
+  ExpectWindowOfOneEighthFootAboutOneFoot(ff);
+  const double rate = 90.0;
+  EXPECT_TRUE(std::isinf(ff.CapPsi(1.99, rate, 118.0)));  // into the unknown rock
+  EXPECT_TRUE(std::isinf(ff.CapPsi(2.99, rate, 118.0)));  // out of it
+  EXPECT_TRUE(std::isinf(ff.CapPsi(3.01, rate, 118.0)));
 }
 
 // The scheduled loop reads the rock at the bit from the column it believes: told Brereton
