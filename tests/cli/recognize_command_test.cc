@@ -49,7 +49,8 @@ TEST(RecognizeCommand, RecognisesTheRandomColumnTheSynthDrew) {
   std::getline(csv, header);
   EXPECT_THAT(header, HasSubstr("rock,probability,interval_rock,interval_probability,"
                                 "p_anvil_rock_sandstone"));
-  for (const auto& layer : ReadJsonFile(strata)["layers"]) {
+  const nlohmann::json written = ReadJsonFile(strata);
+  for (const auto& layer : written["layers"]) {
     EXPECT_GE(layer["confidence"].get<double>(), 0.0);
     EXPECT_LE(layer["confidence"].get<double>(), 1.0);
   }
