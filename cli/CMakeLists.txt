@@ -3,7 +3,7 @@ add_library(drillkit_cli_commands STATIC table.cc plot.cc model_commands.cc simu
             derive_command.cc observe_command.cc spectrum_command.cc
             fit_command.cc validate_command.cc batch_command.cc report_command.cc
             margins_command.cc tune_command.cc recognize_command.cc track_command.cc help.cc run.cc step_worker.cc)
-target_link_libraries(drillkit_cli_commands PUBLIC drillkit::model drillkit::sim drillkit::acquisition drillkit::filters drillkit::regression drillkit::identification drillkit::validation drillkit::control drillkit::pipeline CLI11::CLI11)
+target_link_libraries(drillkit_cli_commands PUBLIC drillkit::model drillkit::sim drillkit::acquisition drillkit::filters drillkit::regression drillkit::identification drillkit::validation drillkit::control drillkit::pipeline drillkit::store CLI11::CLI11)
 target_include_directories(drillkit_cli_commands PUBLIC ${PROJECT_SOURCE_DIR})
 
 add_executable(drillkit main.cc)

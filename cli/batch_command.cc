@@ -8,6 +8,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -22,8 +23,10 @@
 #include "core/number_format.h"
 #include "core/sha256.h"
 #include "core/standard_io.h"
+#include "model/model_file.h"
 #include "pipeline/batch_manifest.h"
 #include "regression/observation_table.h"
+#include "store/fleet_store.h"
 
 namespace drillkit::cli {
 namespace {
@@ -39,6 +42,7 @@ struct BatchOptions {
   std::string output_dir;
   std::string model;
   std::string strata;
+  std::string store;  // the fleet store to keep each hole in, "" for none
 };
 
 pipeline::Manifest ReadManifest(const std::string& path, const BatchOptions& o) {
@@ -212,8 +216,31 @@ std::pair<int, int> ParseShard(const std::string& text) {
   throw InputError("--shard", text, "expected I/N, two whole numbers with 0 <= I < N");
 }
 
+// The hole as the store keeps it: its steps, and the observations and laws they left.
+store::HoleOutcome OutcomeOf(const pipeline::Manifest& m,
+                             const pipeline::Hole& h,
+                             const std::vector<StepResult>& results) {
+  store::HoleOutcome outcome;
+  outcome.hole = h;
+  outcome.drilling_order = static_cast<int>(&h - m.holes.data());
+  const fs::path dir = fs::path(m.output_dir) / h.id;
+  for (const StepResult& r : results) {
+    outcome.steps.push_back({r.step, r.status, r.reason, r.exit_code, r.seconds});
+    if (r.status == "failed") continue;
+    const fs::path observations = dir / "observations.csv", fitted = dir / "model.json";
+    if (r.step == "observe" && fs::exists(observations)) {
+      outcome.observations = regression::ReadObservationsCsv(observations.string());
+    } else if (r.step == "fit" && fs::exists(fitted)) {
+      outcome.fitted = model::ReadModelFile(fitted.string());
+    }
+  }
+  return outcome;
+}
+
 void RunBatch(const BatchOptions& o) {
   const pipeline::Manifest m = ReadManifest(o.manifest_path, o);
+  std::optional<store::FleetStore> fleet;
+  if (!o.store.empty()) fleet.emplace(o.store);
   const auto [index, count] = o.shard.empty() ? std::pair<int, int>{0, 1} : ParseShard(o.shard);
   std::vector<const pipeline::Hole*> mine;
   for (std::size_t i = 0; i < m.holes.size(); ++i) {
@@ -225,12 +252,22 @@ void RunBatch(const BatchOptions& o) {
   std::atomic<std::size_t> next{0};
   std::atomic<int> done{0}, failed{0}, partial{0};
   std::mutex print;
+  std::string store_error;  // the first hole the store could not keep: the batch stops there
   const auto work = [&] {
     StepWorker worker("/proc/self/exe");
     for (std::size_t i; (i = next++) < mine.size();) {
       const pipeline::Hole& h = *mine[i];
       const std::vector<StepResult> results = RunHole(m, h, worker);
       const std::lock_guard<std::mutex> lock(print);
+      if (fleet) {
+        try {
+          fleet->PutHole(OutcomeOf(m, h, results));
+        } catch (const Error& e) {
+          if (store_error.empty()) store_error = "hole " + h.id + ": " + e.what();
+          next = mine.size();
+          return;
+        }
+      }
       bool ok = true;
       bool whole = true;
       for (const StepResult& r : results) {
@@ -269,10 +306,15 @@ void RunBatch(const BatchOptions& o) {
     pool.emplace_back(work);
   for (auto& t : pool) t.join();
   if (terminal) std::cerr << "\n";
-  const nlohmann::json summary = {{"holes", mine.size()},
-                                  {"failed", failed.load()},
-                                  {"partial", partial.load()},
-                                  {"shard", std::to_string(index) + "/" + std::to_string(count)}};
+  if (!store_error.empty()) {
+    throw Error("the fleet store " + o.store + " could not keep " + store_error +
+                "; the holes before it are kept, a rerun resumes from there");
+  }
+  nlohmann::json summary = {{"holes", mine.size()},
+                            {"failed", failed.load()},
+                            {"partial", partial.load()},
+                            {"shard", std::to_string(index) + "/" + std::to_string(count)}};
+  if (fleet) summary["store"] = fleet->path();
   std::cout << summary.dump() << std::endl;
   if (failed > 0 || partial > 0) {
     throw NoResultError(std::to_string(failed.load()) + " of " + std::to_string(mine.size()) +
@@ -316,6 +358,9 @@ void AddBatchCommands(CLI::App& app) {
   batch->add_option("--strata", o->strata, "With a CSV manifest: the default strata");
   batch->add_option("--shard", o->shard, "I/N: every N-th hole from the I-th (0-based)");
   batch->add_option("--jobs", o->jobs, "Holes at a time; default one per core")->check(Positive());
+  batch->add_option("--store", o->store,
+                    "Fleet store (SQLite) to keep each hole's steps, observations and fits in; "
+                    "made when missing (docs/store.md)");
   batch->callback([o] { RunBatch(*o); });
 
   auto tables = std::make_shared<std::vector<std::string>>();

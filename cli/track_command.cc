@@ -2,6 +2,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "cli/commands.h"
@@ -12,12 +13,14 @@
 #include "core/output_set.h"
 #include "core/standard_io.h"
 #include "pipeline/track_fleet.h"
+#include "store/fleet_store.h"
 
 namespace drillkit::cli {
 namespace {
 
 struct TrackOptions {
   std::string manifest_path;
+  std::string store_path;
   std::string model_path;
   std::string output_path;
   std::string table_path;
@@ -62,15 +65,39 @@ std::string TrackSvg(const pipeline::BitTrack& bit, const pipeline::RockTrack& r
 }
 
 void RunTrack(const TrackOptions& o) {
-  if (std::filesystem::path(o.manifest_path).extension() == ".csv") {
-    throw InputError(o.manifest_path, "",
-                     "expected a drillkit.batch/1 manifest (JSON): a CSV of holes has no "
-                     "output_dir to find their observations in");
+  if (o.manifest_path.empty() == o.store_path.empty()) {
+    throw InputError(o.manifest_path.empty() ? "track" : o.manifest_path, "arguments",
+                     "expected a batch manifest or --store, one of the two: with --store the "
+                     "holes and their observations come from the store batch --store filled");
   }
-  const pipeline::Manifest manifest =
-      pipeline::ManifestFromJson(ReadJsonFile(o.manifest_path), o.manifest_path);
+  std::vector<pipeline::Hole> holes;
+  pipeline::ObservationSource observations;
+  std::optional<store::FleetStore> fleet;
+  if (o.store_path.empty()) {
+    if (std::filesystem::path(o.manifest_path).extension() == ".csv") {
+      throw InputError(o.manifest_path, "",
+                       "expected a drillkit.batch/1 manifest (JSON): a CSV of holes has no "
+                       "output_dir to find their observations in");
+    }
+    const pipeline::Manifest manifest =
+        pipeline::ManifestFromJson(ReadJsonFile(o.manifest_path), o.manifest_path);
+    holes = manifest.holes;
+    observations = pipeline::ObservationsInFolders(manifest.output_dir);
+  } else {
+    if (!std::filesystem::exists(o.store_path)) {
+      throw InputError(o.store_path, "", "expected a fleet store that batch --store filled");
+    }
+    fleet.emplace(o.store_path);
+    for (const store::StoredHole& s : fleet->Holes()) holes.push_back(s.hole);
+    if (holes.empty()) throw InputError(o.store_path, "holes", "expected at least one hole");
+    observations = [&fleet](const pipeline::Hole& h) {
+      return pipeline::HoleObservations{fleet->Observations(h.id),
+                                        "no observations in the store (its observe step has not "
+                                        "run, or failed)"};
+    };
+  }
   const model::DrillModel model = ReadModelInFeedPressure(o.model_path, "tracking");
-  const pipeline::FleetTrack track = pipeline::TrackFleet(manifest, model, o.settings);
+  const pipeline::FleetTrack track = pipeline::TrackFleet(holes, observations, model, o.settings);
   OutputSet outputs;
   const nlohmann::json document = pipeline::FleetTrackJson(track, o.settings);
   outputs.Write(o.output_path, [&](std::ostream& out) { out << document.dump(2) << '\n'; });
@@ -94,6 +121,7 @@ void RunTrack(const TrackOptions& o) {
     }
   }
   outputs.Commit();
+  if (fleet) fleet->PutTrack(track, o.settings, o.model_path);
   int alarms = 0;
   for (const pipeline::BitTrack& bit : track.bits) {
     std::cout << "rig " << (bit.rig.empty() ? "-" : bit.rig) << ", bit "
@@ -113,6 +141,7 @@ void RunTrack(const TrackOptions& o) {
   std::cout << "Wrote " << DisplayPath(o.output_path);
   if (!o.table_path.empty()) std::cout << ", " << DisplayPath(o.table_path);
   if (plots > 0) std::cout << " and the plots in " << o.plot_dir << " (" << plots << ")";
+  if (fleet) std::cout << ", and the track into " << DisplayPath(o.store_path);
   std::cout << " (" << alarms << " wear alarms)\n";
   bool missing = false;
   for (const std::string& s : track.skipped) missing = missing || s.rfind("hole ", 0) == 0;
@@ -127,11 +156,12 @@ void AddTrackCommand(CLI::App& app) {
       "track",
       "Follow each rock's K across each rig and bit's holes of a batch (Kalman filter) and "
       "alarm when it keeps falling (CUSUM: bit wear)");
-  command
-      ->add_option("manifest", o->manifest_path,
-                   "The drillkit.batch/1 manifest batch ran (holes in drilling order, "
-                   "each hole's rig and bit)")
-      ->required();
+  command->add_option("manifest", o->manifest_path,
+                      "The drillkit.batch/1 manifest batch ran (holes in drilling order, "
+                      "each hole's rig and bit)");
+  command->add_option("--store", o->store_path,
+                      "Fleet store batch --store filled: the holes and observations come from it, "
+                      "and the track and its alarms go into it (instead of a manifest)");
   command->add_option("--model", o->model_path, "Model whose exponents x, y are held")->required();
   command->add_option("-o,--output", o->output_path, "Track to write (drillkit.track/1)")
       ->required();

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <map>
 
+#include "acquisition/number_text.h"
 #include "core/csv.h"
 #include "core/error.h"
 
@@ -97,25 +98,36 @@ Manifest ManifestFromJson(const nlohmann::json& json, const std::string& path) {
   const std::string channels = resolve(root.StringOr("channels", ""));
   root.At("run").ForEachElement(
       [&](const JsonNode& step) { m.run.push_back(BatchStep(step.String(), &step)); });
-  const auto add = [&](std::string log, std::string map, std::string hole_strata, std::string rig,
-                       std::string bit) {
-    Hole h;
+  const auto add = [&](std::string log, std::string map, std::string hole_strata, Hole h) {
     h.log = resolve(log);
     h.channels = map.empty() ? channels : resolve(map);
     h.strata = hole_strata.empty() ? strata : resolve(hole_strata);
-    h.rig = std::move(rig);
-    h.bit = std::move(bit);
-    m.holes.push_back(h);
+    m.holes.push_back(std::move(h));
   };
   if (const auto holes = root.Find("holes")) {
     holes->ForEachElement([&](const JsonNode& hole) {
-      hole.ExpectOnlyKeys({"log", "channels", "strata", "rig", "bit"});
+      hole.ExpectOnlyKeys({"log", "channels", "strata", "rig", "bit", "bench", "collar_east_ft",
+                           "collar_north_ft"});
+      Hole h;
+      h.rig = hole.StringOr("rig", "");
+      h.bit = hole.StringOr("bit", "");
+      h.bench = hole.StringOr("bench", "");
+      const auto east = hole.Find("collar_east_ft");
+      const auto north = hole.Find("collar_north_ft");
+      if (east.has_value() != north.has_value()) {
+        hole.Fail("expected collar_east_ft and collar_north_ft together");
+      }
+      if (east) {
+        h.collar_east_ft = east->Number();
+        h.collar_north_ft = north->Number();
+      }
       add(hole.At("log").String(), hole.StringOr("channels", ""), hole.StringOr("strata", ""),
-          hole.StringOr("rig", ""), hole.StringOr("bit", ""));
+          std::move(h));
     });
   }
   if (const auto csv = root.Find("holes_csv")) {
-    // One hole a record: log[,channels[,strata[,rig[,bit]]]] after a header record.
+    // One hole a record, log[,channels[,strata[,rig[,bit[,bench[,east,north]]]]]], after a
+    // header record.
     const std::string csv_path = resolve(csv->String());
     std::ifstream in(csv_path, std::ios::binary);
     if (!in) csv->Fail("expected a readable CSV of holes, " + csv_path);
@@ -124,13 +136,30 @@ Manifest ManifestFromJson(const nlohmann::json& json, const std::string& path) {
     reader.Next(cells);
     while (reader.Next(cells)) {
       if (cells.size() == 1 && cells[0].empty()) continue;
-      if (cells.size() > 5) {
-        throw InputError(csv_path, "line " + std::to_string(reader.line()),
-                         "expected log[,channels[,strata[,rig[,bit]]]], got " +
+      const std::string line = "line " + std::to_string(reader.line());
+      if (cells.size() > 8 || cells.size() == 7) {
+        throw InputError(csv_path, line,
+                         "expected log[,channels[,strata[,rig[,bit[,bench[,collar_east_ft,"
+                         "collar_north_ft]]]]]], got " +
                              std::to_string(cells.size()) + " cells");
       }
-      cells.resize(5);
-      add(cells[0], cells[1], cells[2], cells[3], cells[4]);
+      cells.resize(8);
+      Hole h;
+      h.rig = cells[3];
+      h.bit = cells[4];
+      h.bench = cells[5];
+      if (!cells[6].empty() || !cells[7].empty()) {
+        const auto east = acquisition::ParseDecimal(acquisition::TrimCell(cells[6]), false);
+        const auto north = acquisition::ParseDecimal(acquisition::TrimCell(cells[7]), false);
+        if (!east || !north) {
+          throw InputError(csv_path, line,
+                           "expected the collar's east and north in ft, two numbers, got \"" +
+                               cells[6] + "\" and \"" + cells[7] + "\"");
+        }
+        h.collar_east_ft = east;
+        h.collar_north_ft = north;
+      }
+      add(cells[0], cells[1], cells[2], std::move(h));
     }
   }
   if (m.holes.empty()) root.Fail("expected holes (\"holes\" or \"holes_csv\")");

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,10 @@ struct Hole {
   std::string id;  // its output folder: the log's name without extension (AssignHoleIds)
   std::string log, channels, strata;
   std::string rig, bit;  // "" where the manifest does not say
+  // Where the hole is: its bench and its collar's coordinates (east and north of the mine's
+  // grid origin), for the bench maps of `drillkit track`; "" or none where not said.
+  std::string bench;
+  std::optional<double> collar_east_ft, collar_north_ft;
 };
 
 // `drillkit.batch/1` (docs/formats.md, "Batch manifest").

@@ -11,7 +11,20 @@
 
 namespace drillkit::pipeline {
 
-FleetTrack TrackFleet(const Manifest& manifest,
+ObservationSource ObservationsInFolders(const std::string& output_dir) {
+  return [output_dir](const Hole& h) {
+    const std::filesystem::path file =
+        std::filesystem::path(output_dir) / h.id / "observations.csv";
+    if (!std::filesystem::exists(file)) {
+      return HoleObservations{std::nullopt,
+                              "no " + file.string() + " (its observe step has not run, or failed)"};
+    }
+    return HoleObservations{regression::ReadObservationsCsv(file.string()), ""};
+  };
+}
+
+FleetTrack TrackFleet(const std::vector<Hole>& holes,
+                      const ObservationSource& observations,
                       const model::DrillModel& model,
                       const regression::TrackSettings& settings) {
   settings.Validate();
@@ -19,21 +32,19 @@ FleetTrack TrackFleet(const Manifest& manifest,
   std::map<std::pair<std::string, std::string>, std::size_t> index;
   std::vector<std::map<std::string, std::vector<regression::HoleLnK>>> estimates;
   std::map<std::string, bool> unknown_rocks;
-  for (const Hole& h : manifest.holes) {
+  for (const Hole& h : holes) {
     const auto key = std::make_pair(h.rig, h.bit);
     auto [at, added] = index.try_emplace(key, out.bits.size());
     if (added) {
       out.bits.push_back({h.rig, h.bit, {}, {}});
       estimates.emplace_back();
     }
-    const std::filesystem::path file =
-        std::filesystem::path(manifest.output_dir) / h.id / "observations.csv";
-    if (!std::filesystem::exists(file)) {
-      out.skipped.push_back("hole " + h.id + ": no " + file.string() +
-                            " (its observe step has not run, or failed)");
+    const HoleObservations found = observations(h);
+    if (!found.table) {
+      out.skipped.push_back("hole " + h.id + ": " + found.missing);
       continue;
     }
-    const regression::ObservationTable table = regression::ReadObservationsCsv(file.string());
+    const regression::ObservationTable& table = *found.table;
     out.bits[at->second].holes.push_back(h.id);
     for (const regression::Observation& o : table.rows) {
       if (!model.rocks.contains(o.rock)) unknown_rocks[o.rock] = true;

@@ -1,12 +1,15 @@
 #pragma once
 
+#include <functional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <ostream>
 #include <string>
 #include <vector>
 
 #include "model/drill_model.h"
 #include "pipeline/batch_manifest.h"
+#include "regression/observation_table.h"
 #include "regression/track.h"
 
 namespace drillkit::pipeline {
@@ -32,11 +35,22 @@ struct FleetTrack {
   std::vector<std::string> skipped;
 };
 
-// `drillkit track`: each hole's observations (OUT/HOLE/observations.csv, as batch's observe
-// step writes them) per rock, ln K per hole with the model's exponents (eq 5.2), followed
-// through each rig and bit's holes (regression::TrackLnK). Throws drillkit::InputError naming
-// an observations file that cannot be read.
-FleetTrack TrackFleet(const Manifest& manifest,
+// A hole's observations, or none and why (its observe step has not run, or failed).
+struct HoleObservations {
+  std::optional<regression::ObservationTable> table;
+  std::string missing;
+};
+using ObservationSource = std::function<HoleObservations(const Hole&)>;
+
+// The observations batch's observe step wrote into its folders, OUT/HOLE/observations.csv.
+// Throws drillkit::InputError naming a file that cannot be read.
+ObservationSource ObservationsInFolders(const std::string& output_dir);
+
+// `drillkit track`: each hole's observations per rock, ln K per hole with the model's
+// exponents (eq 5.2), followed through each rig and bit's holes in drilling order (the order
+// of `holes`; regression::TrackLnK).
+FleetTrack TrackFleet(const std::vector<Hole>& holes,
+                      const ObservationSource& observations,
                       const model::DrillModel& model,
                       const regression::TrackSettings& settings);
 

@@ -12,7 +12,7 @@ import re
 import sys
 
 LIBRARIES = ("core", "filters", "acquisition", "model", "sim", "control", "fitting",
-             "regression", "identification", "validation", "pipeline")
+             "regression", "identification", "validation", "pipeline", "store")
 
 
 def declared(root):

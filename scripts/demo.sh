@@ -200,9 +200,12 @@ for h in 1 2 3 4 5 6; do
 done
 printf '%s\n' '{"schema": "drillkit.batch/1", "output_dir": "fleet", "run": ["observe"],' \
   ' "observe_by": "depth", "strata": "bench.strata.json", "holes": ['"$holes"']}' >"$out/fleet.batch.json"
-"$drillkit" batch "$out/fleet.batch.json" --jobs 2 | tail -n 1
-"$drillkit" track "$out/fleet.batch.json" --model samples/models/delta-mine-1990.json \
+"$drillkit" batch "$out/fleet.batch.json" --jobs 2 --store "$out/fleet.sqlite" | tail -n 1
+"$drillkit" track --store "$out/fleet.sqlite" --model samples/models/delta-mine-1990.json \
   -o "$out/track.json" --table "$out/track.csv" --plot-dir "$out/track-plots"
+echo "   the fleet store, asked with SQL for the wear alarms (docs/store.md):"
+sqlite3 -header -column "$out/fleet.sqlite" \
+  "SELECT rig, bit, rock, hole, round(k, 4) AS k, round(k_level, 4) AS k_level FROM wear_alarms"
 echo
 echo "Wrote $out/fig8-3.csv (10 Hz time series), $out/fig8-3.svg (figure),"
 echo "$out/feed-steps.flac with its channel map and truth file, and its analysis series"
@@ -216,5 +219,6 @@ echo "controller $out/fig8-3-tuned.json with its costs, margins and run, its cos
 echo "plants drawn around the model $out/ensemble.costs.csv (each miss in $out/ensemble-misses),"
 echo "the scheduled fig 8.5 and feed-forward fig 8.3 figures, and a random column's log"
 echo "$out/random-column.flac with its truth $out/random-column.strata.json and the column"
-echo "recognised from it $out/random-column.recognized.{json,csv}, and the worn bit's track"
-echo "$out/track.{json,csv} with its plots in $out/track-plots."
+echo "recognised from it $out/random-column.recognized.{json,csv}, the worn bit's track"
+echo "$out/track.{json,csv} with its plots in $out/track-plots, and the fleet store"
+echo "$out/fleet.sqlite that holds its holes, observations and track."

@@ -15,6 +15,7 @@ packages=(
   chromium
   clang libclang-rt-14-dev
   slurm-wlm munge
+  libsqlite3-dev sqlite3
 )
 
 missing=()

@@ -32,6 +32,7 @@ add_subdirectory(regression)
 add_subdirectory(identification)
 add_subdirectory(validation)
 add_subdirectory(pipeline)
+add_subdirectory(store)
 add_subdirectory(cli)
 
 # `cmake --install` gives a package another project can find_package() and link; the fits are

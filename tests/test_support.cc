@@ -69,10 +69,16 @@ std::vector<std::string> TempDir::Entries() const {
 }
 
 RunResult RunDrillkit(const std::vector<std::string>& args, const std::string& input_path) {
+  return RunProgram(DRILLKIT_BINARY, args, input_path);
+}
+
+RunResult RunProgram(const std::string& program,
+                     const std::vector<std::string>& args,
+                     const std::string& input_path) {
   const TempDir capture;
   const auto out_path = capture.path() / "out";
   const auto err_path = capture.path() / "err";
-  std::string command = ShellQuote(DRILLKIT_BINARY);
+  std::string command = ShellQuote(program);
   for (const auto& arg : args) command += " " + ShellQuote(arg);
   command += " >" + ShellQuote(out_path.string()) + " 2>" + ShellQuote(err_path.string()) + " <" +
              ShellQuote(input_path);

@@ -38,6 +38,11 @@ struct RunResult {
 RunResult RunDrillkit(const std::vector<std::string>& args,
                       const std::string& input_path = "/dev/null");
 
+// Runs `program` (a path, or a name found on PATH) in the same way.
+RunResult RunProgram(const std::string& program,
+                     const std::vector<std::string>& args,
+                     const std::string& input_path = "/dev/null");
+
 // Starts the built `drillkit` with `args` without waiting for it: standard input from
 // /dev/null, output and error to the given files (or /dev/null where ""). Returns its pid.
 pid_t StartDrillkit(const std::vector<std::string>& args,

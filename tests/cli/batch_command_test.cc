@@ -106,6 +106,53 @@ TEST(Batch, CsvManifest) {
   EXPECT_THAT(bad.err, HasSubstr("--run: dance: expected observe, fit or validate"));
 }
 
+// A hole's bench and collar, from a CSV manifest, as the store keeps them; one coordinate
+// without the other, a coordinate that is not a number, and a row of seven cells refused.
+TEST(Batch, BenchAndCollarOfEachHoleGoIntoTheStore) {
+  const testing::TempDir dir;
+  const std::string log = SourcePath("samples/logs/speed-steps-five-rocks.flac");
+  const std::string holes =
+      dir.Write("holes.csv", "log,channels,strata,rig,bit,bench,east,north\n" + log +
+                                 ",,,D75K-1,Q2J-7,1040,2512.5,-310.25\n");
+  const std::string store = (dir.path() / "fleet.sqlite").string();
+  const auto run = RunDrillkit({"batch", holes, "--run", "observe", "--strata",
+                                SourcePath("samples/strata/synthetic-test-bench.json"),
+                                "--output-dir", (dir.path() / "out").string(), "--store", store});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_THAT(run.out, HasSubstr("\"store\":\"" + store + "\""));
+  const auto query = testing::RunProgram(
+      "sqlite3", {store,
+                  "SELECT rig, bit, bench, collar_east_ft, collar_north_ft, status, "
+                  "w_quantity, (SELECT COUNT(*) FROM observations) FROM holes"});
+  // Every row of the hole's observations.csv, its header aside.
+  const int rows = testing::LineCount(testing::ReadText(
+                       dir.path() / "out" / "speed-steps-five-rocks" / "observations.csv")) -
+                   1;
+  EXPECT_EQ(query.out,
+            "D75K-1|Q2J-7|1040|2512.5|-310.25|ok|feed_pressure|" + std::to_string(rows) + "\n");
+
+  const auto refused = [&](const std::string& name, const std::string& text) {
+    const auto bad = RunDrillkit({"batch", dir.Write(name, text), "--run", "observe", "--strata",
+                                  "s.json", "--output-dir", "o"});
+    EXPECT_EQ(bad.exit_code, 2) << name;
+    EXPECT_EQ(testing::LineCount(bad.err), 1) << bad.err;
+    return bad.err;
+  };
+  EXPECT_THAT(refused("seven.csv", "log\na.flac,,,r,b,1040,12\n"),
+              HasSubstr("seven.csv: line 2: expected log[,channels[,strata[,rig[,bit[,bench[,"
+                        "collar_east_ft,collar_north_ft]]]]]], got 7 cells"));
+  EXPECT_THAT(refused("word.csv", "log\na.flac,,,r,b,1040,12,north\n"),
+              HasSubstr("word.csv: line 2: expected the collar's east and north in ft, two "
+                        "numbers, got \"12\" and \"north\""));
+  const auto half = RunDrillkit(
+      {"batch", dir.Write("half.json", R"({"schema": "drillkit.batch/1", "output_dir": "o",)"
+                                       R"( "run": ["observe"], "strata": "s.json", "holes":)"
+                                       R"( [{"log": "a.flac", "collar_east_ft": 12}]})")});
+  EXPECT_EQ(half.exit_code, 2);
+  EXPECT_THAT(half.err, HasSubstr("half.json: holes[0]: expected collar_east_ft and "
+                                  "collar_north_ft together"));
+}
+
 TEST(Batch, BadManifestOrShardIsOneLineExitTwo) {
   const testing::TempDir dir;
   const std::string bad = dir.Write("bad.json", R"({"schema": "drillkit.batch/1",

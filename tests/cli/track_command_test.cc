@@ -49,7 +49,8 @@ class TrackFleet : public ::testing::Test {
                R"({"schema": "drillkit.batch/1", "output_dir": "out", "run": ["observe"],)"
                R"( "observe_by": "depth", "strata": "strata.json", "holes": [)" +
                    holes + "]}");
-    const auto batch = RunDrillkit({"batch", Path("fleet.batch.json"), "--jobs", "2"});
+    const auto batch = RunDrillkit(
+        {"batch", Path("fleet.batch.json"), "--jobs", "2", "--store", Path("fleet.sqlite")});
     ASSERT_EQ(batch.exit_code, 0) << batch.err;
   }
   std::string Path(const std::string& name) const { return (dir_.path() / name).string(); }
@@ -79,6 +80,29 @@ TEST_F(TrackFleet, AlarmsWithinThreeWornHolesAndNeverBefore) {
   }
   EXPECT_TRUE(std::filesystem::exists(Path("plots/D75K-1_Q2J-7_lawson_shale.svg")));
   EXPECT_THAT(run.out, HasSubstr("WEAR ALARM at h"));
+}
+
+// The same track from the store batch filled as from its folders, and into the store.
+TEST_F(TrackFleet, FromTheStoreIsTheTrackFromTheFoldersAndItsAlarmsAreQueried) {
+  const auto folders = RunDrillkit({"track", Path("fleet.batch.json"), "--model",
+                                    SourcePath(kModel), "-o", Path("folders.json")});
+  ASSERT_EQ(folders.exit_code, 0) << folders.err;
+  const auto stored = RunDrillkit({"track", "--store", Path("fleet.sqlite"), "--model",
+                                   SourcePath(kModel), "-o", Path("stored.json")});
+  ASSERT_EQ(stored.exit_code, 0) << stored.err;
+  EXPECT_EQ(ReadJsonFile(Path("stored.json")), ReadJsonFile(Path("folders.json")));
+  EXPECT_THAT(stored.out, HasSubstr("and the track into "));
+  const nlohmann::json track = ReadJsonFile(Path("stored.json"));
+  std::string alarms;
+  for (const auto& rock : track["bits"][0]["rocks"]) {
+    for (const auto& hole : rock["alarms"]) {
+      alarms += rock["rock"].get<std::string>() + "|" + hole.get<std::string>() + "\n";
+    }
+  }
+  ASSERT_FALSE(alarms.empty());
+  const auto query = testing::RunProgram(
+      "sqlite3", {Path("fleet.sqlite"), "SELECT rock, hole FROM wear_alarms ORDER BY rock, place"});
+  EXPECT_EQ(query.out, alarms);
 }
 
 TEST_F(TrackFleet, AHoleWithoutObservationsIsNamedAndTheExitSaysPartial) {
