@@ -5,8 +5,9 @@
 //   recognize_bench [COLUMNS] [MODEL]
 //
 // COLUMNS defaults to 50 (seeds 1 to COLUMNS), MODEL to the shipped Delta Mine model. Also
-// scores the model without Sandy Shale, whose laws lie within 1.3 % of Lawson Shale's at the
-// drilling point (docs/recognition.md says why that pair cannot be told apart).
+// scores the columns with a neighbour's column as the strata prior (the truth, each interface
+// moved by 0.3 ft sd), and the model without Sandy Shale, whose laws lie within 1.3 % of Lawson
+// Shale's at the drilling point (docs/recognition.md says why that pair cannot be told apart).
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -36,7 +37,10 @@ void Print(const char* what, double interval_ft, const RecognitionScore& s) {
   }
 }
 
-void Score(const char* what, const drillkit::model::DrillModel& model, int columns) {
+void Score(const char* what,
+           const drillkit::model::DrillModel& model,
+           int columns,
+           bool with_prior) {
   drillkit::sim::Protocol protocol;
   protocol.sample_rate_hz = 100.0;
   protocol.start_depth_ft = 1.0;
@@ -51,6 +55,10 @@ void Score(const char* what, const drillkit::model::DrillModel& model, int colum
     for (const double interval_ft : {1.0, 0.25}) {
       drillkit::regression::RecognitionSettings settings;
       settings.interval_ft = interval_ft;
+      if (with_prior) {
+        settings.strata_prior =
+            drillkit::sim::NeighbourColumn(drawn.truth, 0.3, static_cast<std::uint64_t>(c) + 1000);
+      }
       const auto recognition =
           drillkit::regression::RecognizeRock(model, {drawn.samples}, settings);
       (interval_ft == 1.0 ? coarse : fine)
@@ -81,7 +89,8 @@ int main(int argc, char** argv) {
       "a rock the model lacks in 30 %% of them; drilled at 1200 psi, 80 rev/min; the laws' "
       "spread 0.05 ln\n",
       columns, columns);
-  Score("the model's rocks", model, columns);
-  if (model.rocks.erase("sandy_shale") == 1) Score("without sandy_shale", model, columns);
+  Score("the model's rocks", model, columns, false);
+  Score("with a neighbour's column as prior", model, columns, true);
+  if (model.rocks.erase("sandy_shale") == 1) Score("without sandy_shale", model, columns, false);
   return 0;
 }

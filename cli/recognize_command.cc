@@ -8,6 +8,7 @@
 #include "core/error.h"
 #include "core/output_set.h"
 #include "core/standard_io.h"
+#include "model/strata.h"
 #include "pipeline/recognize.h"
 
 namespace drillkit::cli {
@@ -19,6 +20,7 @@ struct RecognizeOptions {
   std::string model_path;
   std::string output_path;
   std::string table_path;
+  std::string prior_path;
   pipeline::ObservingSettings interval;
   regression::RecognitionSettings settings;
 };
@@ -27,6 +29,7 @@ void RunRecognize(const RecognizeOptions& o) {
   const model::DrillModel model = ReadModelInFeedPressure(o.model_path, "recognition");
   regression::RecognitionSettings settings = o.settings;
   settings.interval_ft = o.interval.interval_ft;
+  if (!o.prior_path.empty()) settings.strata_prior = model::ReadStrataFile(o.prior_path);
   const pipeline::RecognizedLogs recognized =
       pipeline::RecognizeLogs(model, o.logs, o.map_path, settings);
   PrintMessages(recognized.messages);
@@ -40,9 +43,10 @@ void RunRecognize(const RecognizeOptions& o) {
     if (layer.rock == regression::kUnknownRock) ++unknown_layers;
   }
   OutputSet outputs;
-  const std::string description = "recognised by drillkit from " + std::to_string(o.logs.size()) +
-                                  " log(s) against " + o.model_path + ", " +
-                                  o.interval.interval_text + " intervals";
+  const std::string description =
+      "recognised by drillkit from " + std::to_string(o.logs.size()) + " log(s) against " +
+      o.model_path + ", " + o.interval.interval_text + " intervals" +
+      (o.prior_path.empty() ? "" : ", the prior column " + o.prior_path);
   const nlohmann::json strata = pipeline::RecognizedStrataJson(r, description);
   outputs.Write(o.output_path, [&](std::ostream& out) { out << strata.dump(2) << '\n'; });
   if (!o.table_path.empty()) {
@@ -102,6 +106,20 @@ void AddRecognizeCommand(CLI::App& app) {
   command
       ->add_option("--default-sd", o->settings.spreads.default_sd_ln,
                    "ln residual spread of a law whose model gives none")
+      ->check(Positive())
+      ->capture_default_str();
+  command->add_option("--strata-prior", o->prior_path,
+                      "The neighbouring holes' column (drillkit.strata/1, as recognize over a "
+                      "bench writes it with each interface's top_sd_ft) as a prior");
+  command
+      ->add_option("--prior-doubt", o->settings.prior_doubt,
+                   "Share of the prior given to every rock alike (the prior column may be wrong)")
+      ->check(CLI::Range(0.001, 1.0))
+      ->capture_default_str();
+  command
+      ->add_option("--prior-interface-sd", o->settings.prior_interface_sd_ft,
+                   "Least spread of a prior interface, in ft: a neighbour's interface is not "
+                   "this hole's")
       ->check(Positive())
       ->capture_default_str();
   command->callback([o] { RunRecognize(*o); });

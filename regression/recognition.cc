@@ -125,7 +125,9 @@ void RecognitionSettings::Validate() const {
       .Positive(spreads.min_sd_ln, "min_sd_ln")
       .Positive(interval_sd_ln, "interval_sd_ln")
       .That(min_samples >= 1, "min_samples", "at least 1")
-      .That(min_layer_samples >= 1, "min_layer_samples", "at least 1");
+      .That(min_layer_samples >= 1, "min_layer_samples", "at least 1")
+      .That(prior_doubt > 0.0 && prior_doubt <= 1.0, "prior_doubt", "a share in (0, 1]")
+      .Positive(prior_interface_sd_ft, "prior_interface_sd_ft");
 }
 
 HmmResult RunDepthHmm(const std::vector<std::vector<double>>& log_likelihood,
@@ -200,6 +202,42 @@ HmmResult RunDepthHmm(const std::vector<std::vector<double>>& log_likelihood,
   }
   return out;
 }
+
+namespace {
+
+// The prior column's share of each state over [from_ft, to_ft] (the mean of five points
+// across it), trusted with 1 - prior_doubt: a layer holds depth d with probability
+// Phi((d - top) / sd_top) - Phi((d - bottom) / sd_bottom), each interface spread by the lower
+// layer's top_sd_ft, at least prior_interface_sd_ft; the column's ends are open.
+std::vector<double> ColumnPrior(const model::Strata& column,
+                                const std::vector<std::string>& states,
+                                double from_ft,
+                                double to_ft,
+                                const RecognitionSettings& settings) {
+  const std::vector<model::Layer>& layers = column.layers();
+  const auto below = [&](double depth_ft, std::size_t l) {  // P(interface l above depth_ft)
+    if (l == 0) return 1.0;
+    if (l == layers.size()) return 0.0;
+    const double sd = std::max(layers[l].top_sd_ft, settings.prior_interface_sd_ft);
+    return 0.5 * std::erfc(-(depth_ft - layers[l].top_ft) / (sd * std::sqrt(2.0)));
+  };
+  std::vector<double> share(states.size(), 0.0);
+  for (int k = 0; k < 5; ++k) {
+    const double d = from_ft + (to_ft - from_ft) * (k + 0.5) / 5.0;
+    for (std::size_t l = 0; l < layers.size(); ++l) {
+      const auto at = std::find(states.begin(), states.end(), layers[l].rock_id);
+      const std::size_t state = at == states.end() ? states.size() - 1 : at - states.begin();
+      share[state] += (below(d, l) - below(d, l + 1)) / 5.0;
+    }
+  }
+  double total = 0.0;
+  for (const double q : share) total += q;
+  const double doubt = settings.prior_doubt / static_cast<double>(states.size());
+  for (double& q : share) q = (1.0 - settings.prior_doubt) * q / total + doubt;
+  return share;
+}
+
+}  // namespace
 
 Recognition RecognizeRock(const model::DrillModel& model,
                           const std::vector<std::vector<DrillingSample>>& holes,
@@ -293,8 +331,34 @@ Recognition RecognizeRock(const model::DrillModel& model,
   std::vector<double> prior(state_count,
                             (1.0 - settings.unknown_prior) / static_cast<double>(rocks.size()));
   prior[static_cast<std::size_t>(unknown)] = settings.unknown_prior;
-  const HmmResult hmm =
-      RunDepthHmm(log_likelihood, prior, std::exp(-interval / settings.mean_layer_ft));
+  // The prior column weighs each interval's evidence (the HMM's; the table keeps the laws'
+  // own).
+  std::vector<std::vector<double>> column_prior;
+  std::vector<std::vector<double>> evidence = log_likelihood;
+  if (settings.strata_prior) {
+    std::vector<std::string> outside;
+    for (const model::Layer& layer : settings.strata_prior->layers()) {
+      if (!model.rocks.contains(layer.rock_id) && layer.rock_id != kUnknownRock &&
+          std::find(outside.begin(), outside.end(), layer.rock_id) == outside.end()) {
+        outside.push_back(layer.rock_id);
+      }
+    }
+    std::string named;
+    for (const std::string& rock : outside) named += ", " + rock + " (not in the model: unknown)";
+    out.notes.push_back("strata prior: " + std::to_string(settings.strata_prior->layers().size()) +
+                        " layers, trusted with " + Significant(1.0 - settings.prior_doubt) +
+                        ", interfaces spread at least " +
+                        Significant(settings.prior_interface_sd_ft) + " ft" + named);
+    for (std::size_t t = 0; t < count; ++t) {
+      const double from_ft = static_cast<double>(first + static_cast<long>(t)) * interval;
+      column_prior.push_back(
+          ColumnPrior(*settings.strata_prior, out.states, from_ft, from_ft + interval, settings));
+      for (std::size_t k = 0; k < state_count; ++k) {
+        evidence[t][k] += std::log(column_prior[t][k]);
+      }
+    }
+  }
+  const HmmResult hmm = RunDepthHmm(evidence, prior, std::exp(-interval / settings.mean_layer_ft));
 
   int empty = 0;
   for (std::size_t t = 0; t < count; ++t) {
@@ -398,9 +462,22 @@ Recognition RecognizeRock(const model::DrillModel& model,
     if (e.rate_count == 0) {
       for (std::size_t t = begin; t < end; ++t) e.Add(residuals[t]);
     }
+    // The layer's prior: the thickness prior's shares, times the prior column's over the
+    // layer's intervals.
+    std::vector<double> layer_prior = prior;
+    if (!column_prior.empty()) {
+      double total = 0.0;
+      for (std::size_t k = 0; k < state_count; ++k) {
+        double mean = 0.0;
+        for (std::size_t t = begin; t < end; ++t) mean += column_prior[t][k];
+        layer_prior[k] *= mean / static_cast<double>(end - begin);
+        total += layer_prior[k];
+      }
+      for (double& p : layer_prior) p /= total;
+    }
     std::vector<double> posterior(state_count);
     if (e.rate_count == 0) {
-      posterior = prior;
+      posterior = layer_prior;
     } else {
       std::vector<double> ll(state_count, 0.0);
       const double unknown_rate = unknown_rock.rate_sd;
@@ -423,7 +500,7 @@ Recognition RecognizeRock(const model::DrillModel& model,
       const double top = *std::max_element(ll.begin(), ll.end());
       double total = 0.0;
       for (std::size_t k = 0; k < state_count; ++k) {
-        posterior[k] = prior[k] * std::exp(ll[k] - top);
+        posterior[k] = layer_prior[k] * std::exp(ll[k] - top);
         total += posterior[k];
       }
       for (double& p : posterior) p /= total;

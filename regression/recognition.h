@@ -34,6 +34,15 @@ struct RecognitionSettings {
   // no layer: the rate at the 10 Hz rows is the depth FIR's difference, which reaches 16 rows
   // each side, so the rows within 33 of an interface mix both rocks.
   int min_layer_samples = 33;
+  // A prior column, the neighbouring holes' strata (`recognize --strata-prior`): at each
+  // interval, the share of the interval each of its layers covers, every interface spread
+  // normally by its top_sd_ft but at least prior_interface_sd_ft (a neighbour's interface is
+  // not this hole's), trusted with 1 - prior_doubt (the rest shared by every state alike). It
+  // weighs each interval's evidence in the HMM and each layer's judgement. A layer of a rock
+  // the model lacks is the unknown rock's.
+  std::optional<model::Strata> strata_prior;
+  double prior_doubt = 0.2;
+  double prior_interface_sd_ft = 0.5;
 
   // Throws drillkit::Error naming the first setting out of range.
   void Validate() const;

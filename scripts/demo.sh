@@ -183,6 +183,11 @@ echo "   (a random column the synth drilled; the model's laws, an HMM over depth
   --protocol samples/protocols/production-drilling.json -o "$out/random-column.flac"
 "$drillkit" recognize "$out/random-column.flac" --model samples/models/delta-mine-1990.json \
   --interval 0.25 ft -o "$out/random-column.recognized.json" --table "$out/random-column.recognized.csv"
+echo "   and again with a neighbour's column as the prior (here the synth's truth stands in for"
+echo "   it), which tells apart the shales the laws alone cannot:"
+"$drillkit" recognize "$out/random-column.flac" --model samples/models/delta-mine-1990.json \
+  --interval 0.25 ft --strata-prior "$out/random-column.strata.json" \
+  -o "$out/random-column.recognized-with-prior.json"
 echo
 echo "== A bit that wears: six production holes, K falling 5 % a hole from the fourth, batch"
 echo "   observes them by depth and track follows each rock's K and alarms"
@@ -219,6 +224,7 @@ echo "controller $out/fig8-3-tuned.json with its costs, margins and run, its cos
 echo "plants drawn around the model $out/ensemble.costs.csv (each miss in $out/ensemble-misses),"
 echo "the scheduled fig 8.5 and feed-forward fig 8.3 figures, and a random column's log"
 echo "$out/random-column.flac with its truth $out/random-column.strata.json and the column"
-echo "recognised from it $out/random-column.recognized.{json,csv}, the worn bit's track"
+echo "recognised from it $out/random-column.recognized.{json,csv} (and with the prior"
+echo "$out/random-column.recognized-with-prior.json), the worn bit's track"
 echo "$out/track.{json,csv} with its plots in $out/track-plots, and the fleet store"
 echo "$out/fleet.sqlite that holds its holes, observations and track."

@@ -1,5 +1,6 @@
 #include "sim/random_strata.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -116,6 +117,19 @@ RandomColumn DrawRandomColumn(const model::DrillModel& model,
                                   (foreign_layer >= 0 ? ", one of a rock the model lacks" : "");
   return {model::Strata(std::move(truth), description), std::move(plant_model),
           model::Strata(std::move(plant), description)};
+}
+
+model::Strata NeighbourColumn(const model::Strata& column, double sd_ft, std::uint64_t seed) {
+  std::mt19937_64 random(seed);
+  std::normal_distribution<double> shift(0.0, sd_ft);
+  std::vector<model::Layer> layers = column.layers();
+  for (std::size_t l = 1; l < layers.size(); ++l) {
+    const double low = layers[l - 1].top_ft + 0.05, high = layers[l].bottom_ft - 0.05;
+    layers[l].top_ft = std::clamp(layers[l].top_ft + shift(random), low, std::max(low, high));
+    layers[l].top_sd_ft = sd_ft;
+    layers[l - 1].bottom_ft = layers[l].top_ft;
+  }
+  return model::Strata(layers, column.description());
 }
 
 }  // namespace drillkit::sim

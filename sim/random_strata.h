@@ -47,4 +47,9 @@ struct RandomColumn {
 // disturbance-pressure law.
 RandomColumn DrawRandomColumn(const model::DrillModel& model, const RandomColumnSettings& settings);
 
+// A neighbouring hole's column through the same rock: `column` with each interface moved by a
+// normal draw of `sd_ft` (seeded; kept 0.05 ft inside its layers) and given that spread as its
+// top_sd_ft, as `recognize` over a bench writes the column for the next hole.
+model::Strata NeighbourColumn(const model::Strata& column, double sd_ft, std::uint64_t seed);
+
 }  // namespace drillkit::sim

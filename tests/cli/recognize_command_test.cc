@@ -55,6 +55,21 @@ TEST(RecognizeCommand, RecognisesTheRandomColumnTheSynthDrew) {
     EXPECT_LE(layer["confidence"].get<double>(), 1.0);
   }
   EXPECT_THAT(header, HasSubstr("p_unknown,specific_energy_psi,drillability_in_per_rev_per_kpsi"));
+
+  // With the true column as the strata prior (a neighbour's that matched exactly), the last
+  // layer's shale is told too, and every interface stays where the log puts it.
+  const auto prior =
+      RunDrillkit({"recognize", log, "--model", SourcePath(kModel), "--interval", "0.25", "ft",
+                   "--strata-prior", (dir.path() / "hole.strata.json").string(), "-o", strata});
+  ASSERT_EQ(prior.exit_code, 0) << prior.err;
+  EXPECT_THAT(prior.out, HasSubstr("strata prior: 7 layers, trusted with 0.8"));
+  const model::Strata told = model::ReadStrataFile(strata);
+  ASSERT_EQ(told.layers().size(), truth.layers().size());
+  for (std::size_t l = 0; l < truth.layers().size(); ++l) {
+    SCOPED_TRACE(l);
+    EXPECT_EQ(told.layers()[l].rock_id, truth.layers()[l].rock_id);
+    EXPECT_NEAR(told.layers()[l].bottom_ft, found.layers()[l].bottom_ft, 0.25);
+  }
 }
 
 TEST(RecognizeCommand, RefusesBadInputInOneLineAndWritesNothing) {
@@ -75,6 +90,18 @@ TEST(RecognizeCommand, RefusesBadInputInOneLineAndWritesNothing) {
                    SourcePath("samples/protocols/production-drilling.json"), "-o",
                    (dir.path() / "x.flac").string()});
   EXPECT_EQ(both.exit_code, 2);
+  const std::string absent = (dir.path() / "neighbours.json").string();
+  const auto no_prior =
+      RunDrillkit({"recognize", SourcePath("samples/logs/feed-steps-five-rocks.flac"), "--model",
+                   SourcePath(kModel), "--strata-prior", absent, "-o", strata});
+  EXPECT_EQ(no_prior.exit_code, 2);
+  EXPECT_THAT(no_prior.err, HasSubstr(absent));
+  EXPECT_EQ(testing::LineCount(no_prior.err), 1);
+  const auto no_doubt =
+      RunDrillkit({"recognize", SourcePath("samples/logs/feed-steps-five-rocks.flac"), "--model",
+                   SourcePath(kModel), "--prior-doubt", "0", "-o", strata});
+  EXPECT_EQ(no_doubt.exit_code, 2);
+  EXPECT_THAT(no_doubt.err, HasSubstr("--prior-doubt"));
   EXPECT_TRUE(dir.Entries().empty());
 }
 

@@ -6,8 +6,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <numbers>
 #include <random>
 
@@ -119,6 +121,81 @@ TEST(Recognition, FindsRandomColumnsFromTheirSyntheticLogs) {
   EXPECT_GE(score.interfaces_found, score.interfaces - 1);
   EXPECT_GE(score.depth_right_ft, 0.97 * score.depth_ft);
   EXPECT_GE(score.foreign_flagged_ft, 0.9 * score.foreign_depth_ft);
+}
+
+// Columns of the five rocks with layers spread 5 % (the bench's), scored without a prior and
+// with a neighbour's column (the truth, each interface moved by 0.3 ft sd) as the strata prior.
+// The laws alone cannot tell Lawson from Sandy Shale, nor always Bankston Fork from Brereton
+// Limestone (docs/recognition.md); the neighbour's column can. Seeds 101-110, none of the
+// bench's.
+struct PriorScores {
+  regression::RecognitionScore alone, with_prior;
+};
+PriorScores ScoreWithAndWithoutPrior(
+    const model::DrillModel& model,
+    double layer_sd_ln,
+    const std::function<model::Strata(const model::Strata&, std::uint64_t)>& prior_of) {
+  testing::TempDir dir;
+  sim::Protocol protocol;
+  protocol.start_depth_ft = 1.0;
+  PriorScores scores;
+  for (std::uint64_t seed = 101; seed <= 110; ++seed) {
+    sim::RandomColumnSettings column;
+    column.seed = seed;
+    column.layer_sd_ln = layer_sd_ln;
+    const SynthesizedColumn drawn =
+        SynthesizeRandomColumn(model, column, protocol, (dir.path() / "c.flac").string());
+    regression::RecognitionSettings settings;
+    settings.interval_ft = 0.25;
+    scores.alone.Add(regression::ScoreRecognition(
+        regression::RecognizeRock(model, {drawn.samples}, settings), drawn.truth, 0.25));
+    settings.strata_prior = prior_of(drawn.truth, seed);
+    scores.with_prior.Add(regression::ScoreRecognition(
+        regression::RecognizeRock(model, {drawn.samples}, settings), drawn.truth, 0.25));
+  }
+  return scores;
+}
+
+TEST(Recognition, ANeighboursColumnAsPriorTellsApartWhatTheLawsCannot) {
+  model::DrillModel model = model::ReadModelFile(SourcePath("samples/models/delta-mine-1990.json"));
+  for (auto& [id, rock] : model.rocks) {
+    rock.penetration_rate.fit.residual_sd_ln = 0.05;
+    rock.disturbance_pressure->fit.residual_sd_ln = 0.05;
+  }
+  const PriorScores s =
+      ScoreWithAndWithoutPrior(model, 0.05, [](const model::Strata& truth, std::uint64_t seed) {
+        return sim::NeighbourColumn(truth, 0.3, seed + 1000);
+      });
+  std::printf("alone: depth %.2f of %.2f ft, interfaces %d of %d; with the prior: %.2f ft, %d\n",
+              s.alone.depth_right_ft, s.alone.depth_ft, s.alone.interfaces_found,
+              s.alone.interfaces, s.with_prior.depth_right_ft, s.with_prior.interfaces_found);
+  // Measured: 237.66 of 275.49 ft (86 %) alone, 270.67 ft (98 %) with the prior.
+  EXPECT_LT(s.alone.depth_right_ft, 0.9 * s.alone.depth_ft);  // the laws' limit
+  EXPECT_GE(s.with_prior.depth_right_ft, 0.97 * s.with_prior.depth_ft);
+  EXPECT_GE(s.with_prior.interfaces_found, s.alone.interfaces_found);
+  EXPECT_GE(s.with_prior.foreign_flagged_ft, 0.9 * s.with_prior.foreign_depth_ft);
+}
+
+// A prior column that is wrong everywhere (each layer given the next rock of the model) does
+// not override rocks whose laws are clear: the evidence of a layer outweighs the prior's
+// 1 - prior_doubt.
+TEST(Recognition, AWrongPriorColumnDoesNotOverrideClearEvidence) {
+  const model::DrillModel model = SeparableModel(0.02);
+  std::vector<std::string> rocks;
+  for (const auto& [id, rock] : model.rocks) rocks.push_back(id);
+  const PriorScores s =
+      ScoreWithAndWithoutPrior(model, 0.02, [&](const model::Strata& truth, std::uint64_t) {
+        std::vector<model::Layer> layers = truth.layers();
+        for (model::Layer& layer : layers) {
+          const auto at = std::find(rocks.begin(), rocks.end(), layer.rock_id);
+          if (at != rocks.end()) layer.rock_id = rocks[(at - rocks.begin() + 1) % rocks.size()];
+        }
+        return model::Strata(layers);
+      });
+  std::printf("alone: depth %.2f of %.2f ft; with the wrong prior: %.2f ft\n",
+              s.alone.depth_right_ft, s.alone.depth_ft, s.with_prior.depth_right_ft);
+  // Measured: 273.46 of 273.73 ft alone, 273.45 ft with the wrong prior.
+  EXPECT_GE(s.with_prior.depth_right_ft, 0.97 * s.with_prior.depth_ft);
 }
 
 // Three neighbouring holes through one column, its interfaces 0.2 ft higher, level and 0.2 ft
