@@ -219,9 +219,13 @@ pid_t StartChildProcess(const std::vector<std::string>& argv,
 
 int WaitChildProcess(pid_t pid) {
   int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  pid_t ended = 0;
+  while ((ended = ::waitpid(pid, &status, 0)) < 0 && errno == EINTR) {
   }
   ReleaseChild(pid);
+  // Reaped already, by the stop signal's handler, which ended it with SIGTERM: whatever it
+  // was doing did not finish, and status holds nothing of it.
+  if (ended != pid) return 128 + SIGTERM;
   if (WIFEXITED(status)) return WEXITSTATUS(status);
   if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
   return 127;

@@ -69,7 +69,8 @@ inline constexpr std::size_t kMaxInheritedFds = 8;
 // RunChildProcess in two halves, for a child that lives while this process talks to it:
 // starts it as a registered child with `inherited` descriptors besides the standard three
 // (every other descriptor opened close-on-exec stays closed to it), returning its pid or -1;
-// then waits for it to end and releases it, returning what RunChildProcess returns.
+// then waits for it to end and releases it, returning what RunChildProcess returns (128 +
+// SIGTERM for a child the stop signal's handler ended and reaped first: never a success).
 pid_t StartChildProcess(const std::vector<std::string>& argv,
                         const std::string& stdin_path,
                         const std::string& stdout_path,

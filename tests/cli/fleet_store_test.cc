@@ -134,7 +134,10 @@ TEST(FleetStore, BatchOf1000HolesStoppedTwiceAndResumedHoldsEachHoleOnce) {
     EXPECT_EQ(std::stoul(line.substr(line.find('|') + 1)), table.rows.size()) << hole;
     EXPECT_GE(table.rows.size(), 4u) << hole;
   }
-  EXPECT_EQ(holes_with_rows, n);
+  EXPECT_EQ(holes_with_rows, n) << Query(
+      store,
+      "SELECT h.hole, h.w_quantity, s.status, s.reason, s.exit_code FROM holes h JOIN steps s "
+      "USING (hole) WHERE NOT EXISTS (SELECT 1 FROM observations o WHERE o.hole = h.hole)");
   // And to the last bit, for a hole of each seed.
   const store::FleetStore opened(store);
   for (int h = 0; h < 25; ++h) {

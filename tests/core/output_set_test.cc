@@ -123,5 +123,16 @@ TEST(Cleanup, ChildProcessReportsItsExitCode) {
   EXPECT_EQ(testing::ReadText(log), "out\nerr\n");
 }
 
+// The stop signal's handler reaps the children it ends; a thread that then waits for one (a
+// batch step's) must not take the status it never got for a success.
+TEST(Cleanup, AChildReapedByTheStopHandlerIsNeverASuccess) {
+  const pid_t child = StartChildProcess({"sh", "-c", "exit 0"}, "", "", "", {});
+  ASSERT_GT(child, 0);
+  int status = -1;
+  ASSERT_EQ(waitpid(child, &status, 0), child);  // as OnStopSignal does
+  EXPECT_EQ(status, 0);
+  EXPECT_EQ(WaitChildProcess(child), 128 + SIGTERM);
+}
+
 }  // namespace
 }  // namespace drillkit
