@@ -152,6 +152,8 @@ std::vector<StepResult> RunHole(const pipeline::Manifest& m,
   const std::string model = (dir / "model.json").string();
   const std::string validation = (dir / (stem + ".validation.csv")).string();
   const std::string overlay = (dir / (stem + ".validation.svg")).string();
+  const std::string recognized = (dir / "recognized.strata.json").string();
+  const std::string recognized_table = (dir / "recognized.csv").string();
   std::vector<std::string> inputs = {h.log, h.strata};
   inputs.push_back(h.channels.empty() ? fs::path(h.log).replace_extension(".channels.json").string()
                                       : h.channels);
@@ -173,6 +175,12 @@ std::vector<StepResult> RunHole(const pipeline::Manifest& m,
       plan.args.insert(plan.args.end(),
                        {h.log, "--strata", h.strata, "--base", m.model, "-o", model});
       plan.outputs = {model};
+      plan.inputs.push_back(m.model);
+    } else if (step == "recognize") {
+      plan.args.insert(plan.args.end(),
+                       {h.log, "--model", m.model, "--interval", Significant(m.interval_ft, 17),
+                        "ft", "-o", recognized, "--table", recognized_table});
+      plan.outputs = {recognized, recognized_table};
       plan.inputs.push_back(m.model);
     } else {
       const bool fitted = std::find(m.run.begin(), m.run.end(), "fit") != m.run.end();
@@ -227,11 +235,14 @@ store::HoleOutcome OutcomeOf(const pipeline::Manifest& m,
   for (const StepResult& r : results) {
     outcome.steps.push_back({r.step, r.status, r.reason, r.exit_code, r.seconds});
     if (r.status == "failed") continue;
-    const fs::path observations = dir / "observations.csv", fitted = dir / "model.json";
+    const fs::path observations = dir / "observations.csv", fitted = dir / "model.json",
+                   recognized = dir / "recognized.strata.json";
     if (r.step == "observe" && fs::exists(observations)) {
       outcome.observations = regression::ReadObservationsCsv(observations.string());
     } else if (r.step == "fit" && fs::exists(fitted)) {
       outcome.fitted = model::ReadModelFile(fitted.string());
+    } else if (r.step == "recognize" && fs::exists(recognized)) {
+      outcome.recognized = model::ReadStrataFile(recognized.string());
     }
   }
   return outcome;

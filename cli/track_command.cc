@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -64,6 +65,59 @@ std::string TrackSvg(const pipeline::BitTrack& bit, const pipeline::RockTrack& r
   return GnuplotSvg(script);
 }
 
+// A bench's holes at their collars, coloured by the rock recognised over most of each hole's
+// depth (`rock`), or by the hole's drillability index (`drillability`), each labelled.
+std::string BenchMapSvg(const pipeline::BenchMap& bench, bool rock) {
+  // Rock ids and hole names are plain text (no subscripts at '_').
+  std::string script =
+      "set terminal svg size 760,640 font 'Sans,11' background '#ffffff'\nset termoption "
+      "noenhanced\n";
+  const std::string name = bench.bench.empty() ? "-" : bench.bench;
+  std::string labels = "$labels << EOD\n";
+  for (const pipeline::MapHole& h : bench.holes) {
+    labels += Significant(h.east_ft) + ' ' + Significant(h.north_ft) + " \"" + h.hole + "\"\n";
+  }
+  labels += "EOD\n";
+  std::string plot = "plot ";
+  if (rock) {
+    std::vector<std::string> rocks;
+    for (const pipeline::MapHole& h : bench.holes) {
+      const std::string r = h.rock.empty() ? "not recognised" : h.rock;
+      if (std::find(rocks.begin(), rocks.end(), r) == rocks.end()) rocks.push_back(r);
+    }
+    for (std::size_t r = 0; r < rocks.size(); ++r) {
+      std::vector<std::pair<double, double>> points;
+      for (const pipeline::MapHole& h : bench.holes) {
+        if ((h.rock.empty() ? "not recognised" : h.rock) == rocks[r])
+          points.emplace_back(h.east_ft, h.north_ft);
+      }
+      const std::string block = "rock" + std::to_string(r);
+      script += DataBlock(block, points);
+      plot += "$" + block + " with points pt 7 ps 2.5 title '" + rocks[r] + "', ";
+    }
+    script += "set title 'Bench " + name + ": the rock over most of each hole'\n";
+  } else {
+    std::string data = "$index << EOD\n";
+    for (const pipeline::MapHole& h : bench.holes) {
+      if (std::isfinite(h.drillability_in_per_rev_per_kpsi)) {
+        data += Significant(h.east_ft) + ' ' + Significant(h.north_ft) + ' ' +
+                Significant(h.drillability_in_per_rev_per_kpsi) + '\n';
+      }
+    }
+    script += data + "EOD\n";
+    script += "set title 'Bench " + name + ": drillability (R/5N)/(W/1000)'\n";
+    script +=
+        "set cblabel 'in/rev per kpsi'\nset palette defined (0 '#fde725', 1 '#21918c', 2 "
+        "'#440154')\n";
+    plot += "$index using 1:2:3 with points pt 7 ps 2.5 lc palette notitle, ";
+  }
+  script += labels;
+  script += "set xlabel 'collar east, ft'\nset ylabel 'collar north, ft'\nset size ratio -1\n";
+  script += "set offsets graph 0.1, graph 0.1, graph 0.1, graph 0.1\nset grid\nset key outside\n";
+  script += plot + "$labels using 1:2:3 with labels offset 0,1.4 notitle\n";
+  return GnuplotSvg(script);
+}
+
 void RunTrack(const TrackOptions& o) {
   if (o.manifest_path.empty() == o.store_path.empty()) {
     throw InputError(o.manifest_path.empty() ? "track" : o.manifest_path, "arguments",
@@ -71,7 +125,7 @@ void RunTrack(const TrackOptions& o) {
                      "holes and their observations come from the store batch --store filled");
   }
   std::vector<pipeline::Hole> holes;
-  pipeline::ObservationSource observations;
+  pipeline::HoleSource source;
   std::optional<store::FleetStore> fleet;
   if (o.store_path.empty()) {
     if (std::filesystem::path(o.manifest_path).extension() == ".csv") {
@@ -82,7 +136,7 @@ void RunTrack(const TrackOptions& o) {
     const pipeline::Manifest manifest =
         pipeline::ManifestFromJson(ReadJsonFile(o.manifest_path), o.manifest_path);
     holes = manifest.holes;
-    observations = pipeline::ObservationsInFolders(manifest.output_dir);
+    source = pipeline::HolesInFolders(manifest.output_dir);
   } else {
     if (!std::filesystem::exists(o.store_path)) {
       throw InputError(o.store_path, "", "expected a fleet store that batch --store filled");
@@ -90,14 +144,15 @@ void RunTrack(const TrackOptions& o) {
     fleet.emplace(o.store_path);
     for (const store::StoredHole& s : fleet->Holes()) holes.push_back(s.hole);
     if (holes.empty()) throw InputError(o.store_path, "holes", "expected at least one hole");
-    observations = [&fleet](const pipeline::Hole& h) {
-      return pipeline::HoleObservations{fleet->Observations(h.id),
-                                        "no observations in the store (its observe step has not "
-                                        "run, or failed)"};
+    source = [&fleet](const pipeline::Hole& h) {
+      return pipeline::HoleData{
+          fleet->Observations(h.id),
+          "no observations in the store (its observe step has not run, or failed)",
+          fleet->Recognized(h.id)};
     };
   }
   const model::DrillModel model = ReadModelInFeedPressure(o.model_path, "tracking");
-  const pipeline::FleetTrack track = pipeline::TrackFleet(holes, observations, model, o.settings);
+  const pipeline::FleetTrack track = pipeline::TrackFleet(holes, source, model, o.settings);
   OutputSet outputs;
   const nlohmann::json document = pipeline::FleetTrackJson(track, o.settings);
   outputs.Write(o.output_path, [&](std::ostream& out) { out << document.dump(2) << '\n'; });
@@ -117,6 +172,20 @@ void RunTrack(const TrackOptions& o) {
         outputs.Write((std::filesystem::path(o.plot_dir) / name).string(),
                       [&](std::ostream& out) { out << svg; });
         ++plots;
+      }
+    }
+  }
+  int maps = 0;
+  if (!o.plot_dir.empty()) {
+    for (const pipeline::BenchMap& bench : track.benches) {
+      for (const bool rock : {true, false}) {
+        const std::string name =
+            pipeline::SafeName("bench-" + (bench.bench.empty() ? std::string("-") : bench.bench) +
+                               (rock ? ".rock.svg" : ".drillability.svg"));
+        const std::string svg = BenchMapSvg(bench, rock);
+        outputs.Write((std::filesystem::path(o.plot_dir) / name).string(),
+                      [&](std::ostream& out) { out << svg; });
+        ++maps;
       }
     }
   }
@@ -140,7 +209,11 @@ void RunTrack(const TrackOptions& o) {
   for (const std::string& s : track.skipped) std::cout << "Skipped " << s << "\n";
   std::cout << "Wrote " << DisplayPath(o.output_path);
   if (!o.table_path.empty()) std::cout << ", " << DisplayPath(o.table_path);
-  if (plots > 0) std::cout << " and the plots in " << o.plot_dir << " (" << plots << ")";
+  if (plots + maps > 0) {
+    std::cout << " and the plots in " << o.plot_dir << " (" << plots << " tracks";
+    if (maps > 0) std::cout << ", " << maps << " bench maps";
+    std::cout << ")";
+  }
   if (fleet) std::cout << ", and the track into " << DisplayPath(o.store_path);
   std::cout << " (" << alarms << " wear alarms)\n";
   bool missing = false;

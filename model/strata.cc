@@ -90,8 +90,10 @@ Strata StrataFromJson(const JsonNode& root) {
   list.ForEachElement([&](const JsonNode& node) {
     node.ExpectOnlyKeys(
         {"top_ft", "bottom_ft", "top_m", "bottom_m", "rock", "note", "confidence", "top_sd_ft"});
-    if (const auto confidence = node.Find("confidence")) confidence->NumberIn(0.0, 1.0);
     Layer layer;
+    if (const auto confidence = node.Find("confidence")) {
+      layer.confidence = confidence->NumberIn(0.0, 1.0);
+    }
     // Depths in ft or, as a layer's pair, in m. Blastholes are tens of feet deep; 1e5 ft is
     // deeper than any well drilled.
     const bool metres = node.Has("top_m") || node.Has("bottom_m");
@@ -132,6 +134,7 @@ nlohmann::json StrataToJson(const Strata& strata) {
     nlohmann::json entry = {
         {"top_ft", layer.top_ft}, {"bottom_ft", layer.bottom_ft}, {"rock", layer.rock_id}};
     if (layer.top_sd_ft > 0.0) entry["top_sd_ft"] = layer.top_sd_ft;
+    if (layer.confidence) entry["confidence"] = *layer.confidence;
     layers.push_back(entry);
   }
   nlohmann::json out = {{"schema", "drillkit.strata/" + std::to_string(kMajorVersion)}};

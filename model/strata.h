@@ -1,6 +1,7 @@
 #pragma once
 
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,8 @@ struct Layer {
   // The standard deviation of the interface at the top, in ft, where the column comes from
   // several holes (drillkit recognize over a bench's holes); 0 where not known.
   double top_sd_ft = 0.0;
+  // How sure the column is of the layer's rock, in [0, 1], where recognition made it.
+  std::optional<double> confidence = std::nullopt;
 };
 
 // A stratigraphic column: contiguous layers ordered by depth, no gaps, no overlaps.

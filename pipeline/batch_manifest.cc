@@ -70,9 +70,9 @@ std::string SafeName(const std::string& text) {
 }
 
 std::string BatchStep(const std::string& name, const JsonNode* where) {
-  if (name == "observe" || name == "fit" || name == "validate") return name;
-  if (where) where->Fail("expected \"observe\", \"fit\" or \"validate\"");
-  throw InputError("--run", name, "expected observe, fit or validate, comma separated");
+  if (name == "observe" || name == "fit" || name == "validate" || name == "recognize") return name;
+  if (where) where->Fail("expected \"observe\", \"fit\", \"validate\" or \"recognize\"");
+  throw InputError("--run", name, "expected observe, fit, validate or recognize, comma separated");
 }
 
 Manifest ManifestFromJson(const nlohmann::json& json, const std::string& path) {
@@ -163,7 +163,9 @@ Manifest ManifestFromJson(const nlohmann::json& json, const std::string& path) {
     }
   }
   if (m.holes.empty()) root.Fail("expected holes (\"holes\" or \"holes_csv\")");
-  if (m.run.empty()) root.At("run").Fail("expected at least one step: observe, fit or validate");
+  if (m.run.empty()) {
+    root.At("run").Fail("expected at least one step: observe, fit, validate or recognize");
+  }
   for (std::size_t i = 0; i < m.run.size(); ++i) {
     for (std::size_t j = 0; j < i; ++j) {
       if (m.run[i] == m.run[j]) {
@@ -178,8 +180,9 @@ Manifest ManifestFromJson(const nlohmann::json& json, const std::string& path) {
   }
   const bool fits = std::find(m.run.begin(), m.run.end(), "fit") != m.run.end();
   const bool validates = std::find(m.run.begin(), m.run.end(), "validate") != m.run.end();
-  if ((fits || validates) && m.model.empty()) {
-    root.Fail("expected \"model\": fit needs a base, validate a model");
+  const bool recognizes = std::find(m.run.begin(), m.run.end(), "recognize") != m.run.end();
+  if ((fits || validates || recognizes) && m.model.empty()) {
+    root.Fail("expected \"model\": fit needs a base, validate a model, recognize the laws");
   }
   return m;
 }

@@ -25,8 +25,9 @@ struct Hole {
 // `drillkit.batch/1` (docs/formats.md, "Batch manifest").
 struct Manifest {
   std::vector<Hole> holes;       // in drilling order
-  std::vector<std::string> run;  // observe, fit, validate, in that order
-  std::string model;             // the base for fit, the model for validate without fit
+  std::vector<std::string> run;  // observe, fit, validate, recognize, in the manifest's order
+  // The base for fit, the model for validate without fit, the laws recognize scores.
+  std::string model;
   std::string output_dir;
   // How the observe step averages: per test state, or per depth interval of on-bottom
   // samples (production holes, "observe_by": "depth").
@@ -37,8 +38,8 @@ struct Manifest {
 // A file or folder name made of letters, digits, '_', '-' and '.', never hidden, "." or "..".
 std::string SafeName(const std::string& text);
 
-// The steps a manifest or --run names: observe, fit, validate. Throws drillkit::InputError
-// naming `where` (or --run without it) for any other.
+// The steps a manifest or --run names: observe, fit, validate, recognize. Throws
+// drillkit::InputError naming `where` (or --run without it) for any other.
 std::string BatchStep(const std::string& name, const JsonNode* where);
 
 // A manifest's document read from `path` (paths in it relative to its folder), with each

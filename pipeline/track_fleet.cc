@@ -4,27 +4,77 @@
 #include <cmath>
 #include <filesystem>
 #include <iomanip>
+#include <limits>
 #include <map>
 
 #include "core/csv.h"
+#include "pipeline/recognize.h"
 #include "regression/observation_table.h"
 
 namespace drillkit::pipeline {
 
-ObservationSource ObservationsInFolders(const std::string& output_dir) {
+HoleSource HolesInFolders(const std::string& output_dir) {
   return [output_dir](const Hole& h) {
-    const std::filesystem::path file =
-        std::filesystem::path(output_dir) / h.id / "observations.csv";
-    if (!std::filesystem::exists(file)) {
-      return HoleObservations{std::nullopt,
-                              "no " + file.string() + " (its observe step has not run, or failed)"};
+    const std::filesystem::path dir = std::filesystem::path(output_dir) / h.id;
+    HoleData data;
+    const std::filesystem::path recognized = dir / "recognized.strata.json";
+    if (std::filesystem::exists(recognized)) {
+      data.recognized = model::ReadStrataFile(recognized.string());
     }
-    return HoleObservations{regression::ReadObservationsCsv(file.string()), ""};
+    const std::filesystem::path file = dir / "observations.csv";
+    if (std::filesystem::exists(file)) {
+      data.observations = regression::ReadObservationsCsv(file.string());
+    } else {
+      data.missing = "no " + file.string() + " (its observe step has not run, or failed)";
+    }
+    return data;
   };
 }
 
+namespace {
+
+// The hole's place on its bench's map: the rock of most of its recognised depth, and the
+// depth-weighted mean drillability of its observations with W, N and R positive.
+MapHole OnTheMap(const Hole& h, const HoleData& data) {
+  MapHole m{h.id,
+            *h.collar_east_ft,
+            *h.collar_north_ft,
+            "",
+            0.0,
+            std::numeric_limits<double>::quiet_NaN()};
+  if (data.recognized) {
+    std::map<std::string, double> thickness;
+    double total = 0.0;
+    for (const model::Layer& layer : data.recognized->layers()) {
+      thickness[layer.rock_id] += layer.bottom_ft - layer.top_ft;
+      total += layer.bottom_ft - layer.top_ft;
+    }
+    for (const auto& [rock, ft] : thickness) {
+      if (ft / total > m.rock_share) {
+        m.rock = rock;
+        m.rock_share = ft / total;
+      }
+    }
+  }
+  if (data.observations &&
+      data.observations->quantities.w == acquisition::Quantity::kFeedPressure) {
+    double sum = 0.0, weight = 0.0;
+    for (const regression::Observation& o : data.observations->rows) {
+      if (!(o.w > 0.0 && o.rpm > 0.0 && o.rate_ft_per_hr > 0.0)) continue;  // as eq 5.2 takes
+      const double index = DrillabilityInPerRevPerKpsi(o.w, o.rpm, o.rate_ft_per_hr);
+      const double span = o.depth_to_ft - o.depth_from_ft;
+      sum += (span > 0.0 ? span : 1.0) * index;
+      weight += span > 0.0 ? span : 1.0;
+    }
+    if (weight > 0.0) m.drillability_in_per_rev_per_kpsi = sum / weight;
+  }
+  return m;
+}
+
+}  // namespace
+
 FleetTrack TrackFleet(const std::vector<Hole>& holes,
-                      const ObservationSource& observations,
+                      const HoleSource& source,
                       const model::DrillModel& model,
                       const regression::TrackSettings& settings) {
   settings.Validate();
@@ -39,12 +89,23 @@ FleetTrack TrackFleet(const std::vector<Hole>& holes,
       out.bits.push_back({h.rig, h.bit, {}, {}});
       estimates.emplace_back();
     }
-    const HoleObservations found = observations(h);
-    if (!found.table) {
+    const HoleData found = source(h);
+    if (h.collar_east_ft && h.collar_north_ft) {
+      auto bench = std::find_if(out.benches.begin(), out.benches.end(),
+                                [&](const BenchMap& b) { return b.bench == h.bench; });
+      if (bench == out.benches.end()) bench = out.benches.insert(bench, BenchMap{h.bench, {}});
+      bench->holes.push_back(OnTheMap(h, found));
+      if (!found.recognized) {
+        out.skipped.push_back("bench map: hole " + h.id +
+                              " has no recognised column (batch's recognize step has not run "
+                              "or failed): drawn without its rock");
+      }
+    }
+    if (!found.observations) {
       out.skipped.push_back("hole " + h.id + ": " + found.missing);
       continue;
     }
-    const regression::ObservationTable& table = *found.table;
+    const regression::ObservationTable& table = *found.observations;
     out.bits[at->second].holes.push_back(h.id);
     for (const regression::Observation& o : table.rows) {
       if (!model.rocks.contains(o.rock)) unknown_rocks[o.rock] = true;
@@ -102,6 +163,21 @@ nlohmann::json FleetTrackJson(const FleetTrack& track, const regression::TrackSe
     }
     bits.push_back({{"rig", b.rig}, {"bit", b.bit}, {"holes", b.holes}, {"rocks", rocks}});
   }
+  nlohmann::json benches = nlohmann::json::array();
+  for (const BenchMap& b : track.benches) {
+    nlohmann::json holes = nlohmann::json::array();
+    for (const MapHole& h : b.holes) {
+      const double index = h.drillability_in_per_rev_per_kpsi;
+      holes.push_back({{"hole", h.hole},
+                       {"collar_east_ft", h.east_ft},
+                       {"collar_north_ft", h.north_ft},
+                       {"rock", h.rock},
+                       {"rock_share", h.rock_share},
+                       {"drillability_in_per_rev_per_kpsi",
+                        std::isfinite(index) ? nlohmann::json(index) : nlohmann::json()}});
+    }
+    benches.push_back({{"bench", b.bench}, {"holes", holes}});
+  }
   return {{"schema", "drillkit.track/1"},
           {"settings",
            {{"process_sd_ln", s.process_sd_ln},
@@ -110,6 +186,7 @@ nlohmann::json FleetTrackJson(const FleetTrack& track, const regression::TrackSe
             {"cusum_h", s.cusum_h},
             {"min_observations", s.min_observations}}},
           {"bits", bits},
+          {"benches", benches},
           {"skipped", track.skipped}};
 }
 

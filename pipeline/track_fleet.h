@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "model/drill_model.h"
+#include "model/strata.h"
 #include "pipeline/batch_manifest.h"
 #include "regression/observation_table.h"
 #include "regression/track.h"
@@ -28,29 +29,52 @@ struct BitTrack {
   std::vector<RockTrack> rocks;
 };
 
+// One hole on a bench's map: where its collar is, the rock recognised over most of its depth
+// (batch's recognize step) and its drillability index.
+struct MapHole {
+  std::string hole;
+  double east_ft = 0.0, north_ft = 0.0;
+  std::string rock;         // "" without a recognised column
+  double rock_share = 0.0;  // of the recognised depth
+  // (R / 5N) / (W / 1000) in in/rev per kpsi (docs/recognition.md), the depth-weighted mean
+  // over the hole's observations with W, N and R positive; NaN without any in feed pressure.
+  double drillability_in_per_rev_per_kpsi = 0.0;
+};
+
+// The holes of one bench whose collars the manifest places, in drilling order.
+struct BenchMap {
+  std::string bench;
+  std::vector<MapHole> holes;
+};
+
 struct FleetTrack {
   std::vector<BitTrack> bits;
+  std::vector<BenchMap> benches;
   // Holes not tracked, each with why (no observations: the batch's observe step has not run
   // or failed), a hole's rock with too few observations, and rocks the model lacks.
   std::vector<std::string> skipped;
 };
 
-// A hole's observations, or none and why (its observe step has not run, or failed).
-struct HoleObservations {
-  std::optional<regression::ObservationTable> table;
+// What track reads of a hole: its observations, or none and why (its observe step has not
+// run, or failed), and its rock column where batch's recognize step ran.
+struct HoleData {
+  std::optional<regression::ObservationTable> observations;
   std::string missing;
+  std::optional<model::Strata> recognized;
 };
-using ObservationSource = std::function<HoleObservations(const Hole&)>;
+using HoleSource = std::function<HoleData(const Hole&)>;
 
-// The observations batch's observe step wrote into its folders, OUT/HOLE/observations.csv.
-// Throws drillkit::InputError naming a file that cannot be read.
-ObservationSource ObservationsInFolders(const std::string& output_dir);
+// What batch's steps wrote into its folders: OUT/HOLE/observations.csv and
+// OUT/HOLE/recognized.strata.json. Throws drillkit::InputError naming a file that cannot be
+// read.
+HoleSource HolesInFolders(const std::string& output_dir);
 
 // `drillkit track`: each hole's observations per rock, ln K per hole with the model's
 // exponents (eq 5.2), followed through each rig and bit's holes in drilling order (the order
-// of `holes`; regression::TrackLnK).
+// of `holes`; regression::TrackLnK); and the map of each bench whose holes have collar
+// coordinates.
 FleetTrack TrackFleet(const std::vector<Hole>& holes,
-                      const ObservationSource& observations,
+                      const HoleSource& source,
                       const model::DrillModel& model,
                       const regression::TrackSettings& settings);
 

@@ -190,7 +190,8 @@ echo "   it), which tells apart the shales the laws alone cannot:"
   -o "$out/random-column.recognized-with-prior.json"
 echo
 echo "== A bit that wears: six production holes, K falling 5 % a hole from the fourth, batch"
-echo "   observes them by depth and track follows each rock's K and alarms"
+echo "   observes them by depth and recognises their rock, track follows each rock's K and"
+echo "   alarms, and maps the bench by each hole's rock and drillability"
 printf '%s\n' '{"schema": "drillkit.strata/1", "layers": [' \
   ' {"top_ft": 0, "bottom_ft": 4.5, "rock": "lawson_shale"},' \
   ' {"top_ft": 4.5, "bottom_ft": 9, "rock": "anvil_rock_sandstone"}]}' >"$out/bench.strata.json"
@@ -201,10 +202,13 @@ for h in 1 2 3 4 5 6; do
   scale=$(python3 -c "print(1.0 if $h <= 3 else 0.95 ** ($h - 3))")
   "$drillkit" synth --model samples/models/delta-mine-1990.json --strata "$out/bench.strata.json" \
     --protocol "$out/bench.protocol.json" --seed "$h" --k-scale "$scale" -o "$out/bench-h$h.flac" >/dev/null
-  holes="$holes${holes:+,} {\"log\": \"bench-h$h.flac\", \"rig\": \"D75K-1\", \"bit\": \"Q2J-7\"}"
+  holes="$holes${holes:+,} {\"log\": \"bench-h$h.flac\", \"rig\": \"D75K-1\", \"bit\": \"Q2J-7\","
+  holes="$holes \"bench\": \"1040\", \"collar_east_ft\": $((h % 3 * 25)), \"collar_north_ft\": $((h / 3 * 20))}"
 done
-printf '%s\n' '{"schema": "drillkit.batch/1", "output_dir": "fleet", "run": ["observe"],' \
-  ' "observe_by": "depth", "strata": "bench.strata.json", "holes": ['"$holes"']}' >"$out/fleet.batch.json"
+printf '%s\n' '{"schema": "drillkit.batch/1", "output_dir": "fleet", "run": ["observe", "recognize"],' \
+  ' "observe_by": "depth", "strata": "bench.strata.json", "model": "'"$PWD/samples/models/delta-mine-1990.json"'",' \
+  ' "holes": ['"$holes"']}' >"$out/fleet.batch.json"
+rm -f "$out/fleet.sqlite"  # a fresh store for the demo; a rerun of batch would resume into it
 "$drillkit" batch "$out/fleet.batch.json" --jobs 2 --store "$out/fleet.sqlite" | tail -n 1
 "$drillkit" track --store "$out/fleet.sqlite" --model samples/models/delta-mine-1990.json \
   -o "$out/track.json" --table "$out/track.csv" --plot-dir "$out/track-plots"
@@ -226,5 +230,5 @@ echo "the scheduled fig 8.5 and feed-forward fig 8.3 figures, and a random colum
 echo "$out/random-column.flac with its truth $out/random-column.strata.json and the column"
 echo "recognised from it $out/random-column.recognized.{json,csv} (and with the prior"
 echo "$out/random-column.recognized-with-prior.json), the worn bit's track"
-echo "$out/track.{json,csv} with its plots in $out/track-plots, and the fleet store"
+echo "$out/track.{json,csv} with its plots and bench maps in $out/track-plots, and the fleet store"
 echo "$out/fleet.sqlite that holds its holes, observations and track."

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <regex>
 #include <set>
 
 #include "acquisition/quantity.h"
@@ -65,7 +66,7 @@ std::string Schema() {
          ") STRICT;\n"
          "CREATE TABLE steps (\n"
          "  hole TEXT NOT NULL REFERENCES holes (hole),\n"
-         "  step TEXT NOT NULL CHECK (step IN ('observe', 'fit', 'validate')),\n"
+         "  step TEXT NOT NULL CHECK (step IN ('observe', 'fit', 'validate', 'recognize')),\n"
          "  status TEXT NOT NULL CHECK (status IN ('ok', 'skipped', 'partial', 'failed')),\n"
          "  reason TEXT NOT NULL,\n"
          "  exit_code INTEGER NOT NULL,\n"
@@ -92,6 +93,16 @@ std::string Schema() {
          "  value REAL NOT NULL,\n"
          "  PRIMARY KEY (hole, rock, law, name),\n"
          "  FOREIGN KEY (hole, rock, law) REFERENCES fits (hole, rock, law)\n"
+         ") STRICT;\n"
+         "CREATE TABLE recognized_layers (\n"
+         "  hole TEXT NOT NULL REFERENCES holes (hole),\n"
+         "  layer INTEGER NOT NULL,\n"
+         "  top_ft REAL NOT NULL,\n"
+         "  bottom_ft REAL NOT NULL,\n"
+         "  rock TEXT NOT NULL,\n"
+         "  confidence REAL,\n"
+         "  top_sd_ft REAL NOT NULL,\n"
+         "  PRIMARY KEY (hole, layer)\n"
          ") STRICT;\n"
          "CREATE TABLE track_runs (\n"
          "  run INTEGER PRIMARY KEY,\n"
@@ -120,6 +131,17 @@ std::string Schema() {
          "  alarm INTEGER NOT NULL CHECK (alarm IN (0, 1)),\n"
          "  PRIMARY KEY (run, rig, bit, rock, hole)\n"
          ") STRICT;\n"
+         "CREATE TABLE bench_map (\n"
+         "  run INTEGER NOT NULL REFERENCES track_runs (run),\n"
+         "  bench TEXT NOT NULL,\n"
+         "  hole TEXT NOT NULL REFERENCES holes (hole),\n"
+         "  collar_east_ft REAL NOT NULL,\n"
+         "  collar_north_ft REAL NOT NULL,\n"
+         "  rock TEXT NOT NULL,\n"
+         "  rock_share REAL NOT NULL,\n"
+         "  drillability_in_per_rev_per_kpsi REAL,\n"
+         "  PRIMARY KEY (run, hole)\n"
+         ") STRICT;\n"
          "CREATE TABLE track_skipped (\n"
          "  run INTEGER NOT NULL REFERENCES track_runs (run),\n"
          "  what TEXT NOT NULL\n"
@@ -130,7 +152,8 @@ std::string Schema() {
 }
 
 // The tables a hole's rows are in, children before the parent.
-constexpr const char* kHoleTables[] = {"fit_coefficients", "fits", "observations", "steps"};
+constexpr const char* kHoleTables[] = {"fit_coefficients", "fits", "observations", "steps",
+                                       "recognized_layers"};
 
 std::string WorstStatus(const std::vector<StepOutcome>& steps) {
   std::string worst = "ok";
@@ -312,6 +335,20 @@ FleetStore::FleetStore(const std::string& path) : path_(path), db_(std::make_uni
                          "expected a fleet store of version " + std::to_string(kStoreVersion) +
                              " (this drillkit's)");
       }
+      // Every table and view the schema makes, so that a damaged store is named here and
+      // not by the first write that misses one.
+      const std::string schema = Schema();
+      const std::regex created("CREATE (TABLE|VIEW) (\\w+)");
+      for (auto it = std::sregex_iterator(schema.begin(), schema.end(), created);
+           it != std::sregex_iterator(); ++it) {
+        Statement find(*db_, "SELECT 1 FROM sqlite_master WHERE name = ?", "reading");
+        if (!find.BindAll((*it)[2].str()).Next()) {
+          throw InputError(path, (*it)[1].str() == "TABLE" ? "tables" : "views",
+                           "expected this drillkit's fleet store schema (docs/store.md), "
+                           "without " +
+                               (*it)[2].str());
+        }
+      }
       return true;
     }
     if (application != 0 || IntPragma(*db_, "schema_version") != 0) {
@@ -403,6 +440,20 @@ void FleetStore::PutHole(const HoleOutcome& outcome) {
       insert.Run();
     }
   }
+  if (outcome.recognized) {
+    Statement layer(*db_,
+                    "INSERT INTO recognized_layers (hole, layer, top_ft, bottom_ft, rock, "
+                    "confidence, top_sd_ft) VALUES (?, ?, ?, ?, ?, ?, ?)",
+                    "writing");
+    const std::vector<model::Layer>& layers = outcome.recognized->layers();
+    for (std::size_t l = 0; l < layers.size(); ++l) {
+      const model::Layer& y = layers[l];
+      layer
+          .BindAll(h.id, static_cast<int>(l), y.top_ft, y.bottom_ft, y.rock_id, y.confidence,
+                   y.top_sd_ft)
+          .Run();
+    }
+  }
   if (outcome.fitted) {
     for (const auto& [id, rock] : outcome.fitted->rocks) {
       const model::PenetrationRateLaw& r = rock.penetration_rate;
@@ -447,7 +498,7 @@ std::optional<regression::ObservationTable> FleetStore::Observations(
     const std::string& hole) const {
   Statement quantities(*db_, "SELECT w_quantity, rotation_quantity FROM holes WHERE hole = ?",
                        "reading");
-  quantities.Bind(1, hole);
+  quantities.BindAll(hole);
   if (!quantities.Next() || quantities.IsNull(0)) return std::nullopt;
   regression::ObservationTable table;
   const auto quantity = [&](int column) {
@@ -465,7 +516,7 @@ std::optional<regression::ObservationTable> FleetStore::Observations(
   for (const regression::ObservationNumberColumn& c : columns) names += ", " + c.name;
   Statement select(*db_, "SELECT " + names + " FROM observations WHERE hole = ? ORDER BY row",
                    "reading");
-  select.Bind(1, hole);
+  select.BindAll(hole);
   while (select.Next()) {
     regression::Observation o;
     table.logs.push_back(select.Text(0));
@@ -480,11 +531,38 @@ std::optional<regression::ObservationTable> FleetStore::Observations(
   return table;
 }
 
+std::optional<model::Strata> FleetStore::Recognized(const std::string& hole) const {
+  Statement select(*db_,
+                   "SELECT top_ft, bottom_ft, rock, confidence, top_sd_ft FROM recognized_layers "
+                   "WHERE hole = ? ORDER BY layer",
+                   "reading");
+  select.BindAll(hole);
+  std::vector<model::Layer> layers;
+  while (select.Next()) {
+    model::Layer layer;
+    layer.top_ft = select.Real(0);
+    layer.bottom_ft = select.Real(1);
+    layer.rock_id = select.Text(2);
+    if (!select.IsNull(3)) layer.confidence = select.Real(3);
+    layer.top_sd_ft = select.Real(4);
+    layers.push_back(std::move(layer));
+  }
+  if (layers.empty()) return std::nullopt;
+  try {
+    return model::Strata(std::move(layers));
+  } catch (const Error& e) {
+    throw InputError(path_, "recognized_layers of " + hole,
+                     std::string("expected a rock column (") + e.what() + ")");
+  }
+}
+
 void FleetStore::PutTrack(const pipeline::FleetTrack& track,
                           const regression::TrackSettings& settings,
                           const std::string& model_path) {
   Transaction transaction(*db_);
-  db_->Execute("DELETE FROM track; DELETE FROM track_skipped; DELETE FROM track_runs");
+  db_->Execute(
+      "DELETE FROM track; DELETE FROM bench_map; DELETE FROM track_skipped; DELETE FROM "
+      "track_runs");
   Statement(*db_,
             "INSERT INTO track_runs (run, stored_utc, model, process_sd_ln, hole_sd_ln, cusum_k, "
             "cusum_h, min_observations) VALUES (1, strftime('%Y-%m-%dT%H:%M:%fZ', 'now'), ?, ?, "
@@ -508,6 +586,19 @@ void FleetStore::PutTrack(const pipeline::FleetTrack& track,
                      p.alarm ? 1 : 0)
             .Run();
       }
+    }
+  }
+  Statement mapped(*db_,
+                   "INSERT INTO bench_map (run, bench, hole, collar_east_ft, collar_north_ft, "
+                   "rock, rock_share, drillability_in_per_rev_per_kpsi) VALUES (1, ?, ?, ?, ?, ?, "
+                   "?, ?)",
+                   "writing");
+  for (const pipeline::BenchMap& b : track.benches) {
+    for (const pipeline::MapHole& h : b.holes) {
+      mapped
+          .BindAll(b.bench, h.hole, h.east_ft, h.north_ft, h.rock, h.rock_share,
+                   h.drillability_in_per_rev_per_kpsi)
+          .Run();
     }
   }
   Statement skipped(*db_, "INSERT INTO track_skipped (run, what) VALUES (1, ?)", "writing");

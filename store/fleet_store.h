@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "model/drill_model.h"
+#include "model/strata.h"
 #include "pipeline/batch_manifest.h"
 #include "pipeline/track_fleet.h"
 #include "regression/observation_table.h"
@@ -29,13 +30,15 @@ struct StepOutcome {
 };
 
 // One hole as batch leaves it: its manifest entry and place in drilling order (from 0), its
-// steps, and what they made (observations when observe ran, the laws when fit ran).
+// steps, and what they made (observations when observe ran, the laws when fit ran, the rock
+// column when recognize ran).
 struct HoleOutcome {
   pipeline::Hole hole;
   int drilling_order = 0;
   std::vector<StepOutcome> steps;
   std::optional<regression::ObservationTable> observations;
   std::optional<model::DrillModel> fitted;
+  std::optional<model::Strata> recognized;
 };
 
 // A hole the store holds, with its status: ok, partial or failed (the worst of its steps).
@@ -70,6 +73,9 @@ class FleetStore {
   // The hole's observations, as batch read them from its observe step; none when the store
   // holds none for it.
   std::optional<regression::ObservationTable> Observations(const std::string& hole) const;
+
+  // The rock column batch's recognize step found for the hole; none when the store holds none.
+  std::optional<model::Strata> Recognized(const std::string& hole) const;
 
   // One transaction: the track, its settings and the model it held, replacing the last.
   void PutTrack(const pipeline::FleetTrack& track,

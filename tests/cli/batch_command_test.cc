@@ -103,7 +103,7 @@ TEST(Batch, CsvManifest) {
   const auto bad = RunDrillkit(
       {"batch", holes, "--run", "observe,dance", "--output-dir", (dir.path() / "o2").string()});
   EXPECT_EQ(bad.exit_code, 2);
-  EXPECT_THAT(bad.err, HasSubstr("--run: dance: expected observe, fit or validate"));
+  EXPECT_THAT(bad.err, HasSubstr("--run: dance: expected observe, fit, validate or recognize"));
 }
 
 // A hole's bench and collar, from a CSV manifest, as the store keeps them; one coordinate

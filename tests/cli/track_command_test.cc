@@ -9,6 +9,7 @@
 #include <string>
 
 #include "core/json_reader.h"
+#include "regression/observation_table.h"
 #include "tests/test_support.h"
 
 namespace drillkit::cli {
@@ -43,12 +44,14 @@ class TrackFleet : public ::testing::Test {
                        std::to_string(scale), "-o", Path(name)});
       ASSERT_EQ(synth.exit_code, 0) << synth.err;
       holes += std::string(h > 1 ? "," : "") + R"({"log": ")" + name +
-               R"(", "rig": "D75K-1", "bit": "Q2J-7"})";
+               R"(", "rig": "D75K-1", "bit": "Q2J-7", "bench": "1040", "collar_east_ft": )" +
+               std::to_string(20 * h) + R"(, "collar_north_ft": )" + std::to_string(15 * (h % 3)) +
+               "}";
     }
     dir_.Write("fleet.batch.json",
-               R"({"schema": "drillkit.batch/1", "output_dir": "out", "run": ["observe"],)"
-               R"( "observe_by": "depth", "strata": "strata.json", "holes": [)" +
-                   holes + "]}");
+               R"({"schema": "drillkit.batch/1", "output_dir": "out", "run": ["observe",)"
+               R"( "recognize"], "observe_by": "depth", "strata": "strata.json", "model": ")" +
+                   SourcePath(kModel) + R"(", "holes": [)" + holes + "]}");
     const auto batch = RunDrillkit(
         {"batch", Path("fleet.batch.json"), "--jobs", "2", "--store", Path("fleet.sqlite")});
     ASSERT_EQ(batch.exit_code, 0) << batch.err;
@@ -80,6 +83,51 @@ TEST_F(TrackFleet, AlarmsWithinThreeWornHolesAndNeverBefore) {
   }
   EXPECT_TRUE(std::filesystem::exists(Path("plots/D75K-1_Q2J-7_lawson_shale.svg")));
   EXPECT_THAT(run.out, HasSubstr("WEAR ALARM at h"));
+}
+
+// The bench's map: each hole at its collar with the rock recognised over most of its depth
+// (anvil rock, 4 of the 7 ft drilled) and its drillability, the depth-weighted mean of
+// (R/5N)/(W/1000) over its observations with W, N and R positive, which falls with the bit's wear.
+// The worn holes' Lawson Shale, its K down by a quarter and more against the unworn model's,
+// is recognised as anvil rock too: the rock map of a worn bit says so, as it should.
+TEST_F(TrackFleet, MapsTheBenchByEachHolesRecognisedRockAndDrillability) {
+  const auto run =
+      RunDrillkit({"track", "--store", Path("fleet.sqlite"), "--model", SourcePath(kModel), "-o",
+                   Path("track.json"), "--plot-dir", Path("plots")});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_THAT(run.out, HasSubstr("(2 tracks, 2 bench maps)"));
+  for (const char* map : {"plots/bench-1040.rock.svg", "plots/bench-1040.drillability.svg"}) {
+    EXPECT_THAT(testing::ReadText(Path(map)), HasSubstr("<svg")) << map;
+  }
+  const nlohmann::json track = ReadJsonFile(Path("track.json"));
+  ASSERT_EQ(track["benches"].size(), 1u);
+  const nlohmann::json& holes = track["benches"][0]["holes"];
+  ASSERT_EQ(holes.size(), 10u);
+  for (std::size_t h = 0; h < holes.size(); ++h) {
+    SCOPED_TRACE(h);
+    EXPECT_EQ(holes[h]["collar_east_ft"], 20.0 * static_cast<double>(h + 1));
+    EXPECT_EQ(holes[h]["rock"], "anvil_rock_sandstone");
+    if (h < 5) {
+      EXPECT_NEAR(holes[h]["rock_share"].get<double>(), 4.0 / 7.0, 0.02);
+    }
+    const regression::ObservationTable table = regression::ReadObservationsCsv(
+        Path("out/h" + std::to_string(h + 1) + "/observations.csv"));
+    double sum = 0.0, span = 0.0;
+    for (const regression::Observation& o : table.rows) {
+      if (!(o.w > 0.0 && o.rpm > 0.0 && o.rate_ft_per_hr > 0.0)) continue;
+      const double ft = o.depth_to_ft - o.depth_from_ft;
+      sum += ft * (o.rate_ft_per_hr / (5.0 * o.rpm)) / (o.w / 1000.0);
+      span += ft;
+    }
+    EXPECT_NEAR(holes[h]["drillability_in_per_rev_per_kpsi"].get<double>(), sum / span,
+                1e-12 * sum / span);
+  }
+  // Five holes worn 5 % a hole: K, and so R at the same W and N, is 0.95^5 = 0.77 of new.
+  EXPECT_LT(holes[9]["drillability_in_per_rev_per_kpsi"].get<double>(),
+            0.85 * holes[0]["drillability_in_per_rev_per_kpsi"].get<double>());
+  const auto query = testing::RunProgram(
+      "sqlite3", {Path("fleet.sqlite"), "SELECT COUNT(*), MIN(rock), MAX(rock) FROM bench_map"});
+  EXPECT_EQ(query.out, "10|anvil_rock_sandstone|anvil_rock_sandstone\n");
 }
 
 // The same track from the store batch filled as from its folders, and into the store.

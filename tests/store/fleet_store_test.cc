@@ -161,6 +161,9 @@ TEST(FleetStore, RefusesFilesThatAreNotAStoreAndLeavesThemUntouched) {
   const std::string newer = (dir.path() / "newer.sqlite").string();
   { FleetStore made(newer); }
   Query(newer, "PRAGMA user_version = 2");
+  const std::string damaged = (dir.path() / "damaged.sqlite").string();
+  { FleetStore made(damaged); }
+  Query(damaged, "DROP VIEW wear_alarms; DROP TABLE bench_map");
   const auto message = [](const std::string& path) {
     try {
       FleetStore store(path);
@@ -174,6 +177,9 @@ TEST(FleetStore, RefusesFilesThatAreNotAStoreAndLeavesThemUntouched) {
        {std::pair{text, "expected an SQLite database (a drillkit fleet store)"},
         std::pair{other, "got another SQLite database"},
         std::pair{newer, "user_version 2: expected a fleet store of version 1"},
+        std::pair{damaged,
+                  "tables: expected this drillkit's fleet store schema (docs/store.md), "
+                  "without bench_map"},
         std::pair{dir.path().string(), "expected a fleet store file, got a folder"}}) {
     const std::string before = ReadText(path);
     EXPECT_THAT(message(path), HasSubstr(expected)) << path;
@@ -232,9 +238,12 @@ TEST(FleetStore, DocsStoreMdQueriesRunOnAStore) {
   }
   track.bits.push_back({"D75K-1", "Q2J-7", {"h1", "h2", "h3"}, {rock}});
   track.skipped = {"rock granite: not in the model, not tracked"};
+  track.benches = {
+      {"1040",
+       {{"h2", 40.0, 15.0, "lawson_shale", 0.75, 0.5}, {"h1", 20.0, 15.0, "", 0.0, std::nan("")}}}};
   store.PutTrack(track, regression::TrackSettings{}, "model.json");
   const std::vector<std::string> queries = Statements(DocBlock("Queries"));
-  ASSERT_EQ(queries.size(), 5u);
+  ASSERT_EQ(queries.size(), 6u);
   EXPECT_EQ(Query(path, queries[0]), "D75K-1|Q2J-7|3|0\n");
   // Rows 0 and 2 of each hole are anvil rock: R 150 and 152 ft/hr, W 1201.5 and 1203.5 psi.
   EXPECT_THAT(Query(path, queries[1]), HasSubstr("1040|anvil_rock_sandstone|151.0|1202.5"));
@@ -244,6 +253,7 @@ TEST(FleetStore, DocsStoreMdQueriesRunOnAStore) {
   const std::string alarms = Query(path, queries[4]);
   EXPECT_THAT(alarms, HasSubstr("D75K-1|Q2J-7|lawson_shale|h3|0.298596"));
   EXPECT_EQ(testing::LineCount(alarms), 1);
+  EXPECT_EQ(Query(path, queries[5]), "1040|h1|20.0|15.0||\n1040|h2|40.0|15.0|lawson_shale|0.5\n");
   EXPECT_EQ(Query(path, "SELECT what FROM track_skipped"),
             "rock granite: not in the model, not tracked\n");
 }
