@@ -1,6 +1,7 @@
 // drillkit batch over a synthetic fleet: HOLES holes (a feed test and a speed test each in
 // the first rock, 100 Hz, seeds 1..HOLES) run through observe, fit and validate on 1 thread
-// and on every core; holes per second and the scaling. The holes are made first, untimed.
+// and on every core, and on every core into a fleet store (--store); holes per second, the
+// scaling and the store's cost. The holes are made first, untimed.
 // Usage: batch_bench [holes=100] [workdir=/tmp]
 #include <chrono>
 #include <cstdio>
@@ -64,20 +65,28 @@ int main(int argc, char** argv) {
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
   std::printf("batch_bench: %d synth holes (observe, fit, validate each), %u hardware threads\n",
               holes, cores);
-  double one = 0.0;
-  for (const unsigned jobs : {1u, cores}) {
+  // The batch from nothing on `jobs` threads, into a fresh fleet store or none; its wall time.
+  const auto run = [&](unsigned jobs, bool store) {
     std::filesystem::remove_all(work / "out");
+    std::filesystem::remove(work / "fleet.sqlite");
     const std::string command = std::string(DRILLKIT_BINARY) + " batch " +
                                 (work / "fleet.json").string() + " --jobs " + std::to_string(jobs) +
+                                (store ? " --store " + (work / "fleet.sqlite").string() : "") +
                                 " > /dev/null";
     const auto start = std::chrono::steady_clock::now();
-    if (std::system(command.c_str()) != 0) return 1;
-    const double wall =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (jobs == 1) one = wall;
-    std::printf("%u thread(s): %.2f s, %.1f holes/s, %.2fx one thread\n", jobs, wall, holes / wall,
-                one / wall);
-  }
+    if (std::system(command.c_str()) != 0) return -1.0;
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  const double one = run(1, false);
+  const double all = run(cores, false);
+  const double stored = run(cores, true);
+  if (one < 0.0 || all < 0.0 || stored < 0.0) return 1;
+  std::printf("1 thread(s): %.2f s, %.1f holes/s\n", one, holes / one);
+  std::printf("%u thread(s): %.2f s, %.1f holes/s, %.2fx one thread\n", cores, all, holes / all,
+              one / all);
+  // The store's cost: each hole's steps, observations and laws in one transaction.
+  std::printf("%u thread(s) into a fleet store: %.2f s, %.1f holes/s, %.2fx without the store\n",
+              cores, stored, holes / stored, all / stored);
   std::filesystem::remove_all(work);
   return 0;
 }
