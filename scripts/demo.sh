@@ -184,7 +184,7 @@ echo "   (a random column the synth drilled; the model's laws, an HMM over depth
 "$drillkit" recognize "$out/random-column.flac" --model samples/models/delta-mine-1990.json \
   --interval 0.25 ft -o "$out/random-column.recognized.json" --table "$out/random-column.recognized.csv"
 echo "   and again with a neighbour's column as the prior (here the synth's truth stands in for"
-echo "   it), which tells apart the shales the laws alone cannot:"
+echo "   it): the last layer's shale, which the laws alone leave near even odds, is then sure:"
 "$drillkit" recognize "$out/random-column.flac" --model samples/models/delta-mine-1990.json \
   --interval 0.25 ft --strata-prior "$out/random-column.strata.json" \
   -o "$out/random-column.recognized-with-prior.json"
