@@ -216,6 +216,11 @@ void RunTrack(const TrackOptions& o) {
   }
   if (fleet) std::cout << ", and the track into " << DisplayPath(o.store_path);
   std::cout << " (" << alarms << " wear alarms)\n";
+  std::size_t tracked = 0;
+  for (const pipeline::BitTrack& bit : track.bits) tracked += bit.rocks.size();
+  if (tracked == 0) {
+    throw NoResultError("no rock was tracked in any hole (above): the track holds no K");
+  }
   bool missing = false;
   for (const std::string& s : track.skipped) missing = missing || s.rfind("hole ", 0) == 0;
   if (missing) throw NoResultError("some holes were not tracked (above): their tracks are partial");

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 
 #include "core/json_reader.h"
@@ -151,6 +152,23 @@ TEST_F(TrackFleet, FromTheStoreIsTheTrackFromTheFoldersAndItsAlarmsAreQueried) {
   const auto query = testing::RunProgram(
       "sqlite3", {Path("fleet.sqlite"), "SELECT rock, hole FROM wear_alarms ORDER BY rock, place"});
   EXPECT_EQ(query.out, alarms);
+}
+
+// Every hole cut to two observations, fewer than a rock needs: nothing is tracked, and the
+// exit says so (3), each rock of each hole named.
+TEST_F(TrackFleet, NoRockTrackedIsNoResult) {
+  for (int h = 1; h <= 10; ++h) {
+    const std::string path = Path("out/h" + std::to_string(h) + "/observations.csv");
+    std::istringstream in(testing::ReadText(path));
+    std::string kept, line;
+    for (int n = 0; n < 3 && std::getline(in, line); ++n) kept += line + "\n";
+    std::ofstream(path) << kept;
+  }
+  const auto run = RunDrillkit(
+      {"track", Path("fleet.batch.json"), "--model", SourcePath(kModel), "-o", Path("none.json")});
+  EXPECT_EQ(run.exit_code, 3);
+  EXPECT_THAT(run.err, HasSubstr("no rock was tracked in any hole"));
+  EXPECT_THAT(run.out, HasSubstr("fewer than 3 usable"));
 }
 
 TEST_F(TrackFleet, AHoleWithoutObservationsIsNamedAndTheExitSaysPartial) {
