@@ -11,88 +11,118 @@
 namespace drillkit::acquisition {
 namespace {
 
-constexpr std::size_t kChunk = 8;
-// The chunk kernel's state.
-enum State { kTypical, kQuantum, kSpikeFactor, kClip };
-// The chunk weights (ChannelHealth's chunk_weights_), for the typical jump t_i before chunk
-// sample i from t before the chunk and the absolute jumps a_j: t_i = (1 - w)^i t +
-// sum_{j<i} w (1 - w)^(i-1-j) a_j. They hold (1 - w)^i for i < 8, then for each j < 8 the
-// column w (1 - w)^(i-1-j) over i (0 for i <= j), then the weights of t_8, w (1 - w)^(7-j),
-// and (1 - w)^8.
-constexpr std::size_t kAfter = kChunk * (kChunk + 1);
-constexpr std::size_t kAfterPower = kAfter + kChunk;
+constexpr std::size_t kChunk = ChannelHealth::kChunk;
+using ChunkConstants = ChannelHealth::ChunkConstants;
+using ChunkRun = ChannelHealth::ChunkRun;
+using ChunkBlock = ChannelHealth::ChunkBlock;
 
-// Whether the 8 samples values[0..8) (values[-1] and values[-2] the two before, already
-// judged) are all as AddBlock's scalar loop finds an ordinary sample: finite, within full
-// scale, a jump of 0 or at least the quantum, and no spike (the jump before and this one both
-// beyond spike_factor times the typical jump). The typical jumps come from the closed form,
-// so that from chunk to chunk only one multiply-add waits on the one before, and no branch
-// depends on the data. L lanes a vector, 8 / L vectors. `repeats` has bit i set where sample
-// i repeats the one before (for the flat runs, which the caller follows).
+// Whether the 8 samples values[0..8) (values[-1] the one before, already judged) are all as
+// AddBlock's scalar loop finds an ordinary sample: finite, within full scale, a jump of 0 or
+// at least the quantum, and no spike. No spike is judged by a bound: a spike needs a jump
+// beyond spike_factor times max(t_i, quantum), where the typical jump t_i before sample i is
+// never below (1 - w)^8 t for t before the chunk (t_i = (1 - w)^i t + a sum of jumps, none
+// negative), so jumps all within `bound`, spike_factor times max((1 - w)^8 t, quantum), hold
+// none. A chunk with a larger jump goes through the scalar rules, which judge it exactly.
+// The typical jump after the chunk is the recurrence's closed form, (1 - w)^8 t + sum_j
+// w (1 - w)^(7-j) a_j: from chunk to chunk only one multiply-add waits on the one before.
+// `repeats` says whether no sample, some or all repeat the one before (for the flat runs).
+enum Repeats { kNoRepeat, kSomeRepeat, kAllRepeat };
 template <std::size_t L>
-[[gnu::always_inline]] inline bool OrdinaryChunk(const double* weights,
+[[gnu::always_inline]] inline bool OrdinaryChunk(const ChunkConstants& constants,
                                                  const double* values,
                                                  const double* normalised,
-                                                 const double* state,
-                                                 double* typical_after,
-                                                 unsigned* repeats) {
+                                                 double bound,
+                                                 double* share,
+                                                 Repeats* repeats) {
   using Lanes = Vector<L>;
   using Mask = drillkit::Mask<L>;
   constexpr long long kMagnitude = 0x7fffffffffffffff;
-  double sizes[kChunk];
-  double shares[2] = {0.0, 0.0};  // the jumps' share of t_8, in two partial sums
-  unsigned repeat = 0;
-  const double* previous = values - 1;  // previous[j] is the sample before values[j]
-  for (std::size_t j = 0; j < kChunk; ++j) {
-    sizes[j] = std::abs(values[j] - previous[j]);
-    shares[j % 2] += weights[kAfter + j] * sizes[j];
-    repeat |= static_cast<unsigned>(sizes[j] == 0.0) << j;
-  }
-  const double quantum = state[kQuantum];
   Mask all = ~Mask{};
+  Mask zeros{};
+  Mask all_zero = ~Mask{};
+  Lanes shares{};
   for (std::size_t h = 0; h < kChunk; h += L) {
-    Lanes x, before, twice_before, norm, typical, column;
+    Lanes x, before, norm, weight;
     Load<L>(x, values + h);
     Load<L>(before, values + h - 1);
-    Load<L>(twice_before, values + h - 2);
     Load<L>(norm, normalised + h);
-    Load<L>(typical, weights + h);
-    typical *= state[kTypical];
-    for (std::size_t j = 0; j < h + L - 1; ++j) {
-      Load<L>(column, weights + kChunk * (j + 1) + h);
-      typical += column * sizes[j];
-    }
+    Load<L>(weight, constants.share_weights + h);
     const Lanes size = reinterpret_cast<Lanes>(reinterpret_cast<Mask>(x - before) & kMagnitude);
-    const Lanes size_before =
-        reinterpret_cast<Lanes>(reinterpret_cast<Mask>(before - twice_before) & kMagnitude);
     const Lanes norm_size = reinterpret_cast<Lanes>(reinterpret_cast<Mask>(norm) & kMagnitude);
-    const Mask larger = typical > quantum;
-    const Lanes floor =
-        reinterpret_cast<Lanes>((larger & reinterpret_cast<Mask>(typical)) |
-                                (~larger & reinterpret_cast<Mask>(quantum - Lanes{})));
-    const Lanes limit = state[kSpikeFactor] * floor;
-    all &= (x - x == 0.0) & (norm_size < state[kClip]) & ((size == 0.0) | (size >= quantum)) &
-           ~((size_before > limit) & (size > limit));
+    const Mask zero = size == 0.0;
+    all &= (x - x == 0.0) & (norm_size < constants.clip) & (zero | (size >= constants.quantum)) &
+           (size <= bound);
+    shares += weight * size;
+    zeros |= zero;
+    all_zero &= zero;
   }
-  long long every = -1;
-  for (std::size_t i = 0; i < L; ++i) every &= all[i];
-  *typical_after = (shares[0] + shares[1]) + weights[kAfterPower] * state[kTypical];
-  *repeats = repeat;
+  long long every = -1, any = 0, each = -1;
+  double sum = 0.0;
+  for (std::size_t i = 0; i < L; ++i)
+    every &= all[i], any |= zeros[i], each &= all_zero[i], sum += shares[i];
+  *share = sum;
+  *repeats = each != 0 ? kAllRepeat : any != 0 ? kSomeRepeat : kNoRepeat;
   return every != 0;
 }
 
-bool OrdinaryChunkBaseline(
-    const double* w, const double* v, const double* n, const double* s, double* t, unsigned* r) {
-  return OrdinaryChunk<2>(w, v, n, s, t, r);
+// Judges chunk after chunk from values[0] (`count` samples, values[-1] the one before) while
+// they are ordinary and no flat run can reach flat_min_s inside them; returns the chunks
+// judged, with `run` moved past them.
+template <std::size_t L>
+[[gnu::always_inline]] inline std::size_t OrdinaryChunks(const ChunkConstants& constants,
+                                                         const ChunkBlock& block,
+                                                         ChunkRun& run) {
+  const double* values = block.values;
+  const double* normalised = block.normalised;
+  const double* index = block.index;
+  const std::size_t count = block.count;
+  double typical = run.typical_jump;
+  std::size_t done = 0;
+  for (; done + kChunk <= count; done += kChunk) {
+    const double bound =
+        constants.spike_factor * std::max(constants.keep_chunk * typical, constants.quantum);
+    double share = 0.0;
+    Repeats repeats = kNoRepeat;
+    if (!OrdinaryChunk<L>(constants, values + done, normalised + done, bound, &share, &repeats))
+      break;
+    if (run.flat_reported) {
+      // A flat run already reported goes on while nothing changes.
+      if (repeats != kAllRepeat) break;
+    } else if (repeats != kNoRepeat) {
+      // The flat run before the chunk must not reach flat_min_s inside it; then it is the
+      // last changed sample's, or goes on through the chunk.
+      const double flat_start =
+          run.last_changed == ChannelHealth::kNoChange ? run.flat_start : index[run.last_changed];
+      if (index[done + kChunk - 1] - flat_start >= constants.flat_min) break;
+      for (std::size_t j = kChunk; j-- > 0;) {
+        if (values[done + j] != values[done + j - 1]) {
+          run.last_changed = done + j;
+          break;
+        }
+      }
+    } else {
+      run.last_changed = done + kChunk - 1;
+    }
+    typical = constants.keep_chunk * typical + share;
+  }
+  run.typical_jump = typical;
+  if (run.last_changed != ChannelHealth::kNoChange) run.flat_start = index[run.last_changed];
+  return done / kChunk;
+}
+
+std::size_t OrdinaryChunksBaseline(const ChunkConstants& c, const ChunkBlock& b, ChunkRun& run) {
+  return OrdinaryChunks<2>(c, b, run);
 }
 #if defined(__x86_64__)
-[[gnu::target("avx2,fma")]] bool OrdinaryChunkAvx2(
-    const double* w, const double* v, const double* n, const double* s, double* t, unsigned* r) {
-  return OrdinaryChunk<4>(w, v, n, s, t, r);
+[[gnu::target("avx2,fma")]] std::size_t OrdinaryChunksAvx2(const ChunkConstants& c,
+                                                           const ChunkBlock& b,
+                                                           ChunkRun& run) {
+  return OrdinaryChunks<4>(c, b, run);
 }
-[[gnu::target("avx512f")]] bool OrdinaryChunkAvx512(
-    const double* w, const double* v, const double* n, const double* s, double* t, unsigned* r) {
-  return OrdinaryChunk<4>(w, v, n, s, t, r);
+[[gnu::target("avx512f")]] std::size_t OrdinaryChunksAvx512(const ChunkConstants& c,
+                                                            const ChunkBlock& b,
+                                                            ChunkRun& run) {
+  return OrdinaryChunks<4>(c, b, run);
 }
 #endif
 
@@ -118,21 +148,20 @@ ChannelHealth::ChannelHealth(HealthSettings settings, bool detect_flat, SimdTarg
     : settings_(settings),
       detect_flat_(detect_flat),
       steady_weight_(1.0 / settings.spike_memory_samples),
-      chunk_kernel_(OrdinaryChunkBaseline) {
+      chunk_kernel_(OrdinaryChunksBaseline) {
   const double keep = 1.0 - steady_weight_;
   double power = 1.0;
-  for (std::size_t i = 0; i < kChunk; ++i, power *= keep) chunk_weights_[i] = power;
-  chunk_weights_[kAfterPower] = power;
-  for (std::size_t j = 0; j < kChunk; ++j) {
-    double share = steady_weight_;
-    for (std::size_t i = j + 1; i < kChunk; ++i, share *= keep)
-      chunk_weights_[kChunk * (j + 1) + i] = share;
-    chunk_weights_[kAfter + j] = share;
-  }
+  for (std::size_t j = kChunk; j-- > 0; power *= keep)
+    chunk_constants_.share_weights[j] = steady_weight_ * power;
+  chunk_constants_.keep_chunk = power;
+  chunk_constants_.spike_factor = settings.spike_factor;
+  chunk_constants_.clip = settings.clip_fraction;
+  chunk_constants_.flat_min =
+      detect_flat ? settings.flat_min_s : std::numeric_limits<double>::infinity();
   RequireSimdTarget(target);
 #if defined(__x86_64__)
-  if (target == SimdTarget::kAvx2) chunk_kernel_ = OrdinaryChunkAvx2;
-  if (target == SimdTarget::kAvx512) chunk_kernel_ = OrdinaryChunkAvx512;
+  if (target == SimdTarget::kAvx2) chunk_kernel_ = OrdinaryChunksAvx2;
+  if (target == SimdTarget::kAvx512) chunk_kernel_ = OrdinaryChunksAvx512;
 #endif
 }
 
@@ -231,38 +260,35 @@ void ChannelHealth::AddBlock(std::span<const double> values,
     finite_run_ = run;
     count_ = k;
   };
-  double chunk_state[] = {0.0, 0.0, factor, clip};
   for (std::size_t i = 0; i < values.size(); ++i) {
-    // kChunk samples at once, each judged as below, when they are all ordinary and no flat
-    // run can reach flat_min_s inside them; otherwise they go one by one below.
-    while (i >= 2 && i + kChunk <= values.size() && run >= 2 && run >= memory &&
-           last_spike_ < k - 1 && !flat_reported_) {
-      chunk_state[kTypical] = typical;
-      chunk_state[kQuantum] = quantum_;
-      double typical_after = 0.0;
-      unsigned repeats = 0;
-      if (!chunk_kernel_(chunk_weights_.data(), values.data() + i, normalised.data() + i,
-                         chunk_state, &typical_after, &repeats) ||
-          (repeats != 0 && detect_flat_ &&
-           index[i + kChunk - 1] - flat_start_ >= settings_.flat_min_s)) {
-        break;
+    // Chunks of kChunk samples at once, each judged as below, while they are all ordinary
+    // and no flat run can reach flat_min_s inside them; otherwise one by one below.
+    if (i >= 1 && i + kChunk <= values.size() && run >= 2 && run >= memory && last_spike_ < k - 1) {
+      chunk_constants_.quantum = quantum_;
+      ChunkRun chunks{typical, flat_start_, kNoChange, flat_reported_};
+      const std::size_t judged = kChunk * chunk_kernel_(chunk_constants_,
+                                                        {values.data() + i, normalised.data() + i,
+                                                         index.data() + i, values.size() - i},
+                                                        chunks);
+      if (judged > 0) {
+        if (chunks.last_changed != kNoChange) {
+          flat_value_ = values[i + chunks.last_changed];
+          flat_first_ = k + static_cast<std::int64_t>(chunks.last_changed);
+          flat_start_ = chunks.flat_start;
+        }
+        if (flat_reported_) {
+          spans_.back().last_sample = k + static_cast<std::int64_t>(judged) - 1;
+          spans_.back().end_s = index[i + judged - 1];
+        }
+        typical = chunks.typical_jump;
+        i += judged;
+        before_previous = values[i - 2];
+        previous = values[i - 1];
+        previous_jump = previous - before_previous;
+        previous_index_ = index[i - 1];
+        run += static_cast<std::int64_t>(judged);
+        k += static_cast<std::int64_t>(judged);
       }
-      // The flat run is the last changed sample's, or goes on through the chunk.
-      const unsigned changed = ~repeats & ((1u << kChunk) - 1);
-      if (changed != 0) {
-        const auto lane = static_cast<std::size_t>(std::bit_width(changed) - 1);
-        flat_value_ = values[i + lane];
-        flat_first_ = k + static_cast<std::int64_t>(lane);
-        flat_start_ = index[i + lane];
-      }
-      typical = typical_after;
-      before_previous = values[i + kChunk - 2];
-      previous = values[i + kChunk - 1];
-      previous_jump = previous - before_previous;
-      previous_index_ = index[i + kChunk - 1];
-      run += static_cast<std::int64_t>(kChunk);
-      k += static_cast<std::int64_t>(kChunk);
-      i += kChunk;
     }
     if (i >= values.size()) break;
     const double value = values[i];

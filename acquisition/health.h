@@ -67,18 +67,36 @@ class ChannelHealth {
   // Whether sample k is inside an invalid span found so far.
   bool IsInvalid(std::int64_t sample) const;
 
+  // AddBlock's chunks: kChunk samples judged at once by a vector kernel (health.cc), which
+  // takes these.
+  static constexpr std::size_t kChunk = 8;
+  struct ChunkConstants {
+    double share_weights[kChunk];  // w (1 - w)^(7 - j): jump j's share of the typical jump
+    double keep_chunk;             // (1 - w)^8: the typical jump's share of itself
+    double spike_factor;
+    double quantum;
+    double clip;
+    double flat_min;  // flat_min_s, or infinity where flat is not detected
+  };
+  struct ChunkRun {
+    double typical_jump;
+    double flat_start;         // the flat run's first index
+    std::size_t last_changed;  // the last sample that changed, in the block, or kNoChange
+    bool flat_reported;        // the flat run is a span already
+  };
+  static constexpr std::size_t kNoChange = std::numeric_limits<std::size_t>::max();
+  struct ChunkBlock {  // the samples from the first to judge (values[-1] the one before)
+    const double* values;
+    const double* normalised;
+    const double* index;
+    std::size_t count;
+  };
+  using ChunkKernel = std::size_t (*)(const ChunkConstants& constants,
+                                      const ChunkBlock& block,
+                                      ChunkRun& run);
+
  private:
   void Record(Problem problem, std::int64_t sample, double index);
-
-  // AddBlock's chunks: kChunk samples judged at once by a vector kernel (health.cc), with
-  // the weights of the closed form of the typical jump's recurrence over a chunk.
-  static constexpr std::size_t kChunk = 8;
-  using ChunkKernel = bool (*)(const double* weights,
-                               const double* values,
-                               const double* normalised,
-                               const double* state,
-                               double* typical_after,
-                               unsigned* repeats);
 
   HealthSettings settings_;
   bool detect_flat_;
@@ -101,7 +119,7 @@ class ChannelHealth {
   double quantum_ = std::numeric_limits<double>::infinity();
   std::int64_t last_spike_ = -2;
   std::int64_t finite_run_ = 0;
-  std::array<double, kChunk*(kChunk + 2) + 1> chunk_weights_{};
+  ChunkConstants chunk_constants_{};
   ChunkKernel chunk_kernel_;
 };
 

@@ -1,6 +1,7 @@
 #include "acquisition/recording.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <utility>
@@ -230,54 +231,47 @@ bool RecordingReader::Next(Block& block, std::size_t frames) {
   block.first_sample = samples_read_;
   block.index = raw_index_;
   block.channels.resize(outputs_.size());
-  normalised_.resize(outputs_.size());
-  for (std::size_t c = 0; c < outputs_.size(); ++c) {
-    block.channels[c].resize(got);
-    if (watch_health_) normalised_[c].resize(got);
-  }
-  // The affine single-channel inputs in one pass over the interleaved frames (reading the
-  // block once, not once per channel), the others channel by channel.
-  affine_.clear();
-  for (std::size_t c = 0; c < outputs_.size(); ++c) {
-    if (!minus_inputs_[c] && inputs_[c].affine) affine_.push_back(c);
-  }
+  for (std::size_t c = 0; c < outputs_.size(); ++c) block.channels[c].resize(got);
   // In tiles of frames that stay in the first-level cache, a channel at a time within the
-  // tile, so that each output is written in runs, not one value in every stream in turn.
+  // tile: each output is written in runs, not one value in every stream in turn, and its
+  // health is judged on the tile while the tile is still in the cache.
   constexpr std::size_t kTile = 256;
+  std::array<double, kTile> normalised;
   for (std::size_t first = 0; first < got; first += kTile) {
-    const std::size_t last = std::min(got, first + kTile);
-    for (const std::size_t c : affine_) {
+    const std::size_t count = std::min(got - first, kTile);
+    for (std::size_t c = 0; c < outputs_.size(); ++c) {
       const Input& input = inputs_[c];
-      const double* in = raw_.data() + static_cast<std::size_t>(input.source_column);
-      double* value = block.channels[c].data();
-      for (std::size_t k = first; k < last; ++k)
-        value[k] = input.scale * in[k * width] + input.shift;
-      if (!watch_health_) continue;
-      double* normalised = normalised_[c].data();
-      for (std::size_t k = first; k < last; ++k)
-        normalised[k] = in[k * width] * input.normalised_per_raw;
-    }
-  }
-  for (std::size_t c = 0; c < outputs_.size(); ++c) {
-    const Input& input = inputs_[c];
-    const std::optional<Input>& minus = minus_inputs_[c];
-    if (minus || !input.affine) {
-      const std::size_t column = static_cast<std::size_t>(input.source_column);
-      for (std::size_t k = 0; k < got; ++k) {
-        const double raw = raw_[k * width + column];
-        double value = Calibrate(input, raw);
-        double normalised = raw * input.normalised_per_raw;
-        if (minus) {
-          const double raw_out = raw_[k * width + static_cast<std::size_t>(minus->source_column)];
-          value -= Calibrate(*minus, raw_out);
-          normalised =
-              std::max(std::abs(normalised), std::abs(raw_out * minus->normalised_per_raw));
+      const std::optional<Input>& minus = minus_inputs_[c];
+      const double* in =
+          raw_.data() + first * width + static_cast<std::size_t>(input.source_column);
+      double* value = block.channels[c].data() + first;
+      if (!minus && input.affine) {
+        for (std::size_t k = 0; k < count; ++k)
+          value[k] = input.scale * in[k * width] + input.shift;
+        if (watch_health_) {
+          for (std::size_t k = 0; k < count; ++k)
+            normalised[k] = in[k * width] * input.normalised_per_raw;
         }
-        block.channels[c][k] = value;
-        if (watch_health_) normalised_[c][k] = normalised;
+      } else {
+        for (std::size_t k = 0; k < count; ++k) {
+          const double raw = in[k * width];
+          value[k] = Calibrate(input, raw);
+          normalised[k] = raw * input.normalised_per_raw;
+          if (minus) {
+            const double raw_out =
+                raw_[(first + k) * width + static_cast<std::size_t>(minus->source_column)];
+            value[k] -= Calibrate(*minus, raw_out);
+            normalised[k] =
+                std::max(std::abs(normalised[k]), std::abs(raw_out * minus->normalised_per_raw));
+          }
+        }
+      }
+      if (watch_health_) {
+        health_[c].AddBlock(std::span<const double>(value, count),
+                            std::span<const double>(normalised.data(), count),
+                            std::span<const double>(block.index).subspan(first, count));
       }
     }
-    if (watch_health_) health_[c].AddBlock(block.channels[c], normalised_[c], block.index);
   }
   // Gaps the source found so far: marked on every channel once.
   const auto& gaps = source_->gaps();

@@ -123,8 +123,6 @@ class RecordingReader {
   std::size_t gaps_marked_ = 0;
   std::vector<double> raw_;
   std::vector<double> raw_index_;
-  std::vector<std::vector<double>> normalised_;  // per output, for clipping
-  std::vector<std::size_t> affine_;              // outputs calibrated in the one-pass loop
   // Sound files decode the next block on a second thread while this one is processed: one
   // decoder thread for the reader's life (a thread per block costs its stack's page faults).
   void StartDecoder();
