@@ -47,7 +47,8 @@ void WriteSeriesCsv(const regression::AnalysisSeries& series, std::ostream& out)
     }
     return out;
   };
-  for (const regression::SeriesRow& r : series.rows) {
+  for (std::size_t m = 0; m < series.rows.size(); ++m) {
+    const regression::SeriesRow& r = series.rows[m];
     out << r.time_s << ',';
     cell(r.depth_ft) << ',';
     cell(r.feed_psi) << ',';
@@ -56,7 +57,7 @@ void WriteSeriesCsv(const regression::AnalysisSeries& series, std::ostream& out)
     cell(r.dist_psi) << ',';
     cell(r.rate_ft_per_hr) << ',';
     cell(r.rn_in_per_rev) << ',' << (r.on_bottom ? 1 : 0);
-    for (const double v : r.others) {
+    for (const double v : series.OthersOf(m)) {
       out << ',';
       cell(v);
     }

@@ -153,7 +153,7 @@ py::dict Derive(const std::string& path, const std::string& map_path, const py::
   columns.emplace_back("on_bottom", Array(std::move(on_bottom)));
   for (std::size_t c = 0; c < s.other_names.size(); ++c) {
     std::vector<double> v(n);
-    for (std::size_t i = 0; i < n; ++i) v[i] = s.rows[i].others[c];
+    for (std::size_t i = 0; i < n; ++i) v[i] = s.Other(i, static_cast<int>(c));
     columns.emplace_back(s.other_names[c], Array(std::move(v)));
   }
   py::dict result;

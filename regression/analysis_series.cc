@@ -79,7 +79,7 @@ AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
   series.rate_hz = analysis_rate_hz;
   series.depth_source = reader.depth_source();
   series.anti_alias_minus3db_hz = filters::Summarize(anti_alias, info.sample_rate_hz).minus3db_hz;
-  std::vector<bool> kept(channels, false);  // the channels SeriesRow::others holds
+  std::vector<bool> kept(channels, false);  // the channels AnalysisSeries::others holds
   for (std::size_t c = 0; c < channels; ++c) {
     if (c == feed || c == speed || c == rot) continue;
     const Quantity q = reader.channels()[c].quantity;
@@ -133,7 +133,9 @@ AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
   // dropped, so that the series is not held twice. Column c's values (and unknown flags)
   // from instant `consumed` on.
   if (info.frames > 0) {
-    series.rows.reserve(static_cast<std::size_t>(static_cast<double>(info.frames) / ratio) + 1);
+    const auto rows = static_cast<std::size_t>(static_cast<double>(info.frames) / ratio) + 1;
+    series.rows.reserve(rows);
+    series.others.reserve(rows * series.other_names.size());
   }
   std::size_t consumed = 0;
   std::vector<std::size_t> filtered_slot(channels, 0);
@@ -153,11 +155,10 @@ AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
       row.feed_psi = value(feed);
       row.rpm = value(speed);
       row.rot_psi = value(rot);
-      row.others.reserve(series.other_names.size());
+      series.rows.push_back(row);
       for (std::size_t c = 0; c < channels; ++c) {
-        if (kept[c]) row.others.push_back(value(c));
+        if (kept[c]) series.others.push_back(value(c));
       }
-      series.rows.push_back(std::move(row));
     }
     const auto taken = static_cast<long>(ready - consumed);
     for (std::size_t c = 0; c < channels; ++c) {
@@ -285,11 +286,13 @@ AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
   // The other channels are unknown inside their invalid spans (a dead bailing-air
   // transducer, say), when the reader watched their health.
   std::size_t other = 0;
+  const std::size_t width = series.other_names.size();
   for (std::size_t c = 0; c < channels; ++c) {
     if (!kept[c]) continue;
     for (const acquisition::InvalidSpan& span : reader.health()[c].spans()) {
-      for (SeriesRow& row : series.rows) {
-        if (row.time_s >= span.start_s && row.time_s <= span.end_s) row.others[other] = kNaN;
+      for (std::size_t m = 0; m < series.rows.size(); ++m) {
+        const double t = series.rows[m].time_s;
+        if (t >= span.start_s && t <= span.end_s) series.others[m * width + other] = kNaN;
       }
     }
     ++other;
@@ -305,15 +308,26 @@ int AnalysisSeries::OtherColumn(acquisition::Quantity quantity) const {
   return -1;
 }
 
+std::span<const double> AnalysisSeries::OthersOf(std::size_t m) const {
+  const std::size_t width = other_names.size();
+  return std::span<const double>(others).subspan(m * width, width);
+}
+
+double AnalysisSeries::Other(std::size_t m, int column) const {
+  return column >= 0 ? others[m * other_names.size() + static_cast<std::size_t>(column)] : kNaN;
+}
+
 SeriesSampler::SeriesSampler(const AnalysisSeries& series)
-    : axes_{series.OtherColumn(acquisition::Quantity::kVibrationAxial),
+    : series_(series),
+      axes_{series.OtherColumn(acquisition::Quantity::kVibrationAxial),
             series.OtherColumn(acquisition::Quantity::kVibrationTransverse),
             series.OtherColumn(acquisition::Quantity::kVibrationLongitudinal)},
       bailing_(series.OtherColumn(acquisition::Quantity::kBailingAirPressure)),
       speed_setpoint_(series.OtherColumn(acquisition::Quantity::kRotarySpeedSetpoint)) {}
 
-ObservationSample SeriesSampler::Sample(const SeriesRow& r) const {
-  const auto other = [&](int c) { return c >= 0 ? r.others[static_cast<std::size_t>(c)] : kNaN; };
+ObservationSample SeriesSampler::Sample(std::size_t m) const {
+  const SeriesRow& r = series_.rows[m];
+  const auto other = [&](int c) { return series_.Other(m, c); };
   return {r.depth_ft,
           r.feed_psi,
           r.rpm,

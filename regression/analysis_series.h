@@ -3,6 +3,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -47,7 +48,6 @@ struct SeriesRow {
   double rate_ft_per_hr = 0.0;  // first-order difference of depth_ft, in ft/hr
   double rn_in_per_rev = 0.0;   // R / (5 N)
   bool on_bottom = false;
-  std::vector<double> others;  // the other mapped channels, anti-aliased and decimated
 };
 
 struct AnalysisSeries {
@@ -57,14 +57,21 @@ struct AnalysisSeries {
   double anti_alias_minus3db_hz = 0.0;
   double depth_fir_minus3db_hz = 0.0;
   std::vector<std::string> warnings;     // the reader's (RecordingReader::warnings), for the user
-  std::vector<std::string> other_names;  // names of SeriesRow::others, in order
+  std::vector<std::string> other_names;  // names of the other channels, in order
   std::vector<acquisition::Quantity> other_quantities;  // and what each measures; the
                                                         // vibration axes hold window RMS
   std::vector<SeriesRow> rows;
+  // The other mapped channels, anti-aliased and decimated, row after row in one array (a
+  // long log's rows allocate nothing each): row m's column i is others[m * width + i], width
+  // other_names.size().
+  std::vector<double> others;
 
-  // The column of SeriesRow::others that holds `quantity`, or -1: channels are found by what
-  // they measure, never by the name a channel map gave them.
+  // The column of the other channels that holds `quantity`, or -1: channels are found by
+  // what they measure, never by the name a channel map gave them.
   int OtherColumn(acquisition::Quantity quantity) const;
+  // Row m's other channels, and one of them (NaN for column -1).
+  std::span<const double> OthersOf(std::size_t m) const;
+  double Other(std::size_t m, int column) const;
 };
 
 // A series row as an observation sample: the vibration axes' window RMS and the bailing
@@ -72,9 +79,10 @@ struct AnalysisSeries {
 class SeriesSampler {
  public:
   explicit SeriesSampler(const AnalysisSeries& series);
-  ObservationSample Sample(const SeriesRow& row) const;
+  ObservationSample Sample(std::size_t m) const;  // series.rows[m]
 
  private:
+  const AnalysisSeries& series_;
   int axes_[3];
   int bailing_;
   int speed_setpoint_;

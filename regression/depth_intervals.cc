@@ -46,14 +46,15 @@ std::vector<Observation> ObserveByDepth(const AnalysisSeries& series,
   settings.Validate();
   const SeriesSampler sampler(series);
   std::map<long, Interval> intervals;
-  for (const SeriesRow& row : series.rows) {
+  for (std::size_t m = 0; m < series.rows.size(); ++m) {
+    const SeriesRow& row = series.rows[m];
     // The unfiltered hole depth places a sample in its interval: the depth FIR's smoothing
     // (16 s each side at 1 Hz) would move it into its neighbours where the bit runs fast.
     if (!row.on_bottom || !(row.hole_depth_ft >= 0.0) || !(row.rpm >= settings.min_rpm)) continue;
     Interval& interval = intervals[IntervalOf(row.hole_depth_ft, settings)];
     if (std::isnan(interval.first_s)) interval.first_s = row.time_s;
     interval.last_s = row.time_s;
-    ObservationSample sample = sampler.Sample(row);
+    ObservationSample sample = sampler.Sample(m);
     sample.depth_ft = row.hole_depth_ft;
     interval.accumulator.Add(sample);
   }

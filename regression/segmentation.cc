@@ -39,7 +39,7 @@ std::vector<Plateau> FindPlateaus(const AnalysisSeries& series,
   // The level each detector follows: the set-point, or the measured value's 1 s mean.
   const auto level = [&](std::size_t k, bool feed) {
     const int sp = feed ? feed_sp : speed_sp;
-    if (sp >= 0) return rows[k].others[static_cast<std::size_t>(sp)];
+    if (sp >= 0) return series.Other(k, sp);
     double sum = 0.0;
     const std::size_t from = k + 1 >= window ? k + 1 - window : 0;
     for (std::size_t j = from; j <= k; ++j) sum += feed ? rows[j].feed_psi : rows[j].rpm;
@@ -187,9 +187,9 @@ std::vector<Observation> Observe(const AnalysisSeries& series,
   std::vector<Observation> out;
   for (const State& state : states) {
     ObservationAccumulator window;
-    for (const SeriesRow& row : series.rows) {
-      if (row.time_s >= state.steady_from_s && row.time_s <= state.steady_to_s)
-        window.Add(sampler.Sample(row));
+    for (std::size_t m = 0; m < series.rows.size(); ++m) {
+      const double t = series.rows[m].time_s;
+      if (t >= state.steady_from_s && t <= state.steady_to_s) window.Add(sampler.Sample(m));
     }
     out.push_back(window.Finish(state, strata));
   }

@@ -14,24 +14,34 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
+constexpr int kEveryRock = -2;
+
+// The fit over the samples of rock `rock` (an index into Replay::rock_ids, or kEveryRock)
+// where both are known.
 ChannelFit Fit(const std::vector<double>& y,
                const std::vector<double>& y_hat,
-               const std::vector<std::size_t>& rows) {
+               const std::vector<int>& rocks,
+               int rock) {
   ChannelFit f;
+  const auto counted = [&](std::size_t k) {
+    return (rock == kEveryRock || rocks[k] == rock) && std::isfinite(y[k]) &&
+           std::isfinite(y_hat[k]);
+  };
   double mean = 0.0;
-  std::vector<std::size_t> both;
-  for (const std::size_t k : rows) {
-    if (std::isfinite(y[k]) && std::isfinite(y_hat[k])) both.push_back(k), mean += y[k];
+  std::size_t both = 0;
+  for (std::size_t k = 0; k < y.size(); ++k) {
+    if (counted(k)) ++both, mean += y[k];
   }
-  if (both.empty()) return {kNaN, kNaN, 0};
-  mean /= static_cast<double>(both.size());
+  if (both == 0) return {kNaN, kNaN, 0};
+  mean /= static_cast<double>(both);
   double error = 0.0, spread = 0.0;
-  for (const std::size_t k : both) {
+  for (std::size_t k = 0; k < y.size(); ++k) {
+    if (!counted(k)) continue;
     error += (y[k] - y_hat[k]) * (y[k] - y_hat[k]);
     spread += (y[k] - mean) * (y[k] - mean);
   }
-  f.samples = static_cast<int>(both.size());
-  f.rms_error = std::sqrt(error / static_cast<double>(both.size()));
+  f.samples = static_cast<int>(both);
+  f.rms_error = std::sqrt(error / static_cast<double>(both));
   f.fit_percent = spread > 0.0 ? 100.0 * (1.0 - std::sqrt(error / spread)) : kNaN;
   return f;
 }
@@ -90,19 +100,27 @@ Replay ReplayLog(const regression::AnalysisSeries& series,
   const int speed_sp = series.OtherColumn(acquisition::Quantity::kRotarySpeedSetpoint);
   r.used_feed_setpoint = feed_sp >= 0;
   r.used_speed_setpoint = speed_sp >= 0;
-  const auto input = [&](const regression::SeriesRow& row, int column, double measured) {
-    const double v = column >= 0 ? row.others[static_cast<std::size_t>(column)] : measured;
+  const auto input = [&](std::size_t m, int column, double measured) {
+    const double v = column >= 0 ? series.Other(m, column) : measured;
     return std::isfinite(v) ? v : 0.0;
   };
   sim::PlantSettings settings;
   const sim::Plant plant(model, strata, settings);
   const double first_depth = std::isfinite(rows.front().depth_ft) ? rows.front().depth_ft : 0.0;
-  sim::PlantState state =
-      plant.Initial(first_depth, input(rows.front(), speed_sp, rows.front().rpm),
-                    input(rows.front(), feed_sp, rows.front().feed_psi));
+  sim::PlantState state = plant.Initial(first_depth, input(0, speed_sp, rows.front().rpm),
+                                        input(0, feed_sp, rows.front().feed_psi));
   const int steps = static_cast<int>(std::lround(1.0 / (series.rate_hz * settings.step_s)));
+  // Every series is as long as the log's: reserved, so that none grows past it.
+  for (std::vector<double>* v : {&r.time_s, &r.depth_ft}) v->reserve(rows.size());
+  for (std::size_t c = 0; c < 4; ++c) {
+    r.recorded[c].reserve(rows.size());
+    if (c != kRate) r.simulated[c].reserve(rows.size());
+  }
+  r.rock.reserve(rows.size());
   std::vector<double> simulated_depth;
-  for (const regression::SeriesRow& row : rows) {
+  simulated_depth.reserve(rows.size());
+  for (std::size_t m = 0; m < rows.size(); ++m) {
+    const regression::SeriesRow& row = rows[m];
     r.time_s.push_back(row.time_s);
     r.depth_ft.push_back(row.depth_ft);
     const bool inside = row.depth_ft >= strata.top_ft() && row.depth_ft <= strata.bottom_ft();
@@ -122,7 +140,7 @@ Replay ReplayLog(const regression::AnalysisSeries& series,
     r.simulated[kRot].push_back(state.rot_psi);
     r.simulated[kRpm].push_back(state.speed_rpm);
     simulated_depth.push_back(state.depth_ft);
-    const sim::PlantInputs inputs{input(row, speed_sp, row.rpm), input(row, feed_sp, row.feed_psi),
+    const sim::PlantInputs inputs{input(m, speed_sp, row.rpm), input(m, feed_sp, row.feed_psi),
                                   row.on_bottom};
     for (int k = 0; k < steps; ++k) plant.Advance(state, inputs);
   }
@@ -132,25 +150,21 @@ Replay ReplayLog(const regression::AnalysisSeries& series,
       filters::FirLowPass(filters::kDepthFilterOrder, filters::kDepthFilterCutoffHz,
                           series.rate_hz),
       simulated_depth);
+  std::vector<double>().swap(simulated_depth);
   r.simulated[kRate].assign(rows.size(), kNaN);
   for (std::size_t k = 1; k < rows.size(); ++k)
     r.simulated[kRate][k] = (smooth[k] - smooth[k - 1]) * series.rate_hz * 3600.0;
 
-  std::vector<std::size_t> all(rows.size());
-  for (std::size_t k = 0; k < rows.size(); ++k) all[k] = k;
-  std::map<std::string, std::vector<std::size_t>> by_rock;
-  for (std::size_t k = 0; k < rows.size(); ++k) {
-    if (r.rock[k] >= 0) by_rock[r.RockAt(k)].push_back(k);
-  }
-  for (int c = 0; c < 4; ++c)
-    r.overall[static_cast<std::size_t>(c)] =
-        Fit(r.recorded[static_cast<std::size_t>(c)], r.simulated[static_cast<std::size_t>(c)], all);
-  for (const auto& [rock, ks] : by_rock) {
+  for (std::size_t c = 0; c < 4; ++c)
+    r.overall[c] = Fit(r.recorded[c], r.simulated[c], r.rock, kEveryRock);
+  // Each rock met, by name.
+  std::map<std::string, int> by_name;
+  for (std::size_t i = 0; i < r.rock_ids.size(); ++i) by_name[r.rock_ids[i]] = static_cast<int>(i);
+  for (const auto& [name, rock] : by_name) {
     RockFit f;
-    f.rock = rock;
-    for (int c = 0; c < 4; ++c)
-      f.channels[static_cast<std::size_t>(c)] = Fit(r.recorded[static_cast<std::size_t>(c)],
-                                                    r.simulated[static_cast<std::size_t>(c)], ks);
+    f.rock = name;
+    for (std::size_t c = 0; c < 4; ++c)
+      f.channels[c] = Fit(r.recorded[c], r.simulated[c], r.rock, rock);
     r.per_rock.push_back(f);
   }
   for (const Channel c : {kFeed, kRot, kRpm, kRate}) {

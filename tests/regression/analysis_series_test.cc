@@ -91,9 +91,9 @@ TEST(AnalysisSeries, OthersKeepsOnlyTheNamedChannels) {
   ASSERT_EQ(some.rows.size(), all.rows.size());
   std::size_t unknown = 0;
   for (std::size_t m = 0; m < all.rows.size(); ++m) {
-    ASSERT_EQ(some.rows[m].others.size(), 1u);
-    const double a = all.rows[m].others[static_cast<std::size_t>(from)];
-    const double b = some.rows[m].others[0];
+    ASSERT_EQ(some.OthersOf(m).size(), 1u);
+    const double a = all.Other(m, from);
+    const double b = some.Other(m, 0);
     if (std::isnan(a)) {
       ++unknown;
       EXPECT_TRUE(std::isnan(b)) << m;

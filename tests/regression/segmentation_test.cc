@@ -18,12 +18,20 @@ namespace {
 
 // The series as a log without set-point channels would give it.
 AnalysisSeries WithoutSetPoints(AnalysisSeries series) {
-  for (std::size_t c = series.other_names.size(); c-- > 0;) {
+  const std::size_t width = series.other_names.size();
+  std::vector<double> others;
+  for (std::size_t m = 0; m < series.rows.size(); ++m) {
+    for (std::size_t c = 0; c < width; ++c) {
+      if (series.other_names[c].find("setpoint") == std::string::npos)
+        others.push_back(series.others[m * width + c]);
+    }
+  }
+  series.others = std::move(others);
+  for (std::size_t c = width; c-- > 0;) {
     if (series.other_names[c].find("setpoint") == std::string::npos) continue;
     const auto at = static_cast<long>(c);
     series.other_names.erase(series.other_names.begin() + at);
     series.other_quantities.erase(series.other_quantities.begin() + at);
-    for (SeriesRow& row : series.rows) row.others.erase(row.others.begin() + at);
   }
   return series;
 }
