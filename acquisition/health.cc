@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstddef>
 #include <string>
 
 #include "core/settings_check.h"
@@ -94,9 +95,10 @@ template <std::size_t L>
       const double flat_start =
           run.last_changed == ChannelHealth::kNoChange ? run.flat_start : index[run.last_changed];
       if (index[done + kChunk - 1] - flat_start >= constants.flat_min) break;
-      for (std::size_t j = kChunk; j-- > 0;) {
-        if (values[done + j] != values[done + j - 1]) {
-          run.last_changed = done + j;
+      const double* chunk = values + done;
+      for (std::ptrdiff_t j = kChunk - 1; j >= 0; --j) {  // signed: chunk[-1] is the one before
+        if (chunk[j] != chunk[j - 1]) {
+          run.last_changed = done + static_cast<std::size_t>(j);
           break;
         }
       }

@@ -234,8 +234,10 @@ bool RecordingReader::Next(Block& block, std::size_t frames) {
   for (std::size_t c = 0; c < outputs_.size(); ++c) block.channels[c].resize(got);
   // In tiles of frames that stay in the first-level cache, a channel at a time within the
   // tile: each output is written in runs, not one value in every stream in turn, and its
-  // health is judged on the tile while the tile is still in the cache.
-  constexpr std::size_t kTile = 256;
+  // health is judged on the tile while the tile is still in the cache. A tile is one frame
+  // more than a whole number of the health watch's chunks: it judges a call's first sample
+  // alone (the one before is not in the call), and the rest in chunks.
+  constexpr std::size_t kTile = 32 * ChannelHealth::kChunk + 1;
   std::array<double, kTile> normalised;
   for (std::size_t first = 0; first < got; first += kTile) {
     const std::size_t count = std::min(got - first, kTile);
@@ -245,12 +247,14 @@ bool RecordingReader::Next(Block& block, std::size_t frames) {
       const double* in =
           raw_.data() + first * width + static_cast<std::size_t>(input.source_column);
       double* value = block.channels[c].data() + first;
-      if (!minus && input.affine) {
+      if (!minus && input.affine && !watch_health_) {
         for (std::size_t k = 0; k < count; ++k)
           value[k] = input.scale * in[k * width] + input.shift;
-        if (watch_health_) {
-          for (std::size_t k = 0; k < count; ++k)
-            normalised[k] = in[k * width] * input.normalised_per_raw;
+      } else if (!minus && input.affine) {
+        for (std::size_t k = 0; k < count; ++k) {
+          const double raw = in[k * width];
+          value[k] = input.scale * raw + input.shift;
+          normalised[k] = raw * input.normalised_per_raw;
         }
       } else {
         for (std::size_t k = 0; k < count; ++k) {
