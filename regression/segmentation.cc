@@ -187,9 +187,13 @@ std::vector<Observation> Observe(const AnalysisSeries& series,
   std::vector<Observation> out;
   for (const State& state : states) {
     ObservationAccumulator window;
-    for (std::size_t m = 0; m < series.rows.size(); ++m) {
-      const double t = series.rows[m].time_s;
-      if (t >= state.steady_from_s && t <= state.steady_to_s) window.Add(sampler.Sample(m));
+    // The rows are in time order: the state's are one run of them, found by bisection.
+    const auto first =
+        std::lower_bound(series.rows.begin(), series.rows.end(), state.steady_from_s,
+                         [](const SeriesRow& row, double t) { return row.time_s < t; });
+    for (auto m = static_cast<std::size_t>(first - series.rows.begin());
+         m < series.rows.size() && series.rows[m].time_s <= state.steady_to_s; ++m) {
+      window.Add(sampler.Sample(m));
     }
     out.push_back(window.Finish(state, strata));
   }
