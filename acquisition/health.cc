@@ -1,7 +1,6 @@
 #include "acquisition/health.h"
 
 #include <algorithm>
-#include <bit>
 #include <cmath>
 #include <cstddef>
 #include <string>

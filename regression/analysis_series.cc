@@ -290,9 +290,9 @@ AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
   for (std::size_t c = 0; c < channels; ++c) {
     if (!kept[c]) continue;
     for (const acquisition::InvalidSpan& span : reader.health()[c].spans()) {
-      for (std::size_t m = 0; m < series.rows.size(); ++m) {
-        const double t = series.rows[m].time_s;
-        if (t >= span.start_s && t <= span.end_s) series.others[m * width + other] = kNaN;
+      for (std::size_t m = series.FirstRowFrom(span.start_s);
+           m < series.rows.size() && series.rows[m].time_s <= span.end_s; ++m) {
+        series.others[m * width + other] = kNaN;
       }
     }
     ++other;
@@ -311,6 +311,13 @@ int AnalysisSeries::OtherColumn(acquisition::Quantity quantity) const {
 std::span<const double> AnalysisSeries::OthersOf(std::size_t m) const {
   const std::size_t width = other_names.size();
   return std::span<const double>(others).subspan(m * width, width);
+}
+
+std::size_t AnalysisSeries::FirstRowFrom(double time_s) const {
+  const auto first =
+      std::lower_bound(rows.begin(), rows.end(), time_s,
+                       [](const SeriesRow& row, double t) { return row.time_s < t; });
+  return static_cast<std::size_t>(first - rows.begin());
 }
 
 double AnalysisSeries::Other(std::size_t m, int column) const {

@@ -72,6 +72,9 @@ struct AnalysisSeries {
   // Row m's other channels, and one of them (NaN for column -1).
   std::span<const double> OthersOf(std::size_t m) const;
   double Other(std::size_t m, int column) const;
+  // The first row at or after `time_s` (rows.size() when none), by bisection: the rows are
+  // in time order.
+  std::size_t FirstRowFrom(double time_s) const;
 };
 
 // A series row as an observation sample: the vibration axes' window RMS and the bailing

@@ -187,11 +187,7 @@ std::vector<Observation> Observe(const AnalysisSeries& series,
   std::vector<Observation> out;
   for (const State& state : states) {
     ObservationAccumulator window;
-    // The rows are in time order: the state's are one run of them, found by bisection.
-    const auto first =
-        std::lower_bound(series.rows.begin(), series.rows.end(), state.steady_from_s,
-                         [](const SeriesRow& row, double t) { return row.time_s < t; });
-    for (auto m = static_cast<std::size_t>(first - series.rows.begin());
+    for (std::size_t m = series.FirstRowFrom(state.steady_from_s);
          m < series.rows.size() && series.rows[m].time_s <= state.steady_to_s; ++m) {
       window.Add(sampler.Sample(m));
     }
