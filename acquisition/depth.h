@@ -1,7 +1,10 @@
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -55,13 +58,35 @@ class RunningMean {
  public:
   explicit RunningMean(std::size_t samples);
   // The mean including `value`; a non-finite value is returned as it is and not added.
-  double Add(double value);
+  double Add(double value) {
+    if (!std::isfinite(value) || window_.size() == 1) return value;
+    // The change is added, not the value and then the one it replaces: one addition per
+    // sample waits on the last.
+    const double replaced = filled_ == window_.size() ? window_[next_] : 0.0;
+    window_[next_] = value;
+    sum_ += value - replaced;
+    filled_ = std::min(filled_ + 1, window_.size());
+    if (++next_ == window_.size()) Wrap();
+    return filled_ == window_.size() ? sum_ * per_full_window_
+                                     : sum_ / static_cast<double>(filled_);
+  }
 
  private:
+  // Back to the window's start, the sum recomputed so rounding does not accumulate over hours.
+  void Wrap();
+
   std::vector<double> window_;  // ring buffer of the last values
+  double per_full_window_;      // 1 / the window's length
   std::size_t next_ = 0;
   std::size_t filled_ = 0;
   double sum_ = 0.0;
+};
+
+// Where a tracker's block form writes: one value per sample of the block, from its first.
+struct DepthColumns {
+  std::span<double> bit_depth_ft;
+  std::span<double> hole_depth_ft;
+  std::vector<bool>* on_bottom;
 };
 
 // Hole depth from the head position (section 4.2, Depth): the string potentiometer gives the
@@ -77,21 +102,33 @@ class DepthTracker {
   DepthTracker(const RigFacts& rig, double sample_rate_hz, DepthSettings settings = {});
 
   DepthSample Add(double head_travel_ft, double index);
+  // Add over a block's samples, in one call: the same samples.
+  void AddBlock(std::span<const double> head_travel_ft,
+                std::span<const double> index,
+                DepthColumns out);
   const std::vector<RodChange>& rod_changes() const { return rod_changes_; }
 
  private:
+  // What the tracker knows between samples.
+  struct State {
+    double offset_ft = 0.0;
+    int rods = 1;
+    bool started = false;
+    bool changing_rod = false;
+    double deepest_travel_ft = 0.0;  // head travel at the deepest point since the last change
+    double deepest_index = 0.0;
+    double highest_travel_ft = 0.0;  // during a rod change
+    double hole_depth_ft = 0.0;
+    double rest_depth_ft = 0.0;  // where the bit rests during a rod change
+  };
+  // One sample on `state`: Add's and AddBlock's, the block's state held apart from the
+  // tracker's so that it stays in registers.
+  DepthSample Step(State& state, double raw_travel_ft, double index);
+
   RigFacts rig_;
   DepthSettings settings_;
   RunningMean smoothing_;
-  double offset_ft_;
-  int rods_;
-  bool started_ = false;
-  bool changing_rod_ = false;
-  double deepest_travel_ft_ = 0.0;  // head travel at the deepest point since the last change
-  double deepest_index_ = 0.0;
-  double highest_travel_ft_ = 0.0;  // during a rod change
-  double hole_depth_ft_ = 0.0;
-  double rest_depth_ft_ = 0.0;  // where the bit rests during a rod change
+  State state_;
   std::vector<RodChange> rod_changes_;
 };
 
@@ -119,6 +156,11 @@ class LoggedDepthTracker {
   LoggedDepthTracker(DepthSource source, double sample_rate_hz, DepthSettings settings = {});
 
   DepthSample Add(double value, double index, double rpm);
+  // Add over a block's samples, in one call; `rpm` empty where the rotary speed is unknown.
+  void AddBlock(std::span<const double> value,
+                std::span<const double> index,
+                std::span<const double> rpm,
+                DepthColumns out);
 
  private:
   DepthSource source_;

@@ -10,12 +10,6 @@
 #include "core/settings_check.h"
 
 namespace drillkit::acquisition {
-namespace {
-
-constexpr double kUnknownRpm = std::numeric_limits<double>::quiet_NaN();
-
-}  // namespace
-
 RecordingReader::RecordingReader(const std::string& recording_path,
                                  const ChannelMap& map,
                                  const std::string& map_path,
@@ -290,15 +284,16 @@ bool RecordingReader::Next(Block& block, std::size_t frames) {
     block.on_bottom.resize(got);
     const std::vector<double>& from = block.channels[static_cast<std::size_t>(depth_channel_)];
     const bool head = depth_source_ == DepthSource::kHeadPosition;
-    const std::vector<double>* rpm =
-        speed_channel_ >= 0 ? &block.channels[static_cast<std::size_t>(speed_channel_)] : nullptr;
-    for (std::size_t k = 0; k < got; ++k) {
-      const DepthSample d =
-          head ? depth_.Add(from[k], block.index[k])
-               : logged_depth_.Add(from[k], block.index[k], rpm ? (*rpm)[k] : kUnknownRpm);
-      block.bit_depth_ft[k] = d.bit_depth_ft;
-      block.hole_depth_ft[k] = d.hole_depth_ft;
-      block.on_bottom[k] = d.on_bottom;
+    const DepthColumns out{block.bit_depth_ft, block.hole_depth_ft, &block.on_bottom};
+    if (head) {
+      depth_.AddBlock(from, block.index, out);
+    } else {
+      logged_depth_.AddBlock(
+          from, block.index,
+          speed_channel_ >= 0
+              ? std::span<const double>(block.channels[static_cast<std::size_t>(speed_channel_)])
+              : std::span<const double>(),
+          out);
     }
   }
   samples_read_ += static_cast<std::int64_t>(got);

@@ -25,6 +25,7 @@
 #include "bench/bench_support.h"
 #include "bench/long_log.h"
 #include "core/simd.h"
+#include "core/sums.h"
 #include "filters/decimator.h"
 #include "filters/fir.h"
 #include "filters/iir.h"
@@ -54,17 +55,6 @@ struct ChannelRun {
   double checksum = 0.0;  // the sum of the rate outputs and of the FIR outputs, as the peer's
   double chain_s = 0.0;   // time in the filters, the blocks' generation left out
 };
-
-// Four partial sums, as NumPy's pairwise sum does not wait on one running total either.
-double Sum(const std::vector<double>& v) {
-  double s[4] = {};
-  std::size_t k = 0;
-  for (; k + 4 <= v.size(); k += 4) {
-    for (std::size_t j = 0; j < 4; ++j) s[j] += v[k + j];
-  }
-  for (; k < v.size(); ++k) s[0] += v[k];
-  return (s[0] + s[1]) + (s[2] + s[3]);
-}
 
 // One channel through the chain in `kernels`, streamed in blocks.
 ChannelRun RunChannel(std::size_t c,
@@ -101,7 +91,7 @@ ChannelRun RunChannel(std::size_t c,
       }
       if (first) rate[0] = 0.0;
       first = false;
-      run.checksum += Sum(rate) + Sum(smooth);
+      run.checksum += drillkit::SumOf(rate) + drillkit::SumOf(smooth);
     }
     run.chain_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }

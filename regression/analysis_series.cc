@@ -8,6 +8,7 @@
 #include "core/error.h"
 #include "core/number_format.h"
 #include "core/settings_check.h"
+#include "core/sums.h"
 #include "filters/fir.h"
 #include "filters/multichannel_decimator.h"
 #include "filters/resampler.h"
@@ -23,6 +24,13 @@ constexpr double kLowestRateHz = 0.2;
 // The 2-pole Butterworth anti-alias filter's step response stays within 1 % of its level
 // after 4.6 / (zeta omega_c) = 1.04 periods of its cut-off; this many are allowed.
 constexpr double kSettleCycles = 2.0;
+
+// Whether every value is finite: x * 0 is 0 for a finite x and NaN for an infinite or NaN
+// one, so their sum is 0 only when every x is finite. std::all_of would compare one value
+// at a time; the sum's four running sums are vectorised.
+bool AllFinite(std::span<const double> values) {
+  return SumOf(values, [](double x) { return x * 0.0; }) == 0.0;
+}
 
 }  // namespace
 
@@ -199,10 +207,10 @@ AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
     for (std::size_t c = 0; c < channels; ++c) {
       const std::vector<double>& v = block.channels[c];
       const bool rms = vibration[c];
+      const auto square = [](double x) { return x * x; };
       int settle = settle_left[c];
       bool window = window_unknown[c];
-      const bool all_known =
-          settle == 0 && std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
+      const bool all_known = settle == 0 && AllFinite(v);
       const auto judge = [&](std::size_t from, std::size_t to) {  // [from, to)
         if (all_known) return;
         for (std::size_t k = from; k < to; ++k) {
@@ -218,7 +226,7 @@ AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
         unknown[c].push_back(window);
         window = false;
         if (rms) {
-          for (std::size_t k = from; k <= closes[i]; ++k) sum += v[k] * v[k];
+          sum += SumOf(std::span(v).subspan(from, closes[i] + 1 - from), square);
           decimated[c].push_back(std::sqrt(sum / static_cast<double>(close_samples[i])));
           sum = 0.0;
         }
@@ -227,7 +235,7 @@ AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
       // The samples after the block's last close open the next window.
       judge(from, v.size());
       if (rms) {
-        for (std::size_t k = from; k < v.size(); ++k) sum += v[k] * v[k];
+        sum += SumOf(std::span(v).subspan(from), square);
       }
       settle_left[c] = settle;
       window_unknown[c] = window;

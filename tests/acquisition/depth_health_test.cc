@@ -62,6 +62,99 @@ TEST(DepthTracker, InitialRodsAndDeckSetTheOffset) {
   EXPECT_EQ(tracker.Add(std::numeric_limits<double>::quiet_NaN(), 0.1).rods, 3);
 }
 
+// The mean of the last w of the values 1, 2, 3, ...: at sample n (from 1) it is
+// (n + 1) / 2 until the window fills, then n - (w - 1) / 2, through many wraps of its ring.
+TEST(RunningMean, IsTheBoxcarMeanThroughItsWraps) {
+  constexpr std::size_t kWindow = 7;
+  RunningMean mean(kWindow);
+  for (std::size_t n = 1; n <= 20 * kWindow + 3; ++n) {
+    const double expected = n < kWindow ? (static_cast<double>(n) + 1.0) / 2.0
+                                        : static_cast<double>(n) - (kWindow - 1.0) / 2.0;
+    // Sums of whole numbers are exact; the division (or product by 1 / w) rounds once.
+    EXPECT_NEAR(mean.Add(static_cast<double>(n)), expected, 1e-12 * expected) << n;
+  }
+  EXPECT_TRUE(std::isnan(mean.Add(std::numeric_limits<double>::quiet_NaN())));
+  EXPECT_NEAR(mean.Add(20.0 * kWindow + 4.0), 20.0 * kWindow + 4.0 - 3.0, 1e-12);  // NaN not added
+}
+
+// Gives `samples` samples to a tracker's block form in blocks of uneven length (1, 1 + step,
+// 1 + 2 step, ...) and expects each sample's depth to be exactly what `add(k)` gives sample
+// by sample. block(first, length, out) adds samples [first, first + length).
+template <typename AddBlock, typename Add>
+void ExpectBlocksGiveWhatAddGives(std::size_t samples, std::size_t step, AddBlock block, Add add) {
+  std::vector<double> bit(samples);
+  std::vector<double> hole(samples);
+  std::vector<bool> on_bottom;
+  for (std::size_t first = 0, length = 1; first < samples; first += length, length += step) {
+    length = std::min(length, samples - first);
+    on_bottom.resize(length);
+    block(first, length,
+          DepthColumns{std::span(bit).subspan(first, length),
+                       std::span(hole).subspan(first, length), &on_bottom});
+    for (std::size_t k = first; k < first + length; ++k) {
+      const DepthSample d = add(k);
+      ASSERT_EQ(d.bit_depth_ft, bit[k]) << k;
+      ASSERT_EQ(d.hole_depth_ft, hole[k]) << k;
+      ASSERT_EQ(d.on_bottom, on_bottom[k - first]) << k;
+    }
+  }
+}
+
+// A head trajectory at 100 Hz (smoothed over 50 samples) through a pull-back, a gap and a
+// rod change: the block form gives each sample what Add gives it, and the same rod change.
+TEST(DepthTracker, BlocksGiveWhatAddGivesSampleBySample) {
+  RigFacts rig;
+  rig.rod_length_ft = 35.0;
+  std::vector<double> travel;
+  for (double x = 0.0; x < 20.0; x += 0.01) travel.push_back(x);
+  for (double x = 20.0; x > 18.0; x -= 0.05) travel.push_back(x);
+  for (int k = 0; k < 30; ++k) travel.push_back(std::numeric_limits<double>::quiet_NaN());
+  for (double x = 18.0; x < 35.0; x += 0.01) travel.push_back(x);
+  for (double x = 34.9; x > 0.0; x -= 0.1) travel.push_back(x);
+  for (double x = 0.0; x < 5.0; x += 0.01) travel.push_back(x);
+  std::vector<double> index(travel.size());
+  for (std::size_t k = 0; k < index.size(); ++k) index[k] = 0.01 * static_cast<double>(k);
+  DepthTracker one(rig, 100.0);
+  DepthTracker blocks(rig, 100.0);
+  ExpectBlocksGiveWhatAddGives(
+      travel.size(), 37,
+      [&](std::size_t first, std::size_t length, const DepthColumns& out) {
+        blocks.AddBlock(std::span(travel).subspan(first, length),
+                        std::span(index).subspan(first, length), out);
+      },
+      [&](std::size_t k) { return one.Add(travel[k], index[k]); });
+  ASSERT_EQ(blocks.rod_changes().size(), 1u);
+  EXPECT_EQ(one.rod_changes().size(), 1u);
+  EXPECT_EQ(blocks.rod_changes()[0].end_s, one.rod_changes()[0].end_s);
+}
+
+// The same of a logger's depth (with and without a rotary speed) and of a penetration rate.
+TEST(LoggedDepthTracker, BlocksGiveWhatAddGivesSampleBySample) {
+  constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> value;
+  std::vector<double> rpm;
+  for (int k = 0; k < 3000; ++k) {
+    value.push_back(k % 700 == 0 ? kUnknown : 0.001 * k - 0.4 * std::sin(0.01 * k));
+    rpm.push_back(k % 500 < 100 ? 0.0 : 60.0);
+  }
+  std::vector<double> index(value.size());
+  for (std::size_t k = 0; k < index.size(); ++k) index[k] = 0.01 * static_cast<double>(k);
+  for (const DepthSource source : {DepthSource::kLoggedDepth, DepthSource::kPenetrationRate}) {
+    for (const bool with_rpm : {true, false}) {
+      LoggedDepthTracker one(source, 100.0);
+      LoggedDepthTracker blocks(source, 100.0);
+      ExpectBlocksGiveWhatAddGives(
+          value.size(), 53,
+          [&](std::size_t first, std::size_t length, const DepthColumns& out) {
+            blocks.AddBlock(
+                std::span(value).subspan(first, length), std::span(index).subspan(first, length),
+                with_rpm ? std::span(rpm).subspan(first, length) : std::span<double>(), out);
+          },
+          [&](std::size_t k) { return one.Add(value[k], index[k], with_rpm ? rpm[k] : kUnknown); });
+    }
+  }
+}
+
 // A logger's bit depth at 1 Hz: down 1 ft in 10 s, lifted 0.5 ft and lowered again, then a
 // sampler driven 1 ft below the bit without rotation, which the auger then drills through.
 TEST(LoggedDepthTracker, PullBacksToldAndOnlyATurningBitDeepensTheHole) {
