@@ -1,8 +1,10 @@
 #include "acquisition/health.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <string>
 
 #include "core/settings_check.h"
@@ -25,21 +27,23 @@ using ChunkBlock = ChannelHealth::ChunkBlock;
 // none. A chunk with a larger jump goes through the scalar rules, which judge it exactly.
 // The typical jump after the chunk is the recurrence's closed form, (1 - w)^8 t + sum_j
 // w (1 - w)^(7-j) a_j: from chunk to chunk only one multiply-add waits on the one before.
-// `repeats` says whether no sample, some or all repeat the one before (for the flat runs).
-enum Repeats { kNoRepeat, kSomeRepeat, kAllRepeat };
+// `changed` gets bit j set where sample j differs from the one before (for the flat runs),
+// so that the chunk loop finds the last change without a branch on the data.
+static_assert(kChunk == 8, "a chunk's changes are the 8 bits of a byte");
 template <std::size_t L>
 [[gnu::always_inline]] inline bool OrdinaryChunk(const ChunkConstants& constants,
                                                  const double* values,
                                                  const double* normalised,
                                                  double bound,
                                                  double* share,
-                                                 Repeats* repeats) {
+                                                 unsigned* changed) {
   using Lanes = Vector<L>;
   using Mask = drillkit::Mask<L>;
   constexpr long long kMagnitude = 0x7fffffffffffffff;
+  Mask lane_bits;
+  for (std::size_t i = 0; i < L; ++i) lane_bits[i] = 1LL << i;
   Mask all = ~Mask{};
-  Mask zeros{};
-  Mask all_zero = ~Mask{};
+  Mask changes{};
   Lanes shares{};
   for (std::size_t h = 0; h < kChunk; h += L) {
     Lanes x, before, norm, weight;
@@ -53,15 +57,13 @@ template <std::size_t L>
     all &= (x - x == 0.0) & (norm_size < constants.clip) & (zero | (size >= constants.quantum)) &
            (size <= bound);
     shares += weight * size;
-    zeros |= zero;
-    all_zero &= zero;
+    changes |= ~zero & (lane_bits << h);
   }
-  long long every = -1, any = 0, each = -1;
+  long long every = -1, bits = 0;
   double sum = 0.0;
-  for (std::size_t i = 0; i < L; ++i)
-    every &= all[i], any |= zeros[i], each &= all_zero[i], sum += shares[i];
+  for (std::size_t i = 0; i < L; ++i) every &= all[i], bits |= changes[i], sum += shares[i];
   *share = sum;
-  *repeats = each != 0 ? kAllRepeat : any != 0 ? kSomeRepeat : kNoRepeat;
+  *changed = static_cast<unsigned>(bits);
   return every != 0;
 }
 
@@ -82,27 +84,23 @@ template <std::size_t L>
     const double bound =
         constants.spike_factor * std::max(constants.keep_chunk * typical, constants.quantum);
     double share = 0.0;
-    Repeats repeats = kNoRepeat;
-    if (!OrdinaryChunk<L>(constants, values + done, normalised + done, bound, &share, &repeats))
+    unsigned changed = 0;
+    if (!OrdinaryChunk<L>(constants, values + done, normalised + done, bound, &share, &changed))
       break;
     if (run.flat_reported) {
       // A flat run already reported goes on while nothing changes.
-      if (repeats != kAllRepeat) break;
-    } else if (repeats != kNoRepeat) {
-      // The flat run before the chunk must not reach flat_min_s inside it; then it is the
-      // last changed sample's, or goes on through the chunk.
+      if (changed != 0) break;
+    } else {
+      // The flat run before the chunk must not reach flat_min_s inside it (a chunk whose
+      // first sample changes ends it before; judging it anyway only sends the chunk to the
+      // exact scalar rules); then it is the last changed sample's, or goes on.
       const double flat_start =
           run.last_changed == ChannelHealth::kNoChange ? run.flat_start : index[run.last_changed];
       if (index[done + kChunk - 1] - flat_start >= constants.flat_min) break;
-      const double* chunk = values + done;
-      for (std::ptrdiff_t j = kChunk - 1; j >= 0; --j) {  // signed: chunk[-1] is the one before
-        if (chunk[j] != chunk[j - 1]) {
-          run.last_changed = done + static_cast<std::size_t>(j);
-          break;
-        }
-      }
-    } else {
-      run.last_changed = done + kChunk - 1;
+      const std::size_t last =
+          done + kChunk - 1 -
+          static_cast<std::size_t>(std::countl_zero(static_cast<std::uint8_t>(changed)));
+      run.last_changed = changed != 0 ? last : run.last_changed;
     }
     typical = constants.keep_chunk * typical + share;
   }
