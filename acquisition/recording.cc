@@ -170,7 +170,7 @@ void RecordingReader::DecoderLoop() {
     std::size_t got = 0;
     std::exception_ptr error;
     try {
-      got = source_->Read(frames, next_raw_, next_index_);
+      got = source_->ReadRaw(frames, next_raw_);
     } catch (...) {
       error = std::current_exception();
     }
@@ -205,10 +205,9 @@ bool RecordingReader::Next(Block& block, std::size_t frames) {
       if (decode_error_) std::rethrow_exception(std::exchange(decode_error_, nullptr));
       got = decoded_frames_;
       std::swap(raw_, next_raw_);
-      std::swap(raw_index_, next_index_);
     } else {
       lock.unlock();
-      got = source_->Read(frames, raw_, raw_index_);
+      got = source_->ReadRaw(frames, raw_);
       lock.lock();
     }
     if (got > 0) {
@@ -218,12 +217,12 @@ bool RecordingReader::Next(Block& block, std::size_t frames) {
       wake_.notify_all();
     }
   } else {
-    got = source_->Read(frames, raw_, raw_index_);
+    got = source_->ReadRaw(frames, raw_);
   }
   if (got == 0) return false;
   const std::size_t width = static_cast<std::size_t>(source_->info().channels);
   block.first_sample = samples_read_;
-  block.index = raw_index_;
+  block.index = raw_.index;
   block.channels.resize(outputs_.size());
   for (std::size_t c = 0; c < outputs_.size(); ++c) block.channels[c].resize(got);
   // In tiles of frames that stay in the first-level cache, a channel at a time within the
@@ -233,43 +232,52 @@ bool RecordingReader::Next(Block& block, std::size_t frames) {
   // alone (the one before is not in the call), and the rest in chunks.
   constexpr std::size_t kTile = 32 * ChannelHealth::kChunk + 1;
   std::array<double, kTile> normalised;
-  for (std::size_t first = 0; first < got; first += kTile) {
-    const std::size_t count = std::min(got - first, kTile);
-    for (std::size_t c = 0; c < outputs_.size(); ++c) {
-      const Input& input = inputs_[c];
-      const std::optional<Input>& minus = minus_inputs_[c];
-      const double* in =
-          raw_.data() + first * width + static_cast<std::size_t>(input.source_column);
-      double* value = block.channels[c].data() + first;
-      if (!minus && input.affine && !watch_health_) {
-        for (std::size_t k = 0; k < count; ++k)
-          value[k] = input.scale * in[k * width] + input.shift;
-      } else if (!minus && input.affine) {
-        for (std::size_t k = 0; k < count; ++k) {
-          const double raw = in[k * width];
-          value[k] = input.scale * raw + input.shift;
-          normalised[k] = raw * input.normalised_per_raw;
-        }
-      } else {
-        for (std::size_t k = 0; k < count; ++k) {
-          const double raw = in[k * width];
-          value[k] = Calibrate(input, raw);
-          normalised[k] = raw * input.normalised_per_raw;
-          if (minus) {
-            const double raw_out =
-                raw_[(first + k) * width + static_cast<std::size_t>(minus->source_column)];
-            value[k] -= Calibrate(*minus, raw_out);
-            normalised[k] =
-                std::max(std::abs(normalised[k]), std::abs(raw_out * minus->normalised_per_raw));
+  // The raw frames as doubles or as 16-bit counts (each `per_raw` times its double).
+  const auto calibrate = [&]<typename Raw>(const std::vector<Raw>& frames, double per_raw) {
+    for (std::size_t first = 0; first < got; first += kTile) {
+      const std::size_t count = std::min(got - first, kTile);
+      for (std::size_t c = 0; c < outputs_.size(); ++c) {
+        const Input& input = inputs_[c];
+        const std::optional<Input>& minus = minus_inputs_[c];
+        const Raw* in =
+            frames.data() + first * width + static_cast<std::size_t>(input.source_column);
+        double* value = block.channels[c].data() + first;
+        if (!minus && input.affine && !watch_health_) {
+          for (std::size_t k = 0; k < count; ++k)
+            value[k] = input.scale * (per_raw * in[k * width]) + input.shift;
+        } else if (!minus && input.affine) {
+          for (std::size_t k = 0; k < count; ++k) {
+            const double raw = per_raw * in[k * width];
+            value[k] = input.scale * raw + input.shift;
+            normalised[k] = raw * input.normalised_per_raw;
+          }
+        } else {
+          for (std::size_t k = 0; k < count; ++k) {
+            const double raw = per_raw * in[k * width];
+            value[k] = Calibrate(input, raw);
+            normalised[k] = raw * input.normalised_per_raw;
+            if (minus) {
+              const double raw_out =
+                  per_raw *
+                  frames[(first + k) * width + static_cast<std::size_t>(minus->source_column)];
+              value[k] -= Calibrate(*minus, raw_out);
+              normalised[k] =
+                  std::max(std::abs(normalised[k]), std::abs(raw_out * minus->normalised_per_raw));
+            }
           }
         }
-      }
-      if (watch_health_) {
-        health_[c].AddBlock(std::span<const double>(value, count),
-                            std::span<const double>(normalised.data(), count),
-                            std::span<const double>(block.index).subspan(first, count));
+        if (watch_health_) {
+          health_[c].AddBlock(std::span<const double>(value, count),
+                              std::span<const double>(normalised.data(), count),
+                              std::span<const double>(block.index).subspan(first, count));
+        }
       }
     }
+  };
+  if (raw_.counts.empty()) {
+    calibrate(raw_.values, 1.0);
+  } else {
+    calibrate(raw_.counts, raw_.value_per_count);
   }
   // Gaps the source found so far: marked on every channel once.
   const auto& gaps = source_->gaps();

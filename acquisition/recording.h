@@ -121,8 +121,7 @@ class RecordingReader {
   LoggedDepthTracker logged_depth_;
   std::int64_t samples_read_ = 0;
   std::size_t gaps_marked_ = 0;
-  std::vector<double> raw_;
-  std::vector<double> raw_index_;
+  RawFrames raw_;
   // Sound files decode the next block on a second thread while this one is processed: one
   // decoder thread for the reader's life (a thread per block costs its stack's page faults).
   void StartDecoder();
@@ -132,13 +131,12 @@ class RecordingReader {
   std::mutex mutex_;
   std::condition_variable wake_;
   bool requested_ = false;  // a block has been asked for and not yet taken
-  bool decoded_ = false;    // it is ready in next_raw_ / next_index_
+  bool decoded_ = false;    // it is ready in next_raw_
   bool stopping_ = false;
   std::size_t request_frames_ = 0;
   std::size_t decoded_frames_ = 0;
   std::exception_ptr decode_error_;
-  std::vector<double> next_raw_;
-  std::vector<double> next_index_;
+  RawFrames next_raw_;
 };
 
 }  // namespace drillkit::acquisition

@@ -57,6 +57,11 @@ class SoundFileSource final : public SampleSource {
                            line + ")");
     }
     if (counts) sf_command(file_, SFC_SET_NORM_DOUBLE, nullptr, SF_FALSE);
+    // libsndfile gives a 16-bit sample as a double by multiplying its count by 1 / 0x8000
+    // when normalising, and by 1 when not (pcm.c, flac.c): a power of two, so the count
+    // times it is that double exactly.
+    sixteen_bit_ = (sf_info.format & SF_FORMAT_SUBMASK) == SF_FORMAT_PCM_16;
+    value_per_count_ = counts ? 1.0 : 1.0 / 0x8000;
     info_.format = FormatName(sf_info.format);
     info_.sample_rate_hz = sf_info.samplerate;
     info_.frames = sf_info.frames;
@@ -71,13 +76,30 @@ class SoundFileSource final : public SampleSource {
   std::size_t Read(std::size_t frames,
                    std::vector<double>& values,
                    std::vector<double>& index) override {
+    return ReadAs(frames, values, index, sf_readf_double);
+  }
+
+  std::size_t ReadRaw(std::size_t frames, RawFrames& raw) override {
+    if (!sixteen_bit_) return SampleSource::ReadRaw(frames, raw);
+    raw.values.clear();
+    raw.value_per_count = value_per_count_;
+    return ReadAs(frames, raw.counts, raw.index, sf_readf_short);
+  }
+
+ private:
+  // Up to `frames` frames into `samples` by `read` (sf_readf_double or sf_readf_short).
+  template <typename Sample>
+  std::size_t ReadAs(std::size_t frames,
+                     std::vector<Sample>& samples,
+                     std::vector<double>& index,
+                     sf_count_t (*read)(SNDFILE*, Sample*, sf_count_t)) {
     const std::int64_t wanted =
         std::min<std::int64_t>(static_cast<std::int64_t>(frames), info_.frames - position_);
-    values.resize(static_cast<std::size_t>(std::max<std::int64_t>(wanted, 0)) *
-                  static_cast<std::size_t>(info_.channels));
+    samples.resize(static_cast<std::size_t>(std::max<std::int64_t>(wanted, 0)) *
+                   static_cast<std::size_t>(info_.channels));
     index.clear();
     if (wanted <= 0) return 0;
-    const sf_count_t got = sf_readf_double(file_, values.data(), wanted);
+    const sf_count_t got = read(file_, samples.data(), wanted);
     if (got != wanted || sf_error(file_) != SF_ERR_NO_ERROR) {
       throw InputError(info_.path,
                        "sample " + std::to_string(position_ + std::max<sf_count_t>(got, 0)),
@@ -93,10 +115,11 @@ class SoundFileSource final : public SampleSource {
     return static_cast<std::size_t>(got);
   }
 
- private:
   SNDFILE* file_ = nullptr;
   SourceInfo info_;
   std::int64_t position_ = 0;
+  bool sixteen_bit_ = false;
+  double value_per_count_ = 1.0;
 };
 
 }  // namespace

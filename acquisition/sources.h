@@ -27,6 +27,16 @@ struct SourceInfo {
   std::string index_unit;
 };
 
+// Frames as a source read them: doubles, or a 16-bit sound file's counts as they are in the
+// file (a quarter of the bytes, which the reader's decoder thread hands to the thread that
+// calibrates them), each `value_per_count` times the double Read gives for it, exactly.
+struct RawFrames {
+  std::vector<double> values;        // frames x channels, where `counts` is empty
+  std::vector<std::int16_t> counts;  // frames x channels, of a 16-bit sound file
+  double value_per_count = 1.0;
+  std::vector<double> index;  // the time or depth of each frame
+};
+
 // A recording as raw frames: volts (normalised samples times nothing yet) or counts from
 // a sound file, or the numeric columns of a text export. Read in blocks, so memory does not
 // depend on the recording's length.
@@ -40,6 +50,11 @@ class SampleSource {
   virtual std::size_t Read(std::size_t frames,
                            std::vector<double>& values,
                            std::vector<double>& index) = 0;
+  // Read into `raw`: counts where the source holds 16-bit ones, else values.
+  virtual std::size_t ReadRaw(std::size_t frames, RawFrames& raw) {
+    raw.counts.clear();
+    return Read(frames, raw.values, raw.index);
+  }
   // Index spans with no data (text rows further apart than twice the nominal interval);
   // frames inside them hold NaN.
   const std::vector<std::pair<double, double>>& gaps() const { return gaps_; }

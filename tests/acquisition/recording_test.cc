@@ -2,8 +2,11 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <sndfile.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
@@ -11,6 +14,7 @@
 #include "acquisition/field_layout.h"
 #include "acquisition/instrument.h"
 #include "acquisition/recording_writer.h"
+#include "acquisition/sources.h"
 #include "core/error.h"
 #include "tests/test_support.h"
 
@@ -94,6 +98,57 @@ TEST_P(FormatRoundTrip, CalibratedValuesMatchTheSignal) {
 INSTANTIATE_TEST_SUITE_P(Containers,
                          FormatRoundTrip,
                          ::testing::Values(".flac", ".wav", ".w64", ".rf64", ".caf"));
+
+// Three channels of every 16-bit count (and a 24-bit file), written by libsndfile. ReadRaw
+// hands a 16-bit file's counts to the reader's thread that calibrates them: each count times
+// value_per_count must be the very double libsndfile's own sf_readf_double gives for it,
+// normalised or in counts, WAV and FLAC; a 24-bit file comes as doubles.
+TEST(SoundFileSource, SixteenBitCountsAreLibsndfilesDoublesExactly) {
+  const testing::TempDir dir;
+  constexpr int kChannels = 3;
+  constexpr sf_count_t kFrames = 65536;
+  std::vector<int> samples(kFrames * kChannels);
+  for (sf_count_t k = 0; k < kFrames; ++k) {
+    for (int c = 0; c < kChannels; ++c) {
+      samples[static_cast<std::size_t>(k * kChannels + c)] =
+          static_cast<int>((k * (2 * c + 1) + c * 7919) % 65536 - 32768) * 65536;  // 16 bits up
+    }
+  }
+  for (const int format : {SF_FORMAT_WAV | SF_FORMAT_PCM_16, SF_FORMAT_FLAC | SF_FORMAT_PCM_16,
+                           SF_FORMAT_WAV | SF_FORMAT_PCM_24}) {
+    const std::string path = (dir.path() / ("counts." + std::to_string(format) +
+                                            ((format & SF_FORMAT_FLAC) ? ".flac" : ".wav")))
+                                 .string();
+    SF_INFO info{};
+    info.samplerate = 1000;
+    info.channels = kChannels;
+    info.format = format;
+    SNDFILE* file = sf_open(path.c_str(), SFM_WRITE, &info);
+    ASSERT_NE(file, nullptr) << sf_strerror(nullptr);
+    ASSERT_EQ(sf_writef_int(file, samples.data(), kFrames), kFrames);
+    sf_close(file);
+    const bool sixteen = (format & SF_FORMAT_SUBMASK) == SF_FORMAT_PCM_16;
+    for (const bool counts : {false, true}) {
+      const auto doubles = OpenSoundFile(path, counts);
+      const auto raw_source = OpenSoundFile(path, counts);
+      std::vector<double> values, index;
+      RawFrames raw;
+      std::size_t frames = 0;
+      while (const std::size_t got = doubles->Read(5000, values, index)) {
+        ASSERT_EQ(raw_source->ReadRaw(5000, raw), got);
+        ASSERT_EQ(raw.counts.empty(), !sixteen);
+        ASSERT_EQ(raw.index, index);
+        for (std::size_t i = 0; i < values.size(); ++i) {
+          const double from_raw = sixteen ? raw.counts[i] * raw.value_per_count : raw.values[i];
+          ASSERT_EQ(std::bit_cast<std::uint64_t>(from_raw), std::bit_cast<std::uint64_t>(values[i]))
+              << path << " counts " << counts << " sample " << i;
+        }
+        frames += got;
+      }
+      EXPECT_EQ(frames, static_cast<std::size_t>(kFrames));
+    }
+  }
+}
 
 TEST(RecordingReader, BlockSizeDoesNotChangeTheValues) {
   const testing::TempDir dir;
