@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 
+#include "core/vector_exp.h"
 #include "fitting/levenberg_marquardt.h"
 #include "regression/fit_support.h"
 #include "regression/least_squares.h"
@@ -21,11 +22,11 @@ struct Slice {
   Eigen::Ref<const Eigen::ArrayXd> r, ln_w, ln_n, inverse_n, inverse_w2;
 };
 
-// e^x of every element in place, by libm's exp one at a time: glibc picks its FMA variant at
-// run time, which beats Eigen's SSE2 packet exp of the x86-64 baseline build (3.3 against
-// 5.3 ns an element on the BENCHMARKS.md machine).
+// e^x of every element in place, in the active target's vector lanes (core/vector_exp.h):
+// these are the fit's only transcendental evaluations of a row, and took a fifth of the
+// whole rock fit by libm one at a time.
 void ExpInPlace(Eigen::Ref<Eigen::ArrayXd> x) {
-  for (double& v : x) v = std::exp(v);
+  drillkit::ExpInPlace({x.data(), static_cast<std::size_t>(x.size())});
 }
 
 // Each law gives f = R(W, N; q) for a slice's observations and, when `derivatives`, the

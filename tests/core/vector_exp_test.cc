@@ -1,0 +1,54 @@
+#include "core/vector_exp.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+namespace drillkit {
+namespace {
+
+// Against libm's exp (glibc's is within 1 ulp of e^x): 200,000 uniform x over the range the
+// lanes take, the ends of that range, and the values beyond it that libm itself gives (its
+// overflow, subnormals, 0, NaN and infinities, to the bit), on every target this CPU runs, at
+// lengths that leave every tail. Within 2 ulp: the Taylor remainder is below 5e-18 relative,
+// the rest is the rounding of 13 multiply-adds on a number of at most 1.5 and one product.
+TEST(ExpInPlace, IsLibmsExpWithinTwoUlpOnEveryTarget) {
+  std::mt19937_64 random(7);
+  std::uniform_real_distribution<double> uniform(-708.0, 709.0);
+  std::vector<double> x;
+  for (int k = 0; k < 200000; ++k) x.push_back(uniform(random));
+  for (const double edge : {-708.0, 709.0, 0.0, -0.0, 1e-300, -1e-300, 0.5, -0.5, 1.0, 700.3})
+    x.push_back(edge);
+  constexpr double kInfinity = std::numeric_limits<double>::infinity();
+  for (const double beyond : {-708.5, -720.0, -745.0, -746.0, 709.5, 709.78, 710.0, kInfinity,
+                              -kInfinity, std::numeric_limits<double>::quiet_NaN()})
+    x.push_back(beyond);
+  for (const SimdTarget target : SupportedSimdTargets()) {
+    for (const std::size_t length : {x.size(), x.size() - 1, x.size() - 3, std::size_t{5}}) {
+      std::vector<double> e(x.begin(), x.begin() + static_cast<long>(length));
+      ExpInPlace(e, target);
+      double worst_ulp = 0.0;
+      for (std::size_t k = 0; k < length; ++k) {
+        const double truth = std::exp(x[k]);
+        if (!(x[k] >= -708.0 && x[k] <= 709.0)) {
+          // libm's own, to the bit (NaN as NaN).
+          if (std::isnan(truth)) {
+            EXPECT_TRUE(std::isnan(e[k])) << x[k];
+          } else {
+            EXPECT_EQ(e[k], truth) << x[k];
+          }
+          continue;
+        }
+        const double ulp = std::nextafter(truth, kInfinity) - truth;
+        worst_ulp = std::max(worst_ulp, std::abs(e[k] - truth) / ulp);
+      }
+      EXPECT_LE(worst_ulp, 2.0) << SimdTargetName(target) << " length " << length;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace drillkit
