@@ -63,6 +63,9 @@ class ChannelHealth {
   void Mark(Problem problem, std::int64_t first, std::int64_t last, double start, double end);
 
   const std::vector<InvalidSpan>& spans() const { return spans_; }
+  // How far before the newest sample's index a span found later can begin: a flat run is
+  // found flat_min_s after it began (a spike one sample late, a gap at its first sample).
+  double look_back() const { return detect_flat_ ? settings_.flat_min_s : 0.0; }
   // Whether sample k is inside an invalid span found so far.
   bool IsInvalid(std::int64_t sample) const;
 

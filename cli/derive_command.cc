@@ -1,9 +1,13 @@
+#include <cmath>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <span>
 #include <string>
+#include <vector>
 
+#include "acquisition/channel_map.h"
 #include "acquisition/depth.h"
 #include "acquisition/quantity.h"
 #include "cli/commands.h"
@@ -26,60 +30,90 @@ struct DeriveOptions {
   UnitSystem units = UnitSystem::kDrillkit;
 };
 
-void WriteSeriesCsv(const regression::AnalysisSeries& series, std::ostream& out) {
-  out << "time_s,depth_ft,feed_psi,rpm,rot_psi,dist_psi,rate_ft_per_hr,rn_in_per_rev,on_bottom";
-  // Every column names its unit: the channel's name and drillkit's unit for its quantity.
-  for (std::size_t c = 0; c < series.other_names.size(); ++c) {
-    const std::string& name = series.other_names[c];
-    std::string unit(acquisition::InternalUnit(series.other_quantities[c]));
-    if (const auto slash = unit.find('/'); slash != std::string::npos) {
-      unit.replace(slash, 1, "_per_");  // ft/hr as rate_ft_per_hr is
+// Writes the series' rows as they are made, none kept.
+class SeriesCsvWriter final : public regression::SeriesConsumer {
+ public:
+  explicit SeriesCsvWriter(std::ostream& out) : out_(out) {}
+
+  void Begin(const regression::SeriesLayout& layout) override {
+    layout_ = layout;
+    out_ << "time_s,depth_ft,feed_psi,rpm,rot_psi,dist_psi,rate_ft_per_hr,rn_in_per_rev,on_bottom";
+    // Every column names its unit: the channel's name and drillkit's unit for its quantity.
+    for (std::size_t c = 0; c < layout.other_names.size(); ++c) {
+      const std::string& name = layout.other_names[c];
+      std::string unit(acquisition::InternalUnit(layout.other_quantities[c]));
+      if (const auto slash = unit.find('/'); slash != std::string::npos) {
+        unit.replace(slash, 1, "_per_");  // ft/hr as rate_ft_per_hr is
+      }
+      const bool named =
+          unit.empty() || (name.size() > unit.size() &&
+                           name.compare(name.size() - unit.size(), unit.size(), unit) == 0);
+      out_ << ',' << CsvField(named ? name : name + "_" + unit);
     }
-    const bool named =
-        unit.empty() || (name.size() > unit.size() &&
-                         name.compare(name.size() - unit.size(), unit.size(), unit) == 0);
-    out << ',' << CsvField(named ? name : name + "_" + unit);
+    out_ << '\n' << std::setprecision(8);
   }
-  out << '\n' << std::setprecision(8);
-  const auto cell = [&](double v) -> std::ostream& {
-    if (std::isfinite(v)) {
-      out << v;
+
+  void Take(std::span<const regression::SeriesRow> rows, std::span<const double> others) override {
+    const auto cell = [&](double v) -> std::ostream& {
+      if (std::isfinite(v)) out_ << v;
+      return out_;
+    };
+    const std::size_t width = layout_.other_names.size();
+    for (std::size_t m = 0; m < rows.size(); ++m) {
+      const regression::SeriesRow& r = rows[m];
+      out_ << r.time_s << ',';
+      cell(r.depth_ft) << ',';
+      cell(r.feed_psi) << ',';
+      cell(r.rpm) << ',';
+      cell(r.rot_psi) << ',';
+      cell(r.dist_psi) << ',';
+      cell(r.rate_ft_per_hr) << ',';
+      cell(r.rn_in_per_rev) << ',' << (r.on_bottom ? 1 : 0);
+      for (const double v : others.subspan(m * width, width)) {
+        out_ << ',';
+        cell(v);
+      }
+      out_ << '\n';
     }
-    return out;
-  };
-  for (std::size_t m = 0; m < series.rows.size(); ++m) {
-    const regression::SeriesRow& r = series.rows[m];
-    out << r.time_s << ',';
-    cell(r.depth_ft) << ',';
-    cell(r.feed_psi) << ',';
-    cell(r.rpm) << ',';
-    cell(r.rot_psi) << ',';
-    cell(r.dist_psi) << ',';
-    cell(r.rate_ft_per_hr) << ',';
-    cell(r.rn_in_per_rev) << ',' << (r.on_bottom ? 1 : 0);
-    for (const double v : series.OthersOf(m)) {
-      out << ',';
-      cell(v);
-    }
-    out << '\n';
+    rows_ += rows.size();
   }
-}
+
+  const regression::SeriesLayout& layout() const { return layout_; }
+  std::size_t rows() const { return rows_; }
+
+ private:
+  std::ostream& out_;
+  regression::SeriesLayout layout_;
+  std::size_t rows_ = 0;
+};
 
 void RunDerive(const DeriveOptions& o) {
   regression::SeriesSettings settings;
   if (!o.model_path.empty())
     settings.friction = model::ReadModelFile(o.model_path).rotation_friction;
-  const regression::AnalysisSeries series =
-      regression::DeriveSeriesOfFile(o.recording_path, o.map_path, settings);
+  const std::string map_file = acquisition::ResolveChannelMap(o.recording_path, o.map_path);
+  const auto reader = regression::OpenSeriesReader(o.recording_path,
+                                                   acquisition::ReadChannelMap(map_file), map_file);
+  // The rows go to the file as they are made: a long log's series is never held.
+  regression::SeriesLayout layout;
+  std::size_t rows = 0;
+  std::vector<std::string> warnings;
   WriteFileAtomically(o.output_path, [&](std::ostream& out) {
-    WriteCsvIn(o.units, out, [&](std::ostream& csv) { WriteSeriesCsv(series, csv); });
+    WriteCsvIn(o.units, out, [&](std::ostream& csv) {
+      SeriesCsvWriter writer(csv);
+      warnings = regression::StreamSeries(*reader, map_file, settings, writer);
+      layout = writer.layout();
+      rows = writer.rows();
+    });
   });
-  std::cout << "Wrote " << DisplayPath(o.output_path) << ": " << series.rows.size() << " rows at "
-            << Significant(series.rate_hz) << " Hz"
+  std::cout << "Wrote " << DisplayPath(o.output_path) << ": " << rows << " rows at "
+            << Significant(layout.rate_hz) << " Hz"
             << (settings.friction ? "" : " (no --model: dist_psi left empty)") << "\n"
-            << "  anti-alias -3 dB at " << Significant(series.anti_alias_minus3db_hz, 4)
-            << " Hz, depth FIR -3 dB at " << Significant(series.depth_fir_minus3db_hz, 4) << " Hz; "
-            << acquisition::DepthSourceText(series.depth_source) << "\n";
+            << "  anti-alias -3 dB at " << Significant(layout.anti_alias_minus3db_hz, 4)
+            << " Hz, depth FIR -3 dB at " << Significant(layout.depth_fir_minus3db_hz, 4) << " Hz; "
+            << acquisition::DepthSourceText(layout.depth_source) << "\n";
+  for (const std::string& warning : warnings)
+    std::cout << DisplayPath(o.recording_path) << ": warning: " << warning << "\n";
 }
 
 }  // namespace

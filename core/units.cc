@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <sstream>
+#include <streambuf>
 #include <vector>
 
 #include "core/csv.h"
@@ -60,6 +61,93 @@ ConvertedColumn ColumnFromSi(const std::string& name) {
           1.0 / best->factor};
 }
 
+namespace {
+
+// Converts a CSV to SI as it is written, record by record, so that a long one is never held
+// whole: the header's columns give the factors, and each complete record (a newline outside
+// quotes ends one) goes out as soon as its buffer is drained.
+class SiCsvBuffer final : public std::streambuf {
+ public:
+  explicit SiCsvBuffer(std::ostream& out) : out_(out) { setp(area_, area_ + sizeof area_); }
+  // The rest, once the CSV is written: its last record may lack the newline.
+  void Finish() {
+    Drain();
+    Convert(text_.size());
+  }
+
+ protected:
+  int_type overflow(int_type c) override {
+    Drain();
+    if (!traits_type::eq_int_type(c, traits_type::eof())) {
+      *pptr() = traits_type::to_char_type(c);
+      pbump(1);
+    }
+    return traits_type::not_eof(c);
+  }
+  int sync() override {
+    Drain();
+    return 0;
+  }
+
+ private:
+  void Drain() {
+    const std::size_t from = text_.size();
+    text_.append(pbase(), pptr());
+    setp(area_, area_ + sizeof area_);
+    for (std::size_t i = from; i < text_.size(); ++i) {
+      if (text_[i] == '"') {
+        quoted_ = !quoted_;
+      } else if (text_[i] == '\n' && !quoted_) {
+        complete_ = i + 1;
+      }
+    }
+    Convert(complete_);
+  }
+
+  // The records in text_[0, end).
+  void Convert(std::size_t end) {
+    if (end == 0) return;
+    std::istringstream records(text_.substr(0, end));
+    text_.erase(0, end);
+    complete_ = 0;
+    CsvReader reader(records, "the CSV written");
+    std::vector<std::string> fields;
+    char number[32];
+    while (reader.Next(fields)) {
+      if (!header_done_) {
+        for (std::string& field : fields) {
+          const ConvertedColumn column = ColumnInSi(field);
+          field = column.name;
+          factors_.push_back(column.factor);
+        }
+        header_done_ = true;
+        WriteCsvRecord(out_, fields);
+        continue;
+      }
+      for (std::size_t i = 0; i < fields.size() && i < factors_.size(); ++i) {
+        if (factors_[i] == 1.0 || fields[i].empty()) continue;
+        char* end_of_number = nullptr;
+        errno = 0;
+        const double value = std::strtod(fields[i].c_str(), &end_of_number);
+        if (end_of_number != fields[i].c_str() + fields[i].size() || errno != 0) continue;  // text
+        std::snprintf(number, sizeof number, "%.10g", value * factors_[i]);
+        fields[i] = number;
+      }
+      WriteCsvRecord(out_, fields);
+    }
+  }
+
+  std::ostream& out_;
+  char area_[1 << 16];
+  std::string text_;          // drained, not yet converted
+  std::size_t complete_ = 0;  // the end of text_'s last complete record
+  bool quoted_ = false;
+  bool header_done_ = false;
+  std::vector<double> factors_;
+};
+
+}  // namespace
+
 void WriteCsvIn(UnitSystem units,
                 std::ostream& out,
                 const std::function<void(std::ostream&)>& write) {
@@ -67,31 +155,10 @@ void WriteCsvIn(UnitSystem units,
     write(out);
     return;
   }
-  std::stringstream text;
-  write(text);
-  CsvReader reader(text, "the CSV written");
-  std::vector<std::string> fields;
-  if (!reader.Next(fields)) return;
-  std::vector<double> factors;
-  for (std::string& field : fields) {
-    const ConvertedColumn column = ColumnInSi(field);
-    field = column.name;
-    factors.push_back(column.factor);
-  }
-  WriteCsvRecord(out, fields);
-  char number[32];
-  while (reader.Next(fields)) {
-    for (std::size_t i = 0; i < fields.size() && i < factors.size(); ++i) {
-      if (factors[i] == 1.0 || fields[i].empty()) continue;
-      char* end = nullptr;
-      errno = 0;
-      const double value = std::strtod(fields[i].c_str(), &end);
-      if (end != fields[i].c_str() + fields[i].size() || errno != 0) continue;  // text
-      std::snprintf(number, sizeof number, "%.10g", value * factors[i]);
-      fields[i] = number;
-    }
-    WriteCsvRecord(out, fields);
-  }
+  SiCsvBuffer buffer(out);
+  std::ostream csv(&buffer);
+  write(csv);
+  buffer.Finish();
 }
 
 }  // namespace drillkit

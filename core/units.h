@@ -41,7 +41,8 @@ ConvertedColumn ColumnFromSi(const std::string& name);
 
 // Writes the CSV that `write` makes (a header, then records) in `units`: as it is for
 // drillkit's, or with every column ColumnInSi converts renamed and its numbers multiplied
-// (10 significant digits); empty and text cells are kept.
+// (10 significant digits); empty and text cells are kept. Converts each record as it is
+// written, so a long CSV is never held whole.
 void WriteCsvIn(UnitSystem units,
                 std::ostream& out,
                 const std::function<void(std::ostream&)>& write);

@@ -10,6 +10,11 @@
 namespace drillkit::filters {
 namespace {
 
+std::vector<double> OddTaps(std::span<const double> taps) {
+  if (taps.size() % 2 == 0) throw Error("delay compensation needs an odd number of taps");
+  return {taps.begin(), taps.end()};
+}
+
 // [2 x0 - x[pad..1], x, 2 xN - x[N-2..N-1-pad]].
 std::vector<double> OddExtension(std::span<const double> x, std::size_t pad) {
   std::vector<double> out;
@@ -108,18 +113,30 @@ std::vector<double> FiltFilt(std::span<const double> taps,
 
 std::vector<double> FilterDelayCompensated(std::span<const double> taps,
                                            std::span<const double> x) {
-  if (taps.size() % 2 == 0) throw Error("delay compensation needs an odd number of taps");
-  if (x.empty()) return {};
-  const std::size_t delay = (taps.size() - 1) / 2;
-  FirFilter filter(std::vector<double>(taps.begin(), taps.end()));
-  filter.SetSteadyState(x.front());
+  DelayCompensatedFir filter(taps);
   std::vector<double> y;
   y.reserve(x.size());
-  for (std::size_t n = 0; n < x.size() + delay; ++n) {
-    const double out = filter.Process(n < x.size() ? x[n] : x.back());
-    if (n >= delay) y.push_back(out);
-  }
+  for (const double v : x) filter.Push(v, y);
+  filter.Finish(y);
   return y;
+}
+
+DelayCompensatedFir::DelayCompensatedFir(std::span<const double> taps)
+    : filter_(OddTaps(taps)), delay_((taps.size() - 1) / 2) {}
+
+void DelayCompensatedFir::Push(double x, std::vector<double>& out) {
+  if (pushed_ == 0) filter_.SetSteadyState(x);
+  const double y = filter_.Process(x);
+  if (pushed_++ >= delay_) out.push_back(y);
+  last_ = x;
+}
+
+void DelayCompensatedFir::Finish(std::vector<double>& out) {
+  if (pushed_ == 0) return;
+  for (std::size_t n = pushed_; n < pushed_ + delay_; ++n) {
+    const double y = filter_.Process(last_);
+    if (n >= delay_) out.push_back(y);
+  }
 }
 
 }  // namespace drillkit::filters

@@ -3,6 +3,7 @@
 #include <span>
 #include <vector>
 
+#include "filters/fir.h"
 #include "filters/iir.h"
 
 namespace drillkit::filters {
@@ -37,5 +38,24 @@ std::vector<double> FiltFilt(std::span<const double> fir_taps,
 // delay. Needs an odd number of taps (a whole-sample delay).
 std::vector<double> FilterDelayCompensated(std::span<const double> fir_taps,
                                            std::span<const double> x);
+
+// FilterDelayCompensated as the record comes, for one too long to hold: input n gives output
+// n - delay, and Finish the last `delay` outputs, each the value the whole record gives.
+class DelayCompensatedFir {
+ public:
+  // Throws drillkit::Error for an even number of taps.
+  explicit DelayCompensatedFir(std::span<const double> fir_taps);
+  std::size_t delay() const { return delay_; }
+  // Appends the output `delay` inputs before x to `out`, once there is one.
+  void Push(double x, std::vector<double>& out);
+  // Appends the outputs still owed, once, at the record's end: continued at its last value.
+  void Finish(std::vector<double>& out);
+
+ private:
+  FirFilter filter_;
+  std::size_t delay_;
+  std::size_t pushed_ = 0;
+  double last_ = 0.0;
+};
 
 }  // namespace drillkit::filters

@@ -34,10 +34,11 @@ bool AllFinite(std::span<const double> values) {
 
 }  // namespace
 
-AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
-                            const std::string& map_path,
-                            const SeriesSettings& settings,
-                            const BlockObserver& also) {
+std::vector<std::string> StreamSeries(acquisition::RecordingReader& reader,
+                                      const std::string& map_path,
+                                      const SeriesSettings& settings,
+                                      SeriesConsumer& consumer,
+                                      const BlockObserver& also) {
   settings.Validate();
   using acquisition::Quantity;
   const auto& info = reader.info();
@@ -83,11 +84,15 @@ AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
   const std::size_t channels = reader.channels().size();
   const auto anti_alias = filters::ButterworthLowPass(
       settings.anti_alias_order, settings.anti_alias_hz * design_scale, info.sample_rate_hz);
-  AnalysisSeries series;
+  SeriesLayout series;
   series.rate_hz = analysis_rate_hz;
   series.depth_source = reader.depth_source();
   series.anti_alias_minus3db_hz = filters::Summarize(anti_alias, info.sample_rate_hz).minus3db_hz;
+  const auto taps = filters::FirLowPass(
+      settings.depth_fir_order, settings.depth_fir_cutoff_hz * design_scale, analysis_rate_hz);
+  series.depth_fir_minus3db_hz = filters::Summarize(taps, analysis_rate_hz).minus3db_hz;
   std::vector<bool> kept(channels, false);  // the channels AnalysisSeries::others holds
+  std::vector<std::size_t> kept_channels;
   for (std::size_t c = 0; c < channels; ++c) {
     if (c == feed || c == speed || c == rot) continue;
     const Quantity q = reader.channels()[c].quantity;
@@ -95,6 +100,7 @@ AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
         std::find(settings.others->begin(), settings.others->end(), q) == settings.others->end())
       continue;
     kept[c] = true;
+    kept_channels.push_back(c);
     const bool rms = q == Quantity::kVibrationAxial || q == Quantity::kVibrationTransverse ||
                      q == Quantity::kVibrationLongitudinal;
     series.other_names.push_back(reader.channels()[c].name + (rms ? "_rms" : ""));
@@ -118,8 +124,6 @@ AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
   }
   filters::MultichannelDecimator decimator(filtered, std::move(resamplers));
   std::vector<std::vector<double>> decimated_filtered(filtered.size());
-  std::vector<double> hole;     // hole depth at each analysis instant
-  std::vector<bool> on_bottom;  // all samples of the decimation window on bottom
   // A sample that is unknown (a gap in the log, an empty cell) is fed to the filter as the
   // last known value (MultichannelDecimator); every analysis instant whose window holds an
   // unknown sample, or follows one by less than the filter's settling time, is unknown
@@ -137,22 +141,113 @@ AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
   double previous_hole_ft = kNaN;
   const auto position = [&](std::size_t m) { return static_cast<double>(m + 1) * ratio - 1.0; };
   bool window_on_bottom = true;
-  // The rows are made as their instants' values come out of the filters, and those values
-  // dropped, so that the series is not held twice. Column c's values (and unknown flags)
-  // from instant `consumed` on.
   if (info.frames > 0) {
-    const auto rows = static_cast<std::size_t>(static_cast<double>(info.frames) / ratio) + 1;
-    series.rows.reserve(rows);
-    series.others.reserve(rows * series.other_names.size());
+    series.expected_rows = static_cast<std::size_t>(static_cast<double>(info.frames) / ratio) + 1;
   }
-  std::size_t consumed = 0;
+  consumer.Begin(series);
+  const std::size_t width = series.other_names.size();
+
+  // The rows are made in two steps. First, as their instants' values come out of the
+  // filters: feed, speed, rotation and the other channels, held in `pending` (row
+  // `next_row` first) and the filters' values dropped. Then, once final, the rest of each
+  // row, and the rows given to the consumer and dropped.
+  std::vector<SeriesRow> pending;
+  std::vector<double> pending_others;
+  std::size_t next_row = 0;
+  std::size_t consumed = 0;  // rows made: next_row + pending.size()
+  // Per analysis instant, from instant `instant_base` on: the hole depth, whether all
+  // samples of the decimation window were on bottom, and the depth through the
+  // delay-compensated FIR (which lags the hole depths by its delay until the end).
+  std::vector<double> hole;
+  std::vector<bool> on_bottom;
+  std::vector<double> depth;
+  std::size_t instant_base = 0;
+  std::size_t instants = 0;
+  bool any_hole_ft = false;
+  filters::DelayCompensatedFir depth_fir(taps);
+  // R is unknown where the depth FIR reaches an off-bottom sample.
+  const std::size_t reach = depth_fir.delay();
+  const double per_hour = analysis_rate_hz * 3600.0;
+  // The other channels are unknown inside their invalid spans (a dead bailing-air
+  // transducer, say), when the reader watched their health. A span is found at most this
+  // long (and two samples) after its start, so a row before the newest index less it is
+  // final; each channel's spans from its cursor on can still reach the next row.
+  double look_back_s = 0.0;
+  for (const std::size_t c : kept_channels)
+    look_back_s = std::max(look_back_s, reader.health()[c].look_back());
+  look_back_s += 2.0 / info.sample_rate_hz;
+  std::vector<std::size_t> span_cursor(width, 0);
+  const auto time_of = [&](std::size_t m) { return position(m) / info.sample_rate_hz; };
+  // Gives the rows that are final: all of them at the end, else those whose depth FIR
+  // look-ahead has come in and that lie before `judged_before_s`.
+  const auto finish_rows = [&](bool at_end, double judged_before_s) {
+    std::size_t ready = consumed;
+    if (!at_end) {
+      ready = std::min(ready, instants > reach ? instants - reach : 0);
+      while (ready > next_row && time_of(ready - 1) >= judged_before_s) --ready;
+    }
+    if (ready <= next_row) return;
+    const auto off_between = [&](long from, long to) {  // inclusive, clamped
+      from = std::max(0L, from);
+      to = std::min(static_cast<long>(instants) - 1, to);
+      int off = 0;
+      for (long j = from; j <= to; ++j)
+        off += on_bottom[static_cast<std::size_t>(j) - instant_base] ? 0 : 1;
+      return off;
+    };
+    for (std::size_t m = next_row; m < ready; ++m) {
+      SeriesRow& row = pending[m - next_row];
+      row.time_s = time_of(m);
+      row.depth_ft = depth[m - instant_base];
+      row.hole_depth_ft = hole[m - instant_base];
+      row.dist_psi = settings.friction ? row.rot_psi - settings.friction->RotPsi(row.rpm)  // eq 5.9
+                                       : kNaN;
+      row.on_bottom = on_bottom[m - instant_base];
+      const long i = static_cast<long>(m);
+      const bool known =
+          m > 0 && off_between(i - 1 - static_cast<long>(reach), i + static_cast<long>(reach)) == 0;
+      row.rate_ft_per_hr = known ? (row.depth_ft - depth[m - 1 - instant_base]) * per_hour : kNaN;
+      row.rn_in_per_rev = std::isfinite(row.rate_ft_per_hr) && row.rpm >= settings.min_rpm_for_rn
+                              ? row.rate_ft_per_hr / (5.0 * row.rpm)
+                              : kNaN;
+    }
+    const std::size_t count = ready - next_row;
+    const double first_s = time_of(next_row);
+    for (std::size_t i = 0; i < width; ++i) {
+      const std::vector<acquisition::InvalidSpan>& spans =
+          reader.health()[kept_channels[i]].spans();
+      std::size_t& cursor = span_cursor[i];
+      while (cursor < spans.size() && spans[cursor].end_s < first_s) ++cursor;
+      for (std::size_t k = cursor; k < spans.size(); ++k) {
+        for (std::size_t at = 0; at < count; ++at) {
+          const double t = pending[at].time_s;
+          if (t >= spans[k].start_s && t <= spans[k].end_s) pending_others[at * width + i] = kNaN;
+        }
+      }
+    }
+    consumer.Take(std::span<const SeriesRow>(pending).first(count),
+                  std::span<const double>(pending_others).first(count * width));
+    pending.erase(pending.begin(), pending.begin() + static_cast<long>(count));
+    pending_others.erase(pending_others.begin(),
+                         pending_others.begin() + static_cast<long>(count * width));
+    next_row = ready;
+    // The next row looks back to instant next_row - 1 - reach.
+    const std::size_t keep_from = next_row > reach + 1 ? next_row - 1 - reach : 0;
+    if (keep_from > instant_base) {
+      const auto drop = static_cast<long>(keep_from - instant_base);
+      hole.erase(hole.begin(), hole.begin() + drop);
+      on_bottom.erase(on_bottom.begin(), on_bottom.begin() + drop);
+      depth.erase(depth.begin(), depth.begin() + drop);
+      instant_base = keep_from;
+    }
+  };
   std::vector<std::size_t> filtered_slot(channels, 0);
   for (std::size_t i = 0; i < filtered.size(); ++i) filtered_slot[filtered[i]] = i;
   const auto column = [&](std::size_t c) -> std::vector<double>& {
     return vibration[c] ? decimated[c] : decimated_filtered[filtered_slot[c]];
   };
-  const auto emit_rows = [&](std::size_t instants) {
-    std::size_t ready = instants;
+  const auto emit_rows = [&](std::size_t made) {
+    std::size_t ready = made;
     for (std::size_t c = 0; c < channels; ++c) {
       ready = std::min(ready, consumed + std::min(column(c).size(), unknown[c].size()));
     }
@@ -163,9 +258,9 @@ AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
       row.feed_psi = value(feed);
       row.rpm = value(speed);
       row.rot_psi = value(rot);
-      series.rows.push_back(row);
+      pending.push_back(row);
       for (std::size_t c = 0; c < channels; ++c) {
-        if (kept[c]) series.others.push_back(value(c));
+        if (kept[c]) pending_others.push_back(value(c));
       }
     }
     const auto taken = static_cast<long>(ready - consumed);
@@ -188,12 +283,16 @@ AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
       window_on_bottom = window_on_bottom && block.on_bottom[k];
       ++window_samples;
       const double hole_ft = block.hole_depth_ft[k];
-      const double t = position(hole.size());
+      const double t = position(instants);
       if (static_cast<double>(input) >= t - 1e-9) {
         const double after = t - static_cast<double>(input - 1);  // (0, 1]
-        hole.push_back(after >= 1.0 - 1e-9 || !std::isfinite(previous_hole_ft)
-                           ? hole_ft
-                           : previous_hole_ft + after * (hole_ft - previous_hole_ft));
+        const double at_ft = after >= 1.0 - 1e-9 || !std::isfinite(previous_hole_ft)
+                                 ? hole_ft
+                                 : previous_hole_ft + after * (hole_ft - previous_hole_ft);
+        hole.push_back(at_ft);
+        any_hole_ft = any_hole_ft || std::isfinite(at_ft);
+        depth_fir.Push(at_ft, depth);
+        ++instants;
         on_bottom.push_back(window_on_bottom);
         closes.push_back(k);
         close_samples.push_back(window_samples);
@@ -241,75 +340,63 @@ AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
       window_unknown[c] = window;
       squares[c] = sum;
     }
-    emit_rows(hole.size());
+    emit_rows(instants);
+    if (!block.index.empty()) finish_rows(false, block.index.back() - look_back_s);
   }
   decimator.Flush(decimated_filtered);
-  emit_rows(hole.size());
-  series.warnings = reader.warnings();
-  const std::size_t n = hole.size();
-  if (n == 0) return series;
+  emit_rows(instants);
+  depth_fir.Finish(depth);
+  if (instants == 0) return reader.warnings();
   // R needs a depth: a depth channel that is unknown, or invalid, from end to end gives none.
   const std::size_t depth_channel = *reader.depth_channel();
   std::int64_t invalid = 0;
   for (const acquisition::InvalidSpan& span : reader.health()[depth_channel].spans())
     invalid += span.last_sample - span.first_sample + 1;
   const bool dead = invalid >= reader.samples_read();
-  if (dead || std::none_of(hole.begin(), hole.end(), [](double d) { return std::isfinite(d); })) {
+  if (dead || !any_hole_ft) {
     const std::string name(acquisition::QuantityName(reader.channels()[depth_channel].quantity));
     throw InputError(info.path, name,
                      "expected a " + name +
                          " that gives a hole depth; it is invalid over the whole log (a dead "
                          "transducer, or a hole not drilled)");
   }
-  const auto taps = filters::FirLowPass(
-      settings.depth_fir_order, settings.depth_fir_cutoff_hz * design_scale, analysis_rate_hz);
-  series.depth_fir_minus3db_hz = filters::Summarize(taps, analysis_rate_hz).minus3db_hz;
-  const std::vector<double> depth = filters::FilterDelayCompensated(taps, hole);
-  // R is unknown where the depth FIR reaches an off-bottom sample.
-  const long reach = static_cast<long>(taps.size() / 2);
-  std::vector<int> off_prefix(n + 1, 0);
-  for (std::size_t m = 0; m < n; ++m) off_prefix[m + 1] = off_prefix[m] + (on_bottom[m] ? 0 : 1);
-  const auto off_between = [&](long from, long to) {  // inclusive, clamped
-    from = std::max(0L, from);
-    to = std::min(static_cast<long>(n) - 1, to);
-    return from > to ? 0
-                     : off_prefix[static_cast<std::size_t>(to) + 1] -
-                           off_prefix[static_cast<std::size_t>(from)];
-  };
-  const double per_hour = analysis_rate_hz * 3600.0;
-  for (std::size_t m = 0; m < series.rows.size(); ++m) {
-    SeriesRow& row = series.rows[m];
-    row.time_s = position(m) / info.sample_rate_hz;
-    row.depth_ft = depth[m];
-    row.hole_depth_ft = hole[m];
-    row.dist_psi = kNaN;
-    row.on_bottom = on_bottom[m];
-    const long i = static_cast<long>(m);
-    const bool known = m > 0 && off_between(i - 1 - reach, i + reach) == 0;
-    row.rate_ft_per_hr = known ? (depth[m] - depth[m - 1]) * per_hour : kNaN;
-    row.rn_in_per_rev = std::isfinite(row.rate_ft_per_hr) && row.rpm >= settings.min_rpm_for_rn
-                            ? row.rate_ft_per_hr / (5.0 * row.rpm)
-                            : kNaN;
+  finish_rows(true, 0.0);
+  return reader.warnings();
+}
+
+namespace {
+
+// Keeps every row: the series whole.
+class SeriesCollector final : public SeriesConsumer {
+ public:
+  explicit SeriesCollector(AnalysisSeries& series) : series_(series) {}
+  void Begin(const SeriesLayout& layout) override {
+    static_cast<SeriesLayout&>(series_) = layout;
+    series_.rows.reserve(layout.expected_rows);
+    series_.others.reserve(layout.expected_rows * layout.other_names.size());
   }
-  // The other channels are unknown inside their invalid spans (a dead bailing-air
-  // transducer, say), when the reader watched their health.
-  std::size_t other = 0;
-  const std::size_t width = series.other_names.size();
-  for (std::size_t c = 0; c < channels; ++c) {
-    if (!kept[c]) continue;
-    for (const acquisition::InvalidSpan& span : reader.health()[c].spans()) {
-      for (std::size_t m = series.FirstRowFrom(span.start_s);
-           m < series.rows.size() && series.rows[m].time_s <= span.end_s; ++m) {
-        series.others[m * width + other] = kNaN;
-      }
-    }
-    ++other;
+  void Take(std::span<const SeriesRow> rows, std::span<const double> others) override {
+    series_.rows.insert(series_.rows.end(), rows.begin(), rows.end());
+    series_.others.insert(series_.others.end(), others.begin(), others.end());
   }
-  if (settings.friction) ApplyFriction(series, *settings.friction);
+
+ private:
+  AnalysisSeries& series_;
+};
+
+}  // namespace
+
+AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
+                            const std::string& map_path,
+                            const SeriesSettings& settings,
+                            const BlockObserver& also) {
+  AnalysisSeries series;
+  SeriesCollector collector(series);
+  series.warnings = StreamSeries(reader, map_path, settings, collector, also);
   return series;
 }
 
-int AnalysisSeries::OtherColumn(acquisition::Quantity quantity) const {
+int SeriesLayout::OtherColumn(acquisition::Quantity quantity) const {
   for (std::size_t i = 0; i < other_quantities.size(); ++i) {
     if (other_quantities[i] == quantity) return static_cast<int>(i);
   }

@@ -50,31 +50,51 @@ struct SeriesRow {
   bool on_bottom = false;
 };
 
-struct AnalysisSeries {
+// What a series is, known before its first row.
+struct SeriesLayout {
   double rate_hz = 10.0;
   acquisition::DepthSource depth_source = acquisition::DepthSource::kNone;
   // The achieved -3 dB points of the anti-alias filter and the depth FIR as designed.
   double anti_alias_minus3db_hz = 0.0;
   double depth_fir_minus3db_hz = 0.0;
-  std::vector<std::string> warnings;     // the reader's (RecordingReader::warnings), for the user
-  std::vector<std::string> other_names;  // names of the other channels, in order
+  std::vector<std::string> other_names;                 // names of the other channels, in order
   std::vector<acquisition::Quantity> other_quantities;  // and what each measures; the
                                                         // vibration axes hold window RMS
+  // The rows the log gives, from its length in frames (0 when not known): a consumer that
+  // keeps them reserves this many.
+  std::size_t expected_rows = 0;
+
+  // The column of the other channels that holds `quantity`, or -1: channels are found by
+  // what they measure, never by the name a channel map gave them.
+  int OtherColumn(acquisition::Quantity quantity) const;
+};
+
+struct AnalysisSeries : SeriesLayout {
+  std::vector<std::string> warnings;  // the reader's (RecordingReader::warnings), for the user
   std::vector<SeriesRow> rows;
   // The other mapped channels, anti-aliased and decimated, row after row in one array (a
   // long log's rows allocate nothing each): row m's column i is others[m * width + i], width
   // other_names.size().
   std::vector<double> others;
 
-  // The column of the other channels that holds `quantity`, or -1: channels are found by
-  // what they measure, never by the name a channel map gave them.
-  int OtherColumn(acquisition::Quantity quantity) const;
   // Row m's other channels, and one of them (NaN for column -1).
   std::span<const double> OthersOf(std::size_t m) const;
   double Other(std::size_t m, int column) const;
   // The first row at or after `time_s` (rows.size() when none), by bisection: the rows are
   // in time order.
   std::size_t FirstRowFrom(double time_s) const;
+};
+
+// Takes a series as it is made, some rows at a time, so that a stage need not hold a long
+// log's series whole (derive writes its rows as they come).
+class SeriesConsumer {
+ public:
+  virtual ~SeriesConsumer() = default;
+  // Once, before any row.
+  virtual void Begin(const SeriesLayout& layout) = 0;
+  // The next rows, in time order, each final, and their other channels row after row
+  // (layout.other_names.size() each).
+  virtual void Take(std::span<const SeriesRow> rows, std::span<const double> others) = 0;
 };
 
 // A series row as an observation sample: the vibration axes' window RMS and the bailing
@@ -105,6 +125,20 @@ AnalysisSeries DeriveSeries(acquisition::RecordingReader& reader,
                             const std::string& map_path,
                             const SeriesSettings& settings = {},
                             const BlockObserver& also = {});
+
+// The same, each row given to `consumer` once it is final, and none kept: a row is final once
+// the depth FIR's look-ahead has come in and the reader's health can no longer find an
+// invalid span over it (a flat run is found flat_min_s after it began), so a few seconds of
+// rows are held (two minutes where a head position is among the other channels: its flat
+// runs are judged over two minutes, for the rod changes). Returns the reader's warnings.
+// Throws as DeriveSeries does, the depth's check once the log is read: the consumer has had
+// rows by then, so a stage that writes them writes where an error leaves nothing
+// (WriteFileAtomically).
+std::vector<std::string> StreamSeries(acquisition::RecordingReader& reader,
+                                      const std::string& map_path,
+                                      const SeriesSettings& settings,
+                                      SeriesConsumer& consumer,
+                                      const BlockObserver& also = {});
 
 // P_dist = P_rot - (offset + per_rpm N) in every row (eq. 5.9), for a friction line known
 // only once the series exist (fitted from their in-air states).

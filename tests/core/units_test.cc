@@ -6,6 +6,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <sstream>
 
 namespace drillkit {
@@ -59,6 +60,31 @@ TEST(Units, CsvIsConvertedCellByCell) {
   EXPECT_EQ(UnitSystemFromName("si"), UnitSystem::kSi);
   EXPECT_EQ(UnitSystemFromName("drillkit"), UnitSystem::kDrillkit);
   EXPECT_FALSE(UnitSystemFromName("metric").has_value());
+}
+
+// A CSV far longer than the converter's 64 KiB buffer, its header with a quoted newline and
+// its last record without one: every record converted as the short one is, none lost at a
+// buffer's edge.
+TEST(Units, LongCsvIsConvertedRecordByRecord) {
+  const int records = 20000;
+  const auto csv = [&](std::ostream& out) {
+    out << "\"note\nfirst\",depth_ft\n";
+    for (int k = 0; k < records; ++k) {
+      out << "r" << k << ',' << k;
+      if (k + 1 < records) out << '\n';
+    }
+  };
+  std::ostringstream si;
+  WriteCsvIn(UnitSystem::kSi, si, csv);
+  std::ostringstream expected;
+  expected << "\"note\nfirst\",depth_m\n";
+  char number[32];
+  for (int k = 0; k < records; ++k) {
+    std::snprintf(number, sizeof number, "%.10g", k * 0.3048);
+    expected << "r" << k << ',' << number << '\n';
+  }
+  ASSERT_GT(expected.str().size(), 4u * 65536u);
+  EXPECT_EQ(si.str(), expected.str());
 }
 
 }  // namespace

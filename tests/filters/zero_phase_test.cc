@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <numbers>
@@ -73,6 +74,39 @@ TEST(FilterDelayCompensated, RampComesOutAligned) {
   ASSERT_EQ(y.size(), ramp.size());
   for (std::size_t k = 16; k + 16 < ramp.size(); ++k) EXPECT_NEAR(y[k], ramp[k], 1e-12) << k;
   EXPECT_THROW(FilterDelayCompensated(std::vector<double>{0.5, 0.5}, ramp), Error);
+}
+
+// The streamed form against the convolution with the record held at its first value before it
+// and its last after: output n is sum_j h[j] x[n + delay - j], one output per input, each
+// `delay` inputs late, the last `delay` at Finish; records shorter than the delay too.
+TEST(DelayCompensatedFir, GivesEachOutputDelayInputsLateAsTheHeldRecordsConvolution) {
+  const auto taps = FirLowPass(kDepthFilterOrder, kDepthFilterCutoffHz, 10.0);
+  for (const std::size_t length : {1u, 5u, 16u, 17u, 300u}) {
+    SCOPED_TRACE(length);
+    std::vector<double> x(length);
+    for (std::size_t k = 0; k < length; ++k) x[k] = std::sin(0.37 * static_cast<double>(k)) + 3.0;
+    DelayCompensatedFir filter(taps);
+    ASSERT_EQ(filter.delay(), 16u);
+    std::vector<double> y;
+    for (std::size_t n = 0; n < length; ++n) {
+      filter.Push(x[n], y);
+      EXPECT_EQ(y.size(), n + 1 > 16 ? n + 1 - 16 : 0u);
+    }
+    filter.Finish(y);
+    ASSERT_EQ(y.size(), length);
+    const auto held = [&](long i) {
+      return x[static_cast<std::size_t>(std::clamp(i, 0L, static_cast<long>(length) - 1))];
+    };
+    for (std::size_t n = 0; n < length; ++n) {
+      double expected = 0.0;
+      for (std::size_t j = 0; j < taps.size(); ++j) {
+        expected += taps[j] * held(static_cast<long>(n + 16) - static_cast<long>(j));
+      }
+      // The circular history sums the same products in another order: a few ulps of 4.
+      EXPECT_NEAR(y[n], expected, 1e-14) << n;
+    }
+  }
+  EXPECT_THROW(DelayCompensatedFir(std::vector<double>{0.5, 0.5}), Error);
 }
 
 }  // namespace

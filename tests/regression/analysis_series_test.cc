@@ -6,6 +6,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -14,6 +15,7 @@
 #include "filters/fir.h"
 #include "filters/iir.h"
 #include "filters/response.h"
+#include "filters/zero_phase.h"
 #include "model/model_file.h"
 #include "tests/test_support.h"
 
@@ -72,6 +74,84 @@ TEST(AnalysisSeries, SteadyValuesMatchTheSynthTruth) {
       }
     }
   }
+}
+
+// StreamSeries gives each row once it is final, while the log is still being read, and the
+// rows are what the whole-record definitions give once it is read: depth the delay-compensated
+// FIR over the whole hole-depth column, R its first difference wherever the FIR reaches no
+// off-bottom row, and an other channel unknown exactly where the reader's spans cover the row
+// (the FLAC log's samples are all finite): the dying bailing air's span begins 5 s before it
+// is found flat, so rows held too briefly would keep values there.
+TEST(AnalysisSeries, StreamedRowsAreFinalWhileTheLogIsRead) {
+  const std::string log = testing::SourcePath("samples/logs/feed-steps-five-rocks.flac");
+  const std::string map_path = acquisition::SidecarMapPath(log);
+  const auto reader = OpenSeriesReader(log, acquisition::ReadChannelMap(map_path), map_path);
+  struct Recorder final : SeriesConsumer {
+    explicit Recorder(const acquisition::RecordingReader& r) : reader(r) {}
+    void Begin(const SeriesLayout& l) override { layout = l; }
+    void Take(std::span<const SeriesRow> taken, std::span<const double> values) override {
+      const double read_s =
+          static_cast<double>(reader.samples_read()) / reader.info().sample_rate_hz;
+      if (rows.empty()) first_read_s = read_s;
+      for (const SeriesRow& r : taken) worst_lag_s = std::max(worst_lag_s, read_s - r.time_s);
+      rows.insert(rows.end(), taken.begin(), taken.end());
+      others.insert(others.end(), values.begin(), values.end());
+    }
+    const acquisition::RecordingReader& reader;
+    SeriesLayout layout;
+    std::vector<SeriesRow> rows;
+    std::vector<double> others;
+    double first_read_s = 0.0, worst_lag_s = 0.0;
+  } recorder(*reader);
+  StreamSeries(*reader, map_path, {}, recorder);
+  const double log_s = static_cast<double>(reader->samples_read()) / reader->info().sample_rate_hz;
+  const std::size_t n = recorder.rows.size();
+  ASSERT_NEAR(static_cast<double>(n), log_s * 10.0, 2.0);
+  // Held no longer than a block (16384 samples, 164 s at the log's 100 Hz), the head
+  // position's 120 s flat window, the FIR's 1.6 s look-ahead and a second of rows made late
+  // by the filters.
+  const double block_s = 16384.0 / reader->info().sample_rate_hz;
+  EXPECT_LT(recorder.first_read_s, log_s / 10.0);
+  EXPECT_LE(recorder.worst_lag_s, block_s + 120.0 + 1.6 + 1.0);
+
+  std::vector<double> hole(n);
+  for (std::size_t m = 0; m < n; ++m) hole[m] = recorder.rows[m].hole_depth_ft;
+  const SeriesSettings thesis;
+  const std::vector<double> depth = filters::FilterDelayCompensated(
+      filters::FirLowPass(thesis.depth_fir_order, thesis.depth_fir_cutoff_hz, 10.0), hole);
+  std::size_t rates = 0;
+  for (std::size_t m = 0; m < n; ++m) {
+    const SeriesRow& r = recorder.rows[m];
+    SCOPED_TRACE(r.time_s);
+    ASSERT_EQ(r.depth_ft, depth[m]);
+    bool clear = m > 0;
+    for (std::size_t j = m >= 17 ? m - 17 : 0; j <= std::min(n - 1, m + 16); ++j)
+      clear = clear && recorder.rows[j].on_bottom;
+    if (clear) {
+      ++rates;
+      EXPECT_EQ(r.rate_ft_per_hr, (depth[m] - depth[m - 1]) * 36000.0);
+    } else {
+      EXPECT_TRUE(std::isnan(r.rate_ft_per_hr));
+    }
+  }
+  EXPECT_GT(rates, n / 2);
+  const std::size_t width = recorder.layout.other_names.size();
+  std::size_t covered = 0;
+  for (std::size_t i = 0; i < width; ++i) {
+    const auto channel = reader->ChannelOf(recorder.layout.other_quantities[i]);
+    ASSERT_TRUE(channel.has_value());
+    const auto& spans = reader->health()[*channel].spans();
+    for (std::size_t m = 0; m < n; ++m) {
+      const double t = recorder.rows[m].time_s;
+      const bool inside = std::any_of(spans.begin(), spans.end(), [&](const auto& span) {
+        return t >= span.start_s && t <= span.end_s;
+      });
+      covered += inside ? 1 : 0;
+      EXPECT_EQ(inside, std::isnan(recorder.others[m * width + i]))
+          << recorder.layout.other_names[i] << " at " << t;
+    }
+  }
+  EXPECT_GT(covered, 100u);
 }
 
 // SeriesSettings::others keeps only the named channels, each equal to the full series'
