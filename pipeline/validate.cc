@@ -1,21 +1,27 @@
 #include "pipeline/validate.h"
 
+#include "acquisition/channel_map.h"
 #include "core/error.h"
 #include "regression/analysis_series.h"
 
 namespace drillkit::pipeline {
 
-validation::Replay ValidateLog(const std::string& log,
-                               const std::string& map_path,
-                               const model::DrillModel& model,
-                               const model::Strata& strata) {
+validation::ReplaySummary ValidateLog(const std::string& log,
+                                      const std::string& map_path,
+                                      const model::DrillModel& model,
+                                      const model::Strata& strata,
+                                      const validation::Replayer::SampleSink& each) {
   regression::SeriesSettings settings;
   settings.friction = model.rotation_friction;
   // The replay reads no other channel than the set-points.
   settings.others = {acquisition::Quantity::kFeedSetpoint,
                      acquisition::Quantity::kRotarySpeedSetpoint};
-  return validation::ReplayLog(regression::DeriveSeriesOfFile(log, map_path, settings), model,
-                               strata);
+  const std::string map_file = acquisition::ResolveChannelMap(log, map_path);
+  const auto reader =
+      regression::OpenSeriesReader(log, acquisition::ReadChannelMap(map_file), map_file);
+  validation::Replayer replayer(model, strata, each);
+  regression::StreamSeries(*reader, map_file, settings, replayer);
+  return replayer.Finish();
 }
 
 void RequireStrataRocks(const model::DrillModel& model,
