@@ -48,6 +48,18 @@ Log OpenLog(const std::string& path, const std::string& map_path) {
   return log;
 }
 
+// The series observations read: of the other channels, only the set-points (the states' steps)
+// and what an observation averages (regression::SeriesSampler), so that a long log's series
+// holds 6 columns a row beside its own, not every channel of the log.
+regression::SeriesSettings ObservedSeries() {
+  using acquisition::Quantity;
+  regression::SeriesSettings settings;
+  settings.others = {Quantity::kFeedSetpoint,          Quantity::kRotarySpeedSetpoint,
+                     Quantity::kVibrationAxial,        Quantity::kVibrationTransverse,
+                     Quantity::kVibrationLongitudinal, Quantity::kBailingAirPressure};
+  return settings;
+}
+
 std::string LineText(const model::RotationFriction& line) {
   return "P_rot = " + Significant(line.offset_psi, 5) + " + " + Significant(line.per_rpm_psi, 5) +
          " N psi";
@@ -133,7 +145,7 @@ ObservedLogs ObserveLogs(const ObserveRequest& r, const model::Strata& strata) {
           made.none = e.what();
         }
       }
-      series.push_back(regression::DeriveSeries(*log.reader, log.map_file, {},
+      series.push_back(regression::DeriveSeries(*log.reader, log.map_file, ObservedSeries(),
                                                 [&](const acquisition::Block& block) {
                                                   if (dynamics) dynamics->Add(block);
                                                 }));
