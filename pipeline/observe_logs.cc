@@ -18,18 +18,25 @@
 namespace drillkit::pipeline {
 namespace {
 
-// A log with its channel map, resolved and read once, and the reader open on it.
+// A log with its channel map, resolved and read once, and the reader open on it; a
+// time-indexed log, once read, with its states or intervals observed, their dist waiting for
+// the friction line.
 struct Log {
   std::string path;
   std::string map_file;
   std::unique_ptr<acquisition::RecordingReader> reader;
   bool depth_indexed = false;
+  std::unique_ptr<regression::LogObserver> observer;
+  std::vector<std::string> warnings;  // the reader's
+  acquisition::DepthSource depth_source = acquisition::DepthSource::kNone;
 };
 
 // A text export's map says how it is indexed; a LAS file says so itself (its index curve's
 // unit), whatever a map drafted from it holds in its csv section: the reader knows either way.
 Log OpenLog(const std::string& path, const std::string& map_path) {
-  Log log{path, acquisition::ResolveChannelMap(path, map_path), nullptr, false};
+  Log log;
+  log.path = path;
+  log.map_file = acquisition::ResolveChannelMap(path, map_path);
   const acquisition::ChannelMap map = acquisition::ReadChannelMap(log.map_file);
   using acquisition::Quantity;
   if (acquisition::IsLas(path)) {
@@ -49,8 +56,7 @@ Log OpenLog(const std::string& path, const std::string& map_path) {
 }
 
 // The series observations read: of the other channels, only the set-points (the states' steps)
-// and what an observation averages (regression::SeriesSampler), so that a long log's series
-// holds 6 columns a row beside its own, not every channel of the log.
+// and what an observation averages (regression::SeriesSampler).
 regression::SeriesSettings ObservedSeries() {
   using acquisition::Quantity;
   regression::SeriesSettings settings;
@@ -67,23 +73,24 @@ std::string LineText(const model::RotationFriction& line) {
 
 // The friction line of eq 5.9: the request's, or fitted from the in-air states of every
 // time-indexed log, or else the fallback; none (dist left empty) when none is to be had.
-std::optional<model::RotationFriction> FrictionLine(
-    const ObserveRequest& r,
-    const std::vector<regression::AnalysisSeries>& series,
-    const model::Strata& strata,
-    ObservedLogs& out) {
+std::optional<model::RotationFriction> FrictionLine(const ObserveRequest& r,
+                                                    const std::vector<Log>& logs,
+                                                    const model::Strata& strata,
+                                                    ObservedLogs& out) {
   if (r.friction) {
     out.messages.push_back("Friction line from " + r.friction->source + ": " +
                            LineText(r.friction->line));
     return r.friction->line;
   }
   std::vector<regression::Observation> in_air;
-  for (const regression::AnalysisSeries& s : series) {
-    const regression::SegmentationReport report = regression::FindAirStates(s);
-    for (const auto& o : regression::Observe(s, report.states, strata)) in_air.push_back(o);
+  bool timed = false;
+  for (const Log& log : logs) {
+    if (!log.observer) continue;
+    timed = true;
+    for (auto& o : log.observer->AirObservations(strata)) in_air.push_back(std::move(o));
   }
   try {
-    if (series.empty()) throw NoResultError("no time-indexed log, so no state in air");
+    if (!timed) throw NoResultError("no time-indexed log, so no state in air");
     const regression::FrictionFit fit = regression::FitFrictionLine(in_air);
     out.friction_fit = fit;
     out.messages.push_back(
@@ -127,15 +134,16 @@ void ObservingSettings::Validate(const std::string& where) const {
 ObservedLogs ObserveLogs(const ObserveRequest& r, const model::Strata& strata) {
   r.observing.Validate("observe");
   const regression::DepthIntervalSettings intervals{r.observing.interval_ft, 1};
-  // Time-indexed logs through the signal chain first, each read once and closed: the friction
-  // line may come from all of them. The series leave complete: P_dist is filled in once the
-  // line is known. Depth-indexed logs stay open until then.
+  // Time-indexed logs through the signal chain first, each read once and closed, its
+  // observations made as its series streams: the friction line may come from all of them,
+  // so their dist waits for it. Depth-indexed logs stay open until then.
   std::vector<Log> logs;
-  std::vector<regression::AnalysisSeries> series;
   ObservedLogs out;
+  bool timed = false;
   for (const std::string& path : r.logs) {
     Log log = OpenLog(path, r.map_path);
     if (!log.depth_indexed) {
+      timed = true;
       std::optional<identification::DynamicsSeriesBuilder> dynamics;
       LogDynamics made{log.path, std::nullopt, ""};
       if (r.dynamics) {
@@ -145,21 +153,22 @@ ObservedLogs ObserveLogs(const ObserveRequest& r, const model::Strata& strata) {
           made.none = e.what();
         }
       }
-      series.push_back(regression::DeriveSeries(*log.reader, log.map_file, ObservedSeries(),
-                                                [&](const acquisition::Block& block) {
-                                                  if (dynamics) dynamics->Add(block);
-                                                }));
+      log.observer = std::make_unique<regression::LogObserver>(
+          r.observing.by_depth ? std::optional(intervals) : std::nullopt);
+      log.depth_source = log.reader->depth_source();
+      log.warnings = regression::StreamSeries(*log.reader, log.map_file, ObservedSeries(),
+                                              *log.observer, [&](const acquisition::Block& block) {
+                                                if (dynamics) dynamics->Add(block);
+                                              });
+      log.observer->End();
       log.reader.reset();
       if (dynamics) made.series = dynamics->Finish();
       if (r.dynamics) out.dynamics.push_back(std::move(made));
     }
     logs.push_back(std::move(log));
   }
-  if (!series.empty() || r.friction || r.fallback_friction) {
-    out.friction = FrictionLine(r, series, strata, out);
-  }
-  if (out.friction) {
-    for (regression::AnalysisSeries& s : series) regression::ApplyFriction(s, *out.friction);
+  if (timed || r.friction || r.fallback_friction) {
+    out.friction = FrictionLine(r, logs, strata, out);
   }
   regression::ObservationTable& table = out.table;
   std::optional<regression::ObservedQuantities> quantities;
@@ -171,7 +180,6 @@ ObservedLogs ObserveLogs(const ObserveRequest& r, const model::Strata& strata) {
     }
     return count;
   };
-  std::size_t next_series = 0;
   for (const Log& log : logs) {
     regression::ObservedQuantities these;
     if (log.depth_indexed) {
@@ -192,16 +200,14 @@ ObservedLogs ObserveLogs(const ObserveRequest& r, const model::Strata& strata) {
       out.messages.push_back(log.path + ": " + std::to_string(count) + " depth intervals of " +
                              r.observing.interval_text + " (a depth-indexed log)");
     } else {
-      const regression::AnalysisSeries& s = series[next_series++];
-      AddWarnings(log.path, s.warnings, out.messages);
+      AddWarnings(log.path, log.warnings, out.messages);
+      const std::size_t count = add(log.path, log.observer->Observations(strata, out.friction));
       if (r.observing.by_depth) {
-        const std::size_t count = add(log.path, regression::ObserveByDepth(s, strata, intervals));
         out.messages.push_back(log.path + ": " + std::to_string(count) + " depth intervals of " +
                                r.observing.interval_text + " (on-bottom samples, " +
-                               DepthSourceText(s.depth_source) + ")");
+                               DepthSourceText(log.depth_source) + ")");
       } else {
-        const regression::SegmentationReport report = regression::FindStates(s);
-        add(log.path, regression::Observe(s, report.states, strata));
+        const regression::SegmentationReport& report = log.observer->states();
         out.messages.push_back(
             log.path + ": " + std::to_string(report.states.size()) + " states (from " +
             (report.used_speed_setpoint ? "the speed set-point" : "the measured speed") + " and " +

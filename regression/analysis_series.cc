@@ -419,32 +419,20 @@ double AnalysisSeries::Other(std::size_t m, int column) const {
   return column >= 0 ? others[m * other_names.size() + static_cast<std::size_t>(column)] : kNaN;
 }
 
-SeriesSampler::SeriesSampler(const AnalysisSeries& series)
-    : series_(series),
-      axes_{series.OtherColumn(acquisition::Quantity::kVibrationAxial),
-            series.OtherColumn(acquisition::Quantity::kVibrationTransverse),
-            series.OtherColumn(acquisition::Quantity::kVibrationLongitudinal)},
-      bailing_(series.OtherColumn(acquisition::Quantity::kBailingAirPressure)),
-      speed_setpoint_(series.OtherColumn(acquisition::Quantity::kRotarySpeedSetpoint)) {}
+SeriesSampler::SeriesSampler(const SeriesLayout& layout)
+    : axes_{layout.OtherColumn(acquisition::Quantity::kVibrationAxial),
+            layout.OtherColumn(acquisition::Quantity::kVibrationTransverse),
+            layout.OtherColumn(acquisition::Quantity::kVibrationLongitudinal)},
+      bailing_(layout.OtherColumn(acquisition::Quantity::kBailingAirPressure)),
+      speed_setpoint_(layout.OtherColumn(acquisition::Quantity::kRotarySpeedSetpoint)) {}
 
-ObservationSample SeriesSampler::Sample(std::size_t m) const {
-  const SeriesRow& r = series_.rows[m];
-  const auto other = [&](int c) { return series_.Other(m, c); };
-  return {r.depth_ft,
-          r.feed_psi,
-          r.rpm,
-          other(speed_setpoint_),
-          r.rot_psi,
-          r.dist_psi,
-          r.rate_ft_per_hr,
-          r.rn_in_per_rev,
-          {other(axes_[0]), other(axes_[1]), other(axes_[2])},
+ObservationSample SeriesSampler::Sample(const SeriesRow& r, std::span<const double> others) const {
+  const auto other = [&](int c) { return c >= 0 ? others[static_cast<std::size_t>(c)] : kNaN; };
+  return {r.depth_ft,      r.feed_psi,
+          r.rpm,           other(speed_setpoint_),
+          r.rot_psi,       r.rate_ft_per_hr,
+          r.rn_in_per_rev, {other(axes_[0]), other(axes_[1]), other(axes_[2])},
           other(bailing_)};
-}
-
-void ApplyFriction(AnalysisSeries& series, const model::RotationFriction& friction) {
-  for (SeriesRow& row : series.rows)
-    row.dist_psi = row.rot_psi - friction.RotPsi(row.rpm);  // eq 5.9
 }
 
 std::unique_ptr<acquisition::RecordingReader> OpenSeriesReader(const std::string& recording_path,

@@ -101,11 +101,11 @@ class SeriesConsumer {
 // air from the other channels where the series has them.
 class SeriesSampler {
  public:
-  explicit SeriesSampler(const AnalysisSeries& series);
-  ObservationSample Sample(std::size_t m) const;  // series.rows[m]
+  explicit SeriesSampler(const SeriesLayout& layout);
+  // A row and its other channels (layout.other_names.size() of them).
+  ObservationSample Sample(const SeriesRow& row, std::span<const double> others) const;
 
  private:
-  const AnalysisSeries& series_;
   int axes_[3];
   int bailing_;
   int speed_setpoint_;
@@ -139,10 +139,6 @@ std::vector<std::string> StreamSeries(acquisition::RecordingReader& reader,
                                       const SeriesSettings& settings,
                                       SeriesConsumer& consumer,
                                       const BlockObserver& also = {});
-
-// P_dist = P_rot - (offset + per_rpm N) in every row (eq. 5.9), for a friction line known
-// only once the series exist (fitted from their in-air states).
-void ApplyFriction(AnalysisSeries& series, const model::RotationFriction& friction);
 
 // The same for a recording file: read through `map_path` (empty: the sidecar map beside it),
 // the channels the series needs required, every channel's health watched so that the other

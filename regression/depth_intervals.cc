@@ -13,52 +13,54 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// Accumulators keyed by interval number, with the interval's first and last time.
-struct Interval {
-  ObservationAccumulator accumulator;
-  double first_s = kNaN, last_s = kNaN;
-};
+}  // namespace
 
-long IntervalOf(double depth_ft, const DepthIntervalSettings& settings) {
-  return static_cast<long>(std::floor(depth_ft / settings.interval_ft));
+DepthIntervals::DepthIntervals(const DepthIntervalSettings& settings) : settings_(settings) {
+  settings_.Validate();
 }
 
-std::vector<Observation> Finish(const std::map<long, Interval>& intervals,
-                                const model::Strata& strata,
-                                const DepthIntervalSettings& settings) {
+DepthIntervals::Interval& DepthIntervals::At(double depth_ft) {
+  const auto k = static_cast<long>(std::floor(depth_ft / settings_.interval_ft));
+  return intervals_.try_emplace(k, Interval{{}, kNaN, kNaN}).first->second;
+}
+
+void DepthIntervals::AddRow(const SeriesRow& row, ObservationSample sample) {
+  if (!row.on_bottom || !(row.hole_depth_ft >= 0.0) || !(row.rpm >= settings_.min_rpm)) return;
+  Interval& interval = At(row.hole_depth_ft);
+  if (std::isnan(interval.first_s)) interval.first_s = row.time_s;
+  interval.last_s = row.time_s;
+  sample.depth_ft = row.hole_depth_ft;
+  interval.accumulator.Add(sample);
+}
+
+void DepthIntervals::AddAtDepth(double depth_ft, const ObservationSample& sample) {
+  At(depth_ft).accumulator.Add(sample);
+}
+
+std::vector<Observation> DepthIntervals::Finish(
+    const model::Strata& strata, const std::optional<model::RotationFriction>& friction) const {
   std::vector<Observation> out;
-  for (const auto& [k, interval] : intervals) {
-    if (interval.accumulator.samples() < settings.min_samples) continue;
+  for (const auto& [k, interval] : intervals_) {
+    if (interval.accumulator.samples() < settings_.min_samples) continue;
     const State state{
         0, "depth", interval.first_s, interval.last_s, interval.first_s, interval.last_s};
-    const double from_ft = static_cast<double>(k) * settings.interval_ft;
-    out.push_back(
-        interval.accumulator.Finish(state, strata, from_ft, from_ft + settings.interval_ft));
+    const double from_ft = static_cast<double>(k) * settings_.interval_ft;
+    out.push_back(interval.accumulator.Finish(state, strata, from_ft,
+                                              from_ft + settings_.interval_ft, friction));
   }
   return out;
 }
 
-}  // namespace
-
 std::vector<Observation> ObserveByDepth(const AnalysisSeries& series,
                                         const model::Strata& strata,
-                                        const DepthIntervalSettings& settings) {
-  settings.Validate();
+                                        const DepthIntervalSettings& settings,
+                                        const std::optional<model::RotationFriction>& friction) {
+  DepthIntervals intervals(settings);
   const SeriesSampler sampler(series);
-  std::map<long, Interval> intervals;
   for (std::size_t m = 0; m < series.rows.size(); ++m) {
-    const SeriesRow& row = series.rows[m];
-    // The unfiltered hole depth places a sample in its interval: the depth FIR's smoothing
-    // (16 s each side at 1 Hz) would move it into its neighbours where the bit runs fast.
-    if (!row.on_bottom || !(row.hole_depth_ft >= 0.0) || !(row.rpm >= settings.min_rpm)) continue;
-    Interval& interval = intervals[IntervalOf(row.hole_depth_ft, settings)];
-    if (std::isnan(interval.first_s)) interval.first_s = row.time_s;
-    interval.last_s = row.time_s;
-    ObservationSample sample = sampler.Sample(m);
-    sample.depth_ft = row.hole_depth_ft;
-    interval.accumulator.Add(sample);
+    intervals.AddRow(series.rows[m], sampler.Sample(series.rows[m], series.OthersOf(m)));
   }
-  return Finish(intervals, strata, settings);
+  return intervals.Finish(strata, friction);
 }
 
 DepthLogObservations ObserveDepthIndexedLog(
@@ -119,7 +121,8 @@ DepthLogObservations ObserveDepthIndexedLog(
   const auto bailing = optional_channel(Quantity::kBailingAirPressure);
   const auto speed_setpoint = optional_channel(Quantity::kRotarySpeedSetpoint);
 
-  std::map<long, Interval> intervals;
+  DepthIntervals intervals(settings);
+  const bool in_psi = std::isfinite(psi_per_load);
   acquisition::Block block;
   while (reader.Next(block)) {
     for (std::size_t k = 0; k < block.index.size(); ++k) {
@@ -130,24 +133,21 @@ DepthLogObservations ObserveDepthIndexedLog(
       };
       const double rpm = block.channels[speed][k];
       const double r = block.channels[rate][k];
-      const bool in_psi = std::isfinite(psi_per_load);
       const double load = value(rotation) * (in_psi ? psi_per_load : 1.0);
-      const double dist = friction && in_psi ? load - friction->RotPsi(rpm) : kNaN;  // eq 5.9
       const double rn = rpm >= 1.0 ? r / (5.0 * rpm) : kNaN;  // as SeriesSettings::min_rpm_for_rn
-      intervals[IntervalOf(depth_ft, settings)].accumulator.Add(
-          {depth_ft,
-           block.channels[w][k],
-           rpm,
-           value(speed_setpoint),
-           load,
-           dist,
-           r,
-           rn,
-           {value(axes[0]), value(axes[1]), value(axes[2])},
-           value(bailing)});
+      intervals.AddAtDepth(depth_ft, {depth_ft,
+                                      block.channels[w][k],
+                                      rpm,
+                                      value(speed_setpoint),
+                                      load,
+                                      r,
+                                      rn,
+                                      {value(axes[0]), value(axes[1]), value(axes[2])},
+                                      value(bailing)});
     }
   }
-  result.observations = Finish(intervals, strata, settings);
+  // dist (eq 5.9) only where the load is in psi, as the friction line is.
+  result.observations = intervals.Finish(strata, in_psi ? friction : std::nullopt);
   result.warnings = reader.warnings();
   return result;
 }

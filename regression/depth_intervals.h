@@ -1,5 +1,6 @@
 #pragma once
 
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -27,13 +28,42 @@ struct DepthIntervalSettings {
   void Validate() const;
 };
 
-// From a time-indexed analysis series: its on-bottom rows below the collar with a known
-// depth and the bit turning at least min_rpm. Each
+// The intervals' averages as their samples come, so that a log need not be held: keyed by
+// interval number, each with its first and last time.
+class DepthIntervals {
+ public:
+  // Throws drillkit::Error for an interval not positive.
+  explicit DepthIntervals(const DepthIntervalSettings& settings);
+  // A time-indexed series row, sampled: counted where it is on bottom below the collar with a
+  // known depth and the bit turning at least min_rpm, at its unfiltered hole depth (the depth
+  // FIR's smoothing, 16 s each side at 1 Hz, would move it into its neighbours where the bit
+  // runs fast).
+  void AddRow(const SeriesRow& row, ObservationSample sample);
+  // A depth-indexed log's sample at its index depth (no time).
+  void AddAtDepth(double depth_ft, const ObservationSample& sample);
+  // Each interval with min_samples or more, shallowest first, dist from `friction`.
+  std::vector<Observation> Finish(const model::Strata& strata,
+                                  const std::optional<model::RotationFriction>& friction) const;
+
+ private:
+  struct Interval {
+    ObservationAccumulator accumulator;
+    double first_s, last_s;
+  };
+  Interval& At(double depth_ft);
+
+  DepthIntervalSettings settings_;
+  std::map<long, Interval> intervals_;
+};
+
+// From a time-indexed analysis series: its rows through DepthIntervals::AddRow. Each
 // observation's state has stepped "depth", start_s / end_s the first and last time in the
-// interval. Throws drillkit::Error for an interval not positive.
-std::vector<Observation> ObserveByDepth(const AnalysisSeries& series,
-                                        const model::Strata& strata,
-                                        const DepthIntervalSettings& settings = {});
+// interval; dist from `friction`. Throws drillkit::Error for an interval not positive.
+std::vector<Observation> ObserveByDepth(
+    const AnalysisSeries& series,
+    const model::Strata& strata,
+    const DepthIntervalSettings& settings = {},
+    const std::optional<model::RotationFriction>& friction = {});
 
 struct DepthLogObservations {
   ObservedQuantities quantities;

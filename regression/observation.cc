@@ -42,20 +42,50 @@ void ObservationAccumulator::Add(const ObservationSample& s) {
   ++samples_;
   depth_.Add(s.depth_ft);
   w_.Add(s.w), rpm_.Add(s.rpm), rpm_setpoint_.Add(s.rpm_setpoint);
-  rotation_.Add(s.rotation), dist_.Add(s.dist);
+  rotation_.Add(s.rotation);
+  load_speed_.Add(s.rotation, s.rpm);
   rate_.Add(s.rate_ft_per_hr), rn_.Add(s.rn_in_per_rev);
   for (int a = 0; a < 3; ++a) squares_[a].Add(s.vibration_g[a] * s.vibration_g[a]);
   air_.Add(s.bailing_air_psi);
 }
 
-Observation ObservationAccumulator::Finish(const State& state, const model::Strata& strata) const {
-  return Finish(state, strata, low_ft_, high_ft_);
+void ObservationAccumulator::LoadAndSpeed::Add(double load_value, double speed_value) {
+  if (!std::isfinite(load_value) || !std::isfinite(speed_value)) return;
+  if (n++ == 0) load0 = load_value, speed0 = speed_value;
+  const double l = load_value - load0, v = speed_value - speed0;
+  load += l, speed += v, load2 += l * l, speed2 += v * v, load_speed += l * v;
 }
 
-Observation ObservationAccumulator::Finish(const State& state,
-                                           const model::Strata& strata,
-                                           double from_ft,
-                                           double to_ft) const {
+// With u = l - b v (the deviations' dist less its constant): mean u + load0 - (a + b speed0),
+// and u's spread from its sums.
+void ObservationAccumulator::LoadAndSpeed::Dist(const model::RotationFriction& friction,
+                                                double& mean,
+                                                double& sd) const {
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  if (n == 0) {
+    mean = sd = kNaN;
+    return;
+  }
+  const double b = friction.per_rpm_psi;
+  const double sum = load - b * speed;
+  const double sum2 = load2 - 2.0 * b * load_speed + b * b * speed2;
+  mean = sum / n + (load0 - friction.RotPsi(speed0));  // eq 5.9
+  sd = n > 1 ? std::sqrt(std::max(0.0, (sum2 - sum * sum / n) / (n - 1))) : 0.0;
+}
+
+Observation ObservationAccumulator::Finish(
+    const State& state,
+    const model::Strata& strata,
+    const std::optional<model::RotationFriction>& friction) const {
+  return Finish(state, strata, low_ft_, high_ft_, friction);
+}
+
+Observation ObservationAccumulator::Finish(
+    const State& state,
+    const model::Strata& strata,
+    double from_ft,
+    double to_ft,
+    const std::optional<model::RotationFriction>& friction) const {
   Observation o;
   o.state = state;
   o.depth_ft = depth_.Mean();
@@ -69,7 +99,8 @@ Observation ObservationAccumulator::Finish(const State& state,
   o.rpm = rpm_.Mean(), o.rpm_sd = rpm_.Sd();
   o.rpm_setpoint = rpm_setpoint_.Mean();
   o.rotation = rotation_.Mean(), o.rotation_sd = rotation_.Sd();
-  o.dist = dist_.Mean(), o.dist_sd = dist_.Sd();
+  o.dist = o.dist_sd = std::numeric_limits<double>::quiet_NaN();
+  if (friction) load_speed_.Dist(*friction, o.dist, o.dist_sd);
   o.rate_ft_per_hr = rate_.Mean(), o.rate_sd_ft_per_hr = rate_.Sd();
   o.rn_in_per_rev = rn_.Mean(), o.rn_sd_in_per_rev = rn_.Sd();
   o.vibration_axial_rms_g = std::sqrt(squares_[0].Mean());

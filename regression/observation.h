@@ -4,6 +4,7 @@
 #include <string>
 
 #include "acquisition/quantity.h"
+#include "model/drill_model.h"
 #include "model/strata.h"
 
 namespace drillkit::regression {
@@ -65,25 +66,31 @@ struct Observation {
 // One sample to average into an observation; NaN where unknown (skipped per value).
 struct ObservationSample {
   double depth_ft;
-  double w, rpm, rpm_setpoint, rotation, dist;
+  double w, rpm, rpm_setpoint, rotation;
   double rate_ft_per_hr, rn_in_per_rev;
   double vibration_g[3];  // axial, transverse, longitudinal
   double bailing_air_psi;
 };
 
-// Means and sample standard deviations of the samples added.
+// Means and sample standard deviations of the samples added. The dist of eq 5.9 is the
+// rotation load less the friction line at the sample's speed: linear in both, so its mean and
+// spread come from their sums once the line is known (Finish), and a stage may average its
+// samples before the line is fitted.
 class ObservationAccumulator {
  public:
   void Add(const ObservationSample& sample);
   int samples() const { return samples_; }
   // The observation of `state`; its rock from `strata` at the mean depth (none outside the
-  // strata's column), its depth span
-  // `from_ft` to `to_ft` when given (a depth interval), else the span of the samples.
-  Observation Finish(const State& state, const model::Strata& strata) const;
+  // strata's column), its depth span `from_ft` to `to_ft` when given (a depth interval), else
+  // the span of the samples; dist from `friction` (NaN without one).
+  Observation Finish(const State& state,
+                     const model::Strata& strata,
+                     const std::optional<model::RotationFriction>& friction) const;
   Observation Finish(const State& state,
                      const model::Strata& strata,
                      double from_ft,
-                     double to_ft) const;
+                     double to_ft,
+                     const std::optional<model::RotationFriction>& friction) const;
 
  private:
   struct Stat {
@@ -93,7 +100,18 @@ class ObservationAccumulator {
     double Mean() const;
     double Sd() const;
   };
-  Stat w_, rpm_, rpm_setpoint_, rotation_, dist_, rate_, rn_, depth_, squares_[3], air_;
+  // The rotation load and the speed where both are known, as deviations from the first such
+  // sample (so that dist's spread keeps its digits beside a large load).
+  struct LoadAndSpeed {
+    int n = 0;
+    double load0 = 0.0, speed0 = 0.0;
+    double load = 0.0, speed = 0.0, load2 = 0.0, speed2 = 0.0, load_speed = 0.0;
+    void Add(double load_value, double speed_value);
+    // The mean and standard deviation of load - (offset + per_rpm speed).
+    void Dist(const model::RotationFriction& friction, double& mean, double& sd) const;
+  };
+  Stat w_, rpm_, rpm_setpoint_, rotation_, rate_, rn_, depth_, squares_[3], air_;
+  LoadAndSpeed load_speed_;
   double low_ft_ = 0.0, high_ft_ = 0.0;
   int samples_ = 0;
 };

@@ -1,11 +1,15 @@
 #pragma once
 
+#include <memory>
+#include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "acquisition/depth.h"
 #include "model/strata.h"
 #include "regression/analysis_series.h"
+#include "regression/depth_intervals.h"
 #include "regression/observation.h"
 
 namespace drillkit::regression {
@@ -46,7 +50,8 @@ struct SegmentationReport {
 
 // Finds states in `series`: plateaus of the set-point channels where the series has them
 // (named rotary_speed_setpoint / feed_setpoint among its other channels), of the measured W
-// and N otherwise, ended by steps and by the bit leaving the bottom.
+// and N otherwise, ended by steps and by the bit leaving the bottom. LogObserver's states,
+// over the series' rows.
 SegmentationReport FindStates(const AnalysisSeries& series,
                               const SegmentationSettings& settings = {});
 
@@ -56,9 +61,46 @@ SegmentationReport FindStates(const AnalysisSeries& series,
 SegmentationReport FindAirStates(const AnalysisSeries& series,
                                  const SegmentationSettings& settings = {});
 
-// Each state's steady window of `series` averaged into one observation.
+// Each state's steady window of `series` averaged into one observation, dist from `friction`
+// (eq 5.9; NaN without one).
 std::vector<Observation> Observe(const AnalysisSeries& series,
                                  const std::vector<State>& states,
-                                 const model::Strata& strata);
+                                 const model::Strata& strata,
+                                 const std::optional<model::RotationFriction>& friction = {});
+
+// A log's states and observations as its series streams (a SeriesConsumer), whatever its
+// length, holding about two minutes of rows: the in-air states always (for the friction
+// line), and the test states or, by depth, the depth intervals. Each observation averages
+// its samples as they pass; its dist waits for the friction line (Observations), which may
+// come from every log's in-air states. A plateau's start is found by looking back from the
+// step that ends it to where the value left its level: at most 100 s back, which a real
+// step never reaches (it holds from 2 s before the detection).
+class LogObserver final : public SeriesConsumer {
+ public:
+  // `by_depth`: the depth intervals instead of the test states.
+  explicit LogObserver(std::optional<DepthIntervalSettings> by_depth = std::nullopt,
+                       const SegmentationSettings& settings = {});
+  ~LogObserver() override;
+  LogObserver(const LogObserver&) = delete;
+  LogObserver& operator=(const LogObserver&) = delete;
+
+  void Begin(const SeriesLayout& layout) override;
+  void Take(std::span<const SeriesRow> rows, std::span<const double> others) override;
+  // After the last row: the end of the record closes the open plateaus, and the states are
+  // decided.
+  void End();
+
+  const SegmentationReport& states() const;      // FindStates's (none by depth)
+  const SegmentationReport& air_states() const;  // FindAirStates's
+  // The in-air states' observations, which give the friction line: no dist yet.
+  std::vector<Observation> AirObservations(const model::Strata& strata) const;
+  // The test states' (or the depth intervals') observations, dist from `friction`.
+  std::vector<Observation> Observations(
+      const model::Strata& strata, const std::optional<model::RotationFriction>& friction) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace drillkit::regression

@@ -8,8 +8,11 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 #include "core/error.h"
+#include "model/drill_model.h"
+#include "model/strata.h"
 #include "tests/test_support.h"
 
 namespace drillkit::regression {
@@ -126,6 +129,43 @@ TEST(ObservationColumnMap, UnitsAndSeriesColumns) {
       "w": {"column": "Weight"}, "rpm": {"column": "RPM"}, "rate": {"column": "ROP"},
       "rock": "name"})");
   EXPECT_THROW(ReadObservationsCsv(csv, ReadObservationColumnMap(no_column)), InputError);
+}
+
+// dist = rotation - (offset + per_rpm N) (eq 5.9), its mean and sample standard deviation
+// from the accumulator's sums of load and speed once the line is given, against the two-pass
+// definitions over the samples themselves: a 2000 psi load with a 3 psi spread, where naive
+// sums of squares would lose six digits. Samples missing either value carry no dist.
+TEST(ObservationAccumulator, DistIsTheLoadLessTheFrictionLineAtEachSample) {
+  const model::RotationFriction friction{300.0, 2.0, {}};
+  ObservationAccumulator accumulator;
+  std::vector<double> dist;
+  for (int i = 0; i < 400; ++i) {
+    const double rot = 2000.0 + 3.0 * std::sin(0.7 * i);
+    const double rpm = 60.0 + 0.5 * std::cos(1.3 * i);
+    const bool missing = i % 50 == 7;
+    accumulator.Add({10.0,
+                     500.0,
+                     missing ? std::nan("") : rpm,
+                     std::nan(""),
+                     rot,
+                     50.0,
+                     0.1,
+                     {std::nan(""), std::nan(""), std::nan("")},
+                     std::nan("")});
+    if (!missing) dist.push_back(rot - (300.0 + 2.0 * rpm));
+  }
+  double mean = 0.0, spread = 0.0;
+  for (const double d : dist) mean += d;
+  mean /= static_cast<double>(dist.size());
+  for (const double d : dist) spread += (d - mean) * (d - mean);
+  const double sd = std::sqrt(spread / static_cast<double>(dist.size() - 1));
+  const model::Strata strata({{0.0, 100.0, "x"}});
+  const Observation o = accumulator.Finish(State{}, strata, friction);
+  EXPECT_NEAR(o.dist, mean, 1e-12 * std::abs(mean));
+  EXPECT_NEAR(o.dist_sd, sd, 1e-9 * sd);
+  const Observation without = accumulator.Finish(State{}, strata, std::nullopt);
+  EXPECT_TRUE(std::isnan(without.dist));
+  EXPECT_TRUE(std::isnan(without.dist_sd));
 }
 
 }  // namespace

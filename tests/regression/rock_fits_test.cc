@@ -42,7 +42,6 @@ ObservationTable SampleTable(const std::map<std::size_t, Corruption>& corrupt = 
   ObservationTable table;
   int log = 0;
   for (AnalysisSeries& s : series) {
-    ApplyFriction(s, friction.line);
     const std::vector<State> states = FindStates(s).states;
     for (const State& state : states) {
       const auto it = corrupt.find(table.rows.size() + (&state - states.data()));
@@ -64,7 +63,7 @@ ObservationTable SampleTable(const std::map<std::size_t, Corruption>& corrupt = 
         }
       }
     }
-    for (const Observation& o : Observe(s, states, strata)) {
+    for (const Observation& o : Observe(s, states, strata, friction.line)) {
       table.logs.push_back("log " + std::to_string(log));
       table.rows.push_back(o);
     }

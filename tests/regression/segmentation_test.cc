@@ -7,9 +7,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <span>
 
 #include "core/json_reader.h"
+#include "model/model_file.h"
 #include "regression/friction.h"
 #include "tests/test_support.h"
 
@@ -119,6 +122,91 @@ TEST(FindAirStates, RotaryStepsInAirGiveTheFrictionLine) {
     EXPECT_NEAR(fit.line.per_rpm_psi, 1.8443, 0.05 * 1.8443);
     EXPECT_EQ(fit.line.fit.observations, 7);
   }
+}
+
+// Streamed through a LogObserver, which holds two minutes of rows, each state's and in-air
+// state's observation is the batch average over the whole held series (Observe: the rows
+// of its steady window found by time), dist from the friction line included: the sample
+// logs' states and the 20 minutes of rows between them pass the window's edge.
+TEST(LogObserver, StreamedObservationsAreTheWholeSeriesAverages) {
+  const model::Strata strata =
+      model::ReadStrataFile(testing::SourcePath("samples/strata/synthetic-test-bench.json"));
+  const model::RotationFriction friction =
+      model::ReadModelFile(testing::SourcePath("samples/models/delta-mine-1990.json"))
+          .rotation_friction;
+  std::size_t states = 0, in_air = 0;
+  for (const char* name : {"actuator-steps", "feed-steps-five-rocks", "speed-steps-five-rocks"}) {
+    SCOPED_TRACE(name);
+    const AnalysisSeries series = SampleSeries(name);
+    LogObserver observer;
+    observer.Begin(series);
+    const std::size_t width = series.other_names.size();
+    for (std::size_t m = 0; m < series.rows.size(); m += 7) {  // in uneven pieces
+      const std::size_t count = std::min<std::size_t>(7, series.rows.size() - m);
+      observer.Take(std::span(series.rows).subspan(m, count),
+                    std::span(series.others).subspan(m * width, count * width));
+    }
+    observer.End();
+    const std::vector<Observation> streamed = observer.Observations(strata, friction);
+    const std::vector<Observation> whole =
+        Observe(series, observer.states().states, strata, friction);
+    const std::vector<Observation> streamed_air = observer.AirObservations(strata);
+    const std::vector<Observation> air = Observe(series, observer.air_states().states, strata);
+    ASSERT_EQ(streamed.size(), whole.size());
+    ASSERT_EQ(streamed_air.size(), air.size());
+    const auto same = [](const Observation& a, const Observation& b) {
+      EXPECT_GT(a.samples, 0);
+      EXPECT_EQ(a.samples, b.samples);
+      EXPECT_EQ(a.rock, b.rock);
+      for (const auto field : {&Observation::w, &Observation::rpm, &Observation::rotation,
+                               &Observation::rate_ft_per_hr, &Observation::dist,
+                               &Observation::dist_sd, &Observation::bailing_air_psi}) {
+        EXPECT_TRUE(a.*field == b.*field || (std::isnan(a.*field) && std::isnan(b.*field)))
+            << a.*field << " " << b.*field;
+      }
+    };
+    for (std::size_t i = 0; i < whole.size(); ++i) same(streamed[i], whole[i]);
+    for (std::size_t i = 0; i < air.size(); ++i) same(streamed_air[i], air[i]);
+    states += whole.size();
+    in_air += air.size();
+  }
+  EXPECT_GT(states, 40u);
+  EXPECT_GT(in_air, 3u);
+}
+
+// An in-air plateau far longer than the observer's window of rows (600 s against two
+// minutes) is averaged whole: a rotation pressure rising 0.1 psi a row at a steady 60 rev/min
+// set-point, the steady window [start + 2 s, end - 0.5 s] of rows at 0.1 s, so the mean is the
+// ramp's value at the window's middle and the count the rows in it.
+TEST(LogObserver, AnInAirStateLongerThanTheWindowIsAveragedWhole) {
+  AnalysisSeries series;
+  series.rate_hz = 10.0;
+  series.other_names = {"rotary_speed_setpoint"};
+  series.other_quantities = {acquisition::Quantity::kRotarySpeedSetpoint};
+  for (int m = 0; m < 6000; ++m) {
+    SeriesRow row;
+    row.time_s = 0.1 * m;
+    row.rpm = 60.0;
+    row.feed_psi = 0.0;
+    row.rot_psi = 300.0 + 0.1 * m;
+    row.on_bottom = false;
+    series.rows.push_back(row);
+    series.others.push_back(60.0);
+  }
+  LogObserver observer;
+  observer.Begin(series);
+  observer.Take(series.rows, series.others);
+  observer.End();
+  ASSERT_EQ(observer.air_states().states.size(), 1u);
+  const State& state = observer.air_states().states[0];
+  EXPECT_DOUBLE_EQ(state.start_s, 0.0);
+  EXPECT_DOUBLE_EQ(state.end_s, 599.9);
+  const std::vector<Observation> o = observer.AirObservations(model::Strata({{0.0, 1.0, "x"}}));
+  ASSERT_EQ(o.size(), 1u);
+  // Rows 20 (2.0 s) to 5994 (599.4 s): 5975 rows, mean row 3007.
+  EXPECT_EQ(o[0].samples, 5975);
+  EXPECT_NEAR(o[0].rotation, 300.0 + 0.1 * 3007, 1e-9);
+  EXPECT_DOUBLE_EQ(o[0].rpm, 60.0);
 }
 
 }  // namespace

@@ -57,9 +57,8 @@ std::vector<HoleLnK> Sequence(std::uint64_t seed, int holes, int onset, double w
   std::vector<HoleLnK> out;
   for (int h = 0; h < holes; ++h) {
     const double worn = h >= onset ? (h - onset + 1) * std::log(1.0 - wear) : 0.0;
-    out.push_back({"h" + std::to_string(h), std::log(0.3) + worn + 0.02 * unit(random) +
-                                                0.01 * unit(random),
-                   0.01, 8});
+    out.push_back({"h" + std::to_string(h),
+                   std::log(0.3) + worn + 0.02 * unit(random) + 0.01 * unit(random), 0.01, 8});
   }
   return out;
 }
@@ -103,11 +102,11 @@ Rates Measure(std::uint64_t first_seed, int sequences) {
 TEST(TrackLnK, DetectsOnePercentWearWithinTenHolesAndRarelyAlarmsWithout) {
   const Rates tuned = Measure(1, 1000);
   const Rates held_out = Measure(5001, 1000);
-  std::printf("seeds 1-1000: %.1f %% within 10 holes, %.1f %% early, %.1f %% false alarms\n"
-              "seeds 5001-6000: %.1f %% within 10 holes, %.1f %% early, %.1f %% false alarms\n",
-              100 * tuned.detected_within_10, 100 * tuned.early, 100 * tuned.false_alarm,
-              100 * held_out.detected_within_10, 100 * held_out.early,
-              100 * held_out.false_alarm);
+  std::printf(
+      "seeds 1-1000: %.1f %% within 10 holes, %.1f %% early, %.1f %% false alarms\n"
+      "seeds 5001-6000: %.1f %% within 10 holes, %.1f %% early, %.1f %% false alarms\n",
+      100 * tuned.detected_within_10, 100 * tuned.early, 100 * tuned.false_alarm,
+      100 * held_out.detected_within_10, 100 * held_out.early, 100 * held_out.false_alarm);
   EXPECT_GE(held_out.detected_within_10, 0.95);
   EXPECT_LE(held_out.false_alarm, 0.01);
   EXPECT_LE(held_out.early, 0.01);
