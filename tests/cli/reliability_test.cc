@@ -316,6 +316,23 @@ std::vector<Case> Cases() {
          return std::vector<std::string>{"inspect", in.Path("gone.flac")};
        },
        2, "gone.flac: no such file"},
+      {"derive: a head position flat from end to end (rows written before the check)",
+       [](const Inputs& in) {
+         in.dir().Write("dead.channels.json", R"({"schema": "drillkit.channels/1",
+           "csv": {"index_column": "time_s"},
+           "channels": [{"column": "W", "quantity": "feed_pressure", "unit": "psi"},
+                        {"column": "N", "quantity": "rotary_speed", "unit": "rpm"},
+                        {"column": "P", "quantity": "rotation_pressure", "unit": "psi"},
+                        {"column": "head", "quantity": "head_position", "unit": "ft"}]})");
+         // 200 s at 10 Hz: the head never moves, flat past its 120 s window.
+         std::string text = "time_s,W,N,P,head\n";
+         for (int i = 0; i < 2000; ++i) text += std::to_string(0.1 * i) + ",1200,80,900,40\n";
+         return std::vector<std::string>{"derive", in.dir().Write("dead.csv", text), "-o",
+                                         in.Path("series.csv")};
+       },
+       2,
+       "dead.csv: head_position: expected a head_position that gives a hole depth; it is invalid "
+       "over the whole log"},
       {"derive: a recording without a map beside it",
        [](const Inputs& in) {
          return std::vector<std::string>{"derive", in.dir().Write("bare.csv", "time_s,W\n0,1\n"),
