@@ -26,17 +26,24 @@ regression::SeriesSettings SeriesFor(const model::DrillModel& model) {
 
 }  // namespace
 
-std::vector<regression::DrillingSample> DrillingSamples(const regression::AnalysisSeries& series) {
-  std::vector<regression::DrillingSample> out;
-  for (const regression::SeriesRow& row : series.rows) {
+void DrillingSampleCollector::Take(std::span<const regression::SeriesRow> rows,
+                                   std::span<const double>) {
+  for (const regression::SeriesRow& row : rows) {
     if (!row.on_bottom || !(row.hole_depth_ft >= 0.0) ||
         !(row.rpm >= acquisition::kMinDrillingRpm) || !(row.feed_psi > 0.0) ||
         !(row.rate_ft_per_hr > 0.0) || !std::isfinite(row.rate_ft_per_hr)) {
       continue;
     }
-    out.push_back({row.hole_depth_ft, row.feed_psi, row.rpm, row.rate_ft_per_hr, row.dist_psi});
+    samples_.push_back(
+        {row.hole_depth_ft, row.feed_psi, row.rpm, row.rate_ft_per_hr, row.dist_psi});
   }
-  return out;
+}
+
+std::vector<regression::DrillingSample> DrillingSamples(const regression::AnalysisSeries& series) {
+  DrillingSampleCollector collector;
+  collector.Begin(series);
+  collector.Take(series.rows, series.others);
+  return std::move(collector.samples());
 }
 
 SynthesizedColumn SynthesizeRandomColumn(const model::DrillModel& model,
@@ -52,9 +59,9 @@ SynthesizedColumn SynthesizeRandomColumn(const model::DrillModel& model,
   const SynthRecording recording =
       WriteSyntheticRecording(drawn.plant_model, drawn.plant_strata, protocol, options, path);
   const auto reader = regression::OpenSeriesReader(path, recording.map, path);
-  const regression::AnalysisSeries series =
-      regression::DeriveSeries(*reader, path, SeriesFor(model));
-  return {std::move(drawn.truth), DrillingSamples(series)};
+  DrillingSampleCollector collector;
+  regression::StreamSeries(*reader, path, SeriesFor(model), collector);
+  return {std::move(drawn.truth), std::move(collector.samples())};
 }
 
 RecognizedLogs RecognizeLogs(const model::DrillModel& model,
@@ -75,12 +82,14 @@ RecognizedLogs RecognizeLogs(const model::DrillModel& model,
                          "samples of the 10 Hz series, which a depth-indexed log does not have");
       }
     }
-    const regression::AnalysisSeries series =
-        regression::DeriveSeriesOfFile(log, map_file, SeriesFor(model));
-    for (const std::string& warning : series.warnings) {
+    // The drilling samples as the series streams: the series itself is never held.
+    const auto reader = regression::OpenSeriesReader(log, map, map_file);
+    DrillingSampleCollector collector;
+    for (const std::string& warning :
+         regression::StreamSeries(*reader, map_file, SeriesFor(model), collector)) {
       out.messages.push_back(log + ": warning: " + warning);
     }
-    holes.push_back(DrillingSamples(series));
+    holes.push_back(std::move(collector.samples()));
     if (holes.back().empty()) {
       throw InputError(log, "samples",
                        "expected drilling samples (on bottom, turning at least " +
@@ -88,7 +97,7 @@ RecognizedLogs RecognizeLogs(const model::DrillModel& model,
                            " rev/min, R known), found none");
     }
     out.messages.push_back(log + ": " + std::to_string(holes.back().size()) +
-                           " drilling samples at " + Significant(series.rate_hz) + " Hz, " +
+                           " drilling samples at " + Significant(collector.rate_hz()) + " Hz, " +
                            Fixed(holes.back().front().depth_ft, 2) + " to " +
                            Fixed(holes.back().back().depth_ft, 2) + " ft");
   }

@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 #include <ostream>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,19 @@ namespace drillkit::pipeline {
 // A series' drilling samples: rows on bottom below the collar, the bit turning at least
 // kMinDrillingRpm, W and R known and positive; P_dist NaN where unknown.
 std::vector<regression::DrillingSample> DrillingSamples(const regression::AnalysisSeries& series);
+
+// The same as the series streams (regression::StreamSeries), the series itself never held.
+class DrillingSampleCollector final : public regression::SeriesConsumer {
+ public:
+  void Begin(const regression::SeriesLayout& layout) override { rate_hz_ = layout.rate_hz; }
+  void Take(std::span<const regression::SeriesRow> rows, std::span<const double> others) override;
+  double rate_hz() const { return rate_hz_; }
+  std::vector<regression::DrillingSample>& samples() { return samples_; }
+
+ private:
+  double rate_hz_ = 0.0;
+  std::vector<regression::DrillingSample> samples_;
+};
 
 // A random column drilled by the synth (sim::DrawRandomColumn, the protocol's drilling to the
 // column's bottom), recorded through the field instruments into `path` and read back through
