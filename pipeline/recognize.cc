@@ -39,13 +39,6 @@ void DrillingSampleCollector::Take(std::span<const regression::SeriesRow> rows,
   }
 }
 
-std::vector<regression::DrillingSample> DrillingSamples(const regression::AnalysisSeries& series) {
-  DrillingSampleCollector collector;
-  collector.Begin(series);
-  collector.Take(series.rows, series.others);
-  return std::move(collector.samples());
-}
-
 SynthesizedColumn SynthesizeRandomColumn(const model::DrillModel& model,
                                          const sim::RandomColumnSettings& column,
                                          sim::Protocol protocol,

@@ -14,11 +14,9 @@
 
 namespace drillkit::pipeline {
 
-// A series' drilling samples: rows on bottom below the collar, the bit turning at least
-// kMinDrillingRpm, W and R known and positive; P_dist NaN where unknown.
-std::vector<regression::DrillingSample> DrillingSamples(const regression::AnalysisSeries& series);
-
-// The same as the series streams (regression::StreamSeries), the series itself never held.
+// A series' drilling samples as it streams (regression::StreamSeries), the series itself
+// never held: rows on bottom below the collar, the bit turning at least kMinDrillingRpm, W
+// and R known and positive; P_dist NaN where unknown.
 class DrillingSampleCollector final : public regression::SeriesConsumer {
  public:
   void Begin(const regression::SeriesLayout& layout) override { rate_hz_ = layout.rate_hz; }

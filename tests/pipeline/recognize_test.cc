@@ -223,8 +223,9 @@ TEST(Recognition, NeighbouringHolesGiveEachInterfaceItsSpread) {
     const auto reader = regression::OpenSeriesReader(path, recording.map, path);
     regression::SeriesSettings series;
     series.friction = model.rotation_friction;
-    const auto samples = DrillingSamples(regression::DeriveSeries(*reader, path, series));
-    each.push_back(regression::RecognizeRock(model, {samples}, settings));
+    DrillingSampleCollector samples;
+    regression::StreamSeries(*reader, path, series, samples);
+    each.push_back(regression::RecognizeRock(model, {samples.samples()}, settings));
   }
   const auto column = regression::AgreedColumn(each);
   ASSERT_TRUE(column.has_value());
