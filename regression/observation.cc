@@ -22,11 +22,13 @@ ObservationColumns ColumnsFor(const ObservedQuantities& q) {
 
 void ObservationAccumulator::Stat::Add(double v) {
   if (!std::isfinite(v)) return;
-  sum += v, sum2 += v * v, ++n;
+  if (n++ == 0) first = v;
+  const double d = v - first;
+  sum += d, sum2 += d * d;
 }
 
 double ObservationAccumulator::Stat::Mean() const {
-  return n ? sum / n : std::numeric_limits<double>::quiet_NaN();
+  return n ? first + sum / n : std::numeric_limits<double>::quiet_NaN();
 }
 
 double ObservationAccumulator::Stat::Sd() const {

@@ -93,8 +93,11 @@ class ObservationAccumulator {
                      const std::optional<model::RotationFriction>& friction) const;
 
  private:
+  // Sums of the deviations from the first value (as LoadAndSpeed's): a spread small beside
+  // its mean keeps its digits (2e-15 of a state's P_dist spread where plain sums of squares
+  // lost 5e-9).
   struct Stat {
-    double sum = 0.0, sum2 = 0.0;
+    double first = 0.0, sum = 0.0, sum2 = 0.0;
     int n = 0;
     void Add(double v);
     double Mean() const;

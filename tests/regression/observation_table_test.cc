@@ -134,11 +134,13 @@ TEST(ObservationColumnMap, UnitsAndSeriesColumns) {
 // dist = rotation - (offset + per_rpm N) (eq 5.9), its mean and sample standard deviation
 // from the accumulator's sums of load and speed once the line is given, against the two-pass
 // definitions over the samples themselves: a 2000 psi load with a 3 psi spread, where naive
-// sums of squares would lose six digits. Samples missing either value carry no dist.
+// sums of squares would lose six digits (1e-10 of the spread left; the sums of deviations
+// from the first sample keep it to 1e-12, the rotation load's own spread too). Samples
+// missing either value carry no dist.
 TEST(ObservationAccumulator, DistIsTheLoadLessTheFrictionLineAtEachSample) {
   const model::RotationFriction friction{300.0, 2.0, {}};
   ObservationAccumulator accumulator;
-  std::vector<double> dist;
+  std::vector<double> dist, rotation;
   for (int i = 0; i < 400; ++i) {
     const double rot = 2000.0 + 3.0 * std::sin(0.7 * i);
     const double rpm = 60.0 + 0.5 * std::cos(1.3 * i);
@@ -152,17 +154,26 @@ TEST(ObservationAccumulator, DistIsTheLoadLessTheFrictionLineAtEachSample) {
                      0.1,
                      {std::nan(""), std::nan(""), std::nan("")},
                      std::nan("")});
+    rotation.push_back(rot);
     if (!missing) dist.push_back(rot - (300.0 + 2.0 * rpm));
   }
-  double mean = 0.0, spread = 0.0;
-  for (const double d : dist) mean += d;
-  mean /= static_cast<double>(dist.size());
-  for (const double d : dist) spread += (d - mean) * (d - mean);
-  const double sd = std::sqrt(spread / static_cast<double>(dist.size() - 1));
+  const auto two_pass = [](const std::vector<double>& v, double& mean, double& sd) {
+    mean = 0.0;
+    for (const double x : v) mean += x;
+    mean /= static_cast<double>(v.size());
+    double spread = 0.0;
+    for (const double x : v) spread += (x - mean) * (x - mean);
+    sd = std::sqrt(spread / static_cast<double>(v.size() - 1));
+  };
+  double mean = 0.0, sd = 0.0, rotation_mean = 0.0, rotation_sd = 0.0;
+  two_pass(dist, mean, sd);
+  two_pass(rotation, rotation_mean, rotation_sd);
   const model::Strata strata({{0.0, 100.0, "x"}});
   const Observation o = accumulator.Finish(State{}, strata, friction);
   EXPECT_NEAR(o.dist, mean, 1e-12 * std::abs(mean));
-  EXPECT_NEAR(o.dist_sd, sd, 1e-9 * sd);
+  EXPECT_NEAR(o.dist_sd, sd, 1e-12 * sd);
+  EXPECT_NEAR(o.rotation, rotation_mean, 1e-12 * rotation_mean);
+  EXPECT_NEAR(o.rotation_sd, rotation_sd, 1e-12 * rotation_sd);
   const Observation without = accumulator.Finish(State{}, strata, std::nullopt);
   EXPECT_TRUE(std::isnan(without.dist));
   EXPECT_TRUE(std::isnan(without.dist_sd));
