@@ -27,4 +27,23 @@ SimdTarget ActiveSimdTarget();
 // bench, a test) must be one the machine can execute.
 void RequireSimdTarget(SimdTarget target);
 
+// Of a set of kernels compiled once per target, the one for `target` (after
+// RequireSimdTarget): the AVX2 and AVX-512 sets are DRILLKIT_X86(&set), null off x86-64.
+template <typename Kernels>
+const Kernels& SelectKernels(SimdTarget target,
+                             const Kernels& baseline,
+                             const Kernels* avx2,
+                             const Kernels* avx512) {
+  RequireSimdTarget(target);
+  if (target == SimdTarget::kAvx2 && avx2 != nullptr) return *avx2;
+  if (target == SimdTarget::kAvx512 && avx512 != nullptr) return *avx512;
+  return baseline;
+}
+
+#if defined(__x86_64__)
+#define DRILLKIT_X86(x) (x)
+#else
+#define DRILLKIT_X86(x) nullptr
+#endif
+
 }  // namespace drillkit

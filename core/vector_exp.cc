@@ -3,106 +3,125 @@
 #include <cmath>
 #include <cstddef>
 #include <cstring>
+#include <limits>
 
-#include "core/vector_lanes.h"
+#include "core/exp_lanes.h"
 
 namespace drillkit {
 namespace {
 
-constexpr double kLog2e = 1.4426950408889634074;
-// ln 2 in two parts: the first with its last 11 bits zero, so n kLn2Hi is exact for |n| < 2^11.
-constexpr double kLn2Hi = 6.93145751953125e-1;
-constexpr double kLn2Lo = 1.42860682030941723212e-6;
-// 1.5 2^52: adding it rounds to a whole number (round to nearest) and leaves that number in
-// the low bits of the sum.
-constexpr double kRoundingShift = 6755399441055744.0;
-constexpr long long kRoundingShiftBits = 0x4338000000000000;
-constexpr double kLowest = -708.0;
-constexpr double kHighest = 709.0;
-
-constexpr double InverseFactorial(int k) {
-  double f = 1.0;
-  for (int i = 2; i <= k; ++i) f *= i;
-  return 1.0 / f;
-}
-
 template <std::size_t L>
 [[gnu::always_inline]] inline void ExpLanes(double* x, std::size_t n) {
+  std::size_t k = 0;
+  for (; k + L <= n; k += L) {
+    Vector<L> v;
+    Load<L>(v, x + k);
+    ExpInLanes<L>(v);
+    std::memcpy(x + k, &v, sizeof v);
+  }
+  for (; k < n; ++k) x[k] = std::exp(x[k]);
+}
+
+// ln 2 in two parts (exp_lanes.h), and the constants that take a double apart.
+constexpr double kSqrt2 = 1.41421356237309504880;
+constexpr long long kMantissaBits = 0x000FFFFFFFFFFFFF;
+constexpr long long kOneBits = 0x3FF0000000000000;
+constexpr long long kTwoTo52Bits = 0x4330000000000000;  // 2^52: its low bits hold a whole number
+constexpr double kTwoTo52 = 4503599627370496.0;
+
+template <std::size_t L>
+[[gnu::always_inline]] inline void LogLanes(double* x, std::size_t n) {
   using Lanes = Vector<L>;
   using Mask = drillkit::Mask<L>;
   std::size_t k = 0;
   for (; k + L <= n; k += L) {
     Lanes v;
     Load<L>(v, x + k);
-    const Mask inside = (v >= kLowest) & (v <= kHighest);
-    long long every = -1;
-    for (std::size_t i = 0; i < L; ++i) every &= inside[i];
-    if (every == 0) {
-      for (std::size_t i = 0; i < L; ++i) x[k + i] = std::exp(x[k + i]);
+    const Mask inside =
+        (v >= std::numeric_limits<double>::min()) & (v <= std::numeric_limits<double>::max());
+    if (!AllLanes<L>(inside)) {
+      for (std::size_t i = 0; i < L; ++i) x[k + i] = std::log(x[k + i]);
       continue;
     }
-    const Lanes shifted = v * kLog2e + kRoundingShift;
-    const Lanes whole = shifted - kRoundingShift;  // n = round(x / ln 2)
-    const Lanes r = (v - whole * kLn2Hi) - whole * kLn2Lo;
-    Lanes e = Lanes{} + InverseFactorial(13);
-    e = e * r + InverseFactorial(12);
-    e = e * r + InverseFactorial(11);
-    e = e * r + InverseFactorial(10);
-    e = e * r + InverseFactorial(9);
-    e = e * r + InverseFactorial(8);
-    e = e * r + InverseFactorial(7);
-    e = e * r + InverseFactorial(6);
-    e = e * r + InverseFactorial(5);
-    e = e * r + InverseFactorial(4);
-    e = e * r + InverseFactorial(3);
-    e = e * r + 0.5;
-    e = e * r + 1.0;
-    e = e * r + 1.0;
-    // 2^n: n + 1023 in the exponent bits (n is in [-1021, 1023] for x in [-708, 709]).
-    const Mask exponent = (reinterpret_cast<Mask>(shifted) - kRoundingShiftBits + 1023) << 52;
-    const Lanes result = e * reinterpret_cast<Lanes>(exponent);
+    // x = 2^e m, m in [1, 2), then in [sqrt(1/2), sqrt(2)).
+    const Mask bits = reinterpret_cast<Mask>(v);
+    Lanes m = reinterpret_cast<Lanes>((bits & kMantissaBits) | kOneBits);
+    Lanes e = reinterpret_cast<Lanes>((bits >> 52) | kTwoTo52Bits) - (kTwoTo52 + 1023.0);
+    const Mask big = m > kSqrt2;
+    m = big ? m * 0.5 : m;
+    e = big ? e + 1.0 : e;
+    // ln m = 2 atanh(s), s = (m - 1) / (m + 1), |s| <= 0.1716: 2 s (1 + z / 3 + z^2 / 5 + ...)
+    // with z = s^2 <= 0.0295, to z^10 / 21 (the rest below 1e-18 of it).
+    const Lanes f = m - 1.0;
+    const Lanes s = f / (m + 1.0);
+    const Lanes z = s * s;
+    Lanes p = Lanes{} + 1.0 / 21.0;
+    for (int odd = 19; odd >= 3; odd -= 2) p = p * z + 1.0 / odd;
+    const Lanes twice_s = s + s;
+    const Lanes ln_m = twice_s + twice_s * z * p;
+    const Lanes result = e * exp_lanes::kLn2Hi + (ln_m + e * exp_lanes::kLn2Lo);
     std::memcpy(x + k, &result, sizeof result);
   }
-  for (; k < n; ++k) x[k] = std::exp(x[k]);
+  for (; k < n; ++k) x[k] = std::log(x[k]);
 }
 
 void ExpBaseline(double* x, std::size_t n) {
   ExpLanes<2>(x, n);
 }
+void LogBaseline(double* x, std::size_t n) {
+  LogLanes<2>(x, n);
+}
 #if defined(__x86_64__)
 [[gnu::target("avx2,fma")]] void ExpAvx2(double* x, std::size_t n) {
   ExpLanes<4>(x, n);
 }
+[[gnu::target("avx2,fma")]] void LogAvx2(double* x, std::size_t n) {
+  LogLanes<4>(x, n);
+}
 [[gnu::target("avx512f")]] void ExpAvx512(double* x, std::size_t n) {
   ExpLanes<8>(x, n);
 }
+[[gnu::target("avx512f")]] void LogAvx512(double* x, std::size_t n) {
+  LogLanes<8>(x, n);
+}
 #endif
 
-using ExpKernel = void (*)(double*, std::size_t);
+struct Kernels {
+  void (*exp)(double*, std::size_t);
+  void (*log)(double*, std::size_t);
+};
 
-ExpKernel KernelFor(SimdTarget target) {
-  RequireSimdTarget(target);
-  switch (target) {
 #if defined(__x86_64__)
-    case SimdTarget::kAvx2:
-      return ExpAvx2;
-    case SimdTarget::kAvx512:
-      return ExpAvx512;
+constexpr Kernels kAvx2{ExpAvx2, LogAvx2};
+constexpr Kernels kAvx512{ExpAvx512, LogAvx512};
 #endif
-    default:
-      return ExpBaseline;
-  }
+constexpr Kernels kBaseline{ExpBaseline, LogBaseline};
+
+const Kernels& KernelsFor(SimdTarget target) {
+  return SelectKernels(target, kBaseline, DRILLKIT_X86(&kAvx2), DRILLKIT_X86(&kAvx512));
+}
+
+const Kernels& ActiveKernels() {
+  static const Kernels& kernels = KernelsFor(ActiveSimdTarget());
+  return kernels;
 }
 
 }  // namespace
 
 void ExpInPlace(std::span<double> values) {
-  static const ExpKernel kernel = KernelFor(ActiveSimdTarget());
-  kernel(values.data(), values.size());
+  ActiveKernels().exp(values.data(), values.size());
 }
 
 void ExpInPlace(std::span<double> values, SimdTarget target) {
-  KernelFor(target)(values.data(), values.size());
+  KernelsFor(target).exp(values.data(), values.size());
+}
+
+void LogInPlace(std::span<double> values) {
+  ActiveKernels().log(values.data(), values.size());
+}
+
+void LogInPlace(std::span<double> values, SimdTarget target) {
+  KernelsFor(target).log(values.data(), values.size());
 }
 
 }  // namespace drillkit

@@ -176,17 +176,7 @@ constexpr FilterKernels kAvx512{SimdTarget::kAvx512, CorrelateAvx512, AdvanceAvx
 }  // namespace
 
 const FilterKernels& KernelsFor(SimdTarget target) {
-  RequireSimdTarget(target);
-  switch (target) {
-#if defined(__x86_64__)
-    case SimdTarget::kAvx2:
-      return kAvx2;
-    case SimdTarget::kAvx512:
-      return kAvx512;
-#endif
-    default:
-      return kBaseline;
-  }
+  return SelectKernels(target, kBaseline, DRILLKIT_X86(&kAvx2), DRILLKIT_X86(&kAvx512));
 }
 
 const FilterKernels& ActiveKernels() {

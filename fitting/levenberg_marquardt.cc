@@ -14,6 +14,8 @@ Eigen::VectorXd Clipped(Eigen::VectorXd q,
   return q.cwiseMax(lower).cwiseMin(upper);
 }
 
+constexpr double kRoundingShare = 4.0 * std::numeric_limits<double>::epsilon();
+
 }  // namespace
 
 Eigen::MatrixXd InverseGram(const Eigen::ColPivHouseholderQR<Eigen::MatrixXd>& qr) {
@@ -53,48 +55,67 @@ LeastSquaresSolution MinimizeSumOfSquares(const NormalEquations& normal,
                                           const LeastSquaresOptions& options) {
   LeastSquaresSolution out;
   Eigen::VectorXd q = Clipped(start, lower, upper);
-  Eigen::MatrixXd gram, trial_gram;
-  Eigen::VectorXd gradient, trial_gradient;
-  double cost = normal(q, &gram, &gradient);
-  double lambda = 1e-3, grow = 2.0;
+  NormalEquationsAt at, trial_at;
+  double cost = normal(q, &at);
+  double lambda = options.initial_lambda, grow = 2.0;
+  // Fletcher and Xu's switch: Gauss-Newton while its steps take a fifth of the cost or more;
+  // the Hessian (when given and positive definite) once they take less, as they do where the
+  // residuals that remain are not small and Gauss-Newton converges only linearly. A step the
+  // Hessian proposed and the cost refused returns to Gauss-Newton.
+  bool slow = false;
   for (int iteration = 0; iteration < options.max_iterations && std::isfinite(cost); ++iteration) {
+    const Eigen::VectorXd& gradient = at.gradient;
     if (gradient.cwiseAbs().maxCoeff() <= options.gradient_tolerance * std::max(cost, 1e-300))
       break;
-    const Eigen::VectorXd scale = gram.diagonal().cwiseMax(1e-300);
-    Eigen::MatrixXd damped = gram;
-    damped.diagonal() += lambda * scale;
+    const bool newton = slow && at.hessian.size() > 0 && at.hessian.allFinite() &&
+                        Eigen::LLT<Eigen::MatrixXd>(at.hessian).info() == Eigen::Success;
+    const Eigen::MatrixXd& curvature = newton ? at.hessian : at.gram;
+    Eigen::VectorXd scale = at.gram.diagonal().cwiseMax(1e-300);
     // A parameter at a bound that the descent would push past stays there: the step is
     // solved for the others alone.
+    Eigen::MatrixXd system = curvature;
     Eigen::VectorXd rhs = -gradient;
     for (Eigen::Index i = 0; i < q.size(); ++i) {
       if ((q(i) <= lower(i) && gradient(i) > 0.0) || (q(i) >= upper(i) && gradient(i) < 0.0)) {
-        damped.row(i).setZero();
-        damped.col(i).setZero();
-        damped(i, i) = 1.0;
+        system.row(i).setZero();
+        system.col(i).setZero();
+        system(i, i) = 1.0;
         rhs(i) = 0.0;
+        scale(i) = 0.0;
       }
     }
+    // Converged when even the undamped step would take no more of the cost than its rounding
+    // (its predicted fall g^T C^-1 g within 4 eps of it): a trial there only measures
+    // rounding.
+    const Eigen::LDLT<Eigen::MatrixXd> undamped(system);
+    const double decrement = undamped.info() == Eigen::Success && undamped.isPositive()
+                                 ? rhs.dot(undamped.solve(rhs))
+                                 : INFINITY;
+    if (decrement >= 0.0 && decrement <= kRoundingShare * cost) break;
+    Eigen::MatrixXd damped = system;
+    damped.diagonal() += lambda * scale;
     const Eigen::VectorXd step = Clipped(q + damped.ldlt().solve(rhs), lower, upper) - q;
     const bool small_step =
         step.norm() <= options.parameter_tolerance * (q.norm() + options.parameter_tolerance);
     // The trial's normal equations with its cost: most steps are kept, and a kept step
     // needs them.
     const Eigen::VectorXd trial = q + step;
-    const double trial_cost = normal(trial, &trial_gram, &trial_gradient);
+    const double trial_cost = normal(trial, &trial_at);
     if (std::isfinite(trial_cost) && trial_cost < cost) {
-      // The fall the linear model predicts: -2 g.dq - dq^T J^T J dq.
-      const double predicted = -(2.0 * gradient.dot(step) + step.dot(gram * step));
+      // The fall the quadratic model predicts: -2 g.dq - dq^T curvature dq.
+      const double predicted = -(2.0 * gradient.dot(step) + step.dot(curvature * step));
       const double gain = predicted > 0.0 ? (cost - trial_cost) / predicted : 1.0;
       const bool small_fall = cost - trial_cost <= options.function_tolerance * cost;
+      slow = cost - trial_cost < 0.2 * cost;
       q = trial;
       cost = trial_cost;
-      std::swap(gram, trial_gram);
-      std::swap(gradient, trial_gradient);
+      std::swap(at, trial_at);
       lambda *= std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * gain - 1.0, 3));
       grow = 2.0;
       if (small_fall || small_step) break;
     } else {
       if (small_step) break;
+      slow = false;
       lambda *= grow;
       grow *= 2.0;
     }
@@ -102,7 +123,7 @@ LeastSquaresSolution MinimizeSumOfSquares(const NormalEquations& normal,
   out.q = q;
   out.rss = cost;
   out.usable = std::isfinite(out.rss) && q.allFinite();
-  out.unscaled_covariance = InverseOfGram(gram, out.full_rank);
+  out.unscaled_covariance = InverseOfGram(at.gram, out.full_rank);
   return out;
 }
 
@@ -125,11 +146,11 @@ LeastSquaresSolution SolveLeastSquares(const Residuals& residuals,
   Eigen::VectorXd r;
   Eigen::MatrixXd jacobian;
   LeastSquaresSolution out = MinimizeSumOfSquares(
-      [&](const Eigen::VectorXd& q, Eigen::MatrixXd* gram, Eigen::VectorXd* gradient) {
-        residuals(q, r, gram != nullptr ? &jacobian : nullptr);
-        if (gram != nullptr) {
-          *gram = jacobian.transpose() * jacobian;
-          *gradient = jacobian.transpose() * r;
+      [&](const Eigen::VectorXd& q, NormalEquationsAt* at) {
+        residuals(q, r, at != nullptr ? &jacobian : nullptr);
+        if (at != nullptr) {
+          at->gram = jacobian.transpose() * jacobian;
+          at->gradient = jacobian.transpose() * r;
         }
         return r.squaredNorm();
       },

@@ -10,17 +10,29 @@ namespace drillkit::fitting {
 using Residuals =
     std::function<void(const Eigen::VectorXd& q, Eigen::VectorXd& r, Eigen::MatrixXd* jacobian)>;
 
+// A least-squares problem's normal equations at q: J^T J and J^T r, and when the problem gives
+// its second derivatives, the Hessian of half the cost, J^T J + sum r_i d2r_i/dq2 (empty
+// when not given).
+struct NormalEquationsAt {
+  Eigen::MatrixXd gram;
+  Eigen::VectorXd gradient;
+  Eigen::MatrixXd hessian;
+};
+
 // The same problem told by its normal equations: the sum of squared residuals at q and, when
-// `gram` is not null, J^T J and J^T r there (sized by the callee). For a problem of many
+// `at` is not null, the normal equations there (sized by the callee). For a problem of many
 // residuals that can form them in one pass without keeping J.
-using NormalEquations = std::function<double(
-    const Eigen::VectorXd& q, Eigen::MatrixXd* gram, Eigen::VectorXd* gradient)>;
+using NormalEquations = std::function<double(const Eigen::VectorXd& q, NormalEquationsAt* at)>;
 
 struct LeastSquaresOptions {
   int max_iterations = 200;
   double function_tolerance = 1e-12;   // stop when the cost falls by less than this share
   double parameter_tolerance = 1e-12;  // ... or the step is this small beside |q|
   double gradient_tolerance = 1e-14;   // ... or max |J^T r| is this small beside the cost
+  // The first step's damping, lambda of (J^T J + lambda diag(J^T J)): small for a start
+  // near the optimum, where damping only slows the approach along the directions J^T J
+  // holds least of (lambda grows at once where a step fails).
+  double initial_lambda = 1e-3;
 };
 
 struct LeastSquaresSolution {
@@ -52,6 +64,9 @@ LeastSquaresSolution SolveLeastSquares(const Residuals& residuals,
                                        const LeastSquaresOptions& options = {});
 
 // The same solver on the problem's normal equations (SolveLeastSquares forms them from J).
+// Where they hold a Hessian that is positive definite, the step is damped Newton's on it in
+// place of Gauss-Newton's J^T J (quadratic convergence where the residuals are not small);
+// the covariance is J^T J's either way.
 LeastSquaresSolution MinimizeSumOfSquares(const NormalEquations& normal,
                                           const Eigen::VectorXd& start,
                                           const Eigen::VectorXd& lower,

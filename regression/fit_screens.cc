@@ -3,6 +3,7 @@
 #include <cmath>
 #include <optional>
 
+#include "core/vector_exp.h"
 #include "regression/fit_support.h"
 
 namespace drillkit::regression {
@@ -20,8 +21,8 @@ std::string RateScreen(const Observation& o, const FitSettings& s) {
   }
   const double window_s = o.state.steady_to_s - o.state.steady_from_s;
   // A window of no length is one the table does not know (a user's table has no time).
-  if (o.state.stepped != "depth" && std::isfinite(window_s) && window_s > 0.0 &&
-      window_s * o.valid_fraction < s.min_valid_s) {
+  if (std::isfinite(window_s) && window_s > 0.0 && window_s * o.valid_fraction < s.min_valid_s &&
+      o.state.stepped != "depth") {
     return "short steady window: " + Number(window_s * o.valid_fraction) + " s valid, below " +
            Number(s.min_valid_s) + " s";
   }
@@ -54,28 +55,52 @@ std::string DistScreen(const Observation& o, const FitSettings& s) {
   return "";
 }
 
+void RockColumns::Add(const ObservationTable& t, std::size_t row, const FitSettings& s) {
+  const Observation& o = t.rows[row];
+  const std::size_t at = rows.size();
+  rows.push_back(row);
+  w.push_back(o.w), rpm.push_back(o.rpm), rate.push_back(o.rate_ft_per_hr);
+  dist.push_back(o.dist), rn.push_back(o.rn_in_per_rev), test.push_back(o.state.test);
+  some_dist = some_dist || std::isfinite(o.dist);
+  if (std::string why = RateScreen(o, s); why.empty()) {
+    rate_usable.push_back(at);
+  } else {
+    rate_screened.push_back({row, std::move(why)});
+  }
+  if (std::string why = DistScreen(o, s); why.empty()) {
+    dist_usable.push_back(at);
+  } else {
+    dist_screened.push_back({row, std::move(why)});
+  }
+}
+
+void RockColumns::Finish() {
+  ln_w = w, ln_rpm = rpm, ln_rate = rate, ln_dist = dist;
+  for (std::vector<double>* c : {&ln_w, &ln_rpm, &ln_rate, &ln_dist}) LogInPlace(*c);
+}
+
 std::map<std::size_t, std::string> BitBalling(const ObservationTable& t,
+                                              const RockColumns& c,
                                               const std::vector<std::size_t>& candidates,
                                               const std::map<std::size_t, std::string>& outliers,
                                               const FitSettings& s) {
   std::map<std::size_t, std::string> out;
   std::optional<std::size_t> last_kept;
-  for (const std::size_t j : candidates) {
+  for (const std::size_t b : candidates) {
+    const std::size_t j = c.rows[b];
     if (last_kept) {
-      const std::size_t i = *last_kept;
-      const Observation& a = t.rows[i];
-      const Observation& b = t.rows[j];
-      const bool same_test =
-          t.logs[i] == t.logs[j] && a.state.test == b.state.test && a.state.test != 0;
-      const bool w_rose = b.w > a.w * (1.0 + s.balling_drop);
-      const bool rose = w_rose || b.rpm > a.rpm * (1.0 + s.balling_drop);
-      if (same_test && rose && b.rate_ft_per_hr < a.rate_ft_per_hr * (1.0 - s.balling_drop)) {
-        out[j] = "bit balling: R fell " + Percent(1.0 - b.rate_ft_per_hr / a.rate_ft_per_hr) +
+      const std::size_t a = *last_kept, i = c.rows[a];
+      const bool w_rose = c.w[b] > c.w[a] * (1.0 + s.balling_drop);
+      const bool rose = w_rose || c.rpm[b] > c.rpm[a] * (1.0 + s.balling_drop);
+      // The numbers first: most pairs differ there, and the log names need not be compared.
+      if (rose && c.rate[b] < c.rate[a] * (1.0 - s.balling_drop) && c.test[a] == c.test[b] &&
+          c.test[a] != 0 && t.logs[i] == t.logs[j]) {
+        out[j] = "bit balling: R fell " + Percent(1.0 - c.rate[b] / c.rate[a]) +
                  " from the state before as " + (w_rose ? "W" : "N") + " rose (section 5.3)";
         continue;
       }
     }
-    if (!outliers.count(j)) last_kept = j;
+    if (!outliers.count(j)) last_kept = b;
   }
   return out;
 }

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "core/sums.h"
+
 namespace drillkit::regression {
 
 std::vector<Estimate> Estimates(const std::vector<std::string>& names,
@@ -24,12 +26,13 @@ double Aic(double rss, std::size_t n, std::size_t p) {
          2.0 * static_cast<double>(p);
 }
 
+double SumOfSquaresAboutMean(const std::vector<double>& y) {
+  const double mean = SumOf(y) / static_cast<double>(y.size());
+  return SumOf(y, [mean](double v) { return (v - mean) * (v - mean); });
+}
+
 double R2(double rss, const std::vector<double>& y) {
-  double mean = 0.0;
-  for (const double v : y) mean += v;
-  mean /= static_cast<double>(y.size());
-  double total = 0.0;
-  for (const double v : y) total += (v - mean) * (v - mean);
+  const double total = SumOfSquaresAboutMean(y);
   return total > 0.0 ? 1.0 - rss / total : 0.0;
 }
 

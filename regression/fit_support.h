@@ -18,6 +18,8 @@ std::vector<Estimate> Estimates(const std::vector<std::string>& names,
 
 // n ln(RSS / n) + 2 p.
 double Aic(double rss, std::size_t n, std::size_t p);
+// sum (y - mean y)^2, in SumOf's running sums.
+double SumOfSquaresAboutMean(const std::vector<double>& y);
 // 1 - RSS / TSS of y (0 when y does not vary).
 double R2(double rss, const std::vector<double>& y);
 

@@ -4,8 +4,10 @@
 
 namespace drillkit::regression {
 
-// Ordinary least squares y = X beta by column-pivoting Householder QR (no normal
-// equations, so a badly scaled design loses no more digits than it must).
+// Ordinary least squares y = X beta by QR, never the normal equations, so a badly scaled
+// design loses no more digits than it must: a tall design (64 rows and more, at most 4
+// columns, well conditioned) by Cholesky QR twice in vector passes over its rows, any other by
+// column-pivoting Householder QR, which also judges the rank.
 struct LinearFit {
   Eigen::VectorXd coefficients;
   Eigen::VectorXd standard_errors;  // sqrt(diag(s^2 (X^T X)^-1)), s^2 = RSS / (n - p)

@@ -139,10 +139,7 @@ std::vector<int> FitLogLinear(const LogLinearDesign& d,
                               LawFit& fit,
                               const AfterHuber& after_huber) {
   const auto p = static_cast<std::size_t>(d.x.cols());
-  Eigen::VectorXd y(static_cast<Eigen::Index>(d.value.size()));
-  for (std::size_t k = 0; k < d.value.size(); ++k) {
-    y(static_cast<Eigen::Index>(k)) = std::log(d.value[k]);
-  }
+  const Eigen::VectorXd& y = d.ln_value;
   std::vector<Discarded> outliers;
   std::vector<int> keep = RobustKeep(d, y, s, outliers);
   if (after_huber) after_huber(keep, outliers);

@@ -10,11 +10,13 @@ namespace drillkit::regression {
 
 // A law made linear by logs, ln v = b0 + b1 x1 + ... (eq 5.3's ln R = ln K + x ln W + y ln N,
 // table 5.4's ln P_dist = ln a + b ln W): the rows' places in the observation table, the
-// design (its first column the intercept's 1), and the law's values v (R, P_dist).
+// design (its first column the intercept's 1), and the law's values v (R, P_dist) with their
+// logs.
 struct LogLinearDesign {
   std::vector<std::size_t> rows;
   Eigen::MatrixXd x;
   std::vector<double> value;
+  Eigen::VectorXd ln_value;
 };
 
 // A rule of the law's own applied between the Huber rule and the influence screen (bit

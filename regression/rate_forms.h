@@ -8,7 +8,7 @@
 namespace drillkit::regression {
 
 // Chapter 3's penetration-rate forms fitted in R space to the observations the log fit kept
-// (w, n, r alike indexed; the log fit's y determined): the power law of eq 5.2 again (from
+// (the log fit's y determined): the power law of eq 5.2 again (from
 // the log fit's estimates), Maurer's R = k W^2 N (eq 3.17, linear in k), Cunningham's R = c W^x N
 // (eq 3.19) and Warren's R = (a / (N^b W^2) + c / N)^-1 (eq 3.21), with the lowest AIC's form
 // named.
@@ -17,9 +17,10 @@ struct RateForms {
   std::vector<LawFit> alternatives;  // Maurer, Cunningham, Warren
   std::string best_form;
 };
-RateForms FitRateForms(const std::vector<double>& w,
-                       const std::vector<double>& n,
-                       const std::vector<double>& r,
-                       const PowerLawEstimates& log_fit);
+// The observations given to them, alike indexed: W, N and R, with ln W and ln N.
+struct RateSample {
+  std::vector<double> w, n, r, ln_w, ln_n;
+};
+RateForms FitRateForms(const RateSample& sample, const PowerLawEstimates& log_fit);
 
 }  // namespace drillkit::regression

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "core/settings_check.h"
+#include "core/vector_exp.h"
 #include "regression/fit_screens.h"
 #include "regression/fit_support.h"
 #include "regression/least_squares.h"
@@ -19,64 +20,60 @@ constexpr const char* kNoDist =
     "no observation has P_dist (eq 5.9: the rotation load less a friction line, and no line was "
     "known: no states with the bit turning in air to fit one from)";
 
-// The log design of `rows`: ln v = b0 + b1 ln W (+ b2 ln N).
-LogLinearDesign LogDesign(const ObservationTable& t,
-                          const std::vector<std::size_t>& rows,
+// The log design of the positions `at`: ln v = b0 + b1 ln W (+ b2 ln N).
+LogLinearDesign LogDesign(const RockColumns& c,
+                          const std::vector<std::size_t>& at,
                           bool with_speed,
-                          double Observation::*value) {
+                          const std::vector<double>& value,
+                          const std::vector<double>& ln_value) {
   LogLinearDesign d;
-  d.rows = rows;
-  const auto n = static_cast<Eigen::Index>(rows.size());
+  const auto n = static_cast<Eigen::Index>(at.size());
+  d.rows.resize(at.size());
+  d.value.resize(at.size());
+  d.ln_value.resize(n);
   d.x.resize(n, with_speed ? 3 : 2);
-  d.value.reserve(rows.size());
-  for (std::size_t k = 0; k < rows.size(); ++k) {
-    const Observation& o = t.rows[rows[k]];
+  d.x.col(0).setOnes();
+  for (std::size_t k = 0; k < at.size(); ++k) {
     const auto r = static_cast<Eigen::Index>(k);
-    d.x(r, 0) = 1.0;
-    d.x(r, 1) = std::log(o.w);
-    if (with_speed) d.x(r, 2) = std::log(o.rpm);
-    d.value.push_back(o.*value);
+    const std::size_t i = at[k];
+    d.rows[k] = c.rows[i];
+    d.x(r, 1) = c.ln_w[i];
+    if (with_speed) d.x(r, 2) = c.ln_rpm[i];
+    d.value[k] = value[i];
+    d.ln_value(r) = ln_value[i];
   }
   return d;
 }
 
 // Penetration rate, eqs 5.2-5.5, by the log fit; then chapter 3's forms in R space on the
 // observations it kept.
-void FitRate(const ObservationTable& t,
-             const std::vector<std::size_t>& rows,
-             const FitSettings& s,
-             RockFits& out) {
+void FitRate(const ObservationTable& t, const RockColumns& c, const FitSettings& s, RockFits& out) {
   LawFit& rate = out.rate;
   rate.form = "R = K W^x N^y";
-  std::vector<std::size_t> usable;
-  for (const std::size_t i : rows) {
-    const std::string why = RateScreen(t.rows[i], s);
-    if (why.empty()) {
-      usable.push_back(i);
-    } else {
-      rate.discarded.push_back({i, why});
-    }
-  }
-  std::vector<double> ws, ns;
-  for (const std::size_t i : usable) ws.push_back(t.rows[i].w), ns.push_back(t.rows[i].rpm);
+  const std::vector<std::size_t>& usable = c.rate_usable;
+  rate.discarded = c.rate_screened;
+  std::vector<double> ws(usable.size()), ns(usable.size());
+  for (std::size_t k = 0; k < usable.size(); ++k) ws[k] = c.w[usable[k]], ns[k] = c.rpm[usable[k]];
   const bool one_speed = !Varies(ns, 0.02);
   const std::size_t p = one_speed ? 2 : 3;
   if (!TooFew(rate, usable.size(), p) && !Varies(ws, 0.02)) {
     rate.skipped = "every W is the same (" + Number(ws.front(), 4) + "): x cannot be fitted";
   }
   if (!rate.ok()) return;
+  const LogLinearDesign design = LogDesign(c, usable, !one_speed, c.rate, c.ln_rate);
   // Bit balling among what the Huber rule kept and what it threw out: a balled state is
   // reported as such, not as a mere outlier.
   const auto balling = [&](std::vector<int>& keep, std::vector<Discarded>& outliers) {
     std::map<std::size_t, std::string> outlier_reason;
     for (const Discarded& o : outliers) outlier_reason[o.row] = o.reason;
-    const auto balled = BitBalling(t, usable, outlier_reason, s);
+    const auto balled = BitBalling(t, c, usable, outlier_reason, s);
+    if (balled.empty()) return;
     for (Discarded& o : outliers) {
       if (balled.count(o.row)) o.reason = balled.at(o.row);
     }
     std::vector<int> kept;
     for (const int k : keep) {
-      const std::size_t row = usable[static_cast<std::size_t>(k)];
+      const std::size_t row = design.rows[static_cast<std::size_t>(k)];
       if (balled.count(row)) {
         outliers.push_back({row, balled.at(row)});
       } else {
@@ -85,11 +82,10 @@ void FitRate(const ObservationTable& t,
     }
     keep = kept;
   };
-  const std::vector<int> keep =
-      FitLogLinear(LogDesign(t, usable, !one_speed, &Observation::rate_ft_per_hr),
-                   one_speed ? std::vector<std::string>{"ln_K", "x"}
-                             : std::vector<std::string>{"ln_K", "x", "y"},
-                   s, rate, balling);
+  const std::vector<int> keep = FitLogLinear(design,
+                                             one_speed ? std::vector<std::string>{"ln_K", "x"}
+                                                       : std::vector<std::string>{"ln_K", "x", "y"},
+                                             s, rate, balling);
   if (!rate.ok()) return;
   if (one_speed) {
     rate.form = "R = K W^x (one speed)";
@@ -97,12 +93,15 @@ void FitRate(const ObservationTable& t,
                          " rev/min; K holds N^y at that speed");
     return;
   }
-  std::vector<double> w, n, r;
-  for (const int k : keep) {
-    const Observation& o = t.rows[usable[static_cast<std::size_t>(k)]];
-    w.push_back(o.w), n.push_back(o.rpm), r.push_back(o.rate_ft_per_hr);
+  RateSample sample;
+  for (std::vector<double>* v : {&sample.w, &sample.n, &sample.r, &sample.ln_w, &sample.ln_n})
+    v->resize(keep.size());
+  for (std::size_t k = 0; k < keep.size(); ++k) {
+    const std::size_t i = usable[static_cast<std::size_t>(keep[k])];
+    sample.w[k] = c.w[i], sample.n[k] = c.rpm[i], sample.r[k] = c.rate[i];
+    sample.ln_w[k] = c.ln_w[i], sample.ln_n[k] = c.ln_rpm[i];
   }
-  RateForms forms = FitRateForms(w, n, r, *out.PowerLaw());
+  RateForms forms = FitRateForms(sample, *out.PowerLaw());
   out.rate_linear = std::move(forms.power_law);
   out.alternatives = std::move(forms.alternatives);
   out.best_form = std::move(forms.best_form);
@@ -110,68 +109,53 @@ void FitRate(const ObservationTable& t,
 
 // Disturbance pressure P_dist = a W^b (table 5.4), by the log fit with the same rule.
 // Returns whether any observation had P_dist at all.
-bool FitDisturbance(const ObservationTable& t,
-                    const std::vector<std::size_t>& rows,
-                    const FitSettings& s,
-                    LawFit& dist) {
+bool FitDisturbance(const RockColumns& c, const FitSettings& s, LawFit& dist) {
   dist.form = "P_dist = a W^b";
-  std::vector<std::size_t> with_dist;
-  for (const std::size_t i : rows) {
-    const std::string why = DistScreen(t.rows[i], s);
-    if (why.empty()) {
-      with_dist.push_back(i);
-    } else {
-      dist.discarded.push_back({i, why});
-    }
-  }
-  std::vector<double> dist_w;
-  for (const std::size_t i : with_dist) dist_w.push_back(t.rows[i].w);
+  const std::vector<std::size_t>& with_dist = c.dist_usable;
+  dist.discarded = c.dist_screened;
+  std::vector<double> dist_w(with_dist.size());
+  for (std::size_t k = 0; k < with_dist.size(); ++k) dist_w[k] = c.w[with_dist[k]];
   // Say why when no observation has P_dist at all: it is the rotation load less the
   // friction line, and there was none to subtract.
-  const bool some_dist = std::any_of(rows.begin(), rows.end(),
-                                     [&](std::size_t i) { return std::isfinite(t.rows[i].dist); });
+  const bool some_dist = c.some_dist;
   if (!TooFew(dist, with_dist.size(), 2) && !Varies(dist_w, 0.02)) {
     dist.skipped = "every W is the same: b cannot be fitted";
-  } else if (!some_dist && !rows.empty()) {
+  } else if (!some_dist && !c.rows.empty()) {
     dist.skipped = kNoDist;
   }
   if (dist.ok()) {
-    FitLogLinear(LogDesign(t, with_dist, false, &Observation::dist), {"ln_a", "b"}, s, dist);
+    FitLogLinear(LogDesign(c, with_dist, false, c.dist, c.ln_dist), {"ln_a", "b"}, s, dist);
   }
-  dist.discarded_fraction = DiscardedFraction(dist, rows.size());
+  dist.discarded_fraction = DiscardedFraction(dist, c.rows.size());
   return some_dist;
 }
 
 // Warren's torque model P_dist = K1 W + K2 sqrt(R/N) W (eqs 5.7-5.8), on the rows both fits
 // above kept.
 void FitWarrenTorque(const ObservationTable& t,
-                     const std::vector<std::size_t>& rows,
+                     const RockColumns& c,
                      bool some_dist,
                      RockFits& out) {
   LawFit& warren = out.warren_torque;
   warren.form = "P_dist = [K1 + K2 sqrt(R/N)] W";
-  std::vector<std::size_t> both;
+  std::vector<std::size_t> both;  // positions in c
   std::vector<bool> dropped(t.rows.size(), false);
   for (const LawFit* f : {&out.rate, &out.disturbance}) {
     for (const Discarded& d : f->discarded) dropped[d.row] = true;
   }
-  for (const std::size_t i : rows) {
-    if (!dropped[i] && std::isfinite(t.rows[i].rn_in_per_rev) && t.rows[i].rn_in_per_rev >= 0.0) {
-      both.push_back(i);
-    }
+  for (std::size_t k = 0; k < c.rows.size(); ++k) {
+    if (!dropped[c.rows[k]] && std::isfinite(c.rn[k]) && c.rn[k] >= 0.0) both.push_back(k);
   }
-  if (TooFew(warren, both.size(), 2) && !some_dist && !rows.empty()) warren.skipped = kNoDist;
+  if (TooFew(warren, both.size(), 2) && !some_dist && !c.rows.empty()) warren.skipped = kNoDist;
   if (!warren.ok()) return;
   Eigen::MatrixXd x(static_cast<Eigen::Index>(both.size()), 2);
   Eigen::VectorXd y(static_cast<Eigen::Index>(both.size()));
-  std::vector<double> ys;
   for (std::size_t k = 0; k < both.size(); ++k) {
-    const Observation& o = t.rows[both[k]];
+    const std::size_t i = both[k];
     const auto r = static_cast<Eigen::Index>(k);
-    x(r, 0) = o.w;
-    x(r, 1) = std::sqrt(o.rn_in_per_rev) * o.w;
-    y(r) = o.dist;
-    ys.push_back(o.dist);
+    x(r, 0) = c.w[i];
+    x(r, 1) = std::sqrt(c.rn[i]) * c.w[i];
+    y(r) = c.dist[i];
   }
   const LinearFit f = FitLinear(x, y);
   if (!f.full_rank) {
@@ -180,31 +164,29 @@ void FitWarrenTorque(const ObservationTable& t,
   }
   warren.parameters = Estimates({"K1", "K2"}, f.coefficients, f.standard_errors, f.dof);
   warren.observations = f.observations;
-  warren.r2 = warren.r2_linear = R2(f.residual_sum_of_squares, ys);
+  warren.r2 = warren.r2_linear = f.r2;
   warren.aic = Aic(f.residual_sum_of_squares, both.size(), 2);
 }
 
 RockFits FitRock(const ObservationTable& t,
                  const std::string& rock,
-                 const std::vector<std::size_t>& rows,
+                 const RockColumns& c,
                  const FitSettings& s) {
   RockFits out;
   out.rock = rock;
-  out.rows = static_cast<int>(rows.size());
-  FitRate(t, rows, s, out);
-  int buried = 0;
-  for (const std::size_t i : rows) {
-    buried +=
-        std::isfinite(t.rows[i].rn_in_per_rev) && t.rows[i].rn_in_per_rev > s.longest_insert_in;
-  }
+  out.rows = static_cast<int>(c.rows.size());
+  FitRate(t, c, s, out);
+  const auto buried = std::count_if(c.rn.begin(), c.rn.end(), [&](double rn) {
+    return std::isfinite(rn) && rn > s.longest_insert_in;
+  });
   if (buried > 0 && !s.discard_buried_inserts) {
     out.rate.notes.push_back(
         std::to_string(buried) + " observations with R/N above the longest insert " +
         Number(s.longest_insert_in) + " in (buried inserts, section 5.4), kept");
   }
-  out.rate.discarded_fraction = DiscardedFraction(out.rate, rows.size());
-  const bool some_dist = FitDisturbance(t, rows, s, out.disturbance);
-  FitWarrenTorque(t, rows, some_dist, out);
+  out.rate.discarded_fraction = DiscardedFraction(out.rate, c.rows.size());
+  const bool some_dist = FitDisturbance(c, s, out.disturbance);
+  FitWarrenTorque(t, c, some_dist, out);
   return out;
 }
 
@@ -248,30 +230,36 @@ std::optional<Estimate> SteadyStateFits::DroopK() const {
 SteadyStateFits FitSteadyState(const ObservationTable& table, const FitSettings& settings) {
   settings.Validate();
   SteadyStateFits out;
-  std::map<std::string, std::vector<std::size_t>> by_rock;
-  for (std::size_t i = 0; i < table.rows.size(); ++i) {
-    if (!table.rows[i].rock.empty()) by_rock[table.rows[i].rock].push_back(i);
-  }
-  for (const auto& [rock, rows] : by_rock)
-    out.rocks.push_back(FitRock(table, rock, rows, settings));
-
-  // The droop of eq 6.3 through the origin: N_setpoint - N = k P_rot, on states with the
-  // bit loaded (W > 0) and the rotary set-point recorded.
+  // One pass over the table: each rock's columns, and the droop of eq 6.3 through the
+  // origin, N_setpoint - N = k P_rot, on states with the bit loaded (W > 0) and the rotary
+  // set-point recorded.
   LawFit& droop = out.droop;
   droop.form = "N = N_no_load - k P_rot";
+  const bool rotation_pressure =
+      table.quantities.rotation == acquisition::Quantity::kRotationPressure;
   double pp = 0.0, dp = 0.0;
   std::vector<double> d, load;
+  std::map<std::string, RockColumns> by_rock;
+  RockColumns* last = nullptr;  // the previous row's rock: rows come in runs
+  const std::string* last_rock = nullptr;
   for (std::size_t i = 0; i < table.rows.size(); ++i) {
     const Observation& o = table.rows[i];
-    if (!std::isfinite(o.rpm_setpoint) || !std::isfinite(o.rpm) || !std::isfinite(o.rotation) ||
-        !(o.w > 0.0) || o.rpm_setpoint <= 0.0 ||
-        table.quantities.rotation != acquisition::Quantity::kRotationPressure) {
+    if (!o.rock.empty()) {
+      if (last == nullptr || o.rock != *last_rock) last = &by_rock[o.rock], last_rock = &o.rock;
+      last->Add(table, i, settings);
+    }
+    if (!rotation_pressure || !std::isfinite(o.rpm_setpoint) || !std::isfinite(o.rpm) ||
+        !std::isfinite(o.rotation) || !(o.w > 0.0) || o.rpm_setpoint <= 0.0) {
       continue;
     }
     d.push_back(o.rpm_setpoint - o.rpm);
     load.push_back(o.rotation);
     pp += o.rotation * o.rotation;
     dp += (o.rpm_setpoint - o.rpm) * o.rotation;
+  }
+  for (auto& [rock, columns] : by_rock) {
+    columns.Finish();
+    out.rocks.push_back(FitRock(table, rock, columns, settings));
   }
   if (!TooFew(droop, d.size(), 1)) {
     const double k = dp / pp;

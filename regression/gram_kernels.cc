@@ -1,0 +1,170 @@
+#include "regression/gram_kernels.h"
+
+#include <cstring>
+
+#include "core/vector_lanes.h"
+
+namespace drillkit::regression {
+namespace {
+
+template <std::size_t L>
+[[gnu::always_inline]] inline double LaneSum(const Vector<L>& v) {
+  double total = 0.0;
+  for (std::size_t i = 0; i < L; ++i) total += v[i];
+  return total;
+}
+
+// L rows of the design and y, from `at`: a full vector, or the last rows with the lanes past
+// them zero.
+template <std::size_t P, std::size_t L>
+[[gnu::always_inline]] inline void LoadRows(const TallColumns& d,
+                                            std::size_t at,
+                                            Vector<L>* x,
+                                            Vector<L>& y) {
+  if (at + L <= d.rows) {
+    for (std::size_t j = 0; j < P; ++j) Load<L>(x[j], d.x[j] + at);
+    Load<L>(y, d.y + at);
+    return;
+  }
+  for (std::size_t j = 0; j < P; ++j) x[j] = Vector<L>{};
+  y = Vector<L>{};
+  for (std::size_t i = 0; at + i < d.rows; ++i) {
+    for (std::size_t j = 0; j < P; ++j) x[j][i] = d.x[j][at + i];
+    y[i] = d.y[at + i];
+  }
+}
+
+template <std::size_t P, std::size_t L, bool kTransform>
+[[gnu::always_inline]] inline void GramLanes(
+    const TallColumns& d, const double* t, double* gram, double* moment, double* y_sum) {
+  Vector<L> g[P * (P + 1) / 2]{}, m[P]{}, sum{};
+  for (std::size_t at = 0; at < d.rows; at += L) {
+    Vector<L> x[P], y;
+    LoadRows<P, L>(d, at, x, y);  // zero lanes past the end add nothing
+    Vector<L> u[P];
+    for (std::size_t j = 0; j < P; ++j) {
+      if constexpr (kTransform) {
+        u[j] = x[0] * t[j * P];
+        for (std::size_t i = 1; i <= j; ++i) u[j] += x[i] * t[i + j * P];
+      } else {
+        u[j] = x[j];
+      }
+    }
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < P; ++i) {
+      m[i] += u[i] * y;
+      for (std::size_t j = 0; j <= i; ++j) g[k++] += u[i] * u[j];
+    }
+    sum += y;
+  }
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < P; ++i) {
+    moment[i] = LaneSum<L>(m[i]);
+    for (std::size_t j = 0; j <= i; ++j) gram[i + j * P] = gram[j + i * P] = LaneSum<L>(g[k++]);
+  }
+  *y_sum = LaneSum<L>(sum);
+}
+
+template <std::size_t P, std::size_t L>
+[[gnu::always_inline]] inline void ResidualLanes(
+    const TallColumns& d, const double* c, double mean, double* rss, double* total) {
+  Vector<L> e2{}, d2{};
+  for (std::size_t at = 0; at < d.rows; at += L) {
+    Vector<L> x[P], y;
+    LoadRows<P, L>(d, at, x, y);
+    Vector<L> e = y;
+    for (std::size_t j = 0; j < P; ++j) e -= c[j] * x[j];
+    Vector<L> from_mean = y - mean;
+    if (at + L > d.rows) {
+      for (std::size_t i = d.rows - at; i < L; ++i) e[i] = from_mean[i] = 0.0;
+    }
+    e2 += e * e;
+    d2 += from_mean * from_mean;
+  }
+  *rss = LaneSum<L>(e2);
+  *total = LaneSum<L>(d2);
+}
+
+template <std::size_t P, std::size_t L>
+[[gnu::always_inline]] inline void GramOf(
+    const TallColumns& d, const double* t, double* gram, double* moment, double* y_sum) {
+  if (t != nullptr) {
+    GramLanes<P, L, true>(d, t, gram, moment, y_sum);
+  } else {
+    GramLanes<P, L, false>(d, t, gram, moment, y_sum);
+  }
+}
+
+template <std::size_t L>
+[[gnu::always_inline]] inline void GramFor(
+    const TallColumns& d, const double* t, double* gram, double* moment, double* y_sum) {
+  switch (d.columns) {
+    case 1:
+      return GramOf<1, L>(d, t, gram, moment, y_sum);
+    case 2:
+      return GramOf<2, L>(d, t, gram, moment, y_sum);
+    case 3:
+      return GramOf<3, L>(d, t, gram, moment, y_sum);
+    default:
+      return GramOf<4, L>(d, t, gram, moment, y_sum);
+  }
+}
+
+template <std::size_t L>
+[[gnu::always_inline]] inline void ResidualsFor(
+    const TallColumns& d, const double* c, double mean, double* rss, double* total) {
+  switch (d.columns) {
+    case 1:
+      return ResidualLanes<1, L>(d, c, mean, rss, total);
+    case 2:
+      return ResidualLanes<2, L>(d, c, mean, rss, total);
+    case 3:
+      return ResidualLanes<3, L>(d, c, mean, rss, total);
+    default:
+      return ResidualLanes<4, L>(d, c, mean, rss, total);
+  }
+}
+
+void GramBaseline(const TallColumns& d, const double* t, double* g, double* m, double* s) {
+  GramFor<2>(d, t, g, m, s);
+}
+void ResidualsBaseline(const TallColumns& d, const double* c, double y, double* r, double* t) {
+  ResidualsFor<2>(d, c, y, r, t);
+}
+#if defined(__x86_64__)
+[[gnu::target("avx2,fma")]] void GramAvx2(
+    const TallColumns& d, const double* t, double* g, double* m, double* s) {
+  GramFor<4>(d, t, g, m, s);
+}
+[[gnu::target("avx2,fma")]] void ResidualsAvx2(
+    const TallColumns& d, const double* c, double y, double* r, double* t) {
+  ResidualsFor<4>(d, c, y, r, t);
+}
+[[gnu::target("avx512f")]] void GramAvx512(
+    const TallColumns& d, const double* t, double* g, double* m, double* s) {
+  GramFor<8>(d, t, g, m, s);
+}
+[[gnu::target("avx512f")]] void ResidualsAvx512(
+    const TallColumns& d, const double* c, double y, double* r, double* t) {
+  ResidualsFor<8>(d, c, y, r, t);
+}
+#endif
+
+constexpr GramKernels kBaseline{SimdTarget::kBaseline, GramBaseline, ResidualsBaseline};
+#if defined(__x86_64__)
+constexpr GramKernels kAvx2{SimdTarget::kAvx2, GramAvx2, ResidualsAvx2};
+constexpr GramKernels kAvx512{SimdTarget::kAvx512, GramAvx512, ResidualsAvx512};
+#endif
+
+}  // namespace
+
+const GramKernels& GramKernelsFor(SimdTarget target) {
+  return SelectKernels(target, kBaseline, DRILLKIT_X86(&kAvx2), DRILLKIT_X86(&kAvx512));
+}
+
+const GramKernels& ActiveGramKernels() {
+  static const GramKernels& kernels = GramKernelsFor(ActiveSimdTarget());
+  return kernels;
+}
+
+}  // namespace drillkit::regression
