@@ -5,6 +5,7 @@
 #include <optional>
 #include <utility>
 
+#include "core/vector_exp.h"
 #include "regression/fit_support.h"
 #include "regression/least_squares.h"
 
@@ -33,16 +34,19 @@ Eigen::VectorXd Rows(const Eigen::VectorXd& v, const std::vector<int>& keep) {
 }
 
 // Huber IRLS on the design, then the observations beyond outlier_sigma robust sigmas:
-// returns the positions (in the design) kept, appending the others to `discarded`.
+// returns the positions (in the design) kept, appending the others to `discarded`, and
+// leaves the unweighted fit of every row in `unweighted_fit` (when there was one).
 std::vector<int> RobustKeep(const LogLinearDesign& d,
                             const Eigen::VectorXd& y,
                             const FitSettings& s,
-                            std::vector<Discarded>& discarded) {
+                            std::vector<Discarded>& discarded,
+                            std::optional<LinearFit>& unweighted_fit) {
   const auto n = d.x.rows();
   std::vector<int> all(static_cast<std::size_t>(n));
   for (Eigen::Index i = 0; i < n; ++i) all[static_cast<std::size_t>(i)] = static_cast<int>(i);
   if (n <= d.x.cols() + 1) return all;  // no residual scale to judge by
-  const Eigen::VectorXd unweighted = FitLinear(d.x, y).coefficients;
+  unweighted_fit = FitLinear(d.x, y);
+  const Eigen::VectorXd& unweighted = unweighted_fit->coefficients;
   Eigen::VectorXd beta = unweighted;
   double scale = s.min_scale;
   Eigen::VectorXd residual;
@@ -82,51 +86,85 @@ std::vector<int> RobustKeep(const LogLinearDesign& d,
   return keep;
 }
 
-// The hat values h_i = x_i^T (X^T X)^-1 x_i of a full-column-rank fit's design.
-Eigen::VectorXd HatValues(const Eigen::MatrixXd& x, const LinearFit& f) {
-  return ((x * f.inverse_gram).array() * x.array()).rowwise().sum();
-}
+// The rows a fit is of: the whole design, or a copy of the rows kept.
+struct FitRows {
+  const Eigen::MatrixXd* whole = nullptr;
+  Eigen::MatrixXd subset;
+  const Eigen::MatrixXd& X() const { return whole != nullptr ? *whole : subset; }
+};
 
-// The rows an influence screen ended with (their design), the fit on them and their largest
-// hat value.
+// A fit with its largest hat value h_i = x_i^T (X^T X)^-1 x_i.
 struct ScreenedFit {
-  Eigen::MatrixXd x;
+  FitRows rows;
   LinearFit fit;
   double max_leverage = 0.0;
 };
 
+// The largest Cook's distance D_i = e_i^2 h_i / (p s2 (1 - h_i)^2) of a full-rank fit and
+// where it is, with the largest hat value: one pass over the rows, h_i from the inverse Gram
+// matrix.
+struct Influence {
+  Eigen::Index worst = 0;
+  double worst_d = -1.0, worst_h = 0.0, max_h = 0.0;
+};
+Influence InfluenceOf(const Eigen::MatrixXd& x,
+                      const Eigen::VectorXd& y,
+                      const LinearFit& f,
+                      double s2) {
+  const auto p = x.cols();
+  const Eigen::MatrixXd& g = f.inverse_gram;
+  Influence out;
+  for (Eigen::Index i = 0; i < x.rows(); ++i) {
+    double e = y(i), h = 0.0;
+    for (Eigen::Index a = 0; a < p; ++a) {
+      const double xa = x(i, a);
+      e -= xa * f.coefficients(a);
+      double row = 0.0;
+      for (Eigen::Index b = 0; b < p; ++b) row += g(a, b) * x(i, b);
+      h += xa * row;
+    }
+    out.max_h = std::max(out.max_h, h);
+    const double cook = e * e * h / (static_cast<double>(p) * s2 * (1.0 - h) * (1.0 - h));
+    if (cook > out.worst_d) out.worst_d = cook, out.worst = i, out.worst_h = h;
+  }
+  return out;
+}
+
 // Cook's distance on the kept rows, the largest beyond the bound discarded and the fit redone
 // until none is beyond it (or too few would be left for a residual scale). Returns the last
-// fit when it is of the rows kept and of full rank.
+// fit when it is of the rows kept and of full rank. `whole_fit`, when given, is the fit of
+// every row of the design (kept while `keep` holds them all).
 std::optional<ScreenedFit> InfluenceScreen(const LogLinearDesign& d,
                                            const Eigen::VectorXd& y_all,
                                            const FitSettings& s,
                                            std::vector<int>& keep,
-                                           std::vector<Discarded>& discarded) {
+                                           std::vector<Discarded>& discarded,
+                                           std::optional<LinearFit> whole_fit) {
   const auto p = d.x.cols();
   while (static_cast<Eigen::Index>(keep.size()) > p + 2) {
-    Eigen::MatrixXd x = Rows(d.x, keep);
-    const Eigen::VectorXd y = Rows(y_all, keep);
-    LinearFit f = FitLinear(x, y);
+    const bool whole = static_cast<Eigen::Index>(keep.size()) == d.x.rows();
+    FitRows rows;
+    if (whole) {
+      rows.whole = &d.x;
+    } else {
+      rows.subset = Rows(d.x, keep);
+    }
+    const Eigen::VectorXd y_kept = whole ? Eigen::VectorXd() : Rows(y_all, keep);
+    const Eigen::VectorXd& y = whole ? y_all : y_kept;
+    LinearFit f = whole && whole_fit ? std::move(*whole_fit) : FitLinear(rows.X(), y);
+    whole_fit.reset();
     if (!f.full_rank) return std::nullopt;
-    const Eigen::VectorXd h = HatValues(x, f);
-    const Eigen::VectorXd e = y - x * f.coefficients;
     const double s2 =
         std::max(f.residual_sum_of_squares / static_cast<double>(f.dof), s.min_scale * s.min_scale);
-    Eigen::Index worst = 0;
-    double worst_d = -1.0;
-    for (Eigen::Index i = 0; i < x.rows(); ++i) {
-      const double cook =
-          e(i) * e(i) * h(i) / (static_cast<double>(p) * s2 * std::pow(1.0 - h(i), 2));
-      if (cook > worst_d) worst_d = cook, worst = i;
+    const Influence influence = InfluenceOf(rows.X(), y, f, s2);
+    if (!(influence.worst_d > s.max_cooks_distance)) {
+      return ScreenedFit{std::move(rows), std::move(f), influence.max_h};
     }
-    if (!(worst_d > s.max_cooks_distance)) {
-      return ScreenedFit{std::move(x), std::move(f), h.maxCoeff()};
-    }
-    discarded.push_back({d.rows[static_cast<std::size_t>(keep[static_cast<std::size_t>(worst)])],
-                         "high influence: Cook's distance " + Number(worst_d, 3) + " (leverage " +
-                             Number(h(worst), 3) + "), above " + Number(s.max_cooks_distance)});
-    keep.erase(keep.begin() + worst);
+    discarded.push_back(
+        {d.rows[static_cast<std::size_t>(keep[static_cast<std::size_t>(influence.worst)])],
+         "high influence: Cook's distance " + Number(influence.worst_d, 3) + " (leverage " +
+             Number(influence.worst_h, 3) + "), above " + Number(s.max_cooks_distance)});
+    keep.erase(keep.begin() + influence.worst);
   }
   return std::nullopt;
 }
@@ -141,18 +179,22 @@ std::vector<int> FitLogLinear(const LogLinearDesign& d,
   const auto p = static_cast<std::size_t>(d.x.cols());
   const Eigen::VectorXd& y = d.ln_value;
   std::vector<Discarded> outliers;
-  std::vector<int> keep = RobustKeep(d, y, s, outliers);
+  std::optional<LinearFit> whole_fit;
+  std::vector<int> keep = RobustKeep(d, y, s, outliers, whole_fit);
   if (after_huber) after_huber(keep, outliers);
   fit.discarded.insert(fit.discarded.end(), outliers.begin(), outliers.end());
-  std::optional<ScreenedFit> screened = InfluenceScreen(d, y, s, keep, fit.discarded);
+  std::optional<ScreenedFit> screened =
+      InfluenceScreen(d, y, s, keep, fit.discarded, std::move(whole_fit));
   std::sort(fit.discarded.begin(), fit.discarded.end(),
             [](const Discarded& a, const Discarded& b) { return a.row < b.row; });
   if (TooFew(fit, keep.size(), p)) return {};
   if (!screened) {
-    Eigen::MatrixXd x = Rows(d.x, keep);
-    LinearFit f = FitLinear(x, Rows(y, keep));
-    const double max_leverage = f.full_rank ? HatValues(x, f).maxCoeff() : 0.0;
-    screened = ScreenedFit{std::move(x), std::move(f), max_leverage};
+    FitRows rows;
+    rows.subset = Rows(d.x, keep);
+    LinearFit f = FitLinear(rows.subset, Rows(y, keep));
+    const double max_leverage =
+        f.full_rank ? InfluenceOf(rows.subset, Rows(y, keep), f, 1.0).max_h : 0.0;
+    screened = ScreenedFit{std::move(rows), std::move(f), max_leverage};
   }
   const LinearFit& f = screened->fit;
   fit.max_leverage = screened->max_leverage;
@@ -165,8 +207,8 @@ std::vector<int> FitLogLinear(const LogLinearDesign& d,
   std::vector<double> values;
   values.reserve(keep.size());
   for (const int k : keep) values.push_back(d.value[static_cast<std::size_t>(k)]);
-  Eigen::ArrayXd law = (screened->x * f.coefficients).array();
-  for (double& v : law) v = std::exp(v);
+  Eigen::ArrayXd law = (screened->rows.X() * f.coefficients).array();
+  ExpInPlace({law.data(), static_cast<std::size_t>(law.size())});
   const Eigen::Map<const Eigen::ArrayXd> v(values.data(), static_cast<Eigen::Index>(values.size()));
   const double rss = (v - law).square().sum();
   fit.smearing = (v / law).mean();
