@@ -32,6 +32,9 @@ enum Order { kCost, kFirst, kSecond };
 // by column, and at kSecond their second derivatives d2r/dq_i dq_j, j <= i, packed row by row.
 struct PowerLaw {
   static constexpr int kP = 3;
+  static void Prepare(const double* q, double* prepared) {
+    for (int i = 0; i < kP; ++i) prepared[i] = q[i];
+  }
   // d2r/dq_i dq_j = -f z_i z_j with z = (1, ln W, ln N): J_i z_j.
   template <std::size_t L, Order kOrder, bool kExact>
   [[gnu::always_inline]] static void Eval(const double* q,
@@ -60,6 +63,9 @@ struct PowerLaw {
 
 struct Cunningham {
   static constexpr int kP = 2;
+  static void Prepare(const double* q, double* prepared) {
+    for (int i = 0; i < kP; ++i) prepared[i] = q[i];
+  }
   // d2r/dq_i dq_j = -f z_i z_j with z = (1, ln W).
   template <std::size_t L, Order kOrder, bool kExact>
   [[gnu::always_inline]] static void Eval(const double* q,
@@ -84,6 +90,13 @@ struct Cunningham {
 
 struct Warren {
   static constexpr int kP = 3;
+  // q with e^q0 and e^q2 after it, taken once a pass (libm's exp is not hoisted out of the
+  // loop by the compiler).
+  static void Prepare(const double* q, double* prepared) {
+    for (int i = 0; i < kP; ++i) prepared[i] = q[i];
+    prepared[3] = std::exp(q[0]);
+    prepared[4] = std::exp(q[2]);
+  }
   // f = 1 / D, D = A + C, A = e^q0 W^-2 N^-q1, C = e^q2 / N. With D_i = dD/dq_i
   // (A, -A ln N, C): dr/dq_i = f^2 D_i and d2r/dq_i dq_j = f^2 (D_ij - 2 f D_i D_j), where
   // D_00 = A, D_10 = -A ln N, D_11 = A ln^2 N, D_22 = C and D_20 = D_21 = 0.
@@ -94,7 +107,7 @@ struct Warren {
                                           Vector<L>* jacobian,
                                           Vector<L>* second,
                                           Mask<L>& outside) {
-    const double e0 = std::exp(q[0]), e2 = std::exp(q[2]);
+    const double e0 = q[3], e2 = q[4];
     Vector<L> a = -q[1] * x.ln_n;
     Exp<L, kExact>(a, outside);
     a *= e0 * x.inverse_w2;
@@ -170,10 +183,13 @@ template <std::size_t L, int P>
 
 template <typename Law, std::size_t L, Order kOrder, bool kExact>
 [[gnu::always_inline]] inline double SumsLanes(const RateColumns& c,
-                                               const double* q,
+                                               const double* q_given,
                                                const RateLawPass& out,
                                                bool& outside) {
   Sums<L, Law::kP> s;
+  double prepared[5];
+  Law::Prepare(q_given, prepared);
+  const double* q = prepared;
   const Vector<L> one = Vector<L>{} + 1.0;
   std::size_t k = 0;
   for (; k + L <= c.size; k += L) {
