@@ -26,6 +26,55 @@ double Aic(double rss, std::size_t n, std::size_t p) {
          2.0 * static_cast<double>(p);
 }
 
+namespace {
+
+// The k-th smallest of v (0-based) and the next (k + 1 held at the last), by ordering a
+// copy.
+std::pair<double, double> OrderedPair(std::vector<double> v, std::size_t k) {
+  const std::size_t next = std::min(k + 1, v.size() - 1);
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(k), v.end());
+  const double at_k = v[k];
+  if (next == k) return {at_k, at_k};
+  return {at_k, *std::min_element(v.begin() + static_cast<long>(k) + 1, v.end())};
+}
+
+// The same by Floyd and Rivest's sampling: the ranks of a strided sample of about 4 sqrt(n)
+// values bracket k between two of them, one pass counts the values below the bracket and
+// keeps those in it, and those few are ordered. Exact whenever the bracket holds both ranks
+// (the count says so); the whole is ordered when it does not.
+std::pair<double, double> OrderStatistics(const std::vector<double>& v, std::size_t k) {
+  const std::size_t n = v.size();
+  if (n < 4096) return OrderedPair(v, k);
+  const std::size_t stride = std::max<std::size_t>(1, static_cast<std::size_t>(std::sqrt(n) / 4));
+  std::vector<double> sample;
+  sample.reserve(n / stride + 1);
+  for (std::size_t i = 0; i < n; i += stride) sample.push_back(v[i]);
+  std::sort(sample.begin(), sample.end());
+  const std::size_t m = sample.size(), at = k / stride;
+  const auto margin = static_cast<std::size_t>(4.0 * std::sqrt(static_cast<double>(m))) + 2;
+  const double low = sample[at > margin ? at - margin : 0];
+  const double high = sample[std::min(at + margin, m - 1)];
+  std::size_t below = 0;
+  std::vector<double> within;
+  within.reserve(4 * margin * stride);
+  for (const double x : v) {
+    below += x < low;
+    if (x >= low && x <= high) within.push_back(x);
+  }
+  const std::size_t next = std::min(k + 1, n - 1);
+  if (!(below <= k && next < below + within.size())) return OrderedPair(v, k);
+  return OrderedPair(std::move(within), k - below);
+}
+
+}  // namespace
+
+double Median(const std::vector<double>& v) {
+  const std::size_t mid = v.size() / 2;
+  if (v.size() % 2 == 1) return OrderStatistics(v, mid).first;
+  const auto [lower, upper] = OrderStatistics(v, mid - 1);
+  return 0.5 * (upper + lower);
+}
+
 double SumOfSquaresAboutMean(const std::vector<double>& y) {
   const double mean = SumOf(y) / static_cast<double>(y.size());
   return SumOf(y, [mean](double v) { return (v - mean) * (v - mean); });

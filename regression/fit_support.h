@@ -18,6 +18,9 @@ std::vector<Estimate> Estimates(const std::vector<std::string>& names,
 
 // n ln(RSS / n) + 2 p.
 double Aic(double rss, std::size_t n, std::size_t p);
+// The median of v (not empty): the middle value, or the mean of the middle two; exactly those
+// order statistics, found without ordering every value.
+double Median(const std::vector<double>& v);
 // sum (y - mean y)^2, in SumOf's running sums.
 double SumOfSquaresAboutMean(const std::vector<double>& y);
 // 1 - RSS / TSS of y (0 when y does not vary).

@@ -12,14 +12,6 @@
 namespace drillkit::regression {
 namespace {
 
-double Median(std::vector<double> v) {
-  const std::size_t mid = v.size() / 2;
-  std::nth_element(v.begin(), v.begin() + static_cast<long>(mid), v.end());
-  const double upper = v[mid];
-  if (v.size() % 2 == 1) return upper;
-  return 0.5 * (upper + *std::max_element(v.begin(), v.begin() + static_cast<long>(mid)));
-}
-
 Eigen::MatrixXd Rows(const Eigen::MatrixXd& m, const std::vector<int>& keep) {
   Eigen::MatrixXd out(static_cast<Eigen::Index>(keep.size()), m.cols());
   for (std::size_t i = 0; i < keep.size(); ++i)
@@ -55,7 +47,7 @@ std::vector<int> RobustKeep(const LogLinearDesign& d,
     std::vector<double> r(residual.data(), residual.data() + n);
     const double centre = Median(r);
     for (double& v : r) v = std::abs(v - centre);
-    scale = std::max(1.4826 * Median(std::move(r)), s.min_scale);
+    scale = std::max(1.4826 * Median(r), s.min_scale);
     Eigen::VectorXd root_w(n);
     bool all_one = true;
     for (Eigen::Index i = 0; i < n; ++i) {
