@@ -1,5 +1,7 @@
 #include "regression/gram_kernels.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 
 #include "core/vector_lanes.h"
@@ -86,6 +88,51 @@ template <std::size_t P, std::size_t L>
 }
 
 template <std::size_t P, std::size_t L>
+[[gnu::always_inline]] inline Influence InfluenceLanes(const TallColumns& d,
+                                                       const double* c,
+                                                       const double* g,
+                                                       double s2) {
+  using Mask = drillkit::Mask<L>;
+  const double scale = 1.0 / (static_cast<double>(P) * s2);
+  Vector<L> best_d = Vector<L>{} - 1.0, best_at{}, best_h{}, max_h{};
+  Vector<L> index;
+  for (std::size_t i = 0; i < L; ++i) index[i] = static_cast<double>(i);
+  for (std::size_t at = 0; at < d.rows; at += L, index += static_cast<double>(L)) {
+    Vector<L> x[P], y;
+    LoadRows<P, L>(d, at, x, y);
+    Vector<L> e = y, h{};
+    for (std::size_t a = 0; a < P; ++a) {
+      e -= c[a] * x[a];
+      Vector<L> row = g[a * P] * x[0];
+      for (std::size_t b = 1; b < P; ++b) row += g[b + a * P] * x[b];
+      h += x[a] * row;
+    }
+    const Vector<L> one_less = 1.0 - h;
+    Vector<L> cook = e * e * h * scale / (one_less * one_less);
+    if (at + L > d.rows) {
+      for (std::size_t i = d.rows - at; i < L; ++i) cook[i] = -INFINITY, h[i] = -INFINITY;
+    }
+    const Mask larger = cook > best_d;
+    best_d = larger ? cook : best_d;
+    best_at = larger ? index : best_at;
+    best_h = larger ? h : best_h;
+    max_h = h > max_h ? h : max_h;
+  }
+  // Across the lanes: the largest, and of equals the first row (as one pass in order keeps).
+  Influence out;
+  double first_at = INFINITY;
+  for (std::size_t i = 0; i < L; ++i) {
+    out.max_h = std::max(out.max_h, max_h[i]);
+    if (best_d[i] > out.worst_d ||
+        (best_d[i] == out.worst_d && best_at[i] < first_at && best_d[i] > -1.0)) {
+      out.worst_d = best_d[i], first_at = best_at[i], out.worst_h = best_h[i];
+    }
+  }
+  out.worst = std::isfinite(first_at) ? static_cast<std::size_t>(first_at) : 0;
+  return out;
+}
+
+template <std::size_t P, std::size_t L>
 [[gnu::always_inline]] inline void GramOf(
     const TallColumns& d, const double* t, double* gram, double* moment, double* y_sum) {
   if (t != nullptr) {
@@ -125,11 +172,31 @@ template <std::size_t L>
   }
 }
 
+template <std::size_t L>
+[[gnu::always_inline]] inline Influence InfluenceFor(const TallColumns& d,
+                                                     const double* c,
+                                                     const double* g,
+                                                     double s2) {
+  switch (d.columns) {
+    case 1:
+      return InfluenceLanes<1, L>(d, c, g, s2);
+    case 2:
+      return InfluenceLanes<2, L>(d, c, g, s2);
+    case 3:
+      return InfluenceLanes<3, L>(d, c, g, s2);
+    default:
+      return InfluenceLanes<4, L>(d, c, g, s2);
+  }
+}
+
 void GramBaseline(const TallColumns& d, const double* t, double* g, double* m, double* s) {
   GramFor<2>(d, t, g, m, s);
 }
 void ResidualsBaseline(const TallColumns& d, const double* c, double y, double* r, double* t) {
   ResidualsFor<2>(d, c, y, r, t);
+}
+Influence InfluenceBaseline(const TallColumns& d, const double* c, const double* g, double s2) {
+  return InfluenceFor<2>(d, c, g, s2);
 }
 #if defined(__x86_64__)
 [[gnu::target("avx2,fma")]] void GramAvx2(
@@ -140,6 +207,12 @@ void ResidualsBaseline(const TallColumns& d, const double* c, double y, double* 
     const TallColumns& d, const double* c, double y, double* r, double* t) {
   ResidualsFor<4>(d, c, y, r, t);
 }
+[[gnu::target("avx2,fma")]] Influence InfluenceAvx2(const TallColumns& d,
+                                                    const double* c,
+                                                    const double* g,
+                                                    double s2) {
+  return InfluenceFor<4>(d, c, g, s2);
+}
 [[gnu::target("avx512f")]] void GramAvx512(
     const TallColumns& d, const double* t, double* g, double* m, double* s) {
   GramFor<8>(d, t, g, m, s);
@@ -148,12 +221,19 @@ void ResidualsBaseline(const TallColumns& d, const double* c, double y, double* 
     const TallColumns& d, const double* c, double y, double* r, double* t) {
   ResidualsFor<8>(d, c, y, r, t);
 }
+[[gnu::target("avx512f")]] Influence InfluenceAvx512(const TallColumns& d,
+                                                     const double* c,
+                                                     const double* g,
+                                                     double s2) {
+  return InfluenceFor<8>(d, c, g, s2);
+}
 #endif
 
-constexpr GramKernels kBaseline{SimdTarget::kBaseline, GramBaseline, ResidualsBaseline};
+constexpr GramKernels kBaseline{SimdTarget::kBaseline, GramBaseline, ResidualsBaseline,
+                                InfluenceBaseline};
 #if defined(__x86_64__)
-constexpr GramKernels kAvx2{SimdTarget::kAvx2, GramAvx2, ResidualsAvx2};
-constexpr GramKernels kAvx512{SimdTarget::kAvx512, GramAvx512, ResidualsAvx512};
+constexpr GramKernels kAvx2{SimdTarget::kAvx2, GramAvx2, ResidualsAvx2, InfluenceAvx2};
+constexpr GramKernels kAvx512{SimdTarget::kAvx512, GramAvx512, ResidualsAvx512, InfluenceAvx512};
 #endif
 
 }  // namespace

@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <stdexcept>
 #include <utility>
 
 #include "core/vector_exp.h"
 #include "regression/fit_support.h"
+#include "regression/gram_kernels.h"
 #include "regression/least_squares.h"
 
 namespace drillkit::regression {
@@ -92,34 +94,21 @@ struct ScreenedFit {
   double max_leverage = 0.0;
 };
 
-// The largest Cook's distance D_i = e_i^2 h_i / (p s2 (1 - h_i)^2) of a full-rank fit and
-// where it is, with the largest hat value: one pass over the rows, h_i from the inverse Gram
-// matrix.
-struct Influence {
-  Eigen::Index worst = 0;
-  double worst_d = -1.0, worst_h = 0.0, max_h = 0.0;
-};
+// The largest Cook's distance of a full-rank fit and where it is, with the largest hat value
+// (GramKernels::influence, one vectorised pass over the rows).
 Influence InfluenceOf(const Eigen::MatrixXd& x,
                       const Eigen::VectorXd& y,
                       const LinearFit& f,
                       double s2) {
-  const auto p = x.cols();
-  const Eigen::MatrixXd& g = f.inverse_gram;
-  Influence out;
-  for (Eigen::Index i = 0; i < x.rows(); ++i) {
-    double e = y(i), h = 0.0;
-    for (Eigen::Index a = 0; a < p; ++a) {
-      const double xa = x(i, a);
-      e -= xa * f.coefficients(a);
-      double row = 0.0;
-      for (Eigen::Index b = 0; b < p; ++b) row += g(a, b) * x(i, b);
-      h += xa * row;
-    }
-    out.max_h = std::max(out.max_h, h);
-    const double cook = e * e * h / (static_cast<double>(p) * s2 * (1.0 - h) * (1.0 - h));
-    if (cook > out.worst_d) out.worst_d = cook, out.worst = i, out.worst_h = h;
+  if (x.cols() > static_cast<Eigen::Index>(kMaxGramColumns)) {
+    throw std::logic_error("a log-linear design of more than 4 columns");
   }
-  return out;
+  TallColumns d;
+  d.columns = static_cast<std::size_t>(x.cols());
+  for (Eigen::Index j = 0; j < x.cols(); ++j) d.x[j] = x.col(j).data();
+  d.y = y.data();
+  d.rows = static_cast<std::size_t>(x.rows());
+  return ActiveGramKernels().influence(d, f.coefficients.data(), f.inverse_gram.data(), s2);
 }
 
 // Cook's distance on the kept rows, the largest beyond the bound discarded and the fit redone
@@ -152,11 +141,11 @@ std::optional<ScreenedFit> InfluenceScreen(const LogLinearDesign& d,
     if (!(influence.worst_d > s.max_cooks_distance)) {
       return ScreenedFit{std::move(rows), std::move(f), influence.max_h};
     }
-    discarded.push_back(
-        {d.rows[static_cast<std::size_t>(keep[static_cast<std::size_t>(influence.worst)])],
-         "high influence: Cook's distance " + Number(influence.worst_d, 3) + " (leverage " +
-             Number(influence.worst_h, 3) + "), above " + Number(s.max_cooks_distance)});
-    keep.erase(keep.begin() + influence.worst);
+    discarded.push_back({d.rows[static_cast<std::size_t>(keep[influence.worst])],
+                         "high influence: Cook's distance " + Number(influence.worst_d, 3) +
+                             " (leverage " + Number(influence.worst_h, 3) + "), above " +
+                             Number(s.max_cooks_distance)});
+    keep.erase(keep.begin() + static_cast<long>(influence.worst));
   }
   return std::nullopt;
 }

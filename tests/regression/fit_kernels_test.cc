@@ -33,6 +33,14 @@ const std::vector<std::size_t> kLengths = {1, 2, 3, 5, 7, 8, 9, 15, 17, 1037};
 struct Design {
   std::vector<std::vector<double>> x;
   std::vector<double> y;
+  TallColumns Columns() const {
+    TallColumns c;
+    c.columns = x.size();
+    for (std::size_t j = 0; j < x.size(); ++j) c.x[j] = x[j].data();
+    c.y = y.data();
+    c.rows = y.size();
+    return c;
+  }
 };
 
 Design RandomDesign(std::size_t rows, std::size_t columns, std::mt19937_64& random) {
@@ -58,11 +66,7 @@ TEST(GramKernels, AreTheirSumsOnEveryTarget) {
         const std::string where = std::string(SimdTargetName(target)) + " p " + std::to_string(p) +
                                   " n " + std::to_string(n);
         const Design d = RandomDesign(n, p, random);
-        TallColumns columns;
-        columns.columns = p;
-        for (std::size_t j = 0; j < p; ++j) columns.x[j] = d.x[j].data();
-        columns.y = d.y.data();
-        columns.rows = n;
+        const TallColumns columns = d.Columns();
         std::vector<double> t(p * p, 0.0);  // upper triangular, column-major
         for (std::size_t j = 0; j < p; ++j) {
           for (std::size_t i = 0; i <= j; ++i) t[i + j * p] = 0.5 + 0.25 * (i + 2.0 * j);
@@ -105,6 +109,50 @@ TEST(GramKernels, AreTheirSumsOnEveryTarget) {
         }
         ExpectClose(rss, e2, static_cast<LongDouble>(n), 1e-13, where);
         ExpectClose(total, d2, static_cast<LongDouble>(n), 1e-13, where);
+      }
+    }
+  }
+}
+
+// The influence pass against Cook's distances and hat values row by row in long double: the
+// largest distance's row exactly (ties broken to the first), its value and h, and the largest
+// h to 1e-12.
+TEST(GramKernels, InfluenceIsTheLargestCooksDistanceOnEveryTarget) {
+  std::mt19937_64 random(17);
+  for (const SimdTarget target : SupportedSimdTargets()) {
+    for (std::size_t p = 1; p <= kMaxGramColumns; ++p) {
+      for (const std::size_t n : kLengths) {
+        if (n <= p) continue;
+        const std::string where = std::string(SimdTargetName(target)) + " p " + std::to_string(p) +
+                                  " n " + std::to_string(n);
+        const Design d = RandomDesign(n, p, random);
+        const TallColumns columns = d.Columns();
+        // Any symmetric positive G and any c: the pass does not know they came from a fit.
+        std::vector<double> g(p * p), c(p);
+        for (std::size_t a = 0; a < p; ++a) {
+          c[a] = 0.2 * static_cast<double>(a) - 0.1;
+          for (std::size_t b = 0; b < p; ++b)
+            g[a + b * p] = (a == b ? 1.0 : 0.1) / (4.0 * static_cast<double>(n));
+        }
+        const double s2 = 0.7;
+        const Influence got = GramKernelsFor(target).influence(columns, c.data(), g.data(), s2);
+        std::size_t worst = 0;
+        LongDouble worst_d = -1.0L, worst_h = 0.0L, max_h = 0.0L;
+        for (std::size_t i = 0; i < n; ++i) {
+          LongDouble e = d.y[i], h = 0.0L;
+          for (std::size_t a = 0; a < p; ++a) {
+            e -= static_cast<LongDouble>(c[a]) * d.x[a][i];
+            for (std::size_t b = 0; b < p; ++b)
+              h += static_cast<LongDouble>(d.x[a][i]) * g[a + b * p] * d.x[b][i];
+          }
+          const LongDouble cook = e * e * h / (p * s2 * (1.0L - h) * (1.0L - h));
+          max_h = std::max(max_h, h);
+          if (cook > worst_d) worst_d = cook, worst = i, worst_h = h;
+        }
+        EXPECT_EQ(got.worst, worst) << where;
+        ExpectClose(got.worst_d, worst_d, 0.0L, 1e-12, where + " D");
+        ExpectClose(got.worst_h, worst_h, 0.0L, 1e-12, where + " h");
+        ExpectClose(got.max_h, max_h, 0.0L, 1e-12, where + " max h");
       }
     }
   }
