@@ -62,7 +62,7 @@ drillkit::identification::DynamicsSeries Step() {
 
 struct Peer {
   double log_fit_s = 0, rock_fit_s = 0, step_fit_s = 0;
-  double x = 0, wn = 0;
+  double x = 0, wn = 0, x_r = 0, b_warren = 0;
   bool ok = false;
 };
 
@@ -73,8 +73,8 @@ Peer RunPeer(std::size_t observations, int repeats) {
   Peer p;
   FILE* pipe = popen(command.c_str(), "r");
   if (pipe == nullptr) return p;
-  p.ok = std::fscanf(pipe, "%lf %lf %lf %lf %lf", &p.log_fit_s, &p.rock_fit_s, &p.step_fit_s, &p.x,
-                     &p.wn) == 5;
+  p.ok = std::fscanf(pipe, "%lf %lf %lf %lf %lf %lf %lf", &p.log_fit_s, &p.rock_fit_s,
+                     &p.step_fit_s, &p.x, &p.wn, &p.x_r, &p.b_warren) == 7;
   p.ok = pclose(pipe) == 0 && p.ok;
   return p;
 }
@@ -105,7 +105,8 @@ int main(int argc, char** argv) {
     table.logs.push_back("bench");
     table.rows.push_back(o);
   }
-  double log_fit = 1e30, rock_fit = 1e30, step_fit = 1e30, x = 0.0, wn = 0.0;
+  double log_fit = 1e30, rock_fit = 1e30, step_fit = 1e30, x = 0.0, wn = 0.0, x_r = 0.0,
+         b_warren = 0.0;
   for (int k = 0; k < repeats; ++k) {
     auto start = Clock::now();
     const auto fit = drillkit::regression::FitLinear(design, target);
@@ -114,7 +115,10 @@ int main(int argc, char** argv) {
     start = Clock::now();
     const auto rocks = drillkit::regression::FitSteadyState(table);
     rock_fit = std::min(rock_fit, Seconds(start));
-    if (!rocks.rocks.at(0).rate.ok()) return 1;
+    const drillkit::regression::RockFits& rock = rocks.rocks.at(0);
+    if (!rock.rate.ok() || !rock.rate_linear.ok() || rock.alternatives.size() != 3) return 1;
+    x_r = rock.rate_linear.Find("x")->value;
+    b_warren = rock.alternatives[2].Find("b")->value;
   }
   const auto series = Step();
   for (int k = 0; k < repeats; ++k) {
@@ -137,6 +141,8 @@ int main(int argc, char** argv) {
   row("2nd order + delay, 10 s step at 200 Hz", step_fit, peer.step_fit_s);
   std::printf("  x: drillkit %.6f, SciPy %.6f; wn: drillkit %.4f, SciPy %.4f rad/s\n", x, peer.x,
               wn, peer.wn);
+  std::printf("  R space: x drillkit %.9f, SciPy %.9f; Warren's b drillkit %.9f, SciPy %.9f\n", x_r,
+              peer.x_r, b_warren, peer.b_warren);
   const std::string fit_command = std::string(DRILLKIT_BINARY) + " fit " + DRILLKIT_SOURCE_DIR +
                                   "/samples/logs/*.flac --strata " + DRILLKIT_SOURCE_DIR +
                                   "/samples/strata/synthetic-test-bench.json > /dev/null";

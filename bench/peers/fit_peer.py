@@ -2,13 +2,15 @@
 """SciPy peer of bench/fit_bench.cc, run by it in the same run on the same data (made by the
 same formulas). Needs Debian's python3-numpy and python3-scipy.
     fit_peer.py OBSERVATIONS REPEATS
-Prints "log_fit_s rock_fit_s step_fit_s x wn": the best of REPEATS runs of
+Prints "log_fit_s rock_fit_s step_fit_s x wn x_r b_warren": the best of REPEATS runs of
   - numpy.linalg.lstsq on ln R = ln K + x ln W + y ln N (with the standard errors),
   - the whole rock fit as drillkit does it (the Huber rule, the log fit, three forms in R
     space by least_squares and Maurer's in closed form, P_dist with its rule, Warren's
     torque model),
   - least_squares of eq 6.2's closed-form step response, delayed, for a 10 s step at 200 Hz
-    (easier than drillkit's job, which simulates the response to any recorded set-point).
+    (easier than drillkit's job, which simulates the response to any recorded set-point);
+then the log fit's x, the step fit's wn, and the rock fit's R-space power-law x and Warren's
+form's b, for the bench to print beside drillkit's.
 """
 import sys
 import time
@@ -58,19 +60,21 @@ def rock_fit(w, rpm, r, dist):
     keep = huber_keep(a, np.log(r))
     w, rpm, r, dist = w[keep], rpm[keep], r[keep], dist[keep]
     p, _ = log_fit(w, rpm, r)
-    least_squares(lambda q: r - np.exp(q[0] + q[1] * np.log(w) + q[2] * np.log(rpm)), p,
-                  method="lm")
+    power_law = least_squares(lambda q: r - np.exp(q[0] + q[1] * np.log(w) + q[2] * np.log(rpm)),
+                              p, method="lm")
     f = w * w * rpm
     f @ r / (f @ f)
     least_squares(lambda q: r - np.exp(q[0] + q[1] * np.log(w)) * rpm, p[:2], method="lm")
     start, *_ = np.linalg.lstsq(np.column_stack([1 / (rpm * w * w), 1 / rpm]), 1 / r, rcond=None)
-    least_squares(lambda q: r - 1 / (np.exp(q[0]) / (rpm ** q[1] * w * w) + np.exp(q[2]) / rpm),
-                  [np.log(max(start[0], 1e-12)), 1.0, np.log(max(start[1], 1e-12))], method="lm")
+    warren = least_squares(
+        lambda q: r - 1 / (np.exp(q[0]) / (rpm ** q[1] * w * w) + np.exp(q[2]) / rpm),
+        [np.log(max(start[0], 1e-12)), 1.0, np.log(max(start[1], 1e-12))], method="lm")
     ad = np.column_stack([np.ones_like(w), np.log(w)])
     keep = huber_keep(ad, np.log(dist))
     np.linalg.lstsq(ad[keep], np.log(dist[keep]), rcond=None)
     rn = r / (5 * rpm)
     np.linalg.lstsq(np.column_stack([w, np.sqrt(rn) * w]), dist, rcond=None)
+    return power_law.x[1], warren.x[1]
 
 
 def step():
@@ -110,10 +114,10 @@ def main():
     n, repeats = int(float(sys.argv[1])), int(sys.argv[2])
     w, rpm, r = observations(n)
     log_s, (p, _) = best(lambda: log_fit(w, rpm, r), repeats)
-    rock_s, _ = best(lambda: rock_fit(w, rpm, r, 3.0 * w ** 0.75), repeats)
+    rock_s, (x_r, b_warren) = best(lambda: rock_fit(w, rpm, r, 3.0 * w ** 0.75), repeats)
     t, y = step()
     step_s, q = best(lambda: step_fit(t, y), repeats)
-    print(f"{log_s:.6f} {rock_s:.6f} {step_s:.6f} {p[1]:.9f} {q[0]:.6f}")
+    print(f"{log_s:.6f} {rock_s:.6f} {step_s:.6f} {p[1]:.9f} {q[0]:.6f} {x_r:.12f} {b_warren:.12f}")
 
 
 if __name__ == "__main__":

@@ -212,3 +212,68 @@ def test_a_missing_rock_is_left_out_as_an_empty_cell_is():
     fits = drillkit.fit(frame)
     assert [r.rock for r in fits.rocks] == ["a"]
     assert fits["a"].rows == 4
+
+
+def test_the_rate_forms_equal_numpy_and_scipy_on_the_same_numbers():
+    """The rate fit and chapter 3's forms against numpy.linalg.lstsq and
+    scipy.optimize.least_squares on 3000 observations of a power law with a deterministic 5 %
+    scatter (each program forms the designs itself). The scatter stays inside the Huber
+    rule's 6 % floor, so every observation is kept by both. The log fit is linear: its
+    parameters agree to 1e-9 of themselves. The R-space forms are run to their optimum on
+    both sides (SciPy's trust region on 3-point differences at tolerances of 1e-15): the
+    parameters agree to 1e-6 of their standard errors (the differences' own accuracy leaves
+    SciPy 2e-9 off along Warren's flat valley), drillkit's sum of squares is no larger than
+    SciPy's, and the standard errors, sqrt(diag((J^T J)^-1) RSS / (n - p)), agree to 1e-6."""
+    from scipy.optimize import least_squares
+
+    i = np.arange(3000)
+    w = 500.0 + (i * 7919 % 2000)
+    n = 30.0 + (i * 104729 % 90)
+    r = 0.01 * w**0.8 * n**1.1 * np.exp(0.05 * np.sin(0.7 * i))
+    rock = drillkit.fit(pd.DataFrame({"rock": "a", "feed_psi": w, "rpm": n,
+                                      "rate_ft_per_hr": r}))["a"]
+    assert rock.rate.observations == len(r)
+
+    def values(law):
+        return {e.name: e.value for e in law.parameters}
+
+    def errors(law):
+        return {e.name: e.se for e in law.parameters}
+
+    def close(got, want, tolerance):
+        assert abs(got - want) <= tolerance * abs(want), (got, want)
+
+    design = np.column_stack([np.ones_like(w), np.log(w), np.log(n)])
+    log_fit = np.linalg.lstsq(design, np.log(r), rcond=None)[0]
+    for name, want in zip(("ln_K", "x", "y"), log_fit):
+        close(values(rock.rate)[name], want, 1e-9)
+
+    tight = dict(method="trf", jac="3-point", xtol=1e-15, ftol=1e-15, gtol=1e-15)
+    forms = {
+        "R = K W^x N^y (R space)": (rock.rate_linear, ("ln_K", "x", "y"),
+                                    lambda q: np.exp(q[0] + q[1] * np.log(w) + q[2] * np.log(n)),
+                                    log_fit),
+        "R = c W^x N (Cunningham)": (None, ("ln_c", "x"),
+                                     lambda q: np.exp(q[0] + q[1] * np.log(w)) * n,
+                                     log_fit[:2]),
+        "R = (a / (N^b W^2) + c / N)^-1 (Warren)": (
+            None, ("ln_a", "b", "ln_c"),
+            lambda q: 1 / (np.exp(q[0]) / (n**q[1] * w * w) + np.exp(q[2]) / n),
+            [13.0, 1.0, 2.0]),
+    }
+    by_form = {law.form: law for law in rock.alternatives}
+    for form, (law, names, model, start) in forms.items():
+        law = law if law is not None else by_form[form]
+        assert law.form == form
+        solution = least_squares(lambda q: r - model(q), start, **tight)
+        jacobian = solution.jac
+        rss = float(solution.fun @ solution.fun)
+        se = np.sqrt(np.diag(np.linalg.inv(jacobian.T @ jacobian)) * rss / (len(r) - len(names)))
+        ours = np.array([values(law)[name] for name in names])
+        assert float(((r - model(ours)) ** 2).sum()) <= rss * (1 + 1e-13), form
+        for k, name in enumerate(names):
+            assert abs(ours[k] - solution.x[k]) <= 1e-6 * se[k], (form, name, ours[k], solution.x[k])
+            close(errors(law)[name], se[k], 1e-6)
+    maurer = by_form["R = k W^2 N (Maurer, perfect cleaning)"]
+    f = w * w * n
+    close(values(maurer)["k"], f @ r / (f @ f), 1e-12)

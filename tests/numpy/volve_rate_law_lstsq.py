@@ -10,7 +10,8 @@ leaves out the intervals that drillkit's `fit --discards` names for the rate fit
 are drillkit's own rules; the arithmetic after them is what is checked), and solves
 ln R = ln K + x ln W + y ln N by numpy.linalg.lstsq. drillkit's K, x and y must equal the
 solution to 1e-9 (relative for K): both are least squares on the same averages, drillkit's by
-Householder QR, numpy's by LAPACK's SVD, so they agree to rounding, far inside 1e-9.
+QR (Cholesky QR for a design of 64 rows and more, Householder's below), numpy's by LAPACK's
+SVD, so they agree to rounding, far inside 1e-9.
 
 Usage: volve_rate_law_lstsq.py DRILLKIT SOURCE_DIR SHARED_DIR
 """
