@@ -28,68 +28,63 @@ template <std::size_t L, bool kExact>
 // How much a pass gives: the cost; with J^T J and J^T r; and with the Hessian as well.
 enum Order { kCost, kFirst, kSecond };
 
-// Each law gives f in every lane; from kFirst the residuals' Jacobian dr/dq = -df/dq column
-// by column, and at kSecond their second derivatives d2r/dq_i dq_j, j <= i, packed row by row.
-struct PowerLaw {
-  static constexpr int kP = 3;
+// Each law gives, for L observations, its Row: f, and from kFirst the residuals' Jacobian
+// dr/dq = -df/dq column by column (with what its Hessian needs besides); and the row's share
+// of the Hessian of half the cost, J_i J_j + r d2r/dq_i dq_j, j <= i, packed row by row.
+// R = e^(q0 + q1 ln W + q2 ln N): the power law of eq 5.2 (kP 3), or Cunningham's eq 3.19
+// with N's exponent 1 (kP 2, q0 = ln c).
+template <int P>
+struct ExpLaw {
+  static constexpr int kP = P;
+  template <std::size_t L>
+  struct Row {
+    Vector<L> f, j[kP];
+  };
   static void Prepare(const double* q, double* prepared) {
     for (int i = 0; i < kP; ++i) prepared[i] = q[i];
   }
-  // d2r/dq_i dq_j = -f z_i z_j with z = (1, ln W, ln N): J_i z_j.
   template <std::size_t L, Order kOrder, bool kExact>
   [[gnu::always_inline]] static void Eval(const double* q,
                                           const Lanes<L>& x,
-                                          Vector<L>& f,
-                                          Vector<L>* jacobian,
-                                          Vector<L>* second,
+                                          Row<L>& row,
                                           Mask<L>& outside) {
-    f = q[0] + q[1] * x.ln_w + q[2] * x.ln_n;
-    Exp<L, kExact>(f, outside);
-    if constexpr (kOrder >= kFirst) {
-      jacobian[0] = -f;
-      jacobian[1] = -f * x.ln_w;
-      jacobian[2] = -f * x.ln_n;
+    row.f = q[0] + q[1] * x.ln_w;
+    if constexpr (kP == 3) {
+      row.f += q[2] * x.ln_n;
+    } else {
+      row.f += x.ln_n;
     }
-    if constexpr (kOrder == kSecond) {
-      second[0] = jacobian[0];
-      second[1] = jacobian[1];
-      second[2] = jacobian[1] * x.ln_w;
-      second[3] = jacobian[2];
-      second[4] = jacobian[2] * x.ln_w;
-      second[5] = jacobian[2] * x.ln_n;
+    Exp<L, kExact>(row.f, outside);
+    if constexpr (kOrder >= kFirst) {
+      row.j[0] = -row.f;
+      row.j[1] = -row.f * x.ln_w;
+      if constexpr (kP == 3) row.j[2] = -row.f * x.ln_n;
+    }
+  }
+  // d2r/dq_i dq_j = -f z_i z_j = J_i z_j with z = (1, ln W, ln N), so the share is
+  // J_i (J_j + r z_j).
+  template <std::size_t L>
+  [[gnu::always_inline]] static void Hessian(const Lanes<L>& x,
+                                             const Row<L>& row,
+                                             const Vector<L>& r,
+                                             Vector<L>* h) {
+    const Vector<L> rz[3] = {r, r * x.ln_w, r * x.ln_n};
+    int k = 0;
+    for (int i = 0; i < kP; ++i) {
+      for (int j = 0; j <= i; ++j) h[k++] = row.j[i] * (row.j[j] + rz[j]);
     }
   }
 };
-
-struct Cunningham {
-  static constexpr int kP = 2;
-  static void Prepare(const double* q, double* prepared) {
-    for (int i = 0; i < kP; ++i) prepared[i] = q[i];
-  }
-  // d2r/dq_i dq_j = -f z_i z_j with z = (1, ln W).
-  template <std::size_t L, Order kOrder, bool kExact>
-  [[gnu::always_inline]] static void Eval(const double* q,
-                                          const Lanes<L>& x,
-                                          Vector<L>& f,
-                                          Vector<L>* jacobian,
-                                          Vector<L>* second,
-                                          Mask<L>& outside) {
-    f = q[0] + q[1] * x.ln_w + x.ln_n;
-    Exp<L, kExact>(f, outside);
-    if constexpr (kOrder >= kFirst) {
-      jacobian[0] = -f;
-      jacobian[1] = -f * x.ln_w;
-    }
-    if constexpr (kOrder == kSecond) {
-      second[0] = jacobian[0];
-      second[1] = jacobian[1];
-      second[2] = jacobian[1] * x.ln_w;
-    }
-  }
-};
+using PowerLaw = ExpLaw<3>;
+using Cunningham = ExpLaw<2>;
 
 struct Warren {
   static constexpr int kP = 3;
+  // f = 1 / D, D = A + C, A = e^q0 W^-2 N^-q1, C = e^q2 / N, and f^2, A ln N besides.
+  template <std::size_t L>
+  struct Row {
+    Vector<L> f, j[kP], f2, a, a_ln_n, c;
+  };
   // q with e^q0 and e^q2 after it, taken once a pass (libm's exp is not hoisted out of the
   // loop by the compiler).
   static void Prepare(const double* q, double* prepared) {
@@ -97,39 +92,41 @@ struct Warren {
     prepared[3] = std::exp(q[0]);
     prepared[4] = std::exp(q[2]);
   }
-  // f = 1 / D, D = A + C, A = e^q0 W^-2 N^-q1, C = e^q2 / N. With D_i = dD/dq_i
-  // (A, -A ln N, C): dr/dq_i = f^2 D_i and d2r/dq_i dq_j = f^2 (D_ij - 2 f D_i D_j), where
-  // D_00 = A, D_10 = -A ln N, D_11 = A ln^2 N, D_22 = C and D_20 = D_21 = 0.
+  // With D_i = dD/dq_i (A, -A ln N, C): dr/dq_i = f^2 D_i.
   template <std::size_t L, Order kOrder, bool kExact>
   [[gnu::always_inline]] static void Eval(const double* q,
                                           const Lanes<L>& x,
-                                          Vector<L>& f,
-                                          Vector<L>* jacobian,
-                                          Vector<L>* second,
+                                          Row<L>& row,
                                           Mask<L>& outside) {
-    const double e0 = q[3], e2 = q[4];
-    Vector<L> a = -q[1] * x.ln_n;
-    Exp<L, kExact>(a, outside);
-    a *= e0 * x.inverse_w2;
-    const Vector<L> c = e2 * x.inverse_n;
-    f = 1.0 / (a + c);
+    row.a = -q[1] * x.ln_n;
+    Exp<L, kExact>(row.a, outside);
+    row.a *= q[3] * x.inverse_w2;
+    row.c = q[4] * x.inverse_n;
+    row.f = 1.0 / (row.a + row.c);
     if constexpr (kOrder >= kFirst) {
-      const Vector<L> f2 = f * f;
-      const Vector<L> a_ln_n = a * x.ln_n;
-      jacobian[0] = a * f2;
-      jacobian[1] = -a_ln_n * f2;
-      jacobian[2] = c * f2;
-      if constexpr (kOrder == kSecond) {
-        const Vector<L> twice_f = f + f;
-        const Vector<L> d[3] = {a, -a_ln_n, c};
-        second[0] = f2 * (a - twice_f * d[0] * d[0]);
-        second[1] = f2 * (-a_ln_n - twice_f * d[1] * d[0]);
-        second[2] = f2 * (a_ln_n * x.ln_n - twice_f * d[1] * d[1]);
-        second[3] = f2 * (-twice_f * d[2] * d[0]);
-        second[4] = f2 * (-twice_f * d[2] * d[1]);
-        second[5] = f2 * (c - twice_f * d[2] * d[2]);
-      }
+      row.f2 = row.f * row.f;
+      row.a_ln_n = row.a * x.ln_n;
+      row.j[0] = row.a * row.f2;
+      row.j[1] = -row.a_ln_n * row.f2;
+      row.j[2] = row.c * row.f2;
     }
+  }
+  // d2r/dq_i dq_j = f^2 (D_ij - 2 f D_i D_j) with D_00 = A, D_10 = -A ln N, D_11 = A ln^2 N,
+  // D_22 = C and D_20 = D_21 = 0, so the share J_i J_j + r d2r/dq_i dq_j is
+  // J_i D_j f (f - 2 r) + r f^2 D_ij.
+  template <std::size_t L>
+  [[gnu::always_inline]] static void Hessian(const Lanes<L>& x,
+                                             const Row<L>& row,
+                                             const Vector<L>& r,
+                                             Vector<L>* h) {
+    const Vector<L>* j = row.j;
+    const Vector<L> g = row.f * (row.f - 2.0 * r), rf2 = r * row.f2;
+    const Vector<L> k[3] = {g * row.a, -g * row.a_ln_n, g * row.c};
+    h[0] = j[0] * k[0] + rf2 * row.a;
+    h[1] = j[1] * k[0] - rf2 * row.a_ln_n;
+    h[2] = j[1] * k[1] + rf2 * row.a_ln_n * x.ln_n;
+    h[3] = j[2] * k[0], h[4] = j[2] * k[1];
+    h[5] = j[2] * k[2] + rf2 * row.c;
   }
 };
 
@@ -140,26 +137,30 @@ struct Sums {
   Mask<L> outside{};
 };
 
-// Adds L observations (those of a lane with weight 0 add nothing).
-template <typename Law, std::size_t L, Order kOrder, bool kExact>
+// Adds L observations; in the tail, those of a lane with weight 0 add nothing.
+template <typename Law, std::size_t L, Order kOrder, bool kExact, bool kTail>
 [[gnu::always_inline]] inline void Add(const double* q,
                                        const Lanes<L>& x,
                                        const Vector<L>& weight,
                                        Sums<L, Law::kP>& s) {
   constexpr int kPacked = Law::kP * (Law::kP + 1) / 2;
-  Vector<L> f, jacobian[Law::kP], second[kPacked];
-  Law::template Eval<L, kOrder, kExact>(q, x, f, jacobian, second, s.outside);
-  const Vector<L> r = (x.r - f) * weight;
+  typename Law::template Row<L> row;
+  Law::template Eval<L, kOrder, kExact>(q, x, row, s.outside);
+  Vector<L> r = x.r - row.f;
+  if constexpr (kTail) {
+    r *= weight;
+    for (int i = 0; i < Law::kP && kOrder >= kFirst; ++i) row.j[i] *= weight;
+  }
   s.cost += r * r;
   if constexpr (kOrder >= kFirst) {
+    Vector<L> h[kPacked];
+    if constexpr (kOrder == kSecond) Law::template Hessian<L>(x, row, r, h);
     int k = 0;
     for (int i = 0; i < Law::kP; ++i) {
-      jacobian[i] *= weight;
-      s.gradient[i] += jacobian[i] * r;
+      s.gradient[i] += row.j[i] * r;
       for (int j = 0; j <= i; ++j, ++k) {
-        const Vector<L> product = jacobian[i] * jacobian[j];
-        s.gram[k] += product;
-        if constexpr (kOrder == kSecond) s.hessian[k] += product + r * second[k];
+        s.gram[k] += row.j[i] * row.j[j];
+        if constexpr (kOrder == kSecond) s.hessian[k] += h[k];
       }
     }
   }
@@ -199,7 +200,7 @@ template <typename Law, std::size_t L, Order kOrder, bool kExact>
     Load<L>(x.ln_n, c.ln_n + k);
     Load<L>(x.inverse_n, c.inverse_n + k);
     Load<L>(x.inverse_w2, c.inverse_w2 + k);
-    Add<Law, L, kOrder, kExact>(q, x, one, s);
+    Add<Law, L, kOrder, kExact, false>(q, x, one, s);
   }
   if (k < c.size) {
     // The last observations in the first lanes; the others hold a harmless W = N = 1, R = 0,
@@ -214,7 +215,7 @@ template <typename Law, std::size_t L, Order kOrder, bool kExact>
       x.inverse_w2[i] = c.inverse_w2[k + i];
       weight[i] = 1.0;
     }
-    Add<Law, L, kOrder, kExact>(q, x, weight, s);
+    Add<Law, L, kOrder, kExact, true>(q, x, weight, s);
   }
   if constexpr (kOrder >= kFirst) {
     for (int i = 0; i < Law::kP; ++i) out.gradient[i] = LaneSum<L>(s.gradient[i]);
