@@ -142,90 +142,82 @@ template <std::size_t P, std::size_t L>
   }
 }
 
-template <std::size_t L>
-[[gnu::always_inline]] inline void GramFor(
-    const TallColumns& d, const double* t, double* gram, double* moment, double* y_sum) {
-  switch (d.columns) {
-    case 1:
-      return GramOf<1, L>(d, t, gram, moment, y_sum);
-    case 2:
-      return GramOf<2, L>(d, t, gram, moment, y_sum);
-    case 3:
-      return GramOf<3, L>(d, t, gram, moment, y_sum);
-    default:
-      return GramOf<4, L>(d, t, gram, moment, y_sum);
+// Each pass for P columns, called by ByColumns with the design's own number of them.
+template <std::size_t P, std::size_t L>
+struct GramPass {
+  [[gnu::always_inline]] static void Run(
+      const TallColumns& d, const double* t, double* gram, double* moment, double* y_sum) {
+    GramOf<P, L>(d, t, gram, moment, y_sum);
   }
-}
-
-template <std::size_t L>
-[[gnu::always_inline]] inline void ResidualsFor(
-    const TallColumns& d, const double* c, double mean, double* rss, double* total) {
-  switch (d.columns) {
-    case 1:
-      return ResidualLanes<1, L>(d, c, mean, rss, total);
-    case 2:
-      return ResidualLanes<2, L>(d, c, mean, rss, total);
-    case 3:
-      return ResidualLanes<3, L>(d, c, mean, rss, total);
-    default:
-      return ResidualLanes<4, L>(d, c, mean, rss, total);
+};
+template <std::size_t P, std::size_t L>
+struct ResidualPass {
+  [[gnu::always_inline]] static void Run(
+      const TallColumns& d, const double* c, double mean, double* rss, double* total) {
+    ResidualLanes<P, L>(d, c, mean, rss, total);
   }
-}
+};
+template <std::size_t P, std::size_t L>
+struct InfluencePass {
+  [[gnu::always_inline]] static Influence Run(const TallColumns& d,
+                                              const double* c,
+                                              const double* g,
+                                              double s2) {
+    return InfluenceLanes<P, L>(d, c, g, s2);
+  }
+};
 
-template <std::size_t L>
-[[gnu::always_inline]] inline Influence InfluenceFor(const TallColumns& d,
-                                                     const double* c,
-                                                     const double* g,
-                                                     double s2) {
+template <template <std::size_t, std::size_t> class Pass, std::size_t L, typename... Args>
+[[gnu::always_inline]] inline auto ByColumns(const TallColumns& d, Args... args) {
   switch (d.columns) {
     case 1:
-      return InfluenceLanes<1, L>(d, c, g, s2);
+      return Pass<1, L>::Run(d, args...);
     case 2:
-      return InfluenceLanes<2, L>(d, c, g, s2);
+      return Pass<2, L>::Run(d, args...);
     case 3:
-      return InfluenceLanes<3, L>(d, c, g, s2);
+      return Pass<3, L>::Run(d, args...);
     default:
-      return InfluenceLanes<4, L>(d, c, g, s2);
+      return Pass<4, L>::Run(d, args...);
   }
 }
 
 void GramBaseline(const TallColumns& d, const double* t, double* g, double* m, double* s) {
-  GramFor<2>(d, t, g, m, s);
+  ByColumns<GramPass, 2>(d, t, g, m, s);
 }
 void ResidualsBaseline(const TallColumns& d, const double* c, double y, double* r, double* t) {
-  ResidualsFor<2>(d, c, y, r, t);
+  ByColumns<ResidualPass, 2>(d, c, y, r, t);
 }
 Influence InfluenceBaseline(const TallColumns& d, const double* c, const double* g, double s2) {
-  return InfluenceFor<2>(d, c, g, s2);
+  return ByColumns<InfluencePass, 2>(d, c, g, s2);
 }
 #if defined(__x86_64__)
 [[gnu::target("avx2,fma")]] void GramAvx2(
     const TallColumns& d, const double* t, double* g, double* m, double* s) {
-  GramFor<4>(d, t, g, m, s);
+  ByColumns<GramPass, 4>(d, t, g, m, s);
 }
 [[gnu::target("avx2,fma")]] void ResidualsAvx2(
     const TallColumns& d, const double* c, double y, double* r, double* t) {
-  ResidualsFor<4>(d, c, y, r, t);
+  ByColumns<ResidualPass, 4>(d, c, y, r, t);
 }
 [[gnu::target("avx2,fma")]] Influence InfluenceAvx2(const TallColumns& d,
                                                     const double* c,
                                                     const double* g,
                                                     double s2) {
-  return InfluenceFor<4>(d, c, g, s2);
+  return ByColumns<InfluencePass, 4>(d, c, g, s2);
 }
 [[gnu::target("avx512f")]] void GramAvx512(
     const TallColumns& d, const double* t, double* g, double* m, double* s) {
-  GramFor<8>(d, t, g, m, s);
+  ByColumns<GramPass, 8>(d, t, g, m, s);
 }
 [[gnu::target("avx512f")]] void ResidualsAvx512(
     const TallColumns& d, const double* c, double y, double* r, double* t) {
-  ResidualsFor<8>(d, c, y, r, t);
+  ByColumns<ResidualPass, 8>(d, c, y, r, t);
 }
 [[gnu::target("avx512f")]] Influence InfluenceAvx512(const TallColumns& d,
                                                      const double* c,
                                                      const double* g,
                                                      double s2) {
-  return InfluenceFor<8>(d, c, g, s2);
+  return ByColumns<InfluencePass, 8>(d, c, g, s2);
 }
 #endif
 
