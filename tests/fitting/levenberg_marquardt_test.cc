@@ -1,6 +1,7 @@
 // The bounded Levenberg-Marquardt solver against closed forms: an exponential decay it must
 // recover exactly from noiseless data, a straight line whose covariance is (X^T X)^-1, a box
-// that holds the optimum at its bound, and a Jacobian whose columns are dependent.
+// that holds the optimum at its bound, a Jacobian whose columns are dependent, and a
+// large-residual decay that the Hessian solves in fewer passes than Gauss-Newton.
 #include "fitting/levenberg_marquardt.h"
 
 #include <gtest/gtest.h>
@@ -104,6 +105,69 @@ TEST(SolveLeastSquares, DependentColumnsGiveNaNCovariance) {
   // Neither parameter is known: NaN, not a standard error of 0.
   const Eigen::VectorXd se = StandardErrors(solution, y.size());
   EXPECT_TRUE(std::isnan(se(0)) && std::isnan(se(1)));
+}
+
+// y = 2 e^(-0.7 t) + 0.6 cos 1.3t: a decay fitted where the residuals stay large and
+// smooth, so that Gauss-Newton converges only linearly (13 passes here against 6). The optimum's
+// truth is the profile over b (for each b, a = sum y e / sum e^2 in closed form) minimised by
+// golden section to 1e-13. Given the Hessian, J^T J + sum r d2r/dq2 (d2r/da db = t e^(-bt), d2r/db2
+// = -a t^2 e^(-bt)), the solver, at the rate forms' tolerances, reaches the same optimum (to 1e-9)
+// in fewer passes over the residuals than Gauss-Newton alone; both to the profile's b within 1e-8.
+TEST(MinimizeSumOfSquares, TheHessianReachesTheOptimumInFewerPasses) {
+  const Eigen::ArrayXd t = Times().array();
+  const Eigen::ArrayXd y = 2.0 * (-0.7 * t).exp() + 0.6 * (1.3 * t).cos();
+  int passes = 0;
+  const auto normal = [&](bool with_hessian) {
+    return [&, with_hessian](const Eigen::VectorXd& q, NormalEquationsAt* at) {
+      ++passes;
+      const Eigen::ArrayXd e = (-q(1) * t).exp();
+      const Eigen::ArrayXd r = y - q(0) * e;
+      if (at != nullptr) {
+        Eigen::MatrixXd j(t.size(), 2);
+        j.col(0) = -e.matrix();
+        j.col(1) = (q(0) * t * e).matrix();
+        at->gram = j.transpose() * j;
+        at->gradient = j.transpose() * r.matrix();
+        at->hessian.resize(0, 0);
+        if (with_hessian) {
+          at->hessian = at->gram;
+          at->hessian(0, 1) += (r * t * e).sum();
+          at->hessian(1, 0) = at->hessian(0, 1);
+          at->hessian(1, 1) -= (r * q(0) * t * t * e).sum();
+        }
+      }
+      return r.square().sum();
+    };
+  };
+  const auto profile = [&](double b) {
+    const Eigen::ArrayXd e = (-b * t).exp();
+    const double a = (y * e).sum() / e.square().sum();
+    return (y - a * e).square().sum();
+  };
+  double low = 0.1, high = 2.0;
+  const double golden = (std::sqrt(5.0) - 1.0) / 2.0;
+  while (high - low > 1e-13) {
+    const double m1 = high - golden * (high - low), m2 = low + golden * (high - low);
+    (profile(m1) < profile(m2) ? high : low) = profile(m1) < profile(m2) ? m2 : m1;
+  }
+  const double b_truth = 0.5 * (low + high);
+  const Eigen::Vector2d start(1.0, 0.2);
+  LeastSquaresOptions tight;  // as the rate forms run it
+  tight.function_tolerance = tight.parameter_tolerance = 1e-14;
+  tight.gradient_tolerance = 1e-16;
+  passes = 0;
+  const LeastSquaresSolution newton =
+      MinimizeSumOfSquares(normal(true), start, -kFree, kFree, tight);
+  const int newton_passes = passes;
+  passes = 0;
+  const LeastSquaresSolution gauss =
+      MinimizeSumOfSquares(normal(false), start, -kFree, kFree, tight);
+  const int gauss_passes = passes;
+  ASSERT_TRUE(newton.usable && gauss.usable);
+  EXPECT_NEAR(newton.q(1), b_truth, 1e-8);
+  EXPECT_NEAR(gauss.q(1), b_truth, 1e-8);
+  EXPECT_NEAR(newton.q(0), gauss.q(0), 1e-9 * std::abs(gauss.q(0)));
+  EXPECT_LT(newton_passes, gauss_passes);
 }
 
 }  // namespace
