@@ -180,7 +180,10 @@ void PrintTables(const regression::SteadyStateFits& fits,
     }
   }
   for (const auto& r : fits.rocks) {
-    for (const auto* f : {&r.rate, &r.disturbance}) {
+    std::vector<const regression::LawFit*> laws = {&r.rate, &r.rate_linear};
+    for (const auto& a : r.alternatives) laws.push_back(&a);
+    laws.push_back(&r.disturbance);
+    for (const auto* f : laws) {
       for (const std::string& note : f->notes) {
         section(notes, "Notes");
         std::cout << "  " << r.rock << ": " << note << "\n";

@@ -95,8 +95,13 @@ LeastSquaresSolution MinimizeSumOfSquares(const NormalEquations& normal,
     Eigen::MatrixXd damped = system;
     damped.diagonal() += lambda * scale;
     const Eigen::VectorXd step = Clipped(q + damped.ldlt().solve(rhs), lower, upper) - q;
+    // Small beside each parameter's own size: a parameter that runs off along a direction
+    // the cost barely sees (Warren's a / W^2 N^b term vanishing) must not make every other
+    // parameter's step look small beside |q| and stop the fit short of its optimum.
     const bool small_step =
-        step.norm() <= options.parameter_tolerance * (q.norm() + options.parameter_tolerance);
+        ((step.array().abs() -
+          options.parameter_tolerance * (q.array().abs() + options.parameter_tolerance)) <= 0.0)
+            .all();
     // The trial's normal equations with its cost: most steps are kept, and a kept step
     // needs them.
     const Eigen::VectorXd trial = q + step;

@@ -27,7 +27,7 @@ using NormalEquations = std::function<double(const Eigen::VectorXd& q, NormalEqu
 struct LeastSquaresOptions {
   int max_iterations = 200;
   double function_tolerance = 1e-12;   // stop when the cost falls by less than this share
-  double parameter_tolerance = 1e-12;  // ... or the step is this small beside |q|
+  double parameter_tolerance = 1e-12;  // ... or each |dq_i| is this small beside |q_i|
   double gradient_tolerance = 1e-14;   // ... or max |J^T r| is this small beside the cost
   // The first step's damping, lambda of (J^T J + lambda diag(J^T J)): small for a start
   // near the optimum, where damping only slows the approach along the directions J^T J

@@ -87,6 +87,13 @@ LawFit RSpaceFit(RateLaw law,
   fit.observations = static_cast<int>(n);
   fit.r2 = fit.r2_linear = total > 0.0 ? 1.0 - rss / total : 0.0;
   fit.aic = Aic(rss, n, static_cast<std::size_t>(p));
+  if (!se.allFinite()) {
+    // A term that vanishes at the optimum (Warren's a / N^b W^2 when the data want R = N / c)
+    // leaves its parameters undetermined: the R^2 is the form's best, its parameters not.
+    fit.notes.push_back(form +
+                        ": the parameters are not determined apart at the optimum (its "
+                        "Jacobian's columns are dependent; standard errors NaN), only its R^2");
+  }
   return fit;
 }
 

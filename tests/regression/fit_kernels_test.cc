@@ -11,6 +11,7 @@
 
 #include "core/simd.h"
 #include "regression/gram_kernels.h"
+#include "regression/rate_forms.h"
 #include "regression/rate_law_kernels.h"
 
 namespace drillkit::regression {
@@ -322,6 +323,38 @@ TEST(RateLawKernels, AnOverflowingStepCostsInfinityOnEveryTarget) {
     for (const double r : d.r) r2 += static_cast<LongDouble>(r) * r;
     ExpectClose(all_r, r2, 0.0L, 1e-13, std::string(SimdTargetName(target)) + " underflow");
   }
+}
+
+// Data that want R = N / c (Warren's a / N^b W^2 term absent, as the auger log of
+// ../shared/data/public/diggs-geotech-mwd wants it): the term vanishes along a direction the
+// cost barely sees, its parameters run off, and the fit must still reach the form's best,
+// R = k N by least squares in closed form (k = sum R N / sum N^2), to 1e-9 of R^2, saying
+// that its parameters are not determined. With the step judged beside |q| as a whole, the
+// run-off parameters made c's steps look small and the fit stopped at R^2 -2.7 on that log.
+TEST(FitRateForms, WarrensFormReachesItsBestWhereATermVanishes) {
+  RateSample s;
+  for (int i = 0; i < 200; ++i) {
+    const double w = 20.0 + 3.0 * (i % 17), n = 30.0 + (i * 7 % 40);
+    s.w.push_back(w), s.n.push_back(n), s.ln_w.push_back(std::log(w)),
+        s.ln_n.push_back(std::log(n));
+    s.r.push_back(n / 3.0 * (1.0 + 0.2 * std::sin(0.9 * i)) * std::pow(w / 40.0, -0.8));
+  }
+  const RateForms forms =
+      FitRateForms(s, {{"ln_K", 0.0, 0.1, 1}, {"x", -0.8, 0.1, 1}, Estimate{"y", 1.0, 0.1, 1}});
+  const LawFit& warren = forms.alternatives.at(2);
+  ASSERT_TRUE(warren.ok()) << warren.skipped;
+  double rn = 0.0, nn = 0.0, mean = 0.0;
+  for (std::size_t i = 0; i < s.r.size(); ++i)
+    rn += s.r[i] * s.n[i], nn += s.n[i] * s.n[i], mean += s.r[i];
+  mean /= static_cast<double>(s.r.size());
+  const double k = rn / nn;
+  double rss = 0.0, total = 0.0;
+  for (std::size_t i = 0; i < s.r.size(); ++i) {
+    rss += std::pow(s.r[i] - k * s.n[i], 2), total += std::pow(s.r[i] - mean, 2);
+  }
+  EXPECT_NEAR(warren.r2, 1.0 - rss / total, 1e-9);
+  ASSERT_EQ(warren.notes.size(), 1u);
+  EXPECT_NE(warren.notes[0].find("not determined"), std::string::npos) << warren.notes[0];
 }
 
 }  // namespace
