@@ -2,15 +2,14 @@
 
 #include <algorithm>
 #include <array>
-#include <atomic>
 #include <cmath>
 #include <limits>
 #include <map>
-#include <thread>
 #include <utility>
 
 #include "control/loop.h"
 #include "core/number_format.h"
+#include "core/parallel.h"
 #include "core/settings_check.h"
 #include "sim/run_summary.h"
 
@@ -166,21 +165,12 @@ Evaluation Evaluator::operator()(const Gains& gains) const {
   Evaluation evaluation;
   evaluation.gains = gains;
   evaluation.cases.resize(cases_.size());
-  std::atomic<std::size_t> next{0};
-  const auto work = [&] {
-    for (std::size_t i = next++; i < cases_.size(); i = next++) {
-      sim::Scenario scenario = cases_[i].scenario;
-      scenario.controller = WithGains(scenario.controller, scenario.controller.kind, gains);
-      evaluation.cases[i] = ScoreRun(points_[i], scenario,
-                                     sim::Simulate(cases_[i].plant, model_, scenario), weights_);
-    }
-  };
-  const int workers =
-      std::clamp(threads_, 1, static_cast<int>(std::max<std::size_t>(1, cases_.size())));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < workers; ++t) pool.emplace_back(work);
-  work();
-  for (std::thread& t : pool) t.join();
+  ForEachIndex(cases_.size(), threads_, [&](std::size_t i) {
+    sim::Scenario scenario = cases_[i].scenario;
+    scenario.controller = WithGains(scenario.controller, scenario.controller.kind, gains);
+    evaluation.cases[i] =
+        ScoreRun(points_[i], scenario, sim::Simulate(cases_[i].plant, model_, scenario), weights_);
+  });
   for (const CaseCost& c : evaluation.cases) {
     evaluation.cost += c.cost / static_cast<double>(cases_.size());
   }
