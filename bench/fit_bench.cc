@@ -11,12 +11,14 @@
 //     (the peer's easiest case: it knows the input is a step);
 //  3. `drillkit fit` on all of samples/logs/ (no SciPy counterpart: it reads FLAC).
 // Usage: fit_bench [observations=1e5] [repeats=5]
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <numbers>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "identification/actuator_fit.h"
@@ -105,8 +107,11 @@ int main(int argc, char** argv) {
     table.logs.push_back("bench");
     table.rows.push_back(o);
   }
-  double log_fit = 1e30, rock_fit = 1e30, step_fit = 1e30, x = 0.0, wn = 0.0, x_r = 0.0,
-         b_warren = 0.0;
+  // The rock fit on one thread, and on every core (the rate's fits beside P_dist's, the R
+  // forms side by side: the same fits, checked to the bit).
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  double log_fit = 1e30, rock_fit = 1e30, rock_fit_cores = 1e30, step_fit = 1e30, x = 0.0, wn = 0.0,
+         x_r = 0.0, b_warren = 0.0;
   for (int k = 0; k < repeats; ++k) {
     auto start = Clock::now();
     const auto fit = drillkit::regression::FitLinear(design, target);
@@ -119,6 +124,16 @@ int main(int argc, char** argv) {
     if (!rock.rate.ok() || !rock.rate_linear.ok() || rock.alternatives.size() != 3) return 1;
     x_r = rock.rate_linear.Find("x")->value;
     b_warren = rock.alternatives[2].Find("b")->value;
+    start = Clock::now();
+    const auto on_cores = drillkit::regression::FitSteadyState(table, {}, cores);
+    rock_fit_cores = std::min(rock_fit_cores, Seconds(start));
+    const drillkit::regression::RockFits& same = on_cores.rocks.at(0);
+    if (same.rate_linear.Find("x")->value != x_r ||
+        same.alternatives[2].Find("b")->value != b_warren ||
+        same.rate.Find("x")->value != rock.rate.Find("x")->value) {
+      std::fprintf(stderr, "fit_bench: the fits on %d threads differ from one thread's\n", cores);
+      return 1;
+    }
   }
   const auto series = Step();
   for (int k = 0; k < repeats; ++k) {
@@ -138,6 +153,8 @@ int main(int argc, char** argv) {
   };
   row("log power law, QR + standard errors vs lstsq", log_fit, peer.log_fit_s);
   row("whole rock fit (Huber rule, 4 R forms, P_dist, Warren)", rock_fit, peer.rock_fit_s);
+  const std::string on_cores = "  the same on " + std::to_string(cores) + " threads (every core)";
+  row(on_cores.c_str(), rock_fit_cores, peer.rock_fit_s);
   row("2nd order + delay, 10 s step at 200 Hz", step_fit, peer.step_fit_s);
   std::printf("  x: drillkit %.6f, SciPy %.6f; wn: drillkit %.4f, SciPy %.4f rad/s\n", x, peer.x,
               wn, peer.wn);

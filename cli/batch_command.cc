@@ -172,8 +172,9 @@ std::vector<StepResult> RunHole(const pipeline::Manifest& m,
       }
       plan.outputs = {observations};
     } else if (step == "fit") {
-      plan.args.insert(plan.args.end(),
-                       {h.log, "--strata", h.strata, "--base", m.model, "-o", model});
+      // One thread a fit: the holes are what run side by side.
+      plan.args.insert(plan.args.end(), {h.log, "--strata", h.strata, "--base", m.model, "-o",
+                                         model, "--threads", "1"});
       plan.outputs = {model};
       plan.inputs.push_back(m.model);
     } else if (step == "recognize") {

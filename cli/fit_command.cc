@@ -6,6 +6,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "cli/commands.h"
@@ -37,6 +38,7 @@ struct FitOptions {
   bool smearing = false;
   bool discard_buried_inserts = false;
   double outlier_sigma = 3.0;
+  int threads = 1;  // the fits' (every core unless told)
   pipeline::ObservingSettings observing;
   UnitSystem units = UnitSystem::kDrillkit;  // of the printed tables and the --discards CSV
 };
@@ -250,7 +252,8 @@ void RunFit(const FitOptions& o) {
   settings.outlier_sigma = o.outlier_sigma;
   settings.discard_buried_inserts = o.discard_buried_inserts;
   if (base) settings.longest_insert_in = base->rig.longest_insert_in;
-  const regression::SteadyStateFits fits = regression::FitSteadyState(observed.table, settings);
+  const regression::SteadyStateFits fits =
+      regression::FitSteadyState(observed.table, settings, o.threads);
   PrintTables(fits, observed.table, o.smearing, LawUnits(o.units, observed.table.quantities));
   // The discards and the model appear together, or neither.
   OutputSet outputs;
@@ -334,6 +337,11 @@ void AddFitCommand(CLI::App& app) {
   fit->add_option("--outlier-sigma", o->outlier_sigma,
                   "Robust sigmas from the Huber fit beyond which an observation is an outlier")
       ->capture_default_str()
+      ->check(Positive());
+  o->threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  fit->add_option("--threads", o->threads,
+                  "Threads for the fits (the rocks, and each rock's laws, side by side; the same "
+                  "fits on any number); default every core")
       ->check(Positive());
   fit->callback([o] { RunFit(*o); });
 }

@@ -550,14 +550,14 @@ PYBIND11_MODULE(_drillkit, m) {
   m.def(
       "fit",
       [](const pipeline::ObservedLogs& observed, const py::object& base, double outlier_sigma,
-         bool discard_buried_inserts) {
+         bool discard_buried_inserts, int threads) {
         const regression::FitSettings settings =
             FitSettingsOf(base, outlier_sigma, discard_buried_inserts);
         py::gil_scoped_release unlocked;
-        return regression::FitSteadyState(observed.table, settings);
+        return regression::FitSteadyState(observed.table, settings, threads);
       },
       py::arg("observed"), py::arg("base") = py::none(), py::arg("outlier_sigma") = 3.0,
-      py::arg("discard_buried_inserts") = false);
+      py::arg("discard_buried_inserts") = false, py::arg("threads") = 1);
   m.def(
       "identify_actuators",
       [](const std::vector<std::string>& logs, const std::string& map_path, double delay_s) {

@@ -1,8 +1,10 @@
 #include "regression/fit_screens.h"
 
 #include <cmath>
+#include <iterator>
 #include <optional>
 
+#include "core/parallel.h"
 #include "core/vector_exp.h"
 #include "regression/fit_support.h"
 
@@ -74,9 +76,29 @@ void RockColumns::Add(const ObservationTable& t, std::size_t row, const FitSetti
   }
 }
 
-void RockColumns::Finish() {
-  ln_w = w, ln_rpm = rpm, ln_rate = rate, ln_dist = dist;
-  for (std::vector<double>* c : {&ln_w, &ln_rpm, &ln_rate, &ln_dist}) LogInPlace(*c);
+void RockColumns::Append(RockColumns&& later) {
+  const std::size_t offset = rows.size();
+  const auto after = [](auto& to, auto& from) {
+    to.insert(to.end(), std::make_move_iterator(from.begin()), std::make_move_iterator(from.end()));
+  };
+  after(rows, later.rows);
+  after(w, later.w), after(rpm, later.rpm), after(rate, later.rate), after(dist, later.dist);
+  after(rn, later.rn), after(test, later.test);
+  for (std::size_t& at : later.rate_usable) at += offset;
+  for (std::size_t& at : later.dist_usable) at += offset;
+  after(rate_usable, later.rate_usable), after(dist_usable, later.dist_usable);
+  after(rate_screened, later.rate_screened), after(dist_screened, later.dist_screened);
+  some_dist = some_dist || later.some_dist;
+}
+
+void RockColumns::Finish(int threads) {
+  const auto logs = [](const std::vector<double>& from, std::vector<double>& to) {
+    to = from;
+    LogInPlace(to);
+  };
+  RunBoth(
+      threads, [&] { logs(w, ln_w), logs(rpm, ln_rpm); },
+      [&] { logs(rate, ln_rate), logs(dist, ln_dist); });
 }
 
 std::map<std::size_t, std::string> BitBalling(const ObservationTable& t,

@@ -3,17 +3,19 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
+#include "core/parallel.h"
 #include "fitting/levenberg_marquardt.h"
 #include "regression/fit_support.h"
 #include "regression/least_squares.h"
 #include "regression/rate_law_kernels.h"
 
 namespace drillkit::regression {
-namespace {
 
 // The observations of an R-space fit as the kernels read them, 1/N and 1/W^2 made here.
-struct Columns {
+struct RateFormPieces::Columns {
   Eigen::ArrayXd inverse_n, inverse_w2;
   RateColumns view;
 
@@ -26,27 +28,29 @@ struct Columns {
   }
 };
 
+namespace {
+
 // A law's sum of squared residuals at q and, when `at` is not null, J^T J, J^T r and the
 // Hessian: one pass over the observations in the active target's vector lanes
 // (regression/rate_law_kernels.h), J (as long as the table) never kept.
 double NormalEquationsOf(RateLaw law,
-                         const Columns& c,
+                         const RateColumns& c,
                          const Eigen::VectorXd& q,
                          fitting::NormalEquationsAt* at) {
   const RateLawSums sums = ActiveRateLawKernels().For(law);
-  if (at == nullptr) return sums(c.view, q.data(), {});
+  if (at == nullptr) return sums(c, q.data(), {});
   const auto p = q.size();
   at->gram.resize(p, p);
   at->gradient.resize(p);
   at->hessian.resize(p, p);
-  return sums(c.view, q.data(), {at->gram.data(), at->gradient.data(), at->hessian.data()});
+  return sums(c, q.data(), {at->gram.data(), at->gradient.data(), at->hessian.data()});
 }
 
 // R-space least squares for a law R = f(W, N; q) from `q`, by Levenberg-Marquardt on the
 // law's own Jacobian: the estimates and standard errors (the covariance scaled by the
 // residual variance; NaN where the Jacobian is rank-deficient), or false when unusable.
 bool RSpaceSolve(
-    RateLaw law, const Columns& c, Eigen::VectorXd& q, Eigen::VectorXd& se, double& rss) {
+    RateLaw law, const RateColumns& c, Eigen::VectorXd& q, Eigen::VectorXd& se, double& rss) {
   fitting::LeastSquaresOptions options;
   options.function_tolerance = 1e-14;
   options.parameter_tolerance = 1e-14;
@@ -61,7 +65,7 @@ bool RSpaceSolve(
   if (!solution.usable) return false;
   q = solution.q;
   rss = solution.rss;
-  se = fitting::StandardErrors(solution, static_cast<Eigen::Index>(c.view.size));
+  se = fitting::StandardErrors(solution, static_cast<Eigen::Index>(c.size));
   return true;
 }
 
@@ -71,7 +75,7 @@ LawFit RSpaceFit(RateLaw law,
                  const std::string& form,
                  const std::vector<std::string>& names,
                  Eigen::VectorXd q,
-                 const Columns& c,
+                 const RateColumns& c,
                  double total) {
   LawFit fit;
   fit.form = form;
@@ -82,7 +86,7 @@ LawFit RSpaceFit(RateLaw law,
     return fit;
   }
   const auto p = static_cast<int>(q.size());
-  const std::size_t n = c.view.size;
+  const std::size_t n = c.size;
   fit.parameters = Estimates(names, q, se, static_cast<int>(n) - p);
   fit.observations = static_cast<int>(n);
   fit.r2 = fit.r2_linear = total > 0.0 ? 1.0 - rss / total : 0.0;
@@ -114,34 +118,65 @@ LawFit Maurer(const RateSample& s) {
 
 }  // namespace
 
-RateForms FitRateForms(const RateSample& sample, const PowerLawEstimates& log_fit) {
+RateFormPieces::RateFormPieces(const RateSample& sample, const PowerLawEstimates& log_fit)
+    : sample_(sample),
+      log_fit_(log_fit),
+      columns_(std::make_unique<const Columns>(sample)),
+      total_(SumOfSquaresAboutMean(sample.r)) {}
+
+RateFormPieces::~RateFormPieces() = default;
+
+void RateFormPieces::Fit(std::size_t piece) {
+  const Columns& c = *columns_;
+  const double ln_k = log_fit_.ln_k.value, x = log_fit_.x.value;
+  switch (piece) {
+    case 0: {
+      // Warren's form starts from b = 1, where 1/R = a / (N W^2) + c / N is linear.
+      const auto rows = static_cast<Eigen::Index>(sample_.r.size());
+      Eigen::MatrixXd xw(rows, 2);
+      xw.col(0) = c.inverse_n * c.inverse_w2;
+      xw.col(1) = c.inverse_n;
+      const Eigen::VectorXd yw = Eigen::Map<const Eigen::ArrayXd>(sample_.r.data(), rows).inverse();
+      const Eigen::VectorXd start = FitLinear(xw, yw).coefficients;
+      warren_ = RSpaceFit(RateLaw::kWarren, "R = (a / (N^b W^2) + c / N)^-1 (Warren)",
+                          {"ln_a", "b", "ln_c"},
+                          Eigen::Vector3d(std::log(std::max(start(0), 1e-12)), 1.0,
+                                          std::log(std::max(start(1), 1e-12))),
+                          c.view, total_);
+      return;
+    }
+    case 1:
+      cunningham_ = RSpaceFit(RateLaw::kCunningham, "R = c W^x N (Cunningham)", {"ln_c", "x"},
+                              Eigen::Vector2d(ln_k, x), c.view, total_);
+      return;
+    case 2:
+      power_law_ = RSpaceFit(RateLaw::kPowerLaw, "R = K W^x N^y (R space)", {"ln_K", "x", "y"},
+                             Eigen::Vector3d(ln_k, x, log_fit_.y->value), c.view, total_);
+      return;
+    case 3:
+      maurer_ = Maurer(sample_);
+      return;
+    default:
+      throw std::logic_error("RateFormPieces::Fit of piece " + std::to_string(piece));
+  }
+}
+
+RateForms RateFormPieces::Take() {
   RateForms out;
-  const Columns c(sample);
-  const double total = SumOfSquaresAboutMean(sample.r);
-  const double ln_k = log_fit.ln_k.value, x = log_fit.x.value;
-  out.power_law = RSpaceFit(RateLaw::kPowerLaw, "R = K W^x N^y (R space)", {"ln_K", "x", "y"},
-                            Eigen::Vector3d(ln_k, x, log_fit.y->value), c, total);
-  out.alternatives.push_back(Maurer(sample));
-  out.alternatives.push_back(RSpaceFit(RateLaw::kCunningham, "R = c W^x N (Cunningham)",
-                                       {"ln_c", "x"}, Eigen::Vector2d(ln_k, x), c, total));
-  // Warren's form starts from b = 1, where 1/R = a / (N W^2) + c / N is linear.
-  const auto rows = static_cast<Eigen::Index>(sample.r.size());
-  Eigen::MatrixXd xw(rows, 2);
-  xw.col(0) = c.inverse_n * c.inverse_w2;
-  xw.col(1) = c.inverse_n;
-  const Eigen::VectorXd yw = Eigen::Map<const Eigen::ArrayXd>(sample.r.data(), rows).inverse();
-  const Eigen::VectorXd start = FitLinear(xw, yw).coefficients;
-  out.alternatives.push_back(RSpaceFit(RateLaw::kWarren, "R = (a / (N^b W^2) + c / N)^-1 (Warren)",
-                                       {"ln_a", "b", "ln_c"},
-                                       Eigen::Vector3d(std::log(std::max(start(0), 1e-12)), 1.0,
-                                                       std::log(std::max(start(1), 1e-12))),
-                                       c, total));
+  out.power_law = std::move(power_law_);
+  out.alternatives = {std::move(maurer_), std::move(cunningham_), std::move(warren_)};
   double best = out.power_law.ok() ? out.power_law.aic : INFINITY;
   out.best_form = out.power_law.ok() ? out.power_law.form : "";
   for (const LawFit& a : out.alternatives) {
     if (a.ok() && a.aic < best) best = a.aic, out.best_form = a.form;
   }
   return out;
+}
+
+RateForms FitRateForms(const RateSample& sample, const PowerLawEstimates& log_fit, int threads) {
+  RateFormPieces pieces(sample, log_fit);
+  ForEachIndex(RateFormPieces::kCount, threads, [&](std::size_t i) { pieces.Fit(i); });
+  return pieces.Take();
 }
 
 }  // namespace drillkit::regression

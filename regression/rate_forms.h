@@ -1,5 +1,6 @@
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,31 @@ struct RateForms {
 struct RateSample {
   std::vector<double> w, n, r, ln_w, ln_n;
 };
-RateForms FitRateForms(const RateSample& sample, const PowerLawEstimates& log_fit);
+// On `threads` threads, the forms side by side (RateFormPieces).
+RateForms FitRateForms(const RateSample& sample, const PowerLawEstimates& log_fit, int threads = 1);
+
+// The forms as pieces of work, for a caller that runs them beside work of its own: each
+// piece once, any two at the same time on different threads, then Take. The sample must
+// outlive the pieces.
+class RateFormPieces {
+ public:
+  RateFormPieces(const RateSample& sample, const PowerLawEstimates& log_fit);
+  ~RateFormPieces();
+  RateFormPieces(const RateFormPieces&) = delete;
+  RateFormPieces& operator=(const RateFormPieces&) = delete;
+  // Warren's form, Cunningham's, the power law and Maurer's: the longest first.
+  static constexpr std::size_t kCount = 4;
+  void Fit(std::size_t piece);
+  // The forms, once every piece is fitted.
+  RateForms Take();
+
+ private:
+  struct Columns;
+  const RateSample& sample_;
+  PowerLawEstimates log_fit_;
+  std::unique_ptr<const Columns> columns_;
+  double total_;
+  LawFit warren_, cunningham_, power_law_, maurer_;
+};
 
 }  // namespace drillkit::regression

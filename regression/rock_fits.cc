@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <stdexcept>
 
+#include "core/parallel.h"
 #include "core/settings_check.h"
 #include "core/vector_exp.h"
 #include "regression/fit_screens.h"
@@ -45,9 +47,12 @@ LogLinearDesign LogDesign(const RockColumns& c,
   return d;
 }
 
-// Penetration rate, eqs 5.2-5.5, by the log fit; then chapter 3's forms in R space on the
-// observations it kept.
-void FitRate(const ObservationTable& t, const RockColumns& c, const FitSettings& s, RockFits& out) {
+// Penetration rate, eqs 5.2-5.5, by the log fit. Returns the observations it kept for
+// chapter 3's forms in R space, when they are to be fitted (N varies).
+std::optional<RateSample> FitRate(const ObservationTable& t,
+                                  const RockColumns& c,
+                                  const FitSettings& s,
+                                  RockFits& out) {
   LawFit& rate = out.rate;
   rate.form = "R = K W^x N^y";
   const std::vector<std::size_t>& usable = c.rate_usable;
@@ -59,7 +64,7 @@ void FitRate(const ObservationTable& t, const RockColumns& c, const FitSettings&
   if (!TooFew(rate, usable.size(), p) && !Varies(ws, 0.02)) {
     rate.skipped = "every W is the same (" + Number(ws.front(), 4) + "): x cannot be fitted";
   }
-  if (!rate.ok()) return;
+  if (!rate.ok()) return std::nullopt;
   const LogLinearDesign design = LogDesign(c, usable, !one_speed, c.rate, c.ln_rate);
   // Bit balling among what the Huber rule kept and what it threw out: a balled state is
   // reported as such, not as a mere outlier.
@@ -86,12 +91,12 @@ void FitRate(const ObservationTable& t, const RockColumns& c, const FitSettings&
                                              one_speed ? std::vector<std::string>{"ln_K", "x"}
                                                        : std::vector<std::string>{"ln_K", "x", "y"},
                                              s, rate, balling);
-  if (!rate.ok()) return;
+  if (!rate.ok()) return std::nullopt;
   if (one_speed) {
     rate.form = "R = K W^x (one speed)";
     rate.notes.push_back("y not determined: every N is " + Number(ns.front(), 4) +
                          " rev/min; K holds N^y at that speed");
-    return;
+    return std::nullopt;
   }
   RateSample sample;
   for (std::vector<double>* v : {&sample.w, &sample.n, &sample.r, &sample.ln_w, &sample.ln_n})
@@ -101,10 +106,7 @@ void FitRate(const ObservationTable& t, const RockColumns& c, const FitSettings&
     sample.w[k] = c.w[i], sample.n[k] = c.rpm[i], sample.r[k] = c.rate[i];
     sample.ln_w[k] = c.ln_w[i], sample.ln_n[k] = c.ln_rpm[i];
   }
-  RateForms forms = FitRateForms(sample, *out.PowerLaw());
-  out.rate_linear = std::move(forms.power_law);
-  out.alternatives = std::move(forms.alternatives);
-  out.best_form = std::move(forms.best_form);
+  return sample;
 }
 
 // Disturbance pressure P_dist = a W^b (table 5.4), by the log fit with the same rule.
@@ -168,14 +170,21 @@ void FitWarrenTorque(const ObservationTable& t,
   warren.aic = Aic(f.residual_sum_of_squares, both.size(), 2);
 }
 
+// The rate's log fit and P_dist's side by side; then the rate's R-space forms beside
+// Warren's torque model, which takes the rows both log fits kept.
 RockFits FitRock(const ObservationTable& t,
                  const std::string& rock,
                  const RockColumns& c,
-                 const FitSettings& s) {
+                 const FitSettings& s,
+                 int threads) {
   RockFits out;
   out.rock = rock;
   out.rows = static_cast<int>(c.rows.size());
-  FitRate(t, c, s, out);
+  std::optional<RateSample> sample;
+  bool some_dist = false;
+  RunBoth(
+      threads, [&] { sample = FitRate(t, c, s, out); },
+      [&] { some_dist = FitDisturbance(c, s, out.disturbance); });
   const auto buried = std::count_if(c.rn.begin(), c.rn.end(), [&](double rn) {
     return std::isfinite(rn) && rn > s.longest_insert_in;
   });
@@ -185,8 +194,19 @@ RockFits FitRock(const ObservationTable& t,
         Number(s.longest_insert_in) + " in (buried inserts, section 5.4), kept");
   }
   out.rate.discarded_fraction = DiscardedFraction(out.rate, c.rows.size());
-  const bool some_dist = FitDisturbance(c, s, out.disturbance);
-  FitWarrenTorque(t, c, some_dist, out);
+  if (!sample) {
+    FitWarrenTorque(t, c, some_dist, out);
+    return out;
+  }
+  // Warren's torque model first, so that the shortest piece (Maurer's) comes last.
+  RateFormPieces forms(*sample, *out.PowerLaw());
+  ForEachIndex(RateFormPieces::kCount + 1, threads, [&](std::size_t i) {
+    i == 0 ? FitWarrenTorque(t, c, some_dist, out) : forms.Fit(i - 1);
+  });
+  RateForms fitted = forms.Take();
+  out.rate_linear = std::move(fitted.power_law);
+  out.alternatives = std::move(fitted.alternatives);
+  out.best_form = std::move(fitted.best_form);
   return out;
 }
 
@@ -227,7 +247,9 @@ std::optional<Estimate> SteadyStateFits::DroopK() const {
   return droop.ok() ? droop.Find("k") : std::nullopt;
 }
 
-SteadyStateFits FitSteadyState(const ObservationTable& table, const FitSettings& settings) {
+SteadyStateFits FitSteadyState(const ObservationTable& table,
+                               const FitSettings& settings,
+                               int threads) {
   settings.Validate();
   SteadyStateFits out;
   // One pass over the table: each rock's columns, and the droop of eq 6.3 through the
@@ -237,30 +259,56 @@ SteadyStateFits FitSteadyState(const ObservationTable& table, const FitSettings&
   droop.form = "N = N_no_load - k P_rot";
   const bool rotation_pressure =
       table.quantities.rotation == acquisition::Quantity::kRotationPressure;
+  // The table in as many spans as threads, each gathered apart and then joined in table
+  // order, so that the columns are the same on any number.
+  struct Span {
+    std::map<std::string, RockColumns> by_rock;
+    std::vector<double> d, load;
+  };
+  const std::size_t spans = std::clamp<std::size_t>(static_cast<std::size_t>(std::max(threads, 1)),
+                                                    1, std::max<std::size_t>(table.rows.size(), 1));
+  std::vector<Span> gathered(spans);
+  ForEachIndex(spans, threads, [&](std::size_t k) {
+    Span& span = gathered[k];
+    RockColumns* last = nullptr;  // the previous row's rock: rows come in runs
+    const std::string* last_rock = nullptr;
+    const std::size_t end = table.rows.size() * (k + 1) / spans;
+    for (std::size_t i = table.rows.size() * k / spans; i < end; ++i) {
+      const Observation& o = table.rows[i];
+      if (!o.rock.empty()) {
+        if (last == nullptr || o.rock != *last_rock) {
+          last = &span.by_rock[o.rock], last_rock = &o.rock;
+        }
+        last->Add(table, i, settings);
+      }
+      if (!rotation_pressure || !std::isfinite(o.rpm_setpoint) || !std::isfinite(o.rpm) ||
+          !std::isfinite(o.rotation) || !(o.w > 0.0) || o.rpm_setpoint <= 0.0) {
+        continue;
+      }
+      span.d.push_back(o.rpm_setpoint - o.rpm);
+      span.load.push_back(o.rotation);
+    }
+  });
+  std::map<std::string, RockColumns>& by_rock = gathered.front().by_rock;
+  std::vector<double>& d = gathered.front().d;
+  std::vector<double>& load = gathered.front().load;
+  for (std::size_t k = 1; k < spans; ++k) {
+    for (auto& [rock, columns] : gathered[k].by_rock) by_rock[rock].Append(std::move(columns));
+    d.insert(d.end(), gathered[k].d.begin(), gathered[k].d.end());
+    load.insert(load.end(), gathered[k].load.begin(), gathered[k].load.end());
+  }
   double pp = 0.0, dp = 0.0;
-  std::vector<double> d, load;
-  std::map<std::string, RockColumns> by_rock;
-  RockColumns* last = nullptr;  // the previous row's rock: rows come in runs
-  const std::string* last_rock = nullptr;
-  for (std::size_t i = 0; i < table.rows.size(); ++i) {
-    const Observation& o = table.rows[i];
-    if (!o.rock.empty()) {
-      if (last == nullptr || o.rock != *last_rock) last = &by_rock[o.rock], last_rock = &o.rock;
-      last->Add(table, i, settings);
-    }
-    if (!rotation_pressure || !std::isfinite(o.rpm_setpoint) || !std::isfinite(o.rpm) ||
-        !std::isfinite(o.rotation) || !(o.w > 0.0) || o.rpm_setpoint <= 0.0) {
-      continue;
-    }
-    d.push_back(o.rpm_setpoint - o.rpm);
-    load.push_back(o.rotation);
-    pp += o.rotation * o.rotation;
-    dp += (o.rpm_setpoint - o.rpm) * o.rotation;
-  }
-  for (auto& [rock, columns] : by_rock) {
-    columns.Finish();
-    out.rocks.push_back(FitRock(table, rock, columns, settings));
-  }
+  for (std::size_t i = 0; i < d.size(); ++i) pp += load[i] * load[i], dp += d[i] * load[i];
+  // The rocks side by side; a rock alone (or one of fewer than the threads) has the threads
+  // to itself.
+  std::vector<std::pair<const std::string*, RockColumns*>> rocks;
+  for (auto& [rock, columns] : by_rock) rocks.emplace_back(&rock, &columns);
+  out.rocks.resize(rocks.size());
+  const int per_rock = std::max(1, threads / std::max(1, static_cast<int>(rocks.size())));
+  ForEachIndex(rocks.size(), threads, [&](std::size_t i) {
+    rocks[i].second->Finish(per_rock);
+    out.rocks[i] = FitRock(table, *rocks[i].first, *rocks[i].second, settings, per_rock);
+  });
   if (!TooFew(droop, d.size(), 1)) {
     const double k = dp / pp;
     double rss = 0.0;

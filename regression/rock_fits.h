@@ -124,7 +124,11 @@ double RateK(const LawFit& rate, bool smearing);
 
 // Fits every rock of the table (rows with an empty rock are left out). A fit that cannot be
 // made says why in `skipped`: too few observations (fewer than parameters + 2), W, N or R
-// not positive for a log fit, every W equal.
-SteadyStateFits FitSteadyState(const ObservationTable& table, const FitSettings& settings = {});
+// not positive for a log fit, every W equal. On `threads` threads: the rocks side by side,
+// or one rock's independent fits (its rate and P_dist, then its R-space forms); the fits
+// are the same on any number.
+SteadyStateFits FitSteadyState(const ObservationTable& table,
+                               const FitSettings& settings = {},
+                               int threads = 1);
 
 }  // namespace drillkit::regression

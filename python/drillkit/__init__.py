@@ -126,11 +126,14 @@ def _observed(observations):
     return _drillkit.observed_from_columns({name: frame[name].to_numpy() for name in frame.columns})
 
 
-def fit(observations, base=None, outlier_sigma=3.0, discard_buried_inserts=False):
+def fit(observations, base=None, outlier_sigma=3.0, discard_buried_inserts=False, threads=1):
     """The steady-state fits of chapter 5 (drillkit fit's tables) of an Observations or a
     DataFrame with the observations CSV's columns (rock, feed_psi or wob_klbf, rpm,
-    rate_ft_per_hr, ...). base: the model whose longest insert screens buried inserts."""
-    return _drillkit.fit(_observed(observations), base, outlier_sigma, discard_buried_inserts)
+    rate_ft_per_hr, ...). base: the model whose longest insert screens buried inserts.
+    threads: the rocks, and each rock's laws, side by side (the fits are the same on any
+    number)."""
+    return _drillkit.fit(_observed(observations), base, outlier_sigma, discard_buried_inserts,
+                         threads)
 
 
 def identify_actuators(logs, channels=None, assumed_feed_delay_s=math.nan):

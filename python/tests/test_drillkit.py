@@ -48,12 +48,14 @@ def test_a_dataframe_fits_as_the_table_it_came_from(samples):
     observed = drillkit.observe(sample_logs(samples), strata)
     from_table = drillkit.fit(observed)
     from_frame = drillkit.fit(observed.frame.copy())
-    for a, b in zip(from_table.rocks, from_frame.rocks):
-        assert a.rock == b.rock
-        for law in ("rate", "disturbance", "warren_torque"):
-            fa, fb = getattr(a, law), getattr(b, law)
-            assert [(e.name, e.value, e.se) for e in fa.parameters] == [
-                (e.name, e.value, e.se) for e in fb.parameters]
+    on_two_threads = drillkit.fit(observed, threads=2)  # the same fits, to the bit
+    for other in (from_frame, on_two_threads):
+        for a, b in zip(from_table.rocks, other.rocks):
+            assert a.rock == b.rock
+            for law in ("rate", "disturbance", "warren_torque"):
+                fa, fb = getattr(a, law), getattr(b, law)
+                assert [(e.name, e.value, e.se) for e in fa.parameters] == [
+                    (e.name, e.value, e.se) for e in fb.parameters]
     # The typed fit: Sandy Shale's x of eq 5.2 with its interval, near the generating 0.4889.
     x = from_table["sandy_shale"].rate["x"]
     assert x.low95 < x.value < x.high95

@@ -122,6 +122,12 @@ TEST(Fit, ObservationTablesIn) {
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_THAT(run.out, HasSubstr("75 observations"));
   EXPECT_THAT(run.out, HasSubstr("sandy_shale"));
+  // The same tables on one thread as on every core (the default) and on three.
+  for (const char* threads : {"1", "3"}) {
+    const auto on = RunDrillkit({"fit", "--observations", obs, "--threads", threads});
+    ASSERT_EQ(on.exit_code, 0) << on.err;
+    EXPECT_EQ(on.out, run.out) << threads << " threads";
+  }
   // A user's own table: the laboratory sweeps, weight on bit in lbf, one speed per 2015
   // series (their y is not determined, and said so).
   run = RunDrillkit(
@@ -398,6 +404,9 @@ TEST(Fit, BadInputIsOneLineAndNothingWritten) {
        "--base: expected a base model"},
       {{"fit", "--observations", obs, "--columns", columns}, 3, "no fit could be made"},
       {{"fit", "--observations", columns}, 2, "c.json: line 2: expected 2 cells"},
+      {{"fit", "--observations", obs, "--threads", "0"},
+       2,
+       "--threads: expected a positive number, not 0"},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.says);

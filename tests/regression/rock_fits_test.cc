@@ -8,6 +8,8 @@
 
 #include <cmath>
 #include <limits>
+#include <sstream>
+#include <string>
 
 #include "core/json_reader.h"
 #include "model/model_file.h"
@@ -367,6 +369,71 @@ TEST(FitSteadyState, DenseSweepsAreFitted) {
   EXPECT_NEAR(r.PowerLaw()->x.value, 0.8, 1e-9);
   EXPECT_NEAR(r.PowerLaw()->y->value, 1.1, 1e-9);
   EXPECT_NEAR(r.Disturbance()->b.value, 0.75, 1e-9);
+}
+
+// Every number and word of the fits, the numbers exactly (hexadecimal): two descriptions are
+// equal only when the fits are the same to the bit.
+std::string Described(const LawFit& f) {
+  std::ostringstream out;
+  out << std::hexfloat << f.form << "|" << f.skipped << "|" << f.r2 << " " << f.r2_linear << " "
+      << f.aic << " " << f.residual_sd << " " << f.smearing << " " << f.max_leverage << " "
+      << f.observations << " " << f.discarded_fraction << "\n";
+  for (const Estimate& e : f.parameters) {
+    out << e.name << " " << e.value << " " << e.se << " " << e.low95 << " " << e.high95 << "\n";
+  }
+  for (const Discarded& d : f.discarded) out << d.row << " " << d.reason << "\n";
+  for (const std::string& note : f.notes) out << note << "\n";
+  return out.str();
+}
+
+std::string Described(const SteadyStateFits& fits) {
+  std::string out = Described(fits.droop);
+  for (const RockFits& r : fits.rocks) {
+    out += r.rock + " " + std::to_string(r.rows) + " " + r.best_form + "\n";
+    for (const LawFit* f : {&r.rate, &r.rate_linear, &r.disturbance, &r.warren_torque})
+      out += Described(*f);
+    for (const LawFit& f : r.alternatives) out += Described(f);
+  }
+  return out;
+}
+
+// The fits on 2, 3 and 8 threads are one thread's to the bit: the five rocks of the sample
+// logs with corrupted states (the rocks side by side), the same rows as one rock (its laws
+// side by side), and a 20000-row rock with outliers and influential rows (the table gathered
+// in spans and joined).
+TEST(FitSteadyState, TheFitsAreTheSameOnAnyNumberOfThreads) {
+  const ObservationTable clean = SampleTable();
+  std::map<std::size_t, Corruption> corrupt;
+  for (std::size_t i = 2; i < clean.rows.size(); i += 7) corrupt[i] = Corruption::kBitBalling;
+  for (std::size_t i = 4; i < clean.rows.size(); i += 11) corrupt[i] = Corruption::kSpike;
+  const ObservationTable rocks = SampleTable(corrupt);
+  ObservationTable one_rock = rocks;
+  for (Observation& o : one_rock.rows) o.rock = "all";
+  ObservationTable large;
+  for (std::size_t i = 0; i < 20000; ++i) {
+    Observation o;
+    o.w = 500.0 + static_cast<double>(i * 7919 % 2000);
+    o.rpm = 30.0 + static_cast<double>(i * 104729 % 90);
+    o.rate_ft_per_hr = 0.01 * std::pow(o.w, 0.8) * std::pow(o.rpm, 1.1) *
+                       std::exp(0.05 * std::sin(0.7 * static_cast<double>(i)));
+    if (i % 997 == 0) o.rate_ft_per_hr *= 3.0;  // an outlier
+    if (i % 5000 == 1) o.w *= 4.0;              // a lever
+    o.dist = 3.0 * std::pow(o.w, 0.75) * (1.0 + 0.02 * std::cos(1.3 * static_cast<double>(i)));
+    o.rn_in_per_rev = o.rate_ft_per_hr / (5.0 * o.rpm);
+    o.valid_fraction = i % 4001 == 0 ? 0.5 : 1.0;  // a dead channel span
+    o.rock = i < 12000 ? "a" : i < 12001 ? "" : "b";
+    large.logs.push_back(i < 10000 ? "first" : "second");
+    large.rows.push_back(o);
+  }
+  for (const ObservationTable* t :
+       std::vector<const ObservationTable*>{&rocks, &one_rock, &large}) {
+    const std::string one = Described(FitSteadyState(*t));
+    ASSERT_THAT(one, HasSubstr("R = (a / (N^b W^2) + c / N)^-1 (Warren)"));
+    for (const int threads : {2, 3, 8}) {
+      EXPECT_EQ(Described(FitSteadyState(*t, {}, threads)), one)
+          << threads << " threads, " << t->rows.size() << " rows";
+    }
+  }
 }
 
 // The laboratory PDC sweeps, per test series (bit), against numpy.linalg.lstsq with no
