@@ -43,29 +43,30 @@ std::vector<int> RobustKeep(const LogLinearDesign& d,
   const Eigen::VectorXd& unweighted = unweighted_fit->coefficients;
   Eigen::VectorXd beta = unweighted;
   double scale = s.min_scale;
-  Eigen::VectorXd residual;
+  Eigen::VectorXd residual = y - d.x * beta;  // at beta
+  std::vector<double> r(static_cast<std::size_t>(n));
   for (int iteration = 0; iteration < 100; ++iteration) {
-    residual = y - d.x * beta;
-    std::vector<double> r(residual.data(), residual.data() + n);
+    std::copy(residual.data(), residual.data() + n, r.begin());
     const double centre = Median(r);
     for (double& v : r) v = std::abs(v - centre);
     scale = std::max(1.4826 * Median(r), s.min_scale);
-    Eigen::VectorXd root_w(n);
-    bool all_one = true;
-    for (Eigen::Index i = 0; i < n; ++i) {
-      const double a = std::abs(residual(i));
-      all_one = all_one && a <= s.huber_k * scale;
-      root_w(i) = std::sqrt(a <= s.huber_k * scale ? 1.0 : s.huber_k * scale / a);
+    const double bound = s.huber_k * scale;
+    // Every weight 1 is the unweighted fit again, to the bit: beta, when it is that fit.
+    const bool all_one = residual.cwiseAbs().maxCoeff() <= bound;
+    if (all_one && beta == unweighted) break;
+    Eigen::VectorXd next = unweighted;
+    if (!all_one) {
+      const Eigen::VectorXd root_w = residual.unaryExpr([bound](double e) {
+        const double a = std::abs(e);
+        return a <= bound ? 1.0 : std::sqrt(bound / a);
+      });
+      next = FitLinear(root_w.asDiagonal() * d.x, root_w.asDiagonal() * y).coefficients;
     }
-    // Every weight 1 is the unweighted fit again, to the bit.
-    const Eigen::VectorXd next =
-        all_one ? unweighted
-                : FitLinear(root_w.asDiagonal() * d.x, root_w.asDiagonal() * y).coefficients;
     const bool converged = (next - beta).norm() <= 1e-12 * (1.0 + beta.norm());
     beta = next;
+    residual = y - d.x * beta;
     if (converged) break;
   }
-  residual = y - d.x * beta;
   std::vector<int> keep;
   for (Eigen::Index i = 0; i < n; ++i) {
     const double sigmas = std::abs(residual(i)) / scale;
