@@ -14,20 +14,6 @@
 
 namespace drillkit::regression {
 
-// The observations of an R-space fit as the kernels read them, 1/N and 1/W^2 made here.
-struct RateFormPieces::Columns {
-  Eigen::ArrayXd inverse_n, inverse_w2;
-  RateColumns view;
-
-  explicit Columns(const RateSample& s) {
-    const auto rows = static_cast<Eigen::Index>(s.r.size());
-    inverse_n = Eigen::Map<const Eigen::ArrayXd>(s.n.data(), rows).inverse();
-    inverse_w2 = Eigen::Map<const Eigen::ArrayXd>(s.w.data(), rows).square().inverse();
-    view = {s.r.data(),       s.ln_w.data(),     s.ln_n.data(),
-            inverse_n.data(), inverse_w2.data(), s.r.size()};
-  }
-};
-
 namespace {
 
 // A law's sum of squared residuals at q and, when `at` is not null, J^T J, J^T r and the
@@ -121,37 +107,42 @@ LawFit Maurer(const RateSample& s) {
 RateFormPieces::RateFormPieces(const RateSample& sample, const PowerLawEstimates& log_fit)
     : sample_(sample),
       log_fit_(log_fit),
-      columns_(std::make_unique<const Columns>(sample)),
+      columns_{sample.r.data(), sample.ln_w.data(), sample.ln_n.data(), nullptr,
+               nullptr,         sample.r.size()},
       total_(SumOfSquaresAboutMean(sample.r)) {}
 
-RateFormPieces::~RateFormPieces() = default;
-
 void RateFormPieces::Fit(std::size_t piece) {
-  const Columns& c = *columns_;
   const double ln_k = log_fit_.ln_k.value, x = log_fit_.x.value;
   switch (piece) {
     case 0: {
-      // Warren's form starts from b = 1, where 1/R = a / (N W^2) + c / N is linear.
+      // Warren's form, the one that reads 1/N and 1/W^2, starts from b = 1, where
+      // 1/R = a / (N W^2) + c / N is linear.
       const auto rows = static_cast<Eigen::Index>(sample_.r.size());
+      const Eigen::ArrayXd inverse_n =
+          Eigen::Map<const Eigen::ArrayXd>(sample_.n.data(), rows).inverse();
+      const Eigen::ArrayXd inverse_w2 =
+          Eigen::Map<const Eigen::ArrayXd>(sample_.w.data(), rows).square().inverse();
       Eigen::MatrixXd xw(rows, 2);
-      xw.col(0) = c.inverse_n * c.inverse_w2;
-      xw.col(1) = c.inverse_n;
+      xw.col(0) = inverse_n * inverse_w2;
+      xw.col(1) = inverse_n;
       const Eigen::VectorXd yw = Eigen::Map<const Eigen::ArrayXd>(sample_.r.data(), rows).inverse();
       const Eigen::VectorXd start = FitLinear(xw, yw).coefficients;
+      RateColumns c = columns_;
+      c.inverse_n = inverse_n.data(), c.inverse_w2 = inverse_w2.data();
       warren_ = RSpaceFit(RateLaw::kWarren, "R = (a / (N^b W^2) + c / N)^-1 (Warren)",
                           {"ln_a", "b", "ln_c"},
                           Eigen::Vector3d(std::log(std::max(start(0), 1e-12)), 1.0,
                                           std::log(std::max(start(1), 1e-12))),
-                          c.view, total_);
+                          c, total_);
       return;
     }
     case 1:
       cunningham_ = RSpaceFit(RateLaw::kCunningham, "R = c W^x N (Cunningham)", {"ln_c", "x"},
-                              Eigen::Vector2d(ln_k, x), c.view, total_);
+                              Eigen::Vector2d(ln_k, x), columns_, total_);
       return;
     case 2:
       power_law_ = RSpaceFit(RateLaw::kPowerLaw, "R = K W^x N^y (R space)", {"ln_K", "x", "y"},
-                             Eigen::Vector3d(ln_k, x, log_fit_.y->value), c.view, total_);
+                             Eigen::Vector3d(ln_k, x, log_fit_.y->value), columns_, total_);
       return;
     case 3:
       maurer_ = Maurer(sample_);

@@ -1,9 +1,9 @@
 #pragma once
 
-#include <memory>
 #include <string>
 #include <vector>
 
+#include "regression/rate_law_kernels.h"
 #include "regression/rock_fits.h"
 
 namespace drillkit::regression {
@@ -31,9 +31,6 @@ RateForms FitRateForms(const RateSample& sample, const PowerLawEstimates& log_fi
 class RateFormPieces {
  public:
   RateFormPieces(const RateSample& sample, const PowerLawEstimates& log_fit);
-  ~RateFormPieces();
-  RateFormPieces(const RateFormPieces&) = delete;
-  RateFormPieces& operator=(const RateFormPieces&) = delete;
   // Warren's form, Cunningham's, the power law and Maurer's: the longest first.
   static constexpr std::size_t kCount = 4;
   void Fit(std::size_t piece);
@@ -41,10 +38,9 @@ class RateFormPieces {
   RateForms Take();
 
  private:
-  struct Columns;
   const RateSample& sample_;
   PowerLawEstimates log_fit_;
-  std::unique_ptr<const Columns> columns_;
+  RateColumns columns_;  // the sample's R, ln W and ln N
   double total_;
   LawFit warren_, cunningham_, power_law_, maurer_;
 };

@@ -36,6 +36,7 @@ enum Order { kCost, kFirst, kSecond };
 template <int P>
 struct ExpLaw {
   static constexpr int kP = P;
+  static constexpr bool kInverses = false;  // reads no 1/N, 1/W^2
   template <std::size_t L>
   struct Row {
     Vector<L> f, j[kP];
@@ -80,6 +81,7 @@ using Cunningham = ExpLaw<2>;
 
 struct Warren {
   static constexpr int kP = 3;
+  static constexpr bool kInverses = true;
   // f = 1 / D, D = A + C, A = e^q0 W^-2 N^-q1, C = e^q2 / N, and f^2, A ln N besides.
   template <std::size_t L>
   struct Row {
@@ -198,8 +200,10 @@ template <typename Law, std::size_t L, Order kOrder, bool kExact>
     Load<L>(x.r, c.r + k);
     Load<L>(x.ln_w, c.ln_w + k);
     Load<L>(x.ln_n, c.ln_n + k);
-    Load<L>(x.inverse_n, c.inverse_n + k);
-    Load<L>(x.inverse_w2, c.inverse_w2 + k);
+    if constexpr (Law::kInverses) {
+      Load<L>(x.inverse_n, c.inverse_n + k);
+      Load<L>(x.inverse_w2, c.inverse_w2 + k);
+    }
     Add<Law, L, kOrder, kExact, false>(q, x, one, s);
   }
   if (k < c.size) {
@@ -211,8 +215,10 @@ template <typename Law, std::size_t L, Order kOrder, bool kExact>
       x.r[i] = c.r[k + i];
       x.ln_w[i] = c.ln_w[k + i];
       x.ln_n[i] = c.ln_n[k + i];
-      x.inverse_n[i] = c.inverse_n[k + i];
-      x.inverse_w2[i] = c.inverse_w2[k + i];
+      if constexpr (Law::kInverses) {
+        x.inverse_n[i] = c.inverse_n[k + i];
+        x.inverse_w2[i] = c.inverse_w2[k + i];
+      }
       weight[i] = 1.0;
     }
     Add<Law, L, kOrder, kExact, true>(q, x, weight, s);

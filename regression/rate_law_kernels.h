@@ -7,7 +7,7 @@
 namespace drillkit::regression {
 
 // The observations of an R-space rate fit as columns, alike indexed: R and what the laws take
-// of W and N.
+// of W and N (1/N and 1/W^2 only Warren's form reads: null for the others).
 struct RateColumns {
   const double* r = nullptr;
   const double* ln_w = nullptr;
