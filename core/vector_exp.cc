@@ -29,40 +29,56 @@ constexpr long long kOneBits = 0x3FF0000000000000;
 constexpr long long kTwoTo52Bits = 0x4330000000000000;  // 2^52: its low bits hold a whole number
 constexpr double kTwoTo52 = 4503599627370496.0;
 
+// ln v in every lane where v is a normal positive number (the others' lanes hold no
+// meaning).
 template <std::size_t L>
-[[gnu::always_inline]] inline void LogLanes(double* x, std::size_t n) {
+[[gnu::always_inline]] inline void LogOfNormal(const Vector<L>& v, Vector<L>& result) {
   using Lanes = Vector<L>;
   using Mask = drillkit::Mask<L>;
-  std::size_t k = 0;
-  for (; k + L <= n; k += L) {
-    Lanes v;
-    Load<L>(v, x + k);
-    const Mask inside =
-        (v >= std::numeric_limits<double>::min()) & (v <= std::numeric_limits<double>::max());
-    if (!AllLanes<L>(inside)) {
-      for (std::size_t i = 0; i < L; ++i) x[k + i] = std::log(x[k + i]);
-      continue;
-    }
-    // x = 2^e m, m in [1, 2), then in [sqrt(1/2), sqrt(2)).
-    const Mask bits = reinterpret_cast<Mask>(v);
-    Lanes m = reinterpret_cast<Lanes>((bits & kMantissaBits) | kOneBits);
-    Lanes e = reinterpret_cast<Lanes>((bits >> 52) | kTwoTo52Bits) - (kTwoTo52 + 1023.0);
-    const Mask big = m > kSqrt2;
-    m = big ? m * 0.5 : m;
-    e = big ? e + 1.0 : e;
-    // ln m = 2 atanh(s), s = (m - 1) / (m + 1), |s| <= 0.1716: 2 s (1 + z / 3 + z^2 / 5 + ...)
-    // with z = s^2 <= 0.0295, to z^10 / 21 (the rest below 1e-18 of it).
-    const Lanes f = m - 1.0;
-    const Lanes s = f / (m + 1.0);
-    const Lanes z = s * s;
-    Lanes p = Lanes{} + 1.0 / 21.0;
-    for (int odd = 19; odd >= 3; odd -= 2) p = p * z + 1.0 / odd;
-    const Lanes twice_s = s + s;
-    const Lanes ln_m = twice_s + twice_s * z * p;
-    const Lanes result = e * exp_lanes::kLn2Hi + (ln_m + e * exp_lanes::kLn2Lo);
-    std::memcpy(x + k, &result, sizeof result);
+  // x = 2^e m, m in [1, 2), then in [sqrt(1/2), sqrt(2)).
+  const Mask bits = reinterpret_cast<Mask>(v);
+  Lanes m = reinterpret_cast<Lanes>((bits & kMantissaBits) | kOneBits);
+  Lanes e = reinterpret_cast<Lanes>((bits >> 52) | kTwoTo52Bits) - (kTwoTo52 + 1023.0);
+  const Mask big = m > kSqrt2;
+  m = big ? m * 0.5 : m;
+  e = big ? e + 1.0 : e;
+  // ln m = 2 atanh(s), s = (m - 1) / (m + 1), |s| <= 0.1716: 2 s (1 + z / 3 + z^2 / 5 + ...)
+  // with z = s^2 <= 0.0295, to z^10 / 21 (the rest below 1e-18 of it).
+  const Lanes f = m - 1.0;
+  const Lanes s = f / (m + 1.0);
+  const Lanes z = s * s;
+  Lanes p = Lanes{} + 1.0 / 21.0;
+  for (int odd = 19; odd >= 3; odd -= 2) p = p * z + 1.0 / odd;
+  const Lanes twice_s = s + s;
+  const Lanes ln_m = twice_s + twice_s * z * p;
+  result = e * exp_lanes::kLn2Hi + (ln_m + e * exp_lanes::kLn2Lo);
+}
+
+// The logs of `count` <= L values at x, those of the values that are not normal positive
+// numbers libm's; the last vector is filled out with ones, so that every value's log is the
+// same wherever it lies.
+template <std::size_t L>
+[[gnu::always_inline]] inline void LogVector(double* x, std::size_t count) {
+  using Lanes = Vector<L>;
+  using Mask = drillkit::Mask<L>;
+  Lanes v = Lanes{} + 1.0;
+  std::memcpy(&v, x, count * sizeof(double));
+  const Mask inside =
+      (v >= std::numeric_limits<double>::min()) & (v <= std::numeric_limits<double>::max());
+  Lanes result;
+  LogOfNormal<L>(v, result);
+  std::memcpy(x, &result, count * sizeof(double));
+  if (AllLanes<L>(inside)) return;
+  for (std::size_t i = 0; i < count; ++i) {
+    if (inside[i] == 0) x[i] = std::log(v[i]);
   }
-  for (; k < n; ++k) x[k] = std::log(x[k]);
+}
+
+template <std::size_t L>
+[[gnu::always_inline]] inline void LogLanes(double* x, std::size_t n) {
+  std::size_t k = 0;
+  for (; k + L <= n; k += L) LogVector<L>(x + k, L);
+  if (k < n) LogVector<L>(x + k, n - k);
 }
 
 void ExpBaseline(double* x, std::size_t n) {

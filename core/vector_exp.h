@@ -19,10 +19,11 @@ void ExpInPlace(std::span<double> values);
 void ExpInPlace(std::span<double> values, SimdTarget target);
 
 // ln x of every element in place, in the same lanes: within 2 ulp of libm's log (its test,
-// tests/core/vector_exp_test.cc). Each vector whose elements are all normal positive
-// numbers is taken apart as 2^e m with m in [sqrt(1/2), sqrt(2)), ln m = 2 atanh((m - 1) /
-// (m + 1)) by its odd series and e ln 2 in two parts; a vector with any other element (zero,
-// negative, subnormal, infinite or NaN) takes libm's log element by element.
+// tests/core/vector_exp_test.cc). Each normal positive number is taken apart as 2^e m with m
+// in [sqrt(1/2), sqrt(2)), ln m = 2 atanh((m - 1) / (m + 1)) by its odd series and e ln 2 in
+// two parts; any other element (zero, negative, subnormal, infinite or NaN) takes libm's log.
+// So an element's log depends on its value alone (on a given target), not on its
+// neighbours or its place: the logs of a column's parts are those of the whole column.
 void LogInPlace(std::span<double> values);
 void LogInPlace(std::span<double> values, SimdTarget target);
 

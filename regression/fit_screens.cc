@@ -4,7 +4,6 @@
 #include <iterator>
 #include <optional>
 
-#include "core/parallel.h"
 #include "core/vector_exp.h"
 #include "regression/fit_support.h"
 
@@ -84,6 +83,8 @@ void RockColumns::Append(RockColumns&& later) {
   after(rows, later.rows);
   after(w, later.w), after(rpm, later.rpm), after(rate, later.rate), after(dist, later.dist);
   after(rn, later.rn), after(test, later.test);
+  after(ln_w, later.ln_w), after(ln_rpm, later.ln_rpm), after(ln_rate, later.ln_rate);
+  after(ln_dist, later.ln_dist);
   for (std::size_t& at : later.rate_usable) at += offset;
   for (std::size_t& at : later.dist_usable) at += offset;
   after(rate_usable, later.rate_usable), after(dist_usable, later.dist_usable);
@@ -91,14 +92,9 @@ void RockColumns::Append(RockColumns&& later) {
   some_dist = some_dist || later.some_dist;
 }
 
-void RockColumns::Finish(int threads) {
-  const auto logs = [](const std::vector<double>& from, std::vector<double>& to) {
-    to = from;
-    LogInPlace(to);
-  };
-  RunBoth(
-      threads, [&] { logs(w, ln_w), logs(rpm, ln_rpm); },
-      [&] { logs(rate, ln_rate), logs(dist, ln_dist); });
+void RockColumns::Finish() {
+  ln_w = w, ln_rpm = rpm, ln_rate = rate, ln_dist = dist;
+  for (std::vector<double>* c : {&ln_w, &ln_rpm, &ln_rate, &ln_dist}) LogInPlace(*c);
 }
 
 std::map<std::size_t, std::string> BitBalling(const ObservationTable& t,

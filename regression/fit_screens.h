@@ -33,10 +33,10 @@ struct RockColumns {
   bool some_dist = false;                               // any P_dist known at all
 
   void Add(const ObservationTable& t, std::size_t row, const FitSettings& s);
-  // The columns of later rows of the same rock (gathered apart, before Finish) after these.
+  // The columns of later rows of the same rock (gathered apart, each finished) after these.
   void Append(RockColumns&& later);
-  // The logs, once every row is in (on two threads when `threads` > 1).
-  void Finish(int threads = 1);
+  // The logs, once every row is in.
+  void Finish();
 };
 
 // Bit balling (section 5.3): within one test, R fell although W or N rose, compared with

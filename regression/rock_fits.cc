@@ -259,8 +259,9 @@ SteadyStateFits FitSteadyState(const ObservationTable& table,
   droop.form = "N = N_no_load - k P_rot";
   const bool rotation_pressure =
       table.quantities.rotation == acquisition::Quantity::kRotationPressure;
-  // The table in as many spans as threads, each gathered apart and then joined in table
-  // order, so that the columns are the same on any number.
+  // The table in as many spans as threads, each gathered and its logs taken apart, then
+  // joined in table order: the columns are the same on any number (a value's vector log does
+  // not depend on its neighbours).
   struct Span {
     std::map<std::string, RockColumns> by_rock;
     std::vector<double> d, load;
@@ -288,6 +289,7 @@ SteadyStateFits FitSteadyState(const ObservationTable& table,
       span.d.push_back(o.rpm_setpoint - o.rpm);
       span.load.push_back(o.rotation);
     }
+    for (auto& [rock, columns] : span.by_rock) columns.Finish();
   });
   std::map<std::string, RockColumns>& by_rock = gathered.front().by_rock;
   std::vector<double>& d = gathered.front().d;
@@ -306,7 +308,6 @@ SteadyStateFits FitSteadyState(const ObservationTable& table,
   out.rocks.resize(rocks.size());
   const int per_rock = std::max(1, threads / std::max(1, static_cast<int>(rocks.size())));
   ForEachIndex(rocks.size(), threads, [&](std::size_t i) {
-    rocks[i].second->Finish(per_rock);
     out.rocks[i] = FitRock(table, *rocks[i].first, *rocks[i].second, settings, per_rock);
   });
   if (!TooFew(droop, d.size(), 1)) {

@@ -100,5 +100,36 @@ TEST(LogInPlace, IsLibmsLogWithinTwoUlpOnEveryTarget) {
   }
 }
 
+// An element's log is the same to the bit wherever it lies: logged with the whole column,
+// or with a part of it that starts and ends anywhere (a tail shorter than a vector, a vector
+// shared with a zero, a NaN or a subnormal).
+TEST(LogInPlace, AnElementsLogDependsOnItsValueAlone) {
+  std::mt19937_64 random(5);
+  std::uniform_real_distribution<double> value(1e-3, 1e6);
+  std::vector<double> x;
+  for (int k = 0; k < 1000; ++k) x.push_back(value(random));
+  for (const std::size_t at : {3, 17, 18, 100, 333, 334, 335, 901})
+    x[at] = at % 3 == 0 ? 0.0 : at % 3 == 1 ? std::nan("") : 1e-310;
+  for (const SimdTarget target : SupportedSimdTargets()) {
+    std::vector<double> whole = x;
+    LogInPlace(whole, target);
+    for (std::size_t first = 0; first < 20; ++first) {
+      for (const std::size_t length : {1, 2, 5, 7, 9, 15, 63, 500}) {
+        std::vector<double> part(x.begin() + static_cast<long>(first),
+                                 x.begin() + static_cast<long>(first + length));
+        LogInPlace(part, target);
+        for (std::size_t k = 0; k < length; ++k) {
+          const double expected = whole[first + k];
+          if (std::isnan(expected)) {
+            EXPECT_TRUE(std::isnan(part[k]));
+          } else {
+            EXPECT_EQ(part[k], expected) << SimdTargetName(target) << " at " << first + k;
+          }
+        }
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace drillkit
