@@ -39,9 +39,11 @@ std::pair<double, double> OrderedPair(std::vector<double> v, std::size_t k) {
 }
 
 // The same by Floyd and Rivest's sampling: the ranks of a strided sample of about 4 sqrt(n)
-// values bracket k between two of them, one pass counts the values below the bracket and
-// keeps those in it, and those few are ordered. Exact whenever the bracket holds both ranks
-// (the count says so); the whole is ordered when it does not.
+// values bracket k between two of them, 5 standard deviations of k's rank in the sample on
+// either side; one pass counts the values below the bracket and keeps those in it (without a
+// branch on the data: a value in the bracket is a coin's toss), and those few are ordered.
+// Exact whenever the bracket holds both ranks (the count says so); the whole is ordered when
+// it does not.
 std::pair<double, double> OrderStatistics(const std::vector<double>& v, std::size_t k) {
   const std::size_t n = v.size();
   if (n < 4096) return OrderedPair(v, k);
@@ -51,18 +53,23 @@ std::pair<double, double> OrderStatistics(const std::vector<double>& v, std::siz
   for (std::size_t i = 0; i < n; i += stride) sample.push_back(v[i]);
   std::sort(sample.begin(), sample.end());
   const std::size_t m = sample.size(), at = k / stride;
-  const auto margin = static_cast<std::size_t>(4.0 * std::sqrt(static_cast<double>(m))) + 2;
+  // The rank of k's value in the sample has a standard deviation of at most sqrt(m) / 2.
+  const auto margin = static_cast<std::size_t>(2.5 * std::sqrt(static_cast<double>(m))) + 2;
   const double low = sample[at > margin ? at - margin : 0];
   const double high = sample[std::min(at + margin, m - 1)];
-  std::size_t below = 0;
-  std::vector<double> within;
-  within.reserve(4 * margin * stride);
+  // Room for twice the values the bracket holds on average; more, and the whole is ordered.
+  const std::size_t room = std::min(n, 4 * (margin + 1) * stride);
+  std::vector<double> within(room);
+  std::size_t below = 0, kept = 0;
   for (const double x : v) {
     below += x < low;
-    if (x >= low && x <= high) within.push_back(x);
+    within[kept] = x;
+    kept += x >= low && x <= high;
+    if (kept == room) return OrderedPair(v, k);
   }
+  within.resize(kept);
   const std::size_t next = std::min(k + 1, n - 1);
-  if (!(below <= k && next < below + within.size())) return OrderedPair(v, k);
+  if (!(below <= k && next < below + kept)) return OrderedPair(v, k);
   return OrderedPair(std::move(within), k - below);
 }
 
