@@ -57,15 +57,15 @@ std::pair<double, double> OrderStatistics(const std::vector<double>& v, std::siz
   const auto margin = static_cast<std::size_t>(2.5 * std::sqrt(static_cast<double>(m))) + 2;
   const double low = sample[at > margin ? at - margin : 0];
   const double high = sample[std::min(at + margin, m - 1)];
-  // Room for twice the values the bracket holds on average; more, and the whole is ordered.
-  const std::size_t room = std::min(n, 4 * (margin + 1) * stride);
-  std::vector<double> within(room);
+  // Room for twice the values the bracket holds on average, grown should they be more (a
+  // strided sample of a periodic series can be far from a random one).
+  std::vector<double> within(std::min(n, 4 * (margin + 1) * stride));
   std::size_t below = 0, kept = 0;
   for (const double x : v) {
     below += x < low;
     within[kept] = x;
     kept += x >= low && x <= high;
-    if (kept == room) return OrderedPair(v, k);
+    if (kept == within.size()) within.resize(std::min(n, 2 * kept));
   }
   within.resize(kept);
   const std::size_t next = std::min(k + 1, n - 1);
