@@ -181,52 +181,29 @@ template <template <std::size_t, std::size_t> class Pass, std::size_t L, typenam
   }
 }
 
-void GramBaseline(const TallColumns& d, const double* t, double* g, double* m, double* s) {
-  ByColumns<GramPass, 2>(d, t, g, m, s);
-}
-void ResidualsBaseline(const TallColumns& d, const double* c, double y, double* r, double* t) {
-  ByColumns<ResidualPass, 2>(d, c, y, r, t);
-}
-Influence InfluenceBaseline(const TallColumns& d, const double* c, const double* g, double s2) {
-  return ByColumns<InfluencePass, 2>(d, c, g, s2);
-}
-#if defined(__x86_64__)
-[[gnu::target("avx2,fma")]] void GramAvx2(
-    const TallColumns& d, const double* t, double* g, double* m, double* s) {
-  ByColumns<GramPass, 4>(d, t, g, m, s);
-}
-[[gnu::target("avx2,fma")]] void ResidualsAvx2(
-    const TallColumns& d, const double* c, double y, double* r, double* t) {
-  ByColumns<ResidualPass, 4>(d, c, y, r, t);
-}
-[[gnu::target("avx2,fma")]] Influence InfluenceAvx2(const TallColumns& d,
-                                                    const double* c,
-                                                    const double* g,
-                                                    double s2) {
-  return ByColumns<InfluencePass, 4>(d, c, g, s2);
-}
-[[gnu::target("avx512f")]] void GramAvx512(
-    const TallColumns& d, const double* t, double* g, double* m, double* s) {
-  ByColumns<GramPass, 8>(d, t, g, m, s);
-}
-[[gnu::target("avx512f")]] void ResidualsAvx512(
-    const TallColumns& d, const double* c, double y, double* r, double* t) {
-  ByColumns<ResidualPass, 8>(d, c, y, r, t);
-}
-[[gnu::target("avx512f")]] Influence InfluenceAvx512(const TallColumns& d,
-                                                     const double* c,
-                                                     const double* g,
-                                                     double s2) {
-  return ByColumns<InfluencePass, 8>(d, c, g, s2);
-}
-#endif
+// Each target's passes and their set, as rate_law_kernels.cc makes its own.
+#define DRILLKIT_GRAM_KERNELS(suffix, attribute, lanes)                                         \
+  attribute void Gram##suffix(const TallColumns& d, const double* t, double* g, double* m,      \
+                              double* s) {                                                      \
+    ByColumns<GramPass, lanes>(d, t, g, m, s);                                                  \
+  }                                                                                             \
+  attribute void Residuals##suffix(const TallColumns& d, const double* c, double y, double* r,  \
+                                   double* t) {                                                 \
+    ByColumns<ResidualPass, lanes>(d, c, y, r, t);                                              \
+  }                                                                                             \
+  attribute Influence Influence##suffix(const TallColumns& d, const double* c, const double* g, \
+                                        double s2) {                                            \
+    return ByColumns<InfluencePass, lanes>(d, c, g, s2);                                        \
+  }                                                                                             \
+  constexpr GramKernels k##suffix{SimdTarget::k##suffix, Gram##suffix, Residuals##suffix,       \
+                                  Influence##suffix};
 
-constexpr GramKernels kBaseline{SimdTarget::kBaseline, GramBaseline, ResidualsBaseline,
-                                InfluenceBaseline};
+DRILLKIT_GRAM_KERNELS(Baseline, , 2)
 #if defined(__x86_64__)
-constexpr GramKernels kAvx2{SimdTarget::kAvx2, GramAvx2, ResidualsAvx2, InfluenceAvx2};
-constexpr GramKernels kAvx512{SimdTarget::kAvx512, GramAvx512, ResidualsAvx512, InfluenceAvx512};
+DRILLKIT_GRAM_KERNELS(Avx2, [[gnu::target("avx2,fma")]], 4)
+DRILLKIT_GRAM_KERNELS(Avx512, [[gnu::target("avx512f")]], 8)
 #endif
+#undef DRILLKIT_GRAM_KERNELS
 
 }  // namespace
 
