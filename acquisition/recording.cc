@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <utility>
@@ -10,6 +11,20 @@
 #include "core/settings_check.h"
 
 namespace drillkit::acquisition {
+namespace {
+
+double SecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// A running average of a block's seconds per frame: the last eight blocks, most of it.
+void Average(double& per_frame, double seconds, std::size_t frames) {
+  const double sample = seconds / static_cast<double>(frames);
+  per_frame = per_frame == 0.0 ? sample : per_frame + 0.25 * (sample - per_frame);
+}
+
+}  // namespace
+
 RecordingReader::RecordingReader(const std::string& recording_path,
                                  const ChannelMap& map,
                                  const std::string& map_path,
@@ -26,6 +41,7 @@ RecordingReader::RecordingReader(const std::string& recording_path,
   const bool text =
       IsTextExport(recording_path) || IsLas(recording_path) || IsDiggs(recording_path);
   prefetch_ = !text;
+  depth_thread_ = options.depth_thread;
   if (!text && map_.channel_count && *map_.channel_count != info.channels) {
     throw InputError(map_path, "channel_count",
                      "expected " + std::to_string(info.channels) + " channels as " +
@@ -166,15 +182,27 @@ void RecordingReader::DecoderLoop() {
     wake_.wait(lock, [this] { return stopping_ || (requested_ && !decoded_); });
     if (stopping_) return;
     const std::size_t frames = request_frames_;
+    const bool depth = decoder_rebuilds_depth_;
     lock.unlock();
     std::size_t got = 0;
     std::exception_ptr error;
+    double decode_s = 0.0;
+    double depth_s = 0.0;
     try {
+      const auto start = std::chrono::steady_clock::now();
       got = source_->ReadRaw(frames, next_raw_);
+      decode_s = SecondsSince(start);
+      if (depth && got > 0) {
+        const auto depth_start = std::chrono::steady_clock::now();
+        RebuildDepthFromRaw(next_raw_, got);
+        depth_s = SecondsSince(depth_start);
+      }
     } catch (...) {
       error = std::current_exception();
     }
     lock.lock();
+    decoded_s_ = decode_s;
+    decoded_depth_s_ = depth_s;
     decoded_frames_ = got;
     decode_error_ = error;
     decoded_ = true;
@@ -195,8 +223,99 @@ double RecordingReader::Calibrate(const Input& input, double raw) const {
   return input.to_internal.factor * unit_value + input.to_internal.offset - input.minus_psi;
 }
 
+template <typename Raw>
+void RecordingReader::CalibrateChannel(std::size_t c,
+                                       const std::vector<Raw>& frames,
+                                       double per_raw,
+                                       std::size_t first,
+                                       std::size_t count,
+                                       double* value,
+                                       double* normalised) const {
+  const std::size_t width = static_cast<std::size_t>(source_->info().channels);
+  const Input& input = inputs_[c];
+  const std::optional<Input>& minus = minus_inputs_[c];
+  const Raw* in = frames.data() + first * width + static_cast<std::size_t>(input.source_column);
+  if (!minus && input.affine && normalised == nullptr) {
+    for (std::size_t k = 0; k < count; ++k)
+      value[k] = input.scale * (per_raw * in[k * width]) + input.shift;
+  } else if (!minus && input.affine) {
+    for (std::size_t k = 0; k < count; ++k) {
+      const double raw = per_raw * in[k * width];
+      value[k] = input.scale * raw + input.shift;
+      normalised[k] = raw * input.normalised_per_raw;
+    }
+  } else {
+    for (std::size_t k = 0; k < count; ++k) {
+      const double raw = per_raw * in[k * width];
+      value[k] = Calibrate(input, raw);
+      const double raw_normalised = raw * input.normalised_per_raw;
+      if (minus) {
+        const double raw_out =
+            per_raw * frames[(first + k) * width + static_cast<std::size_t>(minus->source_column)];
+        value[k] -= Calibrate(*minus, raw_out);
+        if (normalised != nullptr) {
+          normalised[k] =
+              std::max(std::abs(raw_normalised), std::abs(raw_out * minus->normalised_per_raw));
+        }
+      } else if (normalised != nullptr) {
+        normalised[k] = raw_normalised;
+      }
+    }
+  }
+}
+
+void RecordingReader::RebuildDepth(std::span<const double> index,
+                                   std::span<const double> from,
+                                   std::span<const double> speed,
+                                   DepthColumns out) {
+  if (depth_source_ == DepthSource::kHeadPosition) {
+    depth_.AddBlock(from, index, out);
+  } else {
+    logged_depth_.AddBlock(from, index, speed, out);
+  }
+}
+
+void RecordingReader::RebuildDepthFromRaw(const RawFrames& raw, std::size_t got) {
+  DepthBlock& out = depth_block_;
+  const auto calibrate = [&](int channel, std::vector<double>& values) {
+    values.resize(got);
+    const auto c = static_cast<std::size_t>(channel);
+    if (raw.counts.empty()) {
+      CalibrateChannel(c, raw.values, 1.0, 0, got, values.data(), nullptr);
+    } else {
+      CalibrateChannel(c, raw.counts, raw.value_per_count, 0, got, values.data(), nullptr);
+    }
+  };
+  calibrate(depth_channel_, out.from);
+  const bool speed = speed_channel_ >= 0 && depth_source_ != DepthSource::kHeadPosition;
+  if (speed) calibrate(speed_channel_, out.speed);
+  out.bit_depth_ft.resize(got);
+  out.hole_depth_ft.resize(got);
+  out.on_bottom.resize(got);
+  RebuildDepth(raw.index, out.from,
+               speed ? std::span<const double>(out.speed) : std::span<const double>(),
+               {out.bit_depth_ft, out.hole_depth_ft, &out.on_bottom});
+}
+
+void RecordingReader::PlaceDepth() {
+  using DepthThread = ReaderOptions::DepthThread;
+  if (depth_thread_ != DepthThread::kBalanced) {
+    decoder_rebuilds_depth_ = depth_thread_ == DepthThread::kDecoder;
+    return;
+  }
+  // Moved only where the thread it goes to stays the quicker with it, so that it does not
+  // go back and forth between two threads with about as much to do.
+  const double depth = depth_s_per_frame_;
+  if (!decoder_rebuilds_depth_) {
+    decoder_rebuilds_depth_ = depth > 0.0 && decode_s_per_frame_ + depth < work_s_per_frame_;
+  } else {
+    decoder_rebuilds_depth_ = !(work_s_per_frame_ + depth < decode_s_per_frame_);
+  }
+}
+
 bool RecordingReader::Next(Block& block, std::size_t frames) {
   std::size_t got = 0;
+  bool depth_done = false;
   if (prefetch_) {
     std::unique_lock lock(mutex_);
     if (requested_) {
@@ -205,10 +324,34 @@ bool RecordingReader::Next(Block& block, std::size_t frames) {
       if (decode_error_) std::rethrow_exception(std::exchange(decode_error_, nullptr));
       got = decoded_frames_;
       std::swap(raw_, next_raw_);
+      depth_done = decoder_rebuilds_depth_;
+      if (got > 0) {
+        Average(decode_s_per_frame_, decoded_s_, got);
+        if (depth_done) Average(depth_s_per_frame_, decoded_depth_s_, got);
+      }
     } else {
       lock.unlock();
       got = source_->ReadRaw(frames, raw_);
       lock.lock();
+    }
+    if (got > 0 && depth_channel_ >= 0) {
+      PlaceDepth();
+      // The trackers take the blocks in order: this block's depth before the decoder's of
+      // the next.
+      if (decoder_rebuilds_depth_ && !depth_done) {
+        const auto start = std::chrono::steady_clock::now();
+        RebuildDepthFromRaw(raw_, got);
+        Average(depth_s_per_frame_, SecondsSince(start), got);
+        depth_done = true;
+      }
+    } else {
+      decoder_rebuilds_depth_ = false;
+    }
+    if (depth_done && got > 0) {
+      // The next rebuild fills the block's old columns.
+      std::swap(block.bit_depth_ft, depth_block_.bit_depth_ft);
+      std::swap(block.hole_depth_ft, depth_block_.hole_depth_ft);
+      std::swap(block.on_bottom, depth_block_.on_bottom);
     }
     if (got > 0) {
       if (!decoder_.joinable()) StartDecoder();
@@ -220,7 +363,6 @@ bool RecordingReader::Next(Block& block, std::size_t frames) {
     got = source_->ReadRaw(frames, raw_);
   }
   if (got == 0) return false;
-  const std::size_t width = static_cast<std::size_t>(source_->info().channels);
   block.first_sample = samples_read_;
   block.index = raw_.index;
   block.channels.resize(outputs_.size());
@@ -237,35 +379,9 @@ bool RecordingReader::Next(Block& block, std::size_t frames) {
     for (std::size_t first = 0; first < got; first += kTile) {
       const std::size_t count = std::min(got - first, kTile);
       for (std::size_t c = 0; c < outputs_.size(); ++c) {
-        const Input& input = inputs_[c];
-        const std::optional<Input>& minus = minus_inputs_[c];
-        const Raw* in =
-            frames.data() + first * width + static_cast<std::size_t>(input.source_column);
         double* value = block.channels[c].data() + first;
-        if (!minus && input.affine && !watch_health_) {
-          for (std::size_t k = 0; k < count; ++k)
-            value[k] = input.scale * (per_raw * in[k * width]) + input.shift;
-        } else if (!minus && input.affine) {
-          for (std::size_t k = 0; k < count; ++k) {
-            const double raw = per_raw * in[k * width];
-            value[k] = input.scale * raw + input.shift;
-            normalised[k] = raw * input.normalised_per_raw;
-          }
-        } else {
-          for (std::size_t k = 0; k < count; ++k) {
-            const double raw = per_raw * in[k * width];
-            value[k] = Calibrate(input, raw);
-            normalised[k] = raw * input.normalised_per_raw;
-            if (minus) {
-              const double raw_out =
-                  per_raw *
-                  frames[(first + k) * width + static_cast<std::size_t>(minus->source_column)];
-              value[k] -= Calibrate(*minus, raw_out);
-              normalised[k] =
-                  std::max(std::abs(normalised[k]), std::abs(raw_out * minus->normalised_per_raw));
-            }
-          }
-        }
+        CalibrateChannel(c, frames, per_raw, first, count, value,
+                         watch_health_ ? normalised.data() : nullptr);
         if (watch_health_) {
           health_[c].AddBlock(std::span<const double>(value, count),
                               std::span<const double>(normalised.data(), count),
@@ -274,11 +390,13 @@ bool RecordingReader::Next(Block& block, std::size_t frames) {
       }
     }
   };
+  const auto work_start = std::chrono::steady_clock::now();
   if (raw_.counts.empty()) {
     calibrate(raw_.values, 1.0);
   } else {
     calibrate(raw_.counts, raw_.value_per_count);
   }
+  if (prefetch_) Average(work_s_per_frame_, SecondsSince(work_start), got);
   // Gaps the source found so far: marked on every channel once.
   const auto& gaps = source_->gaps();
   for (; gaps_marked_ < gaps.size(); ++gaps_marked_) {
@@ -286,23 +404,18 @@ bool RecordingReader::Next(Block& block, std::size_t frames) {
       health.Mark(Problem::kGap, -1, -1, gaps[gaps_marked_].first, gaps[gaps_marked_].second);
     }
   }
-  if (depth_channel_ >= 0) {
+  if (depth_channel_ >= 0 && !depth_done) {
+    const auto depth_start = std::chrono::steady_clock::now();
     block.bit_depth_ft.resize(got);
     block.hole_depth_ft.resize(got);
     block.on_bottom.resize(got);
-    const std::vector<double>& from = block.channels[static_cast<std::size_t>(depth_channel_)];
-    const bool head = depth_source_ == DepthSource::kHeadPosition;
-    const DepthColumns out{block.bit_depth_ft, block.hole_depth_ft, &block.on_bottom};
-    if (head) {
-      depth_.AddBlock(from, block.index, out);
-    } else {
-      logged_depth_.AddBlock(
-          from, block.index,
-          speed_channel_ >= 0
-              ? std::span<const double>(block.channels[static_cast<std::size_t>(speed_channel_)])
+    const bool speed = speed_channel_ >= 0 && depth_source_ != DepthSource::kHeadPosition;
+    RebuildDepth(
+        block.index, block.channels[static_cast<std::size_t>(depth_channel_)],
+        speed ? std::span<const double>(block.channels[static_cast<std::size_t>(speed_channel_)])
               : std::span<const double>(),
-          out);
-    }
+        {block.bit_depth_ft, block.hole_depth_ft, &block.on_bottom});
+    if (prefetch_) Average(depth_s_per_frame_, SecondsSince(depth_start), got);
   }
   samples_read_ += static_cast<std::int64_t>(got);
   return true;

@@ -42,6 +42,11 @@ struct ReaderOptions {
   bool watch_health = true;
   HealthSettings health;
   DepthSettings depth;
+  // Which thread rebuilds a sound file's depth: the one with less to do, by the time each
+  // takes per frame (the default), or always the one that calibrates, or always the one that
+  // decodes. The depth is the same on either.
+  enum class DepthThread { kBalanced, kReader, kDecoder };
+  DepthThread depth_thread = DepthThread::kBalanced;
 
   // Throws drillkit::Error naming the first setting out of range.
   void Validate() const;
@@ -106,6 +111,33 @@ class RecordingReader {
     double minus_psi = 0.0;
   };
   double Calibrate(const Input& input, double raw) const;
+  // Output c's values at frames [first, first + count) of `frames` (`per_raw` times a raw
+  // frame is its double) into value[0..count), and the normalised samples the health watch
+  // judges clipping by into normalised[0..count) unless it is null.
+  template <typename Raw>
+  void CalibrateChannel(std::size_t c,
+                        const std::vector<Raw>& frames,
+                        double per_raw,
+                        std::size_t first,
+                        std::size_t count,
+                        double* value,
+                        double* normalised) const;
+  // The depth columns of a block from its index and its depth channel (and rotary speed,
+  // empty for a head position).
+  void RebuildDepth(std::span<const double> index,
+                    std::span<const double> from,
+                    std::span<const double> speed,
+                    DepthColumns out);
+  // The same from `got` raw frames into depth_block_, the channels calibrated for it: the
+  // decoder thread's work beside its decode, when the reading thread has more to do.
+  void RebuildDepthFromRaw(const RawFrames& raw, std::size_t got);
+  struct DepthBlock {
+    std::vector<double> from;
+    std::vector<double> speed;
+    std::vector<double> bit_depth_ft;
+    std::vector<double> hole_depth_ft;
+    std::vector<bool> on_bottom;
+  };
 
   ChannelMap map_;
   std::unique_ptr<SampleSource> source_;
@@ -134,9 +166,20 @@ class RecordingReader {
   bool decoded_ = false;    // it is ready in next_raw_
   bool stopping_ = false;
   std::size_t request_frames_ = 0;
+  bool decoder_rebuilds_depth_ = false;  // the block asked for, and so depth_block_
+  // Where the depth goes: the seconds per frame of the decode, of the calibration and health
+  // watch, and of the depth, each a running average over the blocks.
+  ReaderOptions::DepthThread depth_thread_ = ReaderOptions::DepthThread::kBalanced;
+  void PlaceDepth();
+  double decode_s_per_frame_ = 0.0;
+  double work_s_per_frame_ = 0.0;
+  double depth_s_per_frame_ = 0.0;
+  double decoded_s_ = 0.0;  // the decoder's last block: its decode and its depth
+  double decoded_depth_s_ = 0.0;
   std::size_t decoded_frames_ = 0;
   std::exception_ptr decode_error_;
   RawFrames next_raw_;
+  DepthBlock depth_block_;  // the depth of raw_, or of next_raw_ once the decoder has it
 };
 
 }  // namespace drillkit::acquisition

@@ -1,9 +1,12 @@
 // Ingest of a long field recording: read, calibrate and rebuild hole depth with drillkit's
 // RecordingReader (and, in a third row, also watch every channel's health), against
 // libsndfile decoding the same file alone (the limit). Each measurement runs in its own child
-// process so its peak memory is its own. Usage: ingest_bench [hours=2] [workdir=/tmp]
+// process so its peak memory is its own; the three take turns for `rounds` rounds, and each
+// row is its best wall time (and its largest peak): a busy moment of the VM then falls on no
+// one row. Usage: ingest_bench [hours=2] [workdir=/tmp] [rounds=5]
 #include <sndfile.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -50,11 +53,14 @@ void DrillkitIngest(const std::string& path, bool watch_health) {
 int main(int argc, char** argv) {
   const double hours = argc > 1 ? std::atof(argv[1]) : 2.0;
   const std::string workdir = argc > 2 ? argv[2] : "/tmp";
+  const int rounds = argc > 3 ? std::max(1, std::atoi(argv[3])) : 5;
   const auto model = drillkit::model::ReadModelFile(std::string(DRILLKIT_SOURCE_DIR) +
                                                     "/samples/models/delta-mine-1990.json");
   const drillkit::model::Strata strata = drillkit::bench::LongHoleStrata();
-  std::printf("ingest_bench: %.2f h of a 1 kHz field recording (synth), %d hardware threads\n",
-              hours, static_cast<int>(std::thread::hardware_concurrency()));
+  std::printf(
+      "ingest_bench: %.2f h of a 1 kHz field recording (synth), %d hardware threads, best of %d "
+      "rounds\n",
+      hours, static_cast<int>(std::thread::hardware_concurrency()), rounds);
   std::printf("%-22s %8s %12s %10s %14s %10s\n", "recording", "channels", "size (MB)", "wall (s)",
               "samples/s", "peak (MB)");
   struct Case {
@@ -74,9 +80,16 @@ int main(int argc, char** argv) {
     const int channels = drillkit::acquisition::ChannelCount(c.layout);
     const double samples = frames * channels;
     const double size_mb = static_cast<double>(std::filesystem::file_size(path)) / 1e6;
-    const Measurement plain = InChild([&] { PlainDecode(path); });
-    const Measurement ours = InChild([&] { DrillkitIngest(path, false); });
-    const Measurement watched = InChild([&] { DrillkitIngest(path, true); });
+    Measurement plain{1e300, 0.0}, ours{1e300, 0.0}, watched{1e300, 0.0};
+    const auto keep_best = [](Measurement& best, const Measurement& run) {
+      best.wall_s = std::min(best.wall_s, run.wall_s);
+      best.peak_mb = std::max(best.peak_mb, run.peak_mb);
+    };
+    for (int round = 0; round < rounds; ++round) {
+      keep_best(plain, InChild([&] { PlainDecode(path); }));
+      keep_best(ours, InChild([&] { DrillkitIngest(path, false); }));
+      keep_best(watched, InChild([&] { DrillkitIngest(path, true); }));
+    }
     std::printf("%-22s %8d %12.1f %10.3f %14.3g %10.1f   libsndfile decode alone\n", c.name.c_str(),
                 channels, size_mb, plain.wall_s, samples / plain.wall_s, plain.peak_mb);
     std::printf(

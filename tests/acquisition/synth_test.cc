@@ -3,8 +3,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <fstream>
+#include <string>
 
 #include "acquisition/recording.h"
 #include "core/json_reader.h"
@@ -115,6 +118,93 @@ TEST(Synth, RecordingAgreesWithItsTruth) {
   }
   EXPECT_TRUE(flat);
   EXPECT_TRUE(reader.health()[feed].spans().empty());
+}
+
+// A sound file's depth is rebuilt by the thread that decodes each block, or by the one that
+// calibrates it after, whichever has less to do, or as the options say. Either way and at any
+// block size it is what a tracker given the calibrated depth channel sample by sample makes:
+// the same columns bit for bit and the same rod change. For a head position (the synth's
+// log, one rod change) and for a logged depth (its head channel read as a bit depth).
+TEST(Synth, DepthIsTheSameOnEitherThreadAndAtAnyBlockSize) {
+  Synthesised s;
+  Make(s);
+  for (const Quantity source : {Quantity::kHeadPosition, Quantity::kBitDepth}) {
+    ChannelMap map = ReadChannelMap(SidecarMapPath(s.recording));
+    for (ChannelSpec& spec : map.channels) {
+      if (spec.quantity == Quantity::kHeadPosition) spec.quantity = source;
+    }
+    struct Read {
+      std::vector<double> from, speed, index, bit, hole;
+      std::vector<bool> on_bottom;
+      std::vector<RodChange> rod_changes;
+    };
+    using DepthThread = ReaderOptions::DepthThread;
+    const auto read = [&](bool watch_health, std::size_t frames, DepthThread thread) {
+      ReaderOptions options;
+      options.watch_health = watch_health;
+      options.depth_thread = thread;
+      RecordingReader reader(s.recording, map, "map.json", {}, "test", options);
+      const std::size_t channel = *reader.depth_channel();
+      const std::size_t speed = *reader.ChannelOf(Quantity::kRotarySpeed);
+      Read out;
+      Block block;
+      while (reader.Next(block, frames)) {
+        const auto append = [](auto& to, const auto& from) {
+          to.insert(to.end(), from.begin(), from.end());
+        };
+        append(out.from, block.channels[channel]);
+        append(out.speed, block.channels[speed]);
+        append(out.index, block.index);
+        append(out.bit, block.bit_depth_ft);
+        append(out.hole, block.hole_depth_ft);
+        append(out.on_bottom, block.on_bottom);
+      }
+      out.rod_changes = reader.rod_changes();
+      return out;
+    };
+    const Read reference = read(false, 16384, DepthThread::kReader);
+    ASSERT_GT(reference.from.size(), 10000u);
+    const double rate_hz = map.sample_rate_hz.value();
+    DepthTracker head(map.rig, rate_hz);
+    LoggedDepthTracker logged(DepthSource::kLoggedDepth, rate_hz);
+    for (std::size_t k = 0; k < reference.from.size(); ++k) {
+      const DepthSample d =
+          source == Quantity::kHeadPosition
+              ? head.Add(reference.from[k], reference.index[k])
+              : logged.Add(reference.from[k], reference.index[k], reference.speed[k]);
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(d.bit_depth_ft),
+                std::bit_cast<std::uint64_t>(reference.bit[k]))
+          << k;
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(d.hole_depth_ft),
+                std::bit_cast<std::uint64_t>(reference.hole[k]))
+          << k;
+      ASSERT_EQ(d.on_bottom, reference.on_bottom[k]) << k;
+    }
+    if (source == Quantity::kHeadPosition) {
+      ASSERT_EQ(reference.rod_changes.size(), 1u);
+      EXPECT_EQ(head.rod_changes().size(), 1u);
+    }
+    for (const std::size_t frames : {std::size_t{7}, std::size_t{1000}, std::size_t{16384}}) {
+      for (const bool watch_health : {true, false}) {
+        for (const DepthThread thread :
+             {DepthThread::kBalanced, DepthThread::kReader, DepthThread::kDecoder}) {
+          const Read other = read(watch_health, frames, thread);
+          const std::string name = std::to_string(frames) + (watch_health ? " health " : " ") +
+                                   std::to_string(static_cast<int>(thread));
+          EXPECT_EQ(other.bit, reference.bit) << name;
+          EXPECT_EQ(other.hole, reference.hole) << name;
+          EXPECT_EQ(other.on_bottom, reference.on_bottom) << name;
+          ASSERT_EQ(other.rod_changes.size(), reference.rod_changes.size()) << name;
+          for (std::size_t r = 0; r < other.rod_changes.size(); ++r) {
+            EXPECT_EQ(other.rod_changes[r].start_s, reference.rod_changes[r].start_s) << name;
+            EXPECT_EQ(other.rod_changes[r].end_s, reference.rod_changes[r].end_s) << name;
+            EXPECT_EQ(other.rod_changes[r].hole_depth_ft, reference.rod_changes[r].hole_depth_ft)
+                << name;
+          }
+        }
+      }
+    }
+  }
 }
 
 TEST(Synth, SeededAndDeterministic) {
