@@ -91,7 +91,8 @@ class RecordingReader {
   bool Next(Block& block, std::size_t frames = 16384);
 
   // After reading: the health of each output channel (no spans when not watched) and the
-  // rod changes.
+  // rod changes. Only once Next has returned false for the rod changes: until then the
+  // decoder thread may be rebuilding the next block's depth.
   const std::vector<ChannelHealth>& health() const { return health_; }
   const std::vector<RodChange>& rod_changes() const { return depth_.rod_changes(); }
   std::int64_t samples_read() const { return samples_read_; }
