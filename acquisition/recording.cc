@@ -154,6 +154,7 @@ RecordingReader::RecordingReader(const std::string& recording_path,
     }
     break;
   }
+  depth_needs_speed_ = speed_channel_ >= 0 && depth_source_ != DepthSource::kHeadPosition;
 }
 
 std::optional<std::size_t> RecordingReader::depth_channel() const {
@@ -266,17 +267,20 @@ void RecordingReader::CalibrateChannel(std::size_t c,
 
 void RecordingReader::RebuildDepth(std::span<const double> index,
                                    std::span<const double> from,
-                                   std::span<const double> speed,
-                                   DepthColumns out) {
+                                   std::span<const double> speed) {
+  DepthBlock& out = depth_block_;
+  out.bit_depth_ft.resize(index.size());
+  out.hole_depth_ft.resize(index.size());
+  out.on_bottom.resize(index.size());
+  const DepthColumns columns{out.bit_depth_ft, out.hole_depth_ft, &out.on_bottom};
   if (depth_source_ == DepthSource::kHeadPosition) {
-    depth_.AddBlock(from, index, out);
+    depth_.AddBlock(from, index, columns);
   } else {
-    logged_depth_.AddBlock(from, index, speed, out);
+    logged_depth_.AddBlock(from, index, speed, columns);
   }
 }
 
 void RecordingReader::RebuildDepthFromRaw(const RawFrames& raw, std::size_t got) {
-  DepthBlock& out = depth_block_;
   const auto calibrate = [&](int channel, std::vector<double>& values) {
     values.resize(got);
     const auto c = static_cast<std::size_t>(channel);
@@ -286,15 +290,18 @@ void RecordingReader::RebuildDepthFromRaw(const RawFrames& raw, std::size_t got)
       CalibrateChannel(c, raw.counts, raw.value_per_count, 0, got, values.data(), nullptr);
     }
   };
-  calibrate(depth_channel_, out.from);
-  const bool speed = speed_channel_ >= 0 && depth_source_ != DepthSource::kHeadPosition;
-  if (speed) calibrate(speed_channel_, out.speed);
-  out.bit_depth_ft.resize(got);
-  out.hole_depth_ft.resize(got);
-  out.on_bottom.resize(got);
-  RebuildDepth(raw.index, out.from,
-               speed ? std::span<const double>(out.speed) : std::span<const double>(),
-               {out.bit_depth_ft, out.hole_depth_ft, &out.on_bottom});
+  calibrate(depth_channel_, depth_block_.from);
+  if (depth_needs_speed_) calibrate(speed_channel_, depth_block_.speed);
+  RebuildDepth(
+      std::span<const double>(raw.index).first(got), depth_block_.from,
+      depth_needs_speed_ ? std::span<const double>(depth_block_.speed) : std::span<const double>());
+}
+
+void RecordingReader::TakeDepth(Block& block) {
+  // The next rebuild fills the block's old columns.
+  std::swap(block.bit_depth_ft, depth_block_.bit_depth_ft);
+  std::swap(block.hole_depth_ft, depth_block_.hole_depth_ft);
+  std::swap(block.on_bottom, depth_block_.on_bottom);
 }
 
 void RecordingReader::PlaceDepth() {
@@ -347,12 +354,8 @@ bool RecordingReader::Next(Block& block, std::size_t frames) {
     } else {
       decoder_rebuilds_depth_ = false;
     }
-    if (depth_done && got > 0) {
-      // The next rebuild fills the block's old columns.
-      std::swap(block.bit_depth_ft, depth_block_.bit_depth_ft);
-      std::swap(block.hole_depth_ft, depth_block_.hole_depth_ft);
-      std::swap(block.on_bottom, depth_block_.on_bottom);
-    }
+    // Taken before the decoder is asked for the next block, whose depth it may rebuild.
+    if (depth_done && got > 0) TakeDepth(block);
     if (got > 0) {
       if (!decoder_.joinable()) StartDecoder();
       request_frames_ = frames;
@@ -406,15 +409,11 @@ bool RecordingReader::Next(Block& block, std::size_t frames) {
   }
   if (depth_channel_ >= 0 && !depth_done) {
     const auto depth_start = std::chrono::steady_clock::now();
-    block.bit_depth_ft.resize(got);
-    block.hole_depth_ft.resize(got);
-    block.on_bottom.resize(got);
-    const bool speed = speed_channel_ >= 0 && depth_source_ != DepthSource::kHeadPosition;
-    RebuildDepth(
-        block.index, block.channels[static_cast<std::size_t>(depth_channel_)],
-        speed ? std::span<const double>(block.channels[static_cast<std::size_t>(speed_channel_)])
-              : std::span<const double>(),
-        {block.bit_depth_ft, block.hole_depth_ft, &block.on_bottom});
+    RebuildDepth(block.index, block.channels[static_cast<std::size_t>(depth_channel_)],
+                 depth_needs_speed_ ? std::span<const double>(
+                                          block.channels[static_cast<std::size_t>(speed_channel_)])
+                                    : std::span<const double>());
+    TakeDepth(block);
     if (prefetch_) Average(depth_s_per_frame_, SecondsSince(depth_start), got);
   }
   samples_read_ += static_cast<std::int64_t>(got);

@@ -123,15 +123,16 @@ class RecordingReader {
                         std::size_t count,
                         double* value,
                         double* normalised) const;
-  // The depth columns of a block from its index and its depth channel (and rotary speed,
-  // empty for a head position).
+  // A block's depth columns into depth_block_, from its index and its depth channel (and the
+  // rotary speed, where the depth needs it).
   void RebuildDepth(std::span<const double> index,
                     std::span<const double> from,
-                    std::span<const double> speed,
-                    DepthColumns out);
-  // The same from `got` raw frames into depth_block_, the channels calibrated for it: the
-  // decoder thread's work beside its decode, when the reading thread has more to do.
+                    std::span<const double> speed);
+  // The same from `got` raw frames, the channels calibrated for it: the decoder thread's work
+  // beside its decode, when the reading thread has more to do.
   void RebuildDepthFromRaw(const RawFrames& raw, std::size_t got);
+  // Moves depth_block_'s columns into the block.
+  void TakeDepth(Block& block);
   struct DepthBlock {
     std::vector<double> from;
     std::vector<double> speed;
@@ -150,6 +151,7 @@ class RecordingReader {
   DepthSource depth_source_ = DepthSource::kNone;
   int depth_channel_ = -1;  // output index of the channel the depth is made from
   int speed_channel_ = -1;  // and of the rotary speed, which a logged depth needs
+  bool depth_needs_speed_ = false;
   DepthTracker depth_;
   LoggedDepthTracker logged_depth_;
   std::int64_t samples_read_ = 0;
