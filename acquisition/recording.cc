@@ -41,7 +41,7 @@ RecordingReader::RecordingReader(const std::string& recording_path,
   const bool text =
       IsTextExport(recording_path) || IsLas(recording_path) || IsDiggs(recording_path);
   prefetch_ = !text;
-  depth_thread_ = options.depth_thread;
+  fixed_share_ = options.decoder_share;
   if (!text && map_.channel_count && *map_.channel_count != info.channels) {
     throw InputError(map_path, "channel_count",
                      "expected " + std::to_string(info.channels) + " channels as " +
@@ -155,6 +155,22 @@ RecordingReader::RecordingReader(const std::string& recording_path,
     break;
   }
   depth_needs_speed_ = speed_channel_ >= 0 && depth_source_ != DepthSource::kHeadPosition;
+  if (depth_channel_ >= 0) output_order_.push_back(static_cast<std::size_t>(depth_channel_));
+  if (depth_needs_speed_) output_order_.push_back(static_cast<std::size_t>(speed_channel_));
+  depth_outputs_ = output_order_.size();
+  for (std::size_t c = 0; c < outputs_.size(); ++c) {
+    if (std::find(output_order_.begin(), output_order_.end(), c) == output_order_.end()) {
+      output_order_.push_back(c);
+    }
+  }
+  share_count_ = DecoderDepth(1) ? 1 + outputs_.size() - depth_outputs_ : outputs_.size();
+  for (Decoded& decoded : ring_) decoded.columns.resize(outputs_.size());
+  PlaceWork();
+}
+
+std::size_t RecordingReader::DecoderOutputs(std::size_t share) const {
+  if (share == 0) return 0;
+  return depth_outputs_ > 0 ? depth_outputs_ + share - 1 : share;
 }
 
 std::optional<std::size_t> RecordingReader::depth_channel() const {
@@ -179,35 +195,52 @@ void RecordingReader::StartDecoder() {
 
 void RecordingReader::DecoderLoop() {
   std::unique_lock lock(mutex_);
-  while (true) {
-    wake_.wait(lock, [this] { return stopping_ || (requested_ && !decoded_); });
+  std::size_t share = 0;
+  for (std::size_t b = published_;; ++b) {
+    wake_.wait(lock, [&] { return stopping_ || b - finished_ < kRing; });
     if (stopping_) return;
     const std::size_t frames = request_frames_;
-    const bool depth = decoder_rebuilds_depth_;
+    Decoded& decoded = ring_[b % kRing];
     lock.unlock();
-    std::size_t got = 0;
-    std::exception_ptr error;
-    double decode_s = 0.0;
-    double depth_s = 0.0;
+    bool last = false;
     try {
       const auto start = std::chrono::steady_clock::now();
-      got = source_->ReadRaw(frames, next_raw_);
-      decode_s = SecondsSince(start);
-      if (depth && got > 0) {
-        const auto depth_start = std::chrono::steady_clock::now();
-        RebuildDepthFromRaw(next_raw_, got);
-        depth_s = SecondsSince(depth_start);
+      decoded.frames = source_->ReadRaw(frames, decoded.raw);
+      decoded.decode_s = SecondsSince(start);
+      decoded.outputs_s = decoded.depth_s = 0.0;
+      last = decoded.frames == 0;
+      lock.lock();
+      // A share it did not have on the block before is this thread's on that block: the
+      // health watches and the depth trackers take the blocks in order.
+      const std::size_t taken = last ? 0 : target_share_;
+      if (taken > share) wake_.wait(lock, [&] { return stopping_ || finished_ >= b; });
+      if (stopping_) return;
+      share = taken;
+      lock.unlock();
+      decoded.share = share;
+      const std::size_t outputs = DecoderOutputs(share);
+      if (outputs > 0) {
+        const auto outputs_start = std::chrono::steady_clock::now();
+        CalibrateOutputs(decoded.raw, 0, decoded.frames,
+                         std::span<const std::size_t>(output_order_).first(outputs),
+                         decoded.columns);
+        decoded.outputs_s = SecondsSince(outputs_start);
       }
+      if (DecoderDepth(share)) {
+        const auto depth_start = std::chrono::steady_clock::now();
+        RebuildDepth(decoded.raw.index, decoded.columns, decoded.bit_depth_ft,
+                     decoded.hole_depth_ft, decoded.on_bottom);
+        decoded.depth_s = SecondsSince(depth_start);
+      }
+      decoded.error = nullptr;
     } catch (...) {
-      error = std::current_exception();
+      decoded.error = std::current_exception();
+      last = true;
     }
-    lock.lock();
-    decoded_s_ = decode_s;
-    decoded_depth_s_ = depth_s;
-    decoded_frames_ = got;
-    decode_error_ = error;
-    decoded_ = true;
+    if (!lock.owns_lock()) lock.lock();
+    published_ = b + 1;
     wake_.notify_all();
+    if (last) return;
   }
 }
 
@@ -265,162 +298,191 @@ void RecordingReader::CalibrateChannel(std::size_t c,
   }
 }
 
-void RecordingReader::RebuildDepth(std::span<const double> index,
-                                   std::span<const double> from,
-                                   std::span<const double> speed) {
-  DepthBlock& out = depth_block_;
-  out.bit_depth_ft.resize(index.size());
-  out.hole_depth_ft.resize(index.size());
-  out.on_bottom.resize(index.size());
-  const DepthColumns columns{out.bit_depth_ft, out.hole_depth_ft, &out.on_bottom};
-  if (depth_source_ == DepthSource::kHeadPosition) {
-    depth_.AddBlock(from, index, columns);
-  } else {
-    logged_depth_.AddBlock(from, index, speed, columns);
-  }
-}
-
-void RecordingReader::RebuildDepthFromRaw(const RawFrames& raw, std::size_t got) {
-  const auto calibrate = [&](int channel, std::vector<double>& values) {
-    values.resize(got);
-    const auto c = static_cast<std::size_t>(channel);
-    if (raw.counts.empty()) {
-      CalibrateChannel(c, raw.values, 1.0, 0, got, values.data(), nullptr);
-    } else {
-      CalibrateChannel(c, raw.counts, raw.value_per_count, 0, got, values.data(), nullptr);
-    }
-  };
-  calibrate(depth_channel_, depth_block_.from);
-  if (depth_needs_speed_) calibrate(speed_channel_, depth_block_.speed);
-  RebuildDepth(
-      std::span<const double>(raw.index).first(got), depth_block_.from,
-      depth_needs_speed_ ? std::span<const double>(depth_block_.speed) : std::span<const double>());
-}
-
-void RecordingReader::TakeDepth(Block& block) {
-  // The next rebuild fills the block's old columns.
-  std::swap(block.bit_depth_ft, depth_block_.bit_depth_ft);
-  std::swap(block.hole_depth_ft, depth_block_.hole_depth_ft);
-  std::swap(block.on_bottom, depth_block_.on_bottom);
-}
-
-void RecordingReader::PlaceDepth() {
-  using DepthThread = ReaderOptions::DepthThread;
-  if (depth_thread_ != DepthThread::kBalanced) {
-    decoder_rebuilds_depth_ = depth_thread_ == DepthThread::kDecoder;
-    return;
-  }
-  // Moved only where the thread it goes to stays the quicker with it, so that it does not
-  // go back and forth between two threads with about as much to do.
-  const double depth = depth_s_per_frame_;
-  if (!decoder_rebuilds_depth_) {
-    decoder_rebuilds_depth_ = depth > 0.0 && decode_s_per_frame_ + depth < work_s_per_frame_;
-  } else {
-    decoder_rebuilds_depth_ = !(work_s_per_frame_ + depth < decode_s_per_frame_);
-  }
-}
-
-bool RecordingReader::Next(Block& block, std::size_t frames) {
-  std::size_t got = 0;
-  bool depth_done = false;
-  if (prefetch_) {
-    std::unique_lock lock(mutex_);
-    if (requested_) {
-      wake_.wait(lock, [this] { return decoded_; });
-      requested_ = decoded_ = false;
-      if (decode_error_) std::rethrow_exception(std::exchange(decode_error_, nullptr));
-      got = decoded_frames_;
-      std::swap(raw_, next_raw_);
-      depth_done = decoder_rebuilds_depth_;
-      if (got > 0) {
-        Average(decode_s_per_frame_, decoded_s_, got);
-        if (depth_done) Average(depth_s_per_frame_, decoded_depth_s_, got);
-      }
-    } else {
-      lock.unlock();
-      got = source_->ReadRaw(frames, raw_);
-      lock.lock();
-    }
-    if (got > 0 && depth_channel_ >= 0) {
-      PlaceDepth();
-      // The trackers take the blocks in order: this block's depth before the decoder's of
-      // the next.
-      if (decoder_rebuilds_depth_ && !depth_done) {
-        const auto start = std::chrono::steady_clock::now();
-        RebuildDepthFromRaw(raw_, got);
-        Average(depth_s_per_frame_, SecondsSince(start), got);
-        depth_done = true;
-      }
-    } else {
-      decoder_rebuilds_depth_ = false;
-    }
-    // Taken before the decoder is asked for the next block, whose depth it may rebuild.
-    if (depth_done && got > 0) TakeDepth(block);
-    if (got > 0) {
-      if (!decoder_.joinable()) StartDecoder();
-      request_frames_ = frames;
-      requested_ = true;
-      wake_.notify_all();
-    }
-  } else {
-    got = source_->ReadRaw(frames, raw_);
-  }
-  if (got == 0) return false;
-  block.first_sample = samples_read_;
-  block.index = raw_.index;
-  block.channels.resize(outputs_.size());
-  for (std::size_t c = 0; c < outputs_.size(); ++c) block.channels[c].resize(got);
-  // In tiles of frames that stay in the first-level cache, a channel at a time within the
-  // tile: each output is written in runs, not one value in every stream in turn, and its
-  // health is judged on the tile while the tile is still in the cache. A tile is one frame
-  // more than a whole number of the health watch's chunks: it judges a call's first sample
-  // alone (the one before is not in the call), and the rest in chunks.
+void RecordingReader::CalibrateOutputs(const RawFrames& raw,
+                                       std::size_t first,
+                                       std::size_t count,
+                                       std::span<const std::size_t> channels,
+                                       std::vector<std::vector<double>>& columns) {
+  for (const std::size_t c : channels) columns[c].resize(count);
+  // A channel at a time within a tile: each output is written in runs, not one value in
+  // every stream in turn, and its health is judged on the tile while the tile is still in the
+  // cache. A tile is one frame more than a whole number of the health watch's chunks: it
+  // judges a call's first sample alone (the one before is not in the call), and the rest in
+  // chunks.
   constexpr std::size_t kTile = 32 * ChannelHealth::kChunk + 1;
   std::array<double, kTile> normalised;
   // The raw frames as doubles or as 16-bit counts (each `per_raw` times its double).
   const auto calibrate = [&]<typename Raw>(const std::vector<Raw>& frames, double per_raw) {
-    for (std::size_t first = 0; first < got; first += kTile) {
-      const std::size_t count = std::min(got - first, kTile);
-      for (std::size_t c = 0; c < outputs_.size(); ++c) {
-        double* value = block.channels[c].data() + first;
-        CalibrateChannel(c, frames, per_raw, first, count, value,
+    for (std::size_t tile = 0; tile < count; tile += kTile) {
+      const std::size_t n = std::min(count - tile, kTile);
+      for (const std::size_t c : channels) {
+        double* value = columns[c].data() + tile;
+        CalibrateChannel(c, frames, per_raw, first + tile, n, value,
                          watch_health_ ? normalised.data() : nullptr);
         if (watch_health_) {
-          health_[c].AddBlock(std::span<const double>(value, count),
-                              std::span<const double>(normalised.data(), count),
-                              std::span<const double>(block.index).subspan(first, count));
+          health_[c].AddBlock(std::span<const double>(value, n),
+                              std::span<const double>(normalised.data(), n),
+                              std::span<const double>(raw.index).subspan(first + tile, n));
         }
       }
     }
   };
-  const auto work_start = std::chrono::steady_clock::now();
-  if (raw_.counts.empty()) {
-    calibrate(raw_.values, 1.0);
+  if (raw.counts.empty()) {
+    calibrate(raw.values, 1.0);
   } else {
-    calibrate(raw_.counts, raw_.value_per_count);
+    calibrate(raw.counts, raw.value_per_count);
   }
-  if (prefetch_) Average(work_s_per_frame_, SecondsSince(work_start), got);
-  // Gaps the source found so far: marked on every channel once.
+}
+
+void RecordingReader::RebuildDepth(std::span<const double> index,
+                                   const std::vector<std::vector<double>>& columns,
+                                   std::vector<double>& bit_depth_ft,
+                                   std::vector<double>& hole_depth_ft,
+                                   std::vector<bool>& on_bottom) {
+  bit_depth_ft.resize(index.size());
+  hole_depth_ft.resize(index.size());
+  on_bottom.resize(index.size());
+  const DepthColumns out{bit_depth_ft, hole_depth_ft, &on_bottom};
+  const std::vector<double>& from = columns[static_cast<std::size_t>(depth_channel_)];
+  if (depth_source_ == DepthSource::kHeadPosition) {
+    depth_.AddBlock(from, index, out);
+  } else {
+    logged_depth_.AddBlock(
+        from, index,
+        depth_needs_speed_
+            ? std::span<const double>(columns[static_cast<std::size_t>(speed_channel_)])
+            : std::span<const double>(),
+        out);
+  }
+}
+
+void RecordingReader::PlaceWork() {
+  if (fixed_share_ != ReaderOptions::kBalanced) {
+    target_share_ = std::min(static_cast<std::size_t>(fixed_share_), share_count_);
+    return;
+  }
+  // The two threads' seconds per frame with `share` on the decoder; until the decoder has
+  // done a kind of work, its cost there is taken as this thread's.
+  const double n = static_cast<double>(outputs_.size());
+  const auto on_decoder = [&](double decoder, double reader) {
+    return decoder > 0.0 ? decoder : reader;
+  };
+  const double decoder_output =
+      on_decoder(decoder_costs_.output_s_per_frame, reader_costs_.output_s_per_frame);
+  const double decoder_depth =
+      on_decoder(decoder_costs_.depth_s_per_frame, reader_costs_.depth_s_per_frame);
+  const double reader_depth =
+      on_decoder(reader_costs_.depth_s_per_frame, decoder_costs_.depth_s_per_frame);
+  const auto decoder = [&](std::size_t share) {
+    return decode_s_per_frame_ + static_cast<double>(DecoderOutputs(share)) * decoder_output +
+           (DecoderDepth(share) ? decoder_depth : 0.0);
+  };
+  const auto reader = [&](std::size_t share) {
+    return (n - static_cast<double>(DecoderOutputs(share))) * reader_costs_.output_s_per_frame +
+           (DecoderDepth(share) || depth_outputs_ == 0 ? 0.0 : reader_depth);
+  };
+  // A share moves only where the thread it goes to stays the quicker with it, so that it
+  // does not go back and forth between two threads with about as much to do.
+  std::size_t& share = target_share_;
+  while (share < share_count_ && decoder(share + 1) < reader(share + 1)) ++share;
+  while (share > 0 && reader(share - 1) < decoder(share - 1)) --share;
+}
+
+bool RecordingReader::Next(Block& block, std::size_t frames) {
+  if (at_end_ || frames == 0) return false;
+  Decoded* current = &ring_[0];
+  if (prefetch_) {
+    std::unique_lock lock(mutex_);
+    request_frames_ = frames;
+    if (!decoder_.joinable()) StartDecoder();
+    wake_.wait(lock, [this] { return published_ > finished_; });
+    current = &ring_[finished_ % kRing];
+    if (current->error) {
+      at_end_ = true;
+      std::rethrow_exception(current->error);
+    }
+    if (offset_ == 0 && current->frames > 0) {
+      const std::size_t outputs = DecoderOutputs(current->share);
+      Average(decode_s_per_frame_, current->decode_s, current->frames);
+      if (outputs > 0) {
+        Average(decoder_costs_.output_s_per_frame,
+                current->outputs_s / static_cast<double>(outputs), current->frames);
+      }
+      if (DecoderDepth(current->share)) {
+        Average(decoder_costs_.depth_s_per_frame, current->depth_s, current->frames);
+      }
+      PlaceWork();
+    }
+  } else if (offset_ == 0) {
+    current->frames = source_->ReadRaw(frames, current->raw);
+  }
+  Decoded& decoded = *current;
+  if (decoded.frames == 0) {
+    at_end_ = true;
+    return false;
+  }
+  // A block of the decoder's larger than asked for is given out in parts.
+  const std::size_t count = std::min(frames, decoded.frames - offset_);
+  const bool whole = offset_ == 0 && count == decoded.frames;
+  const auto part = [&]<typename Column>(Column& to, Column& from) {
+    if (whole) {
+      std::swap(to, from);
+    } else {
+      to.assign(from.begin() + static_cast<std::ptrdiff_t>(offset_),
+                from.begin() + static_cast<std::ptrdiff_t>(offset_ + count));
+    }
+  };
+  block.first_sample = samples_read_;
+  block.index.assign(decoded.raw.index.begin() + static_cast<std::ptrdiff_t>(offset_),
+                     decoded.raw.index.begin() + static_cast<std::ptrdiff_t>(offset_ + count));
+  block.channels.resize(outputs_.size());
+  const std::size_t decoder_outputs = DecoderOutputs(decoded.share);
+  for (std::size_t k = 0; k < decoder_outputs; ++k) {
+    part(block.channels[output_order_[k]], decoded.columns[output_order_[k]]);
+  }
+  const auto mine = std::span<const std::size_t>(output_order_).subspan(decoder_outputs);
+  const auto work_start = std::chrono::steady_clock::now();
+  CalibrateOutputs(decoded.raw, offset_, count, mine, block.channels);
+  const double work_s = SecondsSince(work_start);
+  // Gaps the source found so far, marked on every channel once: only a text export has them,
+  // and it is read on this thread.
   const auto& gaps = source_->gaps();
   for (; gaps_marked_ < gaps.size(); ++gaps_marked_) {
     for (ChannelHealth& health : health_) {
       health.Mark(Problem::kGap, -1, -1, gaps[gaps_marked_].first, gaps[gaps_marked_].second);
     }
   }
-  if (depth_channel_ >= 0 && !depth_done) {
+  double depth_s = 0.0;
+  if (DecoderDepth(decoded.share)) {
+    part(block.bit_depth_ft, decoded.bit_depth_ft);
+    part(block.hole_depth_ft, decoded.hole_depth_ft);
+    part(block.on_bottom, decoded.on_bottom);
+  } else if (depth_channel_ >= 0) {
     const auto depth_start = std::chrono::steady_clock::now();
-    RebuildDepth(block.index, block.channels[static_cast<std::size_t>(depth_channel_)],
-                 depth_needs_speed_ ? std::span<const double>(
-                                          block.channels[static_cast<std::size_t>(speed_channel_)])
-                                    : std::span<const double>());
-    TakeDepth(block);
-    if (prefetch_) Average(depth_s_per_frame_, SecondsSince(depth_start), got);
+    RebuildDepth(block.index, block.channels, block.bit_depth_ft, block.hole_depth_ft,
+                 block.on_bottom);
+    depth_s = SecondsSince(depth_start);
   }
-  samples_read_ += static_cast<std::int64_t>(got);
+  samples_read_ += static_cast<std::int64_t>(count);
+  offset_ += count;
+  if (!mine.empty()) {
+    Average(reader_costs_.output_s_per_frame, work_s / static_cast<double>(mine.size()), count);
+  }
+  if (depth_s > 0.0) Average(reader_costs_.depth_s_per_frame, depth_s, count);
+  if (offset_ == decoded.frames) {
+    offset_ = 0;
+    if (prefetch_) {
+      const std::lock_guard lock(mutex_);
+      ++finished_;
+      wake_.notify_all();
+    }
+  }
   return true;
 }
 
 void ReaderOptions::Validate() const {
+  SettingsCheck("reader").That(decoder_share >= kBalanced, "decoder_share",
+                               "kBalanced (-1) or a share of 0 or more");
   health.Validate();
   depth.Validate();
 }

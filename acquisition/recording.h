@@ -1,10 +1,12 @@
 #pragma once
 
+#include <array>
 #include <condition_variable>
 #include <exception>
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <span>
 #include <string>
 #include <thread>
 #include <vector>
@@ -42,11 +44,13 @@ struct ReaderOptions {
   bool watch_health = true;
   HealthSettings health;
   DepthSettings depth;
-  // Which thread rebuilds a sound file's depth: the one with less to do, by the time each
-  // takes per frame (the default), or always the one that calibrates, or always the one that
-  // decodes. The depth is the same on either.
-  enum class DepthThread { kBalanced, kReader, kDecoder };
-  DepthThread depth_thread = DepthThread::kBalanced;
+  // How much of a sound file's work the thread that decodes it takes on beside its decode,
+  // in shares: the first is the depth with the channels it is made from, each further one
+  // more channel's calibration and health watch. By default (kBalanced) the share that
+  // evens the two threads' time per frame, each measured as it reads; a test fixes it (more
+  // than there are is all of them). The blocks and the health are the same at any share.
+  static constexpr int kBalanced = -1;
+  int decoder_share = kBalanced;
 
   // Throws drillkit::Error naming the first setting out of range.
   void Validate() const;
@@ -90,9 +94,9 @@ class RecordingReader {
   // The next block of up to `frames` samples; false at the end.
   bool Next(Block& block, std::size_t frames = 16384);
 
-  // After reading: the health of each output channel (no spans when not watched) and the
-  // rod changes. Only once Next has returned false for the rod changes: until then the
-  // decoder thread may be rebuilding the next block's depth.
+  // After reading, once Next has returned false: the health of each output channel (no spans
+  // when not watched) and the rod changes. Until then the decoder thread may be working on
+  // the blocks ahead.
   const std::vector<ChannelHealth>& health() const { return health_; }
   const std::vector<RodChange>& rod_changes() const { return depth_.rod_changes(); }
   std::int64_t samples_read() const { return samples_read_; }
@@ -123,23 +127,20 @@ class RecordingReader {
                         std::size_t count,
                         double* value,
                         double* normalised) const;
-  // A block's depth columns into depth_block_, from its index and its depth channel (and the
-  // rotary speed, where the depth needs it).
+  // Outputs `channels` at raw frames [first, first + count) into columns[c][0..count), their
+  // health watched (when it is), in tiles of frames that stay in the first-level cache.
+  void CalibrateOutputs(const RawFrames& raw,
+                        std::size_t first,
+                        std::size_t count,
+                        std::span<const std::size_t> channels,
+                        std::vector<std::vector<double>>& columns);
+  // A block's depth columns from its index and its depth channel (and the rotary speed,
+  // where the depth needs it).
   void RebuildDepth(std::span<const double> index,
-                    std::span<const double> from,
-                    std::span<const double> speed);
-  // The same from `got` raw frames, the channels calibrated for it: the decoder thread's work
-  // beside its decode, when the reading thread has more to do.
-  void RebuildDepthFromRaw(const RawFrames& raw, std::size_t got);
-  // Moves depth_block_'s columns into the block.
-  void TakeDepth(Block& block);
-  struct DepthBlock {
-    std::vector<double> from;
-    std::vector<double> speed;
-    std::vector<double> bit_depth_ft;
-    std::vector<double> hole_depth_ft;
-    std::vector<bool> on_bottom;
-  };
+                    const std::vector<std::vector<double>>& columns,
+                    std::vector<double>& bit_depth_ft,
+                    std::vector<double>& hole_depth_ft,
+                    std::vector<bool>& on_bottom);
 
   ChannelMap map_;
   std::unique_ptr<SampleSource> source_;
@@ -156,33 +157,62 @@ class RecordingReader {
   LoggedDepthTracker logged_depth_;
   std::int64_t samples_read_ = 0;
   std::size_t gaps_marked_ = 0;
-  RawFrames raw_;
-  // Sound files decode the next block on a second thread while this one is processed: one
-  // decoder thread for the reader's life (a thread per block costs its stack's page faults).
+
+  // The work on a block in shares (ReaderOptions::decoder_share): the outputs in the order
+  // the decoder thread takes them, the depth's first, and how many go with the depth.
+  std::vector<std::size_t> output_order_;
+  std::size_t depth_outputs_ = 0;
+  std::size_t share_count_ = 0;
+  std::size_t DecoderOutputs(std::size_t share) const;
+  bool DecoderDepth(std::size_t share) const { return depth_outputs_ > 0 && share >= 1; }
+
+  // A block as read, with the decoder thread's share of its work done.
+  struct Decoded {
+    RawFrames raw;
+    std::size_t frames = 0;
+    std::size_t share = 0;
+    std::vector<std::vector<double>> columns;  // its outputs, where the decoder made them
+    std::vector<double> bit_depth_ft;          // and its depth
+    std::vector<double> hole_depth_ft;
+    std::vector<bool> on_bottom;
+    double decode_s = 0.0;  // the decoder's time on its read, its outputs and the depth
+    double outputs_s = 0.0;
+    double depth_s = 0.0;
+    std::exception_ptr error;
+  };
+  // Sound files are decoded on a second thread (one for the reader's life: a thread per
+  // block costs its stack's page faults), up to two blocks ahead of the one this thread
+  // works on, so that neither waits on the other's wake-up. Block b goes in ring_[b % 3].
+  // Text exports are read here, into ring_[0].
+  static constexpr std::size_t kRing = 3;
+  std::array<Decoded, kRing> ring_;
+  std::size_t offset_ = 0;  // frames of the current block already given out
+  bool at_end_ = false;
   void StartDecoder();
   void DecoderLoop();
+  // The share of the work the decoder takes on from now on: where its time per frame stays
+  // below this thread's, moving only where the thread it goes to stays the quicker.
+  void PlaceWork();
   bool prefetch_ = false;
   std::thread decoder_;
   std::mutex mutex_;
   std::condition_variable wake_;
-  bool requested_ = false;  // a block has been asked for and not yet taken
-  bool decoded_ = false;    // it is ready in next_raw_
-  bool stopping_ = false;
+  std::size_t published_ = 0;  // blocks the decoder has finished
+  std::size_t finished_ = 0;   // blocks this thread has given out whole
   std::size_t request_frames_ = 0;
-  bool decoder_rebuilds_depth_ = false;  // the block asked for, and so depth_block_
-  // Where the depth goes: the seconds per frame of the decode, of the calibration and health
-  // watch, and of the depth, each a running average over the blocks.
-  ReaderOptions::DepthThread depth_thread_ = ReaderOptions::DepthThread::kBalanced;
-  void PlaceDepth();
+  bool stopping_ = false;
+  int fixed_share_ = ReaderOptions::kBalanced;
+  std::size_t target_share_ = 0;
+  // Running averages of the seconds per frame of the decode, and on each thread of one
+  // output's calibration and health watch and of the depth: the same work takes longer on the
+  // decoder, whose columns go to this thread's core.
+  struct ThreadCosts {
+    double output_s_per_frame = 0.0;
+    double depth_s_per_frame = 0.0;
+  };
   double decode_s_per_frame_ = 0.0;
-  double work_s_per_frame_ = 0.0;
-  double depth_s_per_frame_ = 0.0;
-  double decoded_s_ = 0.0;  // the decoder's last block: its decode and its depth
-  double decoded_depth_s_ = 0.0;
-  std::size_t decoded_frames_ = 0;
-  std::exception_ptr decode_error_;
-  RawFrames next_raw_;
-  DepthBlock depth_block_;  // the depth of raw_, or of next_raw_ once the decoder has it
+  ThreadCosts decoder_costs_;
+  ThreadCosts reader_costs_;
 };
 
 }  // namespace drillkit::acquisition

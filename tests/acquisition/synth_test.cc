@@ -120,12 +120,13 @@ TEST(Synth, RecordingAgreesWithItsTruth) {
   EXPECT_TRUE(reader.health()[feed].spans().empty());
 }
 
-// A sound file's depth is rebuilt by the thread that decodes each block, or by the one that
-// calibrates it after, whichever has less to do, or as the options say. Either way and at any
-// block size it is what a tracker given the calibrated depth channel sample by sample makes:
-// the same columns bit for bit and the same rod change. For a head position (the synth's
-// log, one rod change) and for a logged depth (its head channel read as a bit depth).
-TEST(Synth, DepthIsTheSameOnEitherThreadAndAtAnyBlockSize) {
+// Whatever share of the work the decoder thread takes on (none, the depth, the depth and a
+// channel, everything, or the balanced default) and at any block size, a synth log reads to
+// the same blocks: every channel and its health spans equal the all-on-one-thread read's,
+// and the depth equals what a tracker given the calibrated depth channel sample by sample
+// makes, bit for bit, with the same rod change. For a head position (the synth's log, one
+// rod change) and for a logged depth (its head channel read as a bit depth).
+TEST(Synth, BlocksAreTheSameAtAnyDecoderShareAndBlockSize) {
   Synthesised s;
   Make(s);
   for (const Quantity source : {Quantity::kHeadPosition, Quantity::kBitDepth}) {
@@ -134,44 +135,60 @@ TEST(Synth, DepthIsTheSameOnEitherThreadAndAtAnyBlockSize) {
       if (spec.quantity == Quantity::kHeadPosition) spec.quantity = source;
     }
     struct Read {
-      std::vector<double> from, speed, index, bit, hole;
+      std::vector<std::vector<double>> channels;
+      std::vector<std::vector<InvalidSpan>> spans;
+      std::vector<double> index, bit, hole;
       std::vector<bool> on_bottom;
       std::vector<RodChange> rod_changes;
+      std::size_t depth_channel = 0, speed_channel = 0;
     };
-    using DepthThread = ReaderOptions::DepthThread;
-    const auto read = [&](bool watch_health, std::size_t frames, DepthThread thread) {
+    // Blocks of `frames` frames, or of 16384, 7, 1000 and 333 in turn where it is 0 (the
+    // decoder, reading ahead at the size asked before, then gives its blocks out in parts).
+    const auto read = [&](bool watch_health, std::size_t frames, int share) -> Read {
       ReaderOptions options;
       options.watch_health = watch_health;
-      options.depth_thread = thread;
+      options.decoder_share = share;
       RecordingReader reader(s.recording, map, "map.json", {}, "test", options);
-      const std::size_t channel = *reader.depth_channel();
-      const std::size_t speed = *reader.ChannelOf(Quantity::kRotarySpeed);
       Read out;
+      out.depth_channel = *reader.depth_channel();
+      out.speed_channel = *reader.ChannelOf(Quantity::kRotarySpeed);
+      out.channels.resize(reader.channels().size());
       Block block;
-      while (reader.Next(block, frames)) {
-        const auto append = [](auto& to, const auto& from) {
-          to.insert(to.end(), from.begin(), from.end());
-        };
-        append(out.from, block.channels[channel]);
-        append(out.speed, block.channels[speed]);
+      const auto append = [](auto& to, const auto& from) {
+        to.insert(to.end(), from.begin(), from.end());
+      };
+      constexpr std::size_t kTurns[] = {16384, 7, 1000, 333};
+      for (std::size_t call = 0;; ++call) {
+        const std::size_t asked = frames > 0 ? frames : kTurns[call % 4];
+        if (!reader.Next(block, asked)) break;
+        EXPECT_LE(block.index.size(), asked);
+        for (std::size_t c = 0; c < out.channels.size(); ++c) {
+          EXPECT_EQ(block.channels[c].size(), block.index.size());
+          append(out.channels[c], block.channels[c]);
+        }
         append(out.index, block.index);
         append(out.bit, block.bit_depth_ft);
         append(out.hole, block.hole_depth_ft);
         append(out.on_bottom, block.on_bottom);
       }
       out.rod_changes = reader.rod_changes();
+      for (const ChannelHealth& health : reader.health()) out.spans.push_back(health.spans());
       return out;
     };
-    const Read reference = read(false, 16384, DepthThread::kReader);
-    ASSERT_GT(reference.from.size(), 10000u);
+    const Read reference = read(true, 16384, 0);
+    const std::vector<double>& from = reference.channels[reference.depth_channel];
+    const std::vector<double>& speed = reference.channels[reference.speed_channel];
+    ASSERT_GT(from.size(), 10000u);
+    std::size_t spans = 0;
+    for (const auto& channel : reference.spans) spans += channel.size();
+    ASSERT_GT(spans, 0u) << "the synth log's dead bailing-air channel at least";
     const double rate_hz = map.sample_rate_hz.value();
     DepthTracker head(map.rig, rate_hz);
     LoggedDepthTracker logged(DepthSource::kLoggedDepth, rate_hz);
-    for (std::size_t k = 0; k < reference.from.size(); ++k) {
-      const DepthSample d =
-          source == Quantity::kHeadPosition
-              ? head.Add(reference.from[k], reference.index[k])
-              : logged.Add(reference.from[k], reference.index[k], reference.speed[k]);
+    for (std::size_t k = 0; k < from.size(); ++k) {
+      const DepthSample d = source == Quantity::kHeadPosition
+                                ? head.Add(from[k], reference.index[k])
+                                : logged.Add(from[k], reference.index[k], speed[k]);
       ASSERT_EQ(std::bit_cast<std::uint64_t>(d.bit_depth_ft),
                 std::bit_cast<std::uint64_t>(reference.bit[k]))
           << k;
@@ -184,13 +201,31 @@ TEST(Synth, DepthIsTheSameOnEitherThreadAndAtAnyBlockSize) {
       ASSERT_EQ(reference.rod_changes.size(), 1u);
       EXPECT_EQ(head.rod_changes().size(), 1u);
     }
-    for (const std::size_t frames : {std::size_t{7}, std::size_t{1000}, std::size_t{16384}}) {
+    for (const std::size_t frames :
+         {std::size_t{7}, std::size_t{1000}, std::size_t{16384}, std::size_t{0}}) {
       for (const bool watch_health : {true, false}) {
-        for (const DepthThread thread :
-             {DepthThread::kBalanced, DepthThread::kReader, DepthThread::kDecoder}) {
-          const Read other = read(watch_health, frames, thread);
-          const std::string name = std::to_string(frames) + (watch_health ? " health " : " ") +
-                                   std::to_string(static_cast<int>(thread));
+        for (const int share : {ReaderOptions::kBalanced, 0, 1, 2, 1000}) {
+          const Read other = read(watch_health, frames, share);
+          const std::string name =
+              std::to_string(frames) + (watch_health ? " health " : " ") + std::to_string(share);
+          EXPECT_EQ(other.index, reference.index) << name;
+          EXPECT_EQ(other.channels, reference.channels) << name;
+          ASSERT_EQ(other.spans.size(), reference.spans.size()) << name;
+          for (std::size_t c = 0; c < other.spans.size(); ++c) {
+            if (!watch_health) {
+              EXPECT_TRUE(other.spans[c].empty()) << name << " channel " << c;
+              continue;
+            }
+            ASSERT_EQ(other.spans[c].size(), reference.spans[c].size()) << name << " channel " << c;
+            for (std::size_t k = 0; k < other.spans[c].size(); ++k) {
+              const InvalidSpan& a = other.spans[c][k];
+              const InvalidSpan& b = reference.spans[c][k];
+              EXPECT_TRUE(a.problem == b.problem && a.first_sample == b.first_sample &&
+                          a.last_sample == b.last_sample && a.start_s == b.start_s &&
+                          a.end_s == b.end_s)
+                  << name << " channel " << c << " span " << k;
+            }
+          }
           EXPECT_EQ(other.bit, reference.bit) << name;
           EXPECT_EQ(other.hole, reference.hole) << name;
           EXPECT_EQ(other.on_bottom, reference.on_bottom) << name;
