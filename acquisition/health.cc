@@ -18,18 +18,19 @@ using ChunkConstants = ChannelHealth::ChunkConstants;
 using ChunkRun = ChannelHealth::ChunkRun;
 using ChunkBlock = ChannelHealth::ChunkBlock;
 
-// Whether the 8 samples values[0..8) (values[-1] the one before, already judged) are all as
-// AddBlock's scalar loop finds an ordinary sample: finite, within full scale, a jump of 0 or
-// at least the quantum, and no spike. No spike is judged by a bound: a spike needs a jump
+// Whether the 32 samples values[0..32) (values[-1] the one before, already judged) are all
+// as AddBlock's scalar loop finds an ordinary sample: finite, within full scale, a jump of 0
+// or at least the quantum, and no spike. No spike is judged by a bound: a spike needs a jump
 // beyond spike_factor times max(t_i, quantum), where the typical jump t_i before sample i is
-// never below (1 - w)^8 t for t before the chunk (t_i = (1 - w)^i t + a sum of jumps, none
-// negative), so jumps all within `bound`, spike_factor times max((1 - w)^8 t, quantum), hold
+// never below (1 - w)^32 t for t before the chunk (t_i = (1 - w)^i t + a sum of jumps, none
+// negative), so jumps all within `bound`, spike_factor times max((1 - w)^32 t, quantum), hold
 // none. A chunk with a larger jump goes through the scalar rules, which judge it exactly.
-// The typical jump after the chunk is the recurrence's closed form, (1 - w)^8 t + sum_j
-// w (1 - w)^(7-j) a_j: from chunk to chunk only one multiply-add waits on the one before.
-// `changed` gets bit j set where sample j differs from the one before (for the flat runs),
-// so that the chunk loop finds the last change without a branch on the data.
-static_assert(kChunk == 8, "a chunk's changes are the 8 bits of a byte");
+// The typical jump after the chunk is the recurrence's closed form, (1 - w)^32 t + sum_j
+// w (1 - w)^(31-j) a_j: from chunk to chunk only one multiply-add waits on the one before,
+// and the lanes are summed once in 32 samples. `changed` gets bit j set where sample j
+// differs from the one before (for the flat runs), so that the chunk loop finds the last
+// change without a branch on the data.
+static_assert(kChunk == 32, "a chunk's changes are the 32 bits of a word");
 template <std::size_t L>
 [[gnu::always_inline]] inline bool OrdinaryChunk(const ChunkConstants& constants,
                                                  const double* values,
@@ -42,26 +43,41 @@ template <std::size_t L>
   constexpr long long kMagnitude = 0x7fffffffffffffff;
   Mask lane_bits;
   for (std::size_t i = 0; i < L; ++i) lane_bits[i] = 1LL << i;
-  Mask all = ~Mask{};
-  Mask changes{};
-  Lanes shares{};
-  for (std::size_t h = 0; h < kChunk; h += L) {
-    Lanes x, before, norm, weight;
-    Load<L>(x, values + h);
-    Load<L>(before, values + h - 1);
-    Load<L>(norm, normalised + h);
-    Load<L>(weight, constants.share_weights + h);
-    const Lanes size = reinterpret_cast<Lanes>(reinterpret_cast<Mask>(x - before) & kMagnitude);
-    const Lanes norm_size = reinterpret_cast<Lanes>(reinterpret_cast<Mask>(norm) & kMagnitude);
-    const Mask zero = size == 0.0;
-    all &= (x - x == 0.0) & (norm_size < constants.clip) & (zero | (size >= constants.quantum)) &
-           (size <= bound);
-    shares += weight * size;
-    changes |= ~zero & (lane_bits << h);
-  }
+  // The samples summed in lanes before the lanes are summed, and the sums kept apart so that
+  // the steps' multiply-adds do not wait on each other through the chunk; on two lanes, with
+  // sixteen registers, a part of 8 samples and one sum, or the sums would not fit.
+  constexpr std::size_t kPart = L == 2 ? 8 : kChunk;
+  constexpr std::size_t kSums = L == 2 ? 1 : 2;
   long long every = -1, bits = 0;
   double sum = 0.0;
-  for (std::size_t i = 0; i < L; ++i) every &= all[i], bits |= changes[i], sum += shares[i];
+  for (std::size_t part = 0; part < kChunk; part += kPart) {
+    Mask all[kSums];
+    Mask changes[kSums] = {};
+    Lanes shares[kSums] = {};
+    for (Mask& lanes : all) lanes = ~Mask{};
+    for (std::size_t h = part; h < part + kPart; h += kSums * L) {
+      for (std::size_t k = 0; k < kSums; ++k) {
+        const std::size_t at = h + k * L;
+        Lanes x, before, norm, weight;
+        Load<L>(x, values + at);
+        Load<L>(before, values + at - 1);
+        Load<L>(norm, normalised + at);
+        Load<L>(weight, constants.share_weights + at);
+        const Lanes size = reinterpret_cast<Lanes>(reinterpret_cast<Mask>(x - before) & kMagnitude);
+        const Lanes norm_size = reinterpret_cast<Lanes>(reinterpret_cast<Mask>(norm) & kMagnitude);
+        const Mask zero = size == 0.0;
+        all[k] &= (x - x == 0.0) & (norm_size < constants.clip) &
+                  (zero | (size >= constants.quantum)) & (size <= bound);
+        shares[k] += weight * size;
+        changes[k] |= ~zero & (lane_bits << at);
+      }
+    }
+    for (std::size_t k = 0; k < kSums; ++k) {
+      for (std::size_t i = 0; i < L; ++i) {
+        every &= all[k][i], bits |= changes[k][i], sum += shares[k][i];
+      }
+    }
+  }
   *share = sum;
   *changed = static_cast<unsigned>(bits);
   return every != 0;
@@ -99,7 +115,7 @@ template <std::size_t L>
       if (index[done + kChunk - 1] - flat_start >= constants.flat_min) break;
       const std::size_t last =
           done + kChunk - 1 -
-          static_cast<std::size_t>(std::countl_zero(static_cast<std::uint8_t>(changed)));
+          static_cast<std::size_t>(std::countl_zero(static_cast<std::uint32_t>(changed)));
       run.last_changed = changed != 0 ? last : run.last_changed;
     }
     typical = constants.keep_chunk * typical + share;
@@ -259,10 +275,13 @@ void ChannelHealth::AddBlock(std::span<const double> values,
     finite_run_ = run;
     count_ = k;
   };
+  // A chunk the kernel refused goes one by one, not into the kernel again at each sample.
+  std::size_t one_by_one_until = 0;
   for (std::size_t i = 0; i < values.size(); ++i) {
     // Chunks of kChunk samples at once, each judged as below, while they are all ordinary
     // and no flat run can reach flat_min_s inside them; otherwise one by one below.
-    if (i >= 1 && i + kChunk <= values.size() && run >= 2 && run >= memory && last_spike_ < k - 1) {
+    if (i >= 1 && i >= one_by_one_until && i + kChunk <= values.size() && run >= 2 &&
+        run >= memory && last_spike_ < k - 1) {
       chunk_constants_.quantum = quantum_;
       ChunkRun chunks{typical, flat_start_, kNoChange, flat_reported_};
       const std::size_t judged = kChunk * chunk_kernel_(chunk_constants_,
@@ -288,6 +307,7 @@ void ChannelHealth::AddBlock(std::span<const double> values,
         run += static_cast<std::int64_t>(judged);
         k += static_cast<std::int64_t>(judged);
       }
+      if (i + kChunk <= values.size()) one_by_one_until = i + kChunk;
     }
     if (i >= values.size()) break;
     const double value = values[i];

@@ -71,10 +71,10 @@ class ChannelHealth {
 
   // AddBlock's chunks: kChunk samples judged at once by a vector kernel (health.cc), which
   // takes these.
-  static constexpr std::size_t kChunk = 8;
+  static constexpr std::size_t kChunk = 32;
   struct ChunkConstants {
-    double share_weights[kChunk];  // w (1 - w)^(7 - j): jump j's share of the typical jump
-    double keep_chunk;             // (1 - w)^8: the typical jump's share of itself
+    double share_weights[kChunk];  // w (1 - w)^(31 - j): jump j's share of the typical jump
+    double keep_chunk;             // (1 - w)^32: the typical jump's share of itself
     double spike_factor;
     double quantum;
     double clip;

@@ -309,7 +309,7 @@ void RecordingReader::CalibrateOutputs(const RawFrames& raw,
   // cache. A tile is one frame more than a whole number of the health watch's chunks: it
   // judges a call's first sample alone (the one before is not in the call), and the rest in
   // chunks.
-  constexpr std::size_t kTile = 32 * ChannelHealth::kChunk + 1;
+  constexpr std::size_t kTile = 8 * ChannelHealth::kChunk + 1;
   std::array<double, kTile> normalised;
   // The raw frames as doubles or as 16-bit counts (each `per_raw` times its double).
   const auto calibrate = [&]<typename Raw>(const std::vector<Raw>& frames, double per_raw) {
