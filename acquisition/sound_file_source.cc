@@ -1,7 +1,9 @@
 #include <sndfile.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <filesystem>
+#include <limits>
 
 #include "acquisition/sources.h"
 #include "core/error.h"
@@ -93,8 +95,11 @@ class SoundFileSource final : public SampleSource {
                      std::vector<Sample>& samples,
                      std::vector<double>& index,
                      sf_count_t (*read)(SNDFILE*, Sample*, sf_count_t)) {
-    const std::int64_t wanted =
-        std::min<std::int64_t>(static_cast<std::int64_t>(frames), info_.frames - position_);
+    // At most 2^31 - 1 frames a read, so that the index below is counted in 32-bit integers,
+    // which vector lanes convert to doubles.
+    const std::int64_t wanted = std::min<std::int64_t>(
+        {static_cast<std::int64_t>(std::min<std::size_t>(frames, kMaxReadFrames)),
+         info_.frames - position_});
     samples.resize(static_cast<std::size_t>(std::max<std::int64_t>(wanted, 0)) *
                    static_cast<std::size_t>(info_.channels));
     index.clear();
@@ -107,14 +112,18 @@ class SoundFileSource final : public SampleSource {
                            std::to_string(info_.frames) + " frames (" + sf_strerror(file_) + ")");
     }
     index.resize(static_cast<std::size_t>(got));
-    for (sf_count_t k = 0; k < got; ++k) {
-      index[static_cast<std::size_t>(k)] =
-          static_cast<double>(position_ + k) / info_.sample_rate_hz;
+    // Frame position_ + k's time: the sum of two whole numbers below 2^53 is exact, so each is
+    // the quotient of the frame's number as a double.
+    const double first = static_cast<double>(position_);
+    const auto count = static_cast<std::int32_t>(got);
+    for (std::int32_t k = 0; k < count; ++k) {
+      index[static_cast<std::size_t>(k)] = (first + static_cast<double>(k)) / info_.sample_rate_hz;
     }
     position_ += got;
     return static_cast<std::size_t>(got);
   }
 
+  static constexpr std::size_t kMaxReadFrames = std::numeric_limits<std::int32_t>::max();
   SNDFILE* file_ = nullptr;
   SourceInfo info_;
   std::int64_t position_ = 0;

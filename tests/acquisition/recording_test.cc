@@ -82,7 +82,7 @@ TEST_P(FormatRoundTrip, CalibratedValuesMatchTheSignal) {
     for (std::size_t i = 0; i < block.index.size(); ++i, ++k) {
       const double sine = 0.3 + 0.2 * std::sin(2.0 * std::numbers::pi * 0.5 * k / rate);
       const double ramp = -0.5 + static_cast<double>(k) / 1000.0;
-      EXPECT_DOUBLE_EQ(block.index[i], k / rate);
+      EXPECT_EQ(block.index[i], static_cast<double>(k) / rate);  // the frame's time exactly
       worst_feed =
           std::max(worst_feed, std::abs(block.channels[0][i] - (sine * 10.0 * 500.0 - 200.0)));
       worst_speed =
