@@ -55,6 +55,9 @@ TEST(Settings, DefaultsPassAndABadValueIsNamed) {
       Make<acquisition::ReaderOptions>(
           "ReaderOptions", [](auto& s) { s.depth.pickup_ft = -1.0; },
           "depth setting pickup_ft: expected a positive number, not -1"),
+      Make<acquisition::ReaderOptions>(
+          "ReaderOptions share", [](auto& s) { s.decoder_share = -2; },
+          "reader setting decoder_share: expected kBalanced (-1) or a share of 0 or more"),
       Make<acquisition::InstrumentSettings>(
           "InstrumentSettings", [](auto& s) { s.adc_bits = 0; },
           "instrument setting adc_bits: expected 1 to 32 bits"),
