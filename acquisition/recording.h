@@ -40,7 +40,7 @@ struct Block {
 // How a RecordingReader judges and rebuilds.
 struct ReaderOptions {
   // Watch every channel's health (invalid spans). Off, the reader only calibrates and
-  // rebuilds depth: about four times less work per sample.
+  // rebuilds depth (`ingest_bench` times both ways).
   bool watch_health = true;
   HealthSettings health;
   DepthSettings depth;
